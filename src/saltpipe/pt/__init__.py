@@ -1,0 +1,1 @@
+"""Periodic-trajectory (PT) model: exact flight, analytical family, linear stability."""
