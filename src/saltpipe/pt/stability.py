@@ -1,0 +1,104 @@
+"""Linear stability of periodic trajectories: the jump map and its Jacobian (Appendix B).
+
+The state of jump n is its rebound velocity z_n = (xi_x+(0), xi_y+(0))_n. One jump maps it
+to the impact velocity (flight at fixed hold-up M, the fluid responding to the perturbed
+trajectory of all particles alike), the rebound laws map that to z_{n+1}:
+
+    z_{n+1} = F(z_n; M),    F = rebound o flight
+
+A fixed point z* = F(z*) is a periodic trajectory; it is linearly stable when every
+eigenvalue of J = dF/dz at z* has modulus below 1. In the analytical model (B1)-(B3):
+
+    xi_y-(0) = w - t_f(w)
+    xi_x-(0) = G P(t_f) + xi_x+(0) E,     E = exp(-C_D t_f)
+    G = U(H)/H = St (Sh - Phi (xi_x-(0) - xi_x+(0))),   Phi = M / t_f
+
+The last two are linear in G and are solved exactly:
+G = St (Sh + Phi xi_x+(0) (1 - E)) / (1 + St Phi P). J = A B with A from (B5)-(B8),
+B11 and B22 from (B9) and (B11); B12, misprinted in the paper (ERRATA), is derived here by
+differentiating xi_x-(0) with respect to w at fixed xi_x+(0) and M.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..params import Flow, ReboundLaw
+from ..rebound import rebound_jacobian_small_angle, rebound_velocity
+from . import flight
+
+
+def flight_to_impact(rebound_vx, rebound_vy, hold_up, flow: Flow):
+    """Impact velocity (xi_x-(0), xi_y-(0)) after one jump at fixed hold-up (B2)-(B3)."""
+    drag = flow.drag
+    w = np.asarray(rebound_vy, dtype=float)
+    t_f = flight.flight_time(w, drag)
+    decay = np.exp(-drag * t_f)
+    response = flight.shear_response(w, t_f, drag)
+    phi = np.asarray(hold_up) / t_f
+    shear = flow.St * (flow.Sh + phi * rebound_vx * (1.0 - decay)) / (1.0 + flow.St * phi * response)
+    return shear * response + rebound_vx * decay, w - t_f
+
+
+def jump_map(state, hold_up, flow: Flow, law: ReboundLaw):
+    """F(z; M): rebound velocity of the next jump, state z = (..., 2) = (xi_x+, xi_y+)."""
+    state = np.asarray(state, dtype=float)
+    impact_vx, impact_vy = flight_to_impact(state[..., 0], state[..., 1], hold_up, flow)
+    return np.stack(rebound_velocity(law, impact_vx, impact_vy, small_angle=True), axis=-1)
+
+
+def flight_jacobian(rebound_vx, rebound_vy, hold_up, flow: Flow):
+    """B = d(xi_x-, xi_y-) / d(xi_x+, xi_y+) at fixed M, shape (..., 2, 2)."""
+    drag, St = flow.drag, flow.St
+    u0 = np.asarray(rebound_vx, dtype=float)
+    w = np.asarray(rebound_vy, dtype=float)
+    hold_up = np.asarray(hold_up, dtype=float)
+    t_f = flight.flight_time(w, drag)
+    dt_f = flight.flight_time_derivative(w, drag)
+    decay = np.exp(-drag * t_f)
+    ddecay = -drag * dt_f * decay
+    response = flight.shear_response(w, t_f, drag)
+    dresponse = flight.shear_response_derivative(w, drag)
+    phi = hold_up / t_f
+    dphi = -phi * dt_f / t_f
+    numer = St * (flow.Sh + phi * u0 * (1.0 - decay))
+    denom = 1.0 + St * phi * response
+    shear = numer / denom
+    b11 = (decay + St * phi * response) / denom                        # (B9)
+    dnumer = St * u0 * (dphi * (1.0 - decay) - phi * ddecay)
+    ddenom = St * (dphi * response + phi * dresponse)
+    dshear = (dnumer * denom - numer * ddenom) / denom**2
+    b12 = dshear * response + shear * dresponse + u0 * ddecay           # derived afresh
+    b22 = 1.0 - dt_f                                                    # (B11)
+    zero = np.zeros_like(b11)
+    return np.stack([np.stack([b11, b12], -1), np.stack([zero, b22], -1)], -2)
+
+
+def jacobian_closed_form(rebound_vx, rebound_vy, hold_up, flow: Flow, law: ReboundLaw):
+    """J = A B, the closed-form Jacobian of the analytical jump map, shape (..., 2, 2)."""
+    impact_vx, impact_vy = flight_to_impact(rebound_vx, rebound_vy, hold_up, flow)
+    return rebound_jacobian_small_angle(law, impact_vx, impact_vy) @ flight_jacobian(
+        rebound_vx, rebound_vy, hold_up, flow)
+
+
+def jacobian_finite_difference(fun, state, rel_step: float = 1e-6):
+    """Central-difference Jacobian of a vectorised map fun: (..., n) -> (..., n).
+
+    The step of component j is rel_step * max(|z_j|, 1); the truncation error is
+    O(step^2), the round-off O(eps / step).
+    """
+    state = np.asarray(state, dtype=float)
+    n = state.shape[-1]
+    columns = []
+    for j in range(n):
+        step = rel_step * np.maximum(np.abs(state[..., j]), 1.0)
+        offset = np.zeros_like(state)
+        offset[..., j] = step
+        columns.append((fun(state + offset) - fun(state - offset)) / (2.0 * step[..., None]))
+    return np.stack(columns, axis=-1)
+
+
+def classify(jacobian):
+    """Eigenvalues (..., 2) complex, their largest modulus, and the stable flag (1 or 0)."""
+    eig = np.linalg.eigvals(jacobian)
+    max_abs = np.max(np.abs(eig), axis=-1)
+    return eig, max_abs, (max_abs < 1.0).astype(np.int8)
