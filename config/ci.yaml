@@ -1,0 +1,44 @@
+# saltpipe: the reduced configuration for CI. Complete on its own (not merged over
+# config.yaml): every stage and every figure, at small sizes.
+
+contact:
+  k_n: 1.0e+7
+  gamma_n: 181.8
+  gamma_t: 181.8
+  mu: 0.5
+
+bed:
+  variant: regular
+  polydispersity: 0.1
+  seed: 1
+
+rebound:
+  source: paper
+  paper: {a: 0.86, b: 0.1, a_y: 1.44, b_y: 0.68}
+
+pt_analytic:
+  members: 41
+  spacing: cosine
+  jacobian_fd_step: 1.0e-6
+
+trajectory:
+  St: 100
+  rebound_vy: 100
+  samples: 101
+
+critical_shields:
+  St_min: 10
+  St_max: 1000
+  count: 12
+  curves_St: [20, 60, 100]
+  curves_rebound_vy_min: 0.5
+  curves_rebound_vy_max: 200
+  curves_samples: 60
+
+figures:
+  dpi: 100
+
+cases:
+  - {St: 100, Sh: 0.05}
+  - {St: 60, Sh: 0.05}
+  - {St: 20, Sh: 1e-1}      # below threshold (Sh_c(20) = 0.373): an empty family, by design

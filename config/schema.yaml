@@ -1,0 +1,154 @@
+# JSON schema of saltpipe's configuration (draft 2020-12, written in YAML).
+# Every entry gives its type, range, default and units (in the description).
+# The Snakefile and saltpipe.config both validate with this file; defaults are filled in.
+# Units: lengths in d, velocities in sqrt(g' d), times in sqrt(d/g'), masses in m
+# (the particle mass), with g' the reduced gravity.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: saltpipe configuration
+type: object
+additionalProperties: false
+required: [cases]
+properties:
+  contact:
+    description: Contact model of the DEM (paper Table 1), in units of m, d and g'.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      k_n:
+        description: normal spring stiffness k_n [m g'/d]
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e+7
+      gamma_n:
+        description: normal damping coefficient gamma_n [m sqrt(g'/d)]; 181.8 is Table 1, 257.1 gives e_n = 0.88 against the bed (ERRATA)
+        type: number
+        minimum: 0
+        default: 181.8
+      gamma_t:
+        description: tangential damping coefficient gamma_t [m sqrt(g'/d)]
+        type: number
+        minimum: 0
+        default: 181.8
+      mu:
+        description: Coulomb friction coefficient mu [1]
+        type: number
+        minimum: 0
+        default: 0.5
+  bed:
+    description: The rigid bumpy bed, a periodic row of immobile spheres in close contact.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      variant:
+        description: regular (equal diameters) or random (sizes drawn uniformly within +-polydispersity) [-]
+        enum: [regular, random]
+        default: regular
+      polydispersity:
+        description: half-width of the relative size distribution of the random bed [1]
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.1
+      seed:
+        description: seed of the random bed [-]
+        type: integer
+        minimum: 0
+        default: 1
+  rebound:
+    description: Where the PT stages take the rebound law e = a - b sin(theta), e_y = a_y/sqrt(sin(theta)) - b_y from.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      source:
+        description: "paper: the pinned coefficients below; fitted: the impact-shot fit (results/rebound/law.nc, not implemented yet)"
+        enum: [paper, fitted]
+        default: paper
+      paper:
+        description: The paper's fitted coefficients (§3) [1]; a - b must equal a_y - b_y.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          a: {description: "a [1]", type: number, default: 0.86}
+          b: {description: "b [1]", type: number, default: 0.1}
+          a_y: {description: "a_y [1]", type: number, exclusiveMinimum: 0, default: 1.44}
+          b_y: {description: "b_y [1]", type: number, default: 0.68}
+  pt_analytic:
+    description: Defaults of the analytical PT family, for every case (a case may override them).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      members:
+        description: number of family members, both M = 0 ends and the fold included [-]
+        type: integer
+        minimum: 5
+        maximum: 100000
+        default: 400
+      spacing:
+        description: "member spacing in w: cosine (clustered at both ends, for log-scaled M axes) or uniform [-]"
+        enum: [cosine, uniform]
+        default: cosine
+      jacobian_fd_step:
+        description: relative step of the finite-difference check of the stability Jacobian [1]
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-2
+        default: 1.0e-6
+  trajectory:
+    description: The single trajectory of figure 12 (analytical PT; independent of Sh).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      St: {description: "fall Stokes number St [1]", type: number, exclusiveMinimum: 0, default: 100}
+      rebound_vy: {description: "vertical rebound velocity w = xi_y+(0) [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 100}
+      samples: {description: "number of time samples over one flight [-]", type: integer, minimum: 3, maximum: 1000000, default: 401}
+  critical_shields:
+    description: The critical Shields number Sh_c(St) and the curves S(0)(w) of figure 13.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      St_min: {description: "smallest St of the Sh_c table [1]", type: number, exclusiveMinimum: 0, default: 10}
+      St_max: {description: "largest St of the Sh_c table [1]", type: number, exclusiveMinimum: 0, default: 1000}
+      count: {description: "number of St values, spaced evenly in log St [-]", type: integer, minimum: 2, maximum: 100000, default: 200}
+      curves_St:
+        description: St of the curves S(0)(w) of figure 13(a) [1]
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [20, 30, 40, 50, 60, 100]
+      curves_rebound_vy_min: {description: "smallest w of the curves [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 0.5}
+      curves_rebound_vy_max: {description: "largest w of the curves [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 200}
+      curves_samples: {description: "samples per curve, spaced evenly in log w [-]", type: integer, minimum: 2, maximum: 1000000, default: 400}
+  figures:
+    description: Rendering of the figures.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dpi: {description: "resolution of the PNG files [dots per inch]", type: integer, minimum: 50, maximum: 1200, default: 300}
+  cases:
+    description: The (St, Sh) cases of the study, each with its per-stage settings.
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [St, Sh]
+      properties:
+        St: {description: "fall Stokes number St [1], positive", type: number, exclusiveMinimum: 0}
+        Sh: {description: "Shields number Sh [1], positive", type: number, exclusiveMinimum: 0}
+        pt_analytic:
+          description: Per-case settings of the analytical PT family; missing keys take the values of the top-level pt_analytic section.
+          type: object
+          additionalProperties: false
+          default: {}
+          properties:
+            members: {description: "as pt_analytic.members [-]", type: integer, minimum: 5, maximum: 100000}
+            spacing: {description: "as pt_analytic.spacing [-]", enum: [cosine, uniform]}
+            jacobian_fd_step: {description: "as pt_analytic.jacobian_fd_step [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2}

@@ -1,0 +1,226 @@
+"""Configuration: YAML -> validated dict -> parameter dataclasses.
+
+The schema (config/schema.yaml, shipped in the package as saltpipe/schema.yaml) gives
+every key its type, range, default and units. :func:`validate` is used by the Snakefile
+and by anyone calling saltpipe outside Snakemake, so both see the same rules and the same
+messages: a bad config raises :class:`ConfigError` whose text names each offending key,
+its value and what is allowed.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .params import AnalyticFamilyOptions, Flow, ReboundLaw
+
+
+class ConfigError(ValueError):
+    """A configuration that does not satisfy the schema; the message is for the user."""
+
+
+def load_schema() -> dict:
+    with resources.files("saltpipe").joinpath("schema.yaml").open() as fh:
+        return yaml.safe_load(fh)
+
+
+def number_name(x) -> str:
+    """Canonical spelling of a number in paths: format(float(x), 'g') (OUTPUTS.md)."""
+    return format(float(x), "g")
+
+
+def case_name(St, Sh) -> str:
+    """Canonical case name, e.g. St100_Sh0.05."""
+    return f"St{number_name(St)}_Sh{number_name(Sh)}"
+
+
+def _coerce_numbers(value, schema: dict):
+    """Read numbers that YAML left as strings (PyYAML takes 1e-4, without a dot, for a
+    string) wherever the schema expects a number."""
+    kind = schema.get("type")
+    if isinstance(value, str) and kind in ("number", "integer"):
+        try:
+            number = float(value)
+        except ValueError:
+            return value
+        return int(number) if kind == "integer" and number.is_integer() else number
+    if isinstance(value, dict) and "properties" in schema:
+        props = schema["properties"]
+        return {k: _coerce_numbers(v, props.get(k, {})) for k, v in value.items()}
+    if isinstance(value, list) and "items" in schema:
+        return [_coerce_numbers(v, schema["items"]) for v in value]
+    return value
+
+
+def _fill_defaults(value, schema: dict):
+    if isinstance(value, dict) and "properties" in schema:
+        for key, sub in schema["properties"].items():
+            if key not in value and "default" in sub:
+                value[key] = copy.deepcopy(sub["default"])
+            if key in value:
+                _fill_defaults(value[key], sub)
+    elif isinstance(value, list) and "items" in schema:
+        for item in value:
+            _fill_defaults(item, schema["items"])
+    return value
+
+
+def _key_path(path) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text or "<top level>"
+
+
+_TYPE_WORDS = {"number": "a number", "integer": "an integer", "object": "a mapping of keys",
+               "array": "a list", "string": "a string", "boolean": "true or false"}
+
+
+_BOUND_WORDS = {"exclusiveMinimum": ">", "minimum": ">=", "exclusiveMaximum": "<", "maximum": "<="}
+
+
+def _describe(error: jsonschema.ValidationError) -> str:
+    where = _key_path(error.absolute_path)
+    value = error.instance
+    kind, limit = error.validator, error.validator_value
+    if kind == "additionalProperties":
+        allowed = list(error.schema.get("properties", {}))
+        extra = sorted(set(value) - set(allowed))
+        prefix = "" if where == "<top level>" else where + "."
+        return "; ".join(f"{prefix}{k}: unknown key (allowed keys: {', '.join(allowed)})"
+                         for k in extra)
+    if kind == "required":
+        missing = [k for k in limit if k not in value]
+        return f"{where}: missing required key {', '.join(missing)}"
+    if kind == "type":
+        what = f"expected {_TYPE_WORDS.get(limit, limit)}"
+    elif kind == "enum":
+        what = "allowed values: " + ", ".join(map(str, limit))
+    elif kind in _BOUND_WORDS:
+        what = f"must be {_BOUND_WORDS[kind]} {limit:g}"
+    elif kind == "minItems":
+        what = f"needs at least {limit} entries"
+    else:
+        what = error.message
+    description = error.schema.get("description")
+    hint = f" ({description})" if description else ""
+    return f"{where} = {value!r}: {what}{hint}"
+
+
+def _cross_checks(config: dict) -> list[str]:
+    problems = []
+    names = {}
+    for i, case in enumerate(config["cases"]):
+        name = case_name(case["St"], case["Sh"])
+        if name in names:
+            problems.append(f"cases[{i}] = {name}: the same case as cases[{names[name]}]")
+        names.setdefault(name, i)
+    cs = config["critical_shields"]
+    if not cs["St_min"] < cs["St_max"]:
+        problems.append(f"critical_shields.St_min = {cs['St_min']!r}: must be below "
+                        f"critical_shields.St_max = {cs['St_max']!r}")
+    if not cs["curves_rebound_vy_min"] < cs["curves_rebound_vy_max"]:
+        problems.append(f"critical_shields.curves_rebound_vy_min = {cs['curves_rebound_vy_min']!r}: "
+                        f"must be below curves_rebound_vy_max = {cs['curves_rebound_vy_max']!r}")
+    law = config["rebound"]["paper"]
+    gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
+    if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
+        problems.append(f"rebound.paper: a - b = {law['a'] - law['b']:g} differs from "
+                        f"a_y - b_y = {law['a_y'] - law['b_y']:g}; they must be equal (e = e_y at 90 deg)")
+    if config["rebound"]["source"] == "fitted":
+        problems.append("rebound.source = 'fitted': the impact-shot stage that fits the law is "
+                        "not implemented yet; allowed for now: paper")
+    return problems
+
+
+def validate(config: dict) -> dict:
+    """Return a validated copy of config with its defaults filled in.
+
+    Numbers written as strings are read as numbers first. Raises ConfigError listing
+    every problem, one line each, if the config breaks the schema.
+    """
+    schema = load_schema()
+    checked = _coerce_numbers(copy.deepcopy(dict(config)), schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(checked), key=lambda e: list(map(str, e.absolute_path)))
+    problems = [_describe(e) for e in errors]
+    if not problems:
+        _fill_defaults(checked, schema)
+        problems = _cross_checks(checked)
+    if problems:
+        raise ConfigError("invalid configuration:\n" + "\n".join(f"  - {p}" for p in problems))
+    return checked
+
+
+def load_config(path) -> dict:
+    """Read a YAML config file and validate it."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path}: not valid YAML: {err}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
+    return validate(raw)
+
+
+def section_hash(section) -> str:
+    """SHA-256 of a config section in canonical JSON: identifies what made an output."""
+    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class Case:
+    """One (St, Sh) case of a validated config and its per-stage settings."""
+
+    name: str
+    flow: Flow
+    analytic: AnalyticFamilyOptions
+    config: dict
+
+
+def make_case(entry: dict, analytic_defaults: dict) -> Case:
+    """One case from its config entry; per-stage keys it leaves out come from the
+    top-level defaults. Case.config is the entry with every setting resolved."""
+    analytic = {**analytic_defaults, **entry.get("pt_analytic", {})}
+    return Case(
+        name=case_name(entry["St"], entry["Sh"]),
+        flow=Flow(St=float(entry["St"]), Sh=float(entry["Sh"])),
+        analytic=AnalyticFamilyOptions(members=int(analytic["members"]),
+                                       spacing=analytic["spacing"],
+                                       jacobian_fd_step=float(analytic["jacobian_fd_step"])),
+        config={**entry, "pt_analytic": analytic},
+    )
+
+
+def cases(config: dict) -> list[Case]:
+    """The cases of a validated config, each with its settings resolved."""
+    return [make_case(entry, config["pt_analytic"]) for entry in config["cases"]]
+
+
+def case(config: dict, name: str) -> Case:
+    for c in cases(config):
+        if c.name == name:
+            return c
+    raise KeyError(f"case {name!r} is not in the config; known: {[c.name for c in cases(config)]}")
+
+
+def rebound_law(config: dict) -> ReboundLaw:
+    """The rebound law the PT stages use, from rebound.source."""
+    section = config["rebound"]
+    if section["source"] == "paper":
+        p = section["paper"]
+        return ReboundLaw(a=float(p["a"]), b=float(p["b"]), a_y=float(p["a_y"]),
+                          b_y=float(p["b_y"]), source="paper")
+    raise ConfigError(f"rebound.source = {section['source']!r}: not available")
+
+
+__all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
+           "number_name", "make_case", "rebound_law", "section_hash"]

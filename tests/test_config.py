@@ -1,0 +1,115 @@
+"""Config validation: the schema's rules, its messages, defaults and canonical names."""
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from saltpipe.config import (
+    ConfigError, case_name, cases, load_config, load_schema, number_name, rebound_law, validate)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def minimal():
+    return {"cases": [{"St": 100, "Sh": 0.05}]}
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "ci.yaml"])
+def test_shipped_configs_are_valid(name):
+    config = load_config(ROOT / "config" / name)
+    assert cases(config)
+
+
+def test_ci_config_is_complete_on_its_own():
+    """ci.yaml spells out every top-level section instead of relying on config.yaml."""
+    raw = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
+    assert set(raw) == set(load_schema()["properties"])
+
+
+def test_package_schema_is_the_config_schema():
+    assert load_schema() == yaml.safe_load((ROOT / "config" / "schema.yaml").read_text())
+
+
+def test_defaults_are_filled_from_the_schema():
+    config = validate(minimal())
+    assert config["contact"]["k_n"] == 1e7 and config["contact"]["gamma_n"] == 181.8
+    assert config["rebound"]["source"] == "paper"
+    assert config["pt_analytic"]["members"] == 400
+    law = rebound_law(config)
+    assert (law.a, law.b, law.a_y, law.b_y) == (0.86, 0.1, 1.44, 0.68)
+
+
+def test_case_settings_override_the_top_level_defaults():
+    config = validate({"pt_analytic": {"members": 50},
+                       "cases": [{"St": 100, "Sh": 0.05}, {"St": 60, "Sh": 0.05,
+                                                            "pt_analytic": {"members": 9}}]})
+    assert [c.analytic.members for c in cases(config)] == [50, 9]
+
+
+@pytest.mark.parametrize("spelling, name", [
+    ("1e-4", "M0.0001"), ("1.2e-2", "M0.012"), ("0.012", "M0.012"), ("1.9e-5", "M1.9e-05"),
+    ("0.00019", "M0.00019")])
+def test_yaml_numbers_without_a_dot_are_numbers(spelling, name):
+    value = yaml.safe_load(f"x: {spelling}")["x"]
+    config = validate({"cases": [{"St": 100, "Sh": value}]})
+    sh = config["cases"][0]["Sh"]
+    assert isinstance(sh, float)
+    assert "M" + number_name(sh) == name
+
+
+def test_case_names_are_canonical():
+    assert case_name(100, 0.05) == "St100_Sh0.05"
+    assert case_name(60.0, "5e-2") == "St60_Sh0.05"
+    assert case_name(1e2, 7.5e-2) == "St100_Sh0.075"
+    assert case_name(0.1 + 0.2, 0.05) == "St0.3_Sh0.05"  # no arithmetic noise in paths
+
+
+def _error(config) -> str:
+    with pytest.raises(ConfigError) as info:
+        validate(config)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("change, expected", [
+    (lambda c: c["cases"][0].update(St=-1), ["cases[0].St", "-1", "> 0"]),
+    (lambda c: c["cases"][0].update(Sh=0), ["cases[0].Sh", "0", "> 0"]),
+    (lambda c: c["cases"][0].update(St="fast"), ["cases[0].St", "'fast'", "expected a number"]),
+    (lambda c: c["cases"][0].update(Re=3), ["cases[0].Re", "unknown key", "St, Sh"]),
+    (lambda c: c.update(contakt={}), ["contakt", "unknown key", "contact"]),
+    (lambda c: c.update(rebound={"source": "fit"}), ["rebound.source", "'fit'", "paper, fitted"]),
+    (lambda c: c.update(pt_analytic={"members": 2}), ["pt_analytic.members", "2", ">= 5"]),
+    (lambda c: c.update(pt_analytic={"members": 10.5}), ["pt_analytic.members", "10.5", "integer"]),
+    (lambda c: c.update(contact={"k_n": 0}), ["contact.k_n", "0", "> 0"]),
+    (lambda c: c.update(cases=[]), ["cases", "at least 1"]),
+    (lambda c: c.pop("cases"), ["missing required key cases"]),
+    (lambda c: c["cases"].append({"St": 1e2, "Sh": "5e-2"}), ["cases[1]", "St100_Sh0.05", "cases[0]"]),
+    (lambda c: c.update(rebound={"paper": {"a": 0.9}}), ["rebound.paper", "a_y - b_y"]),
+    (lambda c: c.update(critical_shields={"St_min": 100, "St_max": 10}), ["critical_shields.St_min"]),
+])
+def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
+    config = copy.deepcopy(minimal())
+    change(config)
+    message = _error(config)
+    for part in expected:
+        assert part in message, message
+    assert "Traceback" not in message
+
+
+def test_every_problem_is_reported_in_one_message():
+    message = _error({"cases": [{"St": -1, "Sh": -2}], "bogus": 1})
+    assert message.count("\n  - ") == 3
+
+
+def test_fitted_rebound_law_is_refused_until_the_dem_stage_exists():
+    assert "rebound.source" in _error({"rebound": {"source": "fitted"}, **minimal()})
+
+
+def test_schema_entries_carry_descriptions_with_units():
+    def walk(schema, path):
+        for key, sub in schema.get("properties", {}).items():
+            assert "description" in sub, f"{path}{key} has no description"
+            walk(sub, f"{path}{key}.")
+        if "items" in schema:
+            walk(schema["items"], path + "[].")
+    walk(load_schema(), "")
