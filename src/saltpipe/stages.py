@@ -1,0 +1,73 @@
+"""One function per pipeline stage: config sections in, a netCDF file out.
+
+These are what the Snakemake scripts call (and what a user can call by hand): each takes
+the config sections the stage depends on, which are also written into the output's
+provenance, and the output path.
+"""
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from . import io
+from .config import make_case, rebound_law
+from .pt import analytic
+
+log = logging.getLogger("saltpipe")
+
+
+def pt_analytic(section: dict, output) -> int:
+    """The analytical PT family of one case: section = {"case": entry, "rebound": ...}.
+
+    Returns the family's status. Below the transport threshold the file holds an empty
+    family whose status attribute says why, and one warning is logged.
+    """
+    case = make_case(section["case"], {})
+    law = rebound_law(section)
+    start = time.perf_counter()
+    family = analytic.analytic_family(case.flow, law, case.analytic)
+    elapsed = time.perf_counter() - start
+    if family.status == analytic.STATUS_CONVERGED:
+        s = family.scalars
+        log.info("%s: %d members, w in [%.6g, %.6g], fold M = %.6g at w = %.6g (%.3f s)",
+                 case.name, len(family.members["rebound_vy"]), s["rebound_vy_min"],
+                 s["rebound_vy_max"], s["fold_hold_up"], s["fold_rebound_vy"], elapsed)
+    else:
+        log.warning("%s: %s", case.name, family.message)
+    io.write_netcdf(io.analytic_family_dataset(family, section), output)
+    return family.status
+
+
+def critical_shields(section: dict, output) -> None:
+    """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
+    cs = section["critical_shields"]
+    law = rebound_law(section)
+    St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
+    w = np.geomspace(cs["curves_rebound_vy_min"], cs["curves_rebound_vy_max"], cs["curves_samples"])
+    table = analytic.critical_shields_table(St, law, cs["curves_St"], w)
+    failed = int(np.count_nonzero(table["status"]))
+    if failed:
+        log.warning("critical Shields number not found for %d of %d St values", failed, St.size)
+    io.write_netcdf(io.critical_shields_dataset(table, section), output)
+
+
+def pt_trajectory(section: dict, output) -> None:
+    """The trajectory of figure 12: section = {"trajectory", "rebound"}."""
+    tr = section["trajectory"]
+    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), rebound_law(section),
+                               int(tr["samples"]))
+    if not np.all(np.isfinite(traj["x"])):
+        raise ValueError(f"trajectory: the rebound laws admit no trajectory with "
+                         f"w = {tr['rebound_vy']:g} at St = {tr['St']:g}")
+    io.write_netcdf(io.trajectory_dataset(traj, float(tr["St"]), section), output)
+
+
+def configure_logging(logfile=None) -> None:
+    """Log saltpipe's messages to stderr and, if given, to logfile."""
+    handlers = [logging.StreamHandler()]
+    if logfile:
+        handlers.append(logging.FileHandler(logfile, mode="w"))
+    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
+                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
