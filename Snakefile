@@ -1,0 +1,17 @@
+# saltpipe: the reproduction of Valance & Berzi (J. Fluid Mech. 2022) as one workflow.
+#
+#   snakemake --cores 2                              # the paper's reproduction (config/config.yaml)
+#   snakemake --cores 2 --configfile config/ci.yaml  # the reduced config, complete on its own
+#
+# The config is validated with config/schema.yaml before any job is scheduled.
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/pt.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        expand("results/pt_analytic/{case}.nc", case=CASES),
+        "results/pt_analytic/critical_shields.nc",
+        expand("results/figures/fig{nn}.{ext}", nn=["12", "13"], ext=FIGURE_FORMATS),

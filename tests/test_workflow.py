@@ -1,0 +1,109 @@
+"""The Snakemake workflow: config errors stop it before any job, a target schedules only
+the rules it needs, and the reduced config runs end to end."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
+
+
+def snakemake(workdir, *args, config=None):
+    cmd = [SNAKEMAKE, *args, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
+           "--cores", "1"]
+    if config is not None:  # last: --configfile takes every argument after it
+        path = Path(workdir) / "config.yaml"
+        path.write_text(yaml.safe_dump(config) if isinstance(config, dict) else config)
+        cmd += ["--configfile", str(path)]
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    return subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
+
+
+def scheduled(workdir, *targets, config=None):
+    """Rule -> job count of a forced dry run of targets (independent of existing files)."""
+    run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
+    assert run.returncode == 0, run.stderr + run.stdout
+    text = run.stdout + run.stderr
+    table = text[text.index("Job stats:"):].splitlines()
+    jobs = {}
+    for line in table[3:]:
+        parts = line.split()
+        if not parts or parts[0] == "total":
+            break
+        jobs[parts[0]] = int(parts[1])
+    return jobs
+
+
+@pytest.fixture(scope="module")
+def ci_config():
+    return (ROOT / "config" / "ci.yaml").read_text()
+
+
+def test_figure_13_needs_only_the_critical_shields_table(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig13.pdf", config=ci_config) == {
+        "critical_shields": 1, "fig13": 1}
+
+
+def test_figure_12_needs_only_its_trajectory(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig12.png", config=ci_config) == {
+        "pt_trajectory": 1, "fig12": 1}
+
+
+def test_one_case_needs_only_its_family(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", config=ci_config) == {
+        "pt_analytic": 1}
+
+
+def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
+    jobs = scheduled(tmp_path)
+    n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
+    assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
+    assert set(jobs) == ANALYTIC_RULES | {"fig12", "fig13", "all"}
+
+
+def test_configfile_is_not_merged_over_the_default_config(tmp_path):
+    config = {"cases": [{"St": 100, "Sh": 0.05}]}
+    assert scheduled(tmp_path, config=config)["pt_analytic"] == 1
+
+
+@pytest.mark.parametrize("config, expected", [
+    ({"cases": [{"St": -1, "Sh": 0.05}]}, "cases[0].St = -1: must be > 0"),
+    ({"cases": [{"St": 100, "Sh": 0.05}], "contact": {"k_n": "stiff"}}, "contact.k_n = 'stiff'"),
+    ("cases:\n  - {St: 100, Sh: 0.05, extra: 1}\n", "cases[0].extra: unknown key"),
+])
+def test_a_bad_config_stops_the_run_with_one_message(tmp_path, config, expected):
+    run = snakemake(tmp_path, "-n", config=config)
+    assert run.returncode != 0
+    assert expected in run.stderr
+    assert "Traceback" not in run.stderr + run.stdout
+    assert not (tmp_path / "results").exists()
+
+
+def test_a_config_override_on_the_command_line_is_validated(tmp_path):
+    run = snakemake(tmp_path, "-n", "--config", "rebound={source: fit}")
+    assert run.returncode != 0 and "rebound.source = 'fit'" in run.stderr
+
+
+def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
+    config = {"cases": [{"St": 100, "Sh": 0.05}, {"St": 20, "Sh": 0.1}],
+              "critical_shields": {"count": 4, "curves_St": [20, 100], "curves_samples": 20},
+              "figures": {"dpi": 60}}
+    run = snakemake(tmp_path, "results/figures/fig13.png", "results/pt_analytic/St20_Sh0.1.nc",
+                    config=config)
+    assert run.returncode == 0, run.stderr
+    made = sorted(str(p.relative_to(tmp_path / "results")) for p in (tmp_path / "results").rglob("*")
+                  if p.is_file())
+    assert made == ["figures/fig13.pdf", "figures/fig13.png", "pt_analytic/St20_Sh0.1.nc",
+                    "pt_analytic/critical_shields.nc"]
+    # the case below threshold warns once and records an empty family
+    assert len(re.findall(r"not above the transport threshold", run.stderr)) == 1
+    from saltpipe import io
+    empty = io.open_dataset(tmp_path / "results/pt_analytic/St20_Sh0.1.nc")
+    assert empty.attrs["status"] == 1 and empty.sizes["rebound_vy"] == 0

@@ -1,0 +1,40 @@
+# Configuration and naming shared by every rule file.
+#
+# No `configfile:` directive: Snakemake would merge a --configfile over it, and every
+# config under config/ is complete on its own. Without --configfile the paper's
+# reproduction, config/config.yaml, is used, with any --config values merged over it.
+
+import re
+import sys
+from pathlib import Path
+
+import yaml
+from snakemake.utils import update_config
+
+from saltpipe.config import ConfigError, cases, validate
+
+if not workflow.overwrite_configfiles:
+    _given = dict(config)
+    with open(Path(workflow.basedir) / "config" / "config.yaml") as _fh:
+        config.clear()
+        config.update(yaml.safe_load(_fh))
+    update_config(config, _given)
+
+try:
+    _validated = validate(config)
+except ConfigError as _err:
+    sys.stderr.write(f"saltpipe: {_err}\n")
+    sys.exit(1)
+config.clear()
+config.update(_validated)
+
+CASES = [c.name for c in cases(config)]
+FIGURE_FORMATS = ["pdf", "png"]
+
+wildcard_constraints:
+    case="|".join(map(re.escape, CASES)),
+
+
+def section(*keys):
+    """The config sections a rule depends on, passed as params: a change re-runs the rule."""
+    return {k: config[k] for k in keys}

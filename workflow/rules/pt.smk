@@ -1,0 +1,42 @@
+# Periodic-trajectory (PT) model: the analytical family of each case, its stability,
+# the critical Shields number and the trajectory of figure 12.
+
+
+rule pt_analytic:
+    output:
+        "results/pt_analytic/{case}.nc",
+    params:
+        config=lambda wc: {"case": next(c.config for c in cases(config) if c.name == wc.case),
+                           **section("rebound")},
+    log:
+        "logs/pt_analytic/{case}.log",
+    benchmark:
+        "benchmarks/out/pt_analytic/{case}.tsv"
+    script:
+        "../scripts/pt_analytic.py"
+
+
+rule critical_shields:
+    output:
+        "results/pt_analytic/critical_shields.nc",
+    params:
+        config=section("critical_shields", "rebound"),
+    log:
+        "logs/pt_analytic/critical_shields.log",
+    benchmark:
+        "benchmarks/out/pt_analytic/critical_shields.tsv"
+    script:
+        "../scripts/critical_shields.py"
+
+
+rule pt_trajectory:
+    output:
+        "results/pt_analytic/trajectory.nc",
+    params:
+        config=section("trajectory", "rebound"),
+    log:
+        "logs/pt_analytic/trajectory.log",
+    benchmark:
+        "benchmarks/out/pt_analytic/trajectory.tsv"
+    script:
+        "../scripts/pt_trajectory.py"
