@@ -6,6 +6,7 @@
 # The config is validated with config/schema.yaml before any job is scheduled.
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/rebound.smk"
 include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
 
@@ -14,4 +15,5 @@ rule all:
     input:
         expand("results/pt_analytic/{case}.nc", case=CASES),
         "results/pt_analytic/critical_shields.nc",
-        expand("results/figures/fig{nn}.{ext}", nn=["12", "13"], ext=FIGURE_FORMATS),
+        "results/rebound/law.nc",
+        expand("results/figures/fig{nn}.{ext}", nn=["02", "12", "13"], ext=FIGURE_FORMATS),

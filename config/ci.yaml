@@ -11,9 +11,22 @@ bed:
   variant: regular
   polydispersity: 0.1
   seed: 1
+  count: 64       # spheres in the periodic row
+
+impact_shots:
+  speed: 20
+  angles: [2, 5, 10, 20, 40, 90]
+  shots_per_angle: 200
+  seed: 2022
+  steps_per_contact: 50
+  max_contact_steps: 100000
+  clearance: 0.01
 
 rebound:
-  source: paper
+  source: fitted
+  fit_to: e_vec
+  bootstrap: 20
+  bootstrap_seed: 7
   paper: {a: 0.86, b: 0.1, a_y: 1.44, b_y: 0.68}
 
 pt_analytic:

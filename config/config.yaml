@@ -12,9 +12,22 @@ bed:
   variant: regular
   polydispersity: 0.1
   seed: 1
+  count: 256       # spheres in the periodic row
+
+impact_shots:       # figure 2: DEM shots on the bed, no fluid
+  speed: 20
+  angles: [2, 3, 4, 5, 7.5, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90]
+  shots_per_angle: 2000
+  seed: 2022
+  steps_per_contact: 50
+  max_contact_steps: 100000
+  clearance: 0.01
 
 rebound:
-  source: paper     # the impact-shot fit ("fitted") arrives with the DEM stage
+  source: fitted    # the PT stages use the impact-shot fit; "paper" pins the coefficients below
+  fit_to: e_vec
+  bootstrap: 200
+  bootstrap_seed: 7
   paper: {a: 0.86, b: 0.1, a_y: 1.44, b_y: 0.68}
 
 pt_analytic:        # defaults for every case

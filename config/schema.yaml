@@ -56,6 +56,12 @@ properties:
         type: integer
         minimum: 0
         default: 1
+      count:
+        description: number of bed spheres in the periodic row of the impact shots [-]
+        type: integer
+        minimum: 3
+        maximum: 1000000
+        default: 256
   rebound:
     description: Where the PT stages take the rebound law e = a - b sin(theta), e_y = a_y/sqrt(sin(theta)) - b_y from.
     type: object
@@ -63,9 +69,24 @@ properties:
     default: {}
     properties:
       source:
-        description: "paper: the pinned coefficients below; fitted: the impact-shot fit (results/rebound/law.nc, not implemented yet)"
+        description: "paper: the pinned coefficients below; fitted: the impact-shot fit (results/rebound/law.nc)"
         enum: [paper, fitted]
-        default: paper
+        default: fitted
+      fit_to:
+        description: "definition of e that a and b fit: e_vec = |<v_out>|/|v_in| (the mean rebound, as the PT model uses it) or e = <|v_out|>/|v_in|"
+        enum: [e_vec, e]
+        default: e_vec
+      bootstrap:
+        description: bootstrap resamples for the errors of the fitted coefficients [-]
+        type: integer
+        minimum: 2
+        maximum: 100000
+        default: 200
+      bootstrap_seed:
+        description: seed of the bootstrap resampling [-]
+        type: integer
+        minimum: 0
+        default: 7
       paper:
         description: The paper's fitted coefficients (§3) [1]; a - b must equal a_y - b_y.
         type: object
@@ -76,6 +97,51 @@ properties:
           b: {description: "b [1]", type: number, default: 0.1}
           a_y: {description: "a_y [1]", type: number, exclusiveMinimum: 0, default: 1.44}
           b_y: {description: "b_y [1]", type: number, default: 0.68}
+  impact_shots:
+    description: The impact-shot experiment (DEM, no fluid) that measures e(theta), e_y(theta).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      speed:
+        description: shot speed |v_in| [sqrt(g'd)]
+        type: number
+        exclusiveMinimum: 0
+        default: 20
+      angles:
+        description: impact angles theta of the shots [degree], in (0, 90]
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [2, 3, 4, 5, 7.5, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90]
+      shots_per_angle:
+        description: shots at each angle, aimed at points drawn uniformly along the bed [-]
+        type: integer
+        minimum: 2
+        maximum: 10000000
+        default: 2000
+      seed:
+        description: seed of the aim points [-]
+        type: integer
+        minimum: 0
+        default: 2022
+      steps_per_contact:
+        description: n_c, time steps per normal contact time t_c against an immobile sphere (dt = t_c / n_c) [-]
+        type: integer
+        minimum: 4
+        maximum: 100000
+        default: 50
+      max_contact_steps:
+        description: a shot still in contact after this many steps ends with status contact_step_limit [-]
+        type: integer
+        minimum: 100
+        maximum: 1000000000
+        default: 100000
+      clearance:
+        description: height above the bed's reach at which a shot starts [d]
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
   pt_analytic:
     description: Defaults of the analytical PT family, for every case (a case may override them).
     type: object

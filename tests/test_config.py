@@ -34,9 +34,10 @@ def test_package_schema_is_the_config_schema():
 def test_defaults_are_filled_from_the_schema():
     config = validate(minimal())
     assert config["contact"]["k_n"] == 1e7 and config["contact"]["gamma_n"] == 181.8
-    assert config["rebound"]["source"] == "paper"
+    assert config["rebound"]["source"] == "fitted" and config["rebound"]["fit_to"] == "e_vec"
     assert config["pt_analytic"]["members"] == 400
-    law = rebound_law(config)
+    assert config["impact_shots"]["speed"] == 20 and config["impact_shots"]["shots_per_angle"] >= 2000
+    law = rebound_law({**config, "rebound": {**config["rebound"], "source": "paper"}})
     assert (law.a, law.b, law.a_y, law.b_y) == (0.86, 0.1, 1.44, 0.68)
 
 
@@ -101,8 +102,13 @@ def test_every_problem_is_reported_in_one_message():
     assert message.count("\n  - ") == 3
 
 
-def test_fitted_rebound_law_is_refused_until_the_dem_stage_exists():
-    assert "rebound.source" in _error({"rebound": {"source": "fitted"}, **minimal()})
+def test_rebound_law_source_selects_paper_or_fitted(tmp_path):
+    config = validate({"rebound": {"source": "paper"}, **minimal()})
+    assert rebound_law(config).source == "paper"
+    fitted = validate(minimal())
+    assert fitted["rebound"]["source"] == "fitted"
+    with pytest.raises(ConfigError, match="law.nc"):
+        rebound_law(fitted)
 
 
 def test_schema_entries_carry_descriptions_with_units():

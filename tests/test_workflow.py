@@ -13,6 +13,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
+FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
+PAPER_LAW = ("--config", "rebound={source: paper}")
 
 
 def snakemake(workdir, *args, config=None):
@@ -47,25 +49,35 @@ def ci_config():
 
 
 def test_figure_13_needs_only_the_critical_shields_table(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig13.pdf", config=ci_config) == {
+    assert scheduled(tmp_path, "results/figures/fig13.pdf", *PAPER_LAW, config=ci_config) == {
         "critical_shields": 1, "fig13": 1}
 
 
+def test_figure_13_with_the_fitted_law_needs_the_impact_shots_too(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig13.pdf", config=ci_config) == {
+        **FITTED_LAW_RULES, "critical_shields": 1, "fig13": 1}
+
+
 def test_figure_12_needs_only_its_trajectory(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig12.png", config=ci_config) == {
+    assert scheduled(tmp_path, "results/figures/fig12.png", *PAPER_LAW, config=ci_config) == {
         "pt_trajectory": 1, "fig12": 1}
 
 
+def test_figure_2_needs_only_the_shots_and_the_fit(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig02.pdf", config=ci_config) == {
+        **FITTED_LAW_RULES, "fig02": 1}
+
+
 def test_one_case_needs_only_its_family(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", config=ci_config) == {
-        "pt_analytic": 1}
+    assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", *PAPER_LAW,
+                     config=ci_config) == {"pt_analytic": 1}
 
 
 def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     jobs = scheduled(tmp_path)
     n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
-    assert set(jobs) == ANALYTIC_RULES | {"fig12", "fig13", "all"}
+    assert set(jobs) == ANALYTIC_RULES | set(FITTED_LAW_RULES) | {"fig02", "fig12", "fig13", "all"}
 
 
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):
@@ -92,7 +104,7 @@ def test_a_config_override_on_the_command_line_is_validated(tmp_path):
 
 
 def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
-    config = {"cases": [{"St": 100, "Sh": 0.05}, {"St": 20, "Sh": 0.1}],
+    config = {"cases": [{"St": 100, "Sh": 0.05}, {"St": 20, "Sh": 0.1}], "rebound": {"source": "paper"},
               "critical_shields": {"count": 4, "curves_St": [20, 100], "curves_samples": 20},
               "figures": {"dpi": 60}}
     run = snakemake(tmp_path, "results/figures/fig13.png", "results/pt_analytic/St20_Sh0.1.nc",

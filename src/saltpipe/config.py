@@ -18,7 +18,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from .params import AnalyticFamilyOptions, Flow, ReboundLaw
+from .params import AnalyticFamilyOptions, ContactLaw, Flow, ReboundLaw, ShotOptions
 
 
 class ConfigError(ValueError):
@@ -133,9 +133,6 @@ def _cross_checks(config: dict) -> list[str]:
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
         problems.append(f"rebound.paper: a - b = {law['a'] - law['b']:g} differs from "
                         f"a_y - b_y = {law['a_y'] - law['b_y']:g}; they must be equal (e = e_y at 90 deg)")
-    if config["rebound"]["source"] == "fitted":
-        problems.append("rebound.source = 'fitted': the impact-shot stage that fits the law is "
-                        "not implemented yet; allowed for now: paper")
     return problems
 
 
@@ -212,15 +209,45 @@ def case(config: dict, name: str) -> Case:
     raise KeyError(f"case {name!r} is not in the config; known: {[c.name for c in cases(config)]}")
 
 
-def rebound_law(config: dict) -> ReboundLaw:
-    """The rebound law the PT stages use, from rebound.source."""
-    section = config["rebound"]
-    if section["source"] == "paper":
-        p = section["paper"]
-        return ReboundLaw(a=float(p["a"]), b=float(p["b"]), a_y=float(p["a_y"]),
-                          b_y=float(p["b_y"]), source="paper")
-    raise ConfigError(f"rebound.source = {section['source']!r}: not available")
+def paper_rebound_law(config: dict) -> ReboundLaw:
+    """The paper's pinned coefficients, rebound.paper."""
+    p = config["rebound"]["paper"]
+    return ReboundLaw(a=float(p["a"]), b=float(p["b"]), a_y=float(p["a_y"]),
+                      b_y=float(p["b_y"]), source="paper")
+
+
+def rebound_law(config: dict, law_path=None) -> ReboundLaw:
+    """The rebound law the PT stages use: rebound.paper when rebound.source is 'paper',
+    else the fit stored in law_path (results/rebound/law.nc)."""
+    if config["rebound"]["source"] == "paper":
+        return paper_rebound_law(config)
+    if law_path is None:
+        raise ConfigError("rebound.source = 'fitted' needs the fitted law (results/rebound/law.nc)")
+    from .io import open_dataset, rebound_law_from_dataset
+
+    return rebound_law_from_dataset(open_dataset(law_path))
+
+
+def contact_law(config: dict, **changes) -> ContactLaw:
+    c = {**config["contact"], **changes}
+    return ContactLaw(k_n=float(c["k_n"]), gamma_n=float(c["gamma_n"]),
+                      gamma_t=float(c["gamma_t"]), mu=float(c["mu"]))
+
+
+def shot_options(config: dict, **changes) -> ShotOptions:
+    s = {**config["impact_shots"], **changes}
+    return ShotOptions(steps_per_contact=int(s["steps_per_contact"]),
+                       max_contact_steps=int(s["max_contact_steps"]),
+                       clearance=float(s["clearance"]))
+
+
+def bed(config: dict, **changes):
+    from .dem.bed import make_bed
+
+    b = {**config["bed"], **changes}
+    return make_bed(b["variant"], int(b["count"]), float(b["polydispersity"]), int(b["seed"]))
 
 
 __all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
-           "number_name", "make_case", "rebound_law", "section_hash"]
+           "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
+           "shot_options", "bed", "section_hash"]

@@ -70,6 +70,15 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "flux_per_hold_up_stable_end": (RATE, "Q/M = L/t_f at the high-w end (M -> 0)"),
     "flux_per_hold_up_c7": (RATE, "small-M law (C7) of Q/M"),
     "flux_per_hold_up_c8": (RATE, "large-beta small-M law (C8) of Q/M"),
+    "a": ("1", "rebound law e = a - b sin(theta): a, fitted to the definition rebound.fit_to"),
+    "b": ("1", "rebound law e = a - b sin(theta): b, fitted to the definition rebound.fit_to"),
+    "a_y": ("1", "rebound law e_y = a_y/sqrt(sin(theta)) - b_y: a_y"),
+    "b_y": ("1", "rebound law e_y = a_y/sqrt(sin(theta)) - b_y: b_y = a_y - a + b"),
+    **{f"{c}_err": ("1", f"bootstrap standard error of {c}") for c in ("a", "b", "a_y", "b_y")},
+    **{f"alt_{c}": ("1", f"{c} fitted to the other definition of e (not rebound.fit_to)")
+       for c in ("a", "b", "a_y", "b_y")},
+    **{f"alt_{c}_err": ("1", f"bootstrap standard error of alt_{c}") for c in ("a", "b", "a_y", "b_y")},
+    **{f"paper_{c}": ("1", f"the paper's {c} (§3)") for c in ("a", "b", "a_y", "b_y")},
     # figure 12 trajectory
     "time": (TIME, "time since take-off"),
     "x": (LENGTH, "horizontal position from the take-off point"),
@@ -80,6 +89,40 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "curve_rebound_vy": (VELOCITY, "vertical rebound velocity w of the S(0)(w) curves"),
     "fluid_stress_bed_curve": (STRESS, "fluid shear stress at the bed S(0) against w"),
     "critical_shields_St2": (STRESS, "Sh_c St^2 (the same for every St: the family scales with C_D w)"),
+    # impact shots (DEM) and the rebound law
+    "nominal_angle": ("degree", "impact angle the shots were aimed at"),
+    "shot": ("1", "index of the shot"),
+    "target_x": (LENGTH, "abscissa of the aim point on the bed"),
+    "rebound_spin": (RATE, "angular velocity after the rebound (positive counter-clockwise)"),
+    "contacts": ("1", "number of bed contacts during the impact"),
+    "contact_steps": ("1", "time steps spent in contact during the impact"),
+    "shot_status": ("1", "status of the shot"),
+    "wall_time": ("s", "wall-clock time"),
+    "shot_speed": (VELOCITY, "speed of the shot"),
+    "e_err": ("1", "standard error of e"),
+    "e_vec": ("1", "mean-vector restitution e_vec = |<v_out>|/<|v_in|>"),
+    "e_vec_err": ("1", "standard error of e_vec"),
+    "e_y_err": ("1", "standard error of e_y"),
+    "rebound_angle_std": ("degree", "standard deviation of the rebound angle"),
+    "contacts_mean": ("1", "mean number of bed contacts per impact"),
+    "shots_ok": ("1", "number of shots that ended with a rebound"),
+    "shots_failed": ("1", "number of shots that ended with another status"),
+    "e_fit_residual": ("1", "(e - fitted law) / standard error, for the fitted definition of e"),
+    "e_y_fit_residual": ("1", "(e_y - fitted law) / standard error"),
+    "fit_chi2_per_dof": ("1", "chi^2 per degree of freedom of the fit"),
+    "alt_fit_chi2_per_dof": ("1", "chi^2 per degree of freedom of the fit to the other definition of e"),
+    "scenario": ("1", "DEM scenario: bed variant and contact damping"),
+    "case": ("1", "index of the stiff or extreme case"),
+    "case_label": ("1", "what the case varies"),
+    "k_n": ("m g'/d", "normal spring stiffness"),
+    "gamma_n": ("m sqrt(g'/d)", "normal damping coefficient"),
+    "steps_per_contact": ("1", "time steps per normal contact time, n_c"),
+    "shots": ("1", "number of shots"),
+    "e_vec_fine": ("1", "e_vec with twice the steps per contact"),
+    "e_y_fine": ("1", "e_y with twice the steps per contact"),
+    "e_vec_dt_error": ("1", "|e_vec(n_c) - e_vec(2 n_c)|: time-step error of e_vec"),
+    "e_y_dt_error": ("1", "|e_y(n_c) - e_y(2 n_c)|: time-step error of e_y"),
+    "outcome": ("1", "converged, or what stopped the shots"),
     "jacobian_row": ("1", "row of the Jacobian: component of the next rebound velocity"),
     "jacobian_col": ("1", "column of the Jacobian: component of the current rebound velocity"),
     "mode": ("1", "index of the eigenvalue"),
@@ -207,6 +250,97 @@ def critical_shields_dataset(table: dict, config_section) -> xr.Dataset:
     ds.attrs.update(title="Critical Shields number of the analytical PT model",
                     **provenance(config_section))
     return ds
+
+
+def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None) -> xr.Dataset:
+    """A Dataset from {name: (dims, values)} with units, long names and provenance."""
+    ds = xr.Dataset(data, coords=coords)
+    annotate(ds)
+    ds.attrs.update(title=title, **(attrs or {}), **provenance(config_section))
+    return ds
+
+
+def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
+    """Per-shot results of an impact-shot campaign (results/rebound/shots.nc)."""
+    from .dem.bounce import STATUS_FLAGS
+
+    dims = ("nominal_angle", "shot")
+    count = min(s.status.size for s in sets)
+    stack = lambda f: np.array([f(s)[:count] for s in sets])  # noqa: E731
+    ds = make_dataset(
+        {"target_x": (dims, stack(lambda s: s.target_x)),
+         "shot_status": (dims, stack(lambda s: s.status)),
+         "impact_vx": (dims, stack(lambda s: s.impact[:, 0])),
+         "impact_vy": (dims, stack(lambda s: s.impact[:, 1])),
+         "rebound_vx": (dims, stack(lambda s: s.rebound[:, 0])),
+         "rebound_vy": (dims, stack(lambda s: s.rebound[:, 1])),
+         "rebound_spin": (dims, stack(lambda s: s.rebound[:, 2])),
+         "contacts": (dims, stack(lambda s: s.contacts)),
+         "contact_steps": (dims, stack(lambda s: s.steps)),
+         "wall_time": ("nominal_angle", np.array([s.wall_time for s in sets]))},
+        {"nominal_angle": [s.angle for s in sets], "shot": np.arange(count)},
+        "Impact shots on the rigid bumpy bed", config_section, attrs)
+    ds["shot_status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+def shot_sets_from_dataset(ds: xr.Dataset):
+    """The ShotSets of a shots.nc dataset (inverse of shots_dataset)."""
+    from .dem.shots import ShotSet
+
+    sets = []
+    for i, angle in enumerate(ds["nominal_angle"].values):
+        row = ds.isel(nominal_angle=i)
+        sets.append(ShotSet(
+            angle=float(angle), speed=float(ds.attrs["shot_speed"]),
+            target_x=row["target_x"].values, status=row["shot_status"].values,
+            impact=np.stack([row["impact_vx"].values, row["impact_vy"].values], -1),
+            rebound=np.stack([row["rebound_vx"].values, row["rebound_vy"].values,
+                              row["rebound_spin"].values], -1),
+            contacts=row["contacts"].values, steps=row["contact_steps"].values,
+            wall_time=float(row["wall_time"])))
+    return sets
+
+
+_PER_ANGLE = ("e", "e_err", "e_vec", "e_vec_err", "e_y", "e_y_err", "impact_speed",
+              "rebound_angle", "rebound_angle_std", "shots_ok", "shots_failed")
+
+
+def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_mean,
+                config_section, attrs=None) -> xr.Dataset:
+    """Per-angle restitution, the fitted law and the paper's (results/rebound/law.nc).
+
+    a, b, a_y, b_y fit the definition fit_to of e (e_vec or e); alt_* fit the other one.
+    The *_err of the coefficients are bootstrap standard errors.
+    """
+    per_angle = result["angles"]
+    chosen, other = result[fit_to], result["e" if fit_to == "e_vec" else "e_vec"]
+    data = {k: ("impact_angle", per_angle[k]) for k in _PER_ANGLE}
+    data["nominal_angle"] = ("impact_angle", np.asarray(nominal_angles, float))
+    data["contacts_mean"] = ("impact_angle", np.asarray(contacts_mean, float))
+    data["e_fit_residual"] = ("impact_angle", chosen["e_residual"])
+    data["e_y_fit_residual"] = ("impact_angle", chosen["e_y_residual"])
+    data["fit_chi2_per_dof"] = ((), chosen["chi2_per_dof"])
+    data["alt_fit_chi2_per_dof"] = ((), other["chi2_per_dof"])
+    for c in ("a", "b", "a_y", "b_y"):
+        data[c] = ((), chosen[c])
+        data[c + "_err"] = ((), chosen[c + "_bootstrap_err"])
+        data["alt_" + c] = ((), other[c])
+        data["alt_" + c + "_err"] = ((), other[c + "_bootstrap_err"])
+        data["paper_" + c] = ((), getattr(paper_law, c))
+    return make_dataset(data, {"impact_angle": per_angle["impact_angle"]},
+                        "Restitution of impacts on the rigid bumpy bed and the fitted rebound law",
+                        config_section, {"fit_to": fit_to, "alt_fit_to": "e" if fit_to == "e_vec" else "e_vec",
+                                         **(attrs or {})})
+
+
+def rebound_law_from_dataset(ds: xr.Dataset):
+    """The fitted ReboundLaw stored in a law.nc dataset."""
+    from .params import ReboundLaw
+
+    a, b, a_y = (float(ds[k]) for k in ("a", "b", "a_y"))
+    # b_y is stored too; recompute it so that the constraint holds to round-off
+    return ReboundLaw(a=a, b=b, a_y=a_y, b_y=a_y - a + b, source="fitted")
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:

@@ -90,3 +90,46 @@ class AnalyticFamilyOptions:
             raise ValueError(
                 f"jacobian_fd_step = {self.jacobian_fd_step!r}: must lie in (0, 1e-2)"
             )
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Contact model of Table 1, in units of m (mass of a unit-diameter sphere), d and g'.
+
+    k_n: normal stiffness; gamma_n, gamma_t: normal and tangential damping; mu: friction.
+    """
+
+    k_n: float = 1e7
+    gamma_n: float = 181.8
+    gamma_t: float = 181.8
+    mu: float = 0.5
+
+    def __post_init__(self):
+        if not self.k_n > 0:
+            raise ValueError(f"ContactLaw.k_n = {self.k_n!r}: must be positive")
+        for name in ("gamma_n", "gamma_t", "mu"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"ContactLaw.{name} = {getattr(self, name)!r}: must be >= 0")
+
+
+@dataclass(frozen=True)
+class ShotOptions:
+    """Numerics of the impact-shot experiment.
+
+    steps_per_contact : n_c, the time step is dt = t_c / n_c with t_c the duration of a
+                        normal contact against an immobile bed sphere.
+    max_contact_steps : a shot still in contact after this many steps (a sphere trapped or
+                        resting between bed spheres) ends with a status.
+    clearance         : height above the bed's reach at which a shot starts [d].
+    """
+
+    steps_per_contact: int = 50
+    max_contact_steps: int = 100_000
+    clearance: float = 0.01
+
+    def __post_init__(self):
+        if self.steps_per_contact < 4:
+            raise ValueError(f"steps_per_contact = {self.steps_per_contact!r}: at least 4")
+        if self.max_contact_steps < 10 * self.steps_per_contact:
+            raise ValueError(f"max_contact_steps = {self.max_contact_steps!r}: at least "
+                             f"10 x steps_per_contact")

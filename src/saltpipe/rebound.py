@@ -92,3 +92,43 @@ def rebound_jacobian_small_angle(law: ReboundLaw, impact_vx, impact_vy):
     a21 = -0.5 * a_y / root * vy
     a22 = -0.5 * a_y / root * vx + b_y
     return np.stack([np.stack([a11, a12], -1), np.stack([a21, a22], -1)], -2)
+
+
+def _design(sin_e, sin_y):
+    """Rows of the constrained linear model in p = (a, b, a_y), b_y = a_y - a + b:
+    e = a - b s;  e_y = a_y / sqrt(s) - b_y = a - b + a_y (1/sqrt(s) - 1)."""
+    sin_e, sin_y = np.asarray(sin_e, float), np.asarray(sin_y, float)
+    rows_e = np.stack([np.ones_like(sin_e), -sin_e, np.zeros_like(sin_e)], -1)
+    rows_y = np.stack([np.ones_like(sin_y), -np.ones_like(sin_y), 1 / np.sqrt(sin_y) - 1], -1)
+    return np.concatenate([rows_e, rows_y])
+
+
+def fit_rebound_law(sin_theta, e, e_err, e_y, e_y_err) -> dict:
+    """Weighted least-squares fit of e = a - b sin(theta) and e_y = a_y/sqrt(sin(theta)) - b_y
+    under a - b = a_y - b_y (the laws agree at 90 deg). The model is linear in (a, b, a_y),
+    so the fit is exact linear algebra.
+
+    Arrays are per angle, shape (n,). Returns a, b, a_y, b_y, their standard errors from the
+    weighted covariance (statistical errors of the means only), chi2 per degree of freedom,
+    and the normalised residuals (data - law) / error of e and e_y.
+    """
+    sin_theta = np.asarray(sin_theta, float)
+    design = _design(sin_theta, sin_theta)
+    data = np.concatenate([np.asarray(e, float), np.asarray(e_y, float)])
+    sigma = np.concatenate([np.asarray(e_err, float), np.asarray(e_y_err, float)])
+    weight = 1.0 / sigma
+    coef, *_ = np.linalg.lstsq(design * weight[:, None], data * weight, rcond=None)
+    cov = np.linalg.inv((design * weight[:, None]).T @ (design * weight[:, None]))
+    transform = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [-1, 1, 1]], float)  # -> b_y
+    full = transform @ coef
+    full_cov = transform @ cov @ transform.T
+    residual = (data - design @ coef) / sigma
+    dof = max(data.size - 3, 1)
+    n = sin_theta.size
+    return {
+        "a": full[0], "b": full[1], "a_y": full[2], "b_y": full[3],
+        "a_err": np.sqrt(full_cov[0, 0]), "b_err": np.sqrt(full_cov[1, 1]),
+        "a_y_err": np.sqrt(full_cov[2, 2]), "b_y_err": np.sqrt(full_cov[3, 3]),
+        "chi2_per_dof": float(residual @ residual / dof),
+        "e_residual": residual[:n], "e_y_residual": residual[n:],
+    }

@@ -18,14 +18,14 @@ from .pt import analytic
 log = logging.getLogger("saltpipe")
 
 
-def pt_analytic(section: dict, output) -> int:
+def pt_analytic(section: dict, output, law_path=None) -> int:
     """The analytical PT family of one case: section = {"case": entry, "rebound": ...}.
 
     Returns the family's status. Below the transport threshold the file holds an empty
     family whose status attribute says why, and one warning is logged.
     """
     case = make_case(section["case"], {})
-    law = rebound_law(section)
+    law = rebound_law(section, law_path)
     start = time.perf_counter()
     family = analytic.analytic_family(case.flow, law, case.analytic)
     elapsed = time.perf_counter() - start
@@ -40,10 +40,10 @@ def pt_analytic(section: dict, output) -> int:
     return family.status
 
 
-def critical_shields(section: dict, output) -> None:
+def critical_shields(section: dict, output, law_path=None) -> None:
     """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
     cs = section["critical_shields"]
-    law = rebound_law(section)
+    law = rebound_law(section, law_path)
     St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
     w = np.geomspace(cs["curves_rebound_vy_min"], cs["curves_rebound_vy_max"], cs["curves_samples"])
     table = analytic.critical_shields_table(St, law, cs["curves_St"], w)
@@ -53,10 +53,10 @@ def critical_shields(section: dict, output) -> None:
     io.write_netcdf(io.critical_shields_dataset(table, section), output)
 
 
-def pt_trajectory(section: dict, output) -> None:
+def pt_trajectory(section: dict, output, law_path=None) -> None:
     """The trajectory of figure 12: section = {"trajectory", "rebound"}."""
     tr = section["trajectory"]
-    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), rebound_law(section),
+    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), rebound_law(section, law_path),
                                int(tr["samples"]))
     if not np.all(np.isfinite(traj["x"])):
         raise ValueError(f"trajectory: the rebound laws admit no trajectory with "
@@ -71,3 +71,46 @@ def configure_logging(logfile=None) -> None:
         handlers.append(logging.FileHandler(logfile, mode="w"))
     logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+
+
+def impact_shots(section: dict, output) -> None:
+    """The impact-shot campaign of figure 2: section = {"contact", "bed", "impact_shots"}."""
+    from .config import bed, contact_law, shot_options
+    from .dem.shots import campaign, time_step
+
+    shots = section["impact_shots"]
+    law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
+
+    def progress(done, total, shot_set):
+        log.info("impact shots: angle %g deg done (%d/%d), %d shots in %.2f s",
+                 shot_set.angle, done, total, shot_set.status.size, shot_set.wall_time)
+
+    sets = campaign(the_bed, law, opts, float(shots["speed"]), shots["angles"],
+                    int(shots["shots_per_angle"]), int(shots["seed"]), progress)
+    failed = sum(int(np.count_nonzero(s.status)) for s in sets)
+    if failed:
+        log.warning("impact shots: %d shots ended without a rebound (see shot_status)", failed)
+    attrs = {"shot_speed": float(shots["speed"]), "time_step": time_step(law, opts),
+             "bed_variant": the_bed.variant, "bed_period": the_bed.period}
+    io.write_netcdf(io.shots_dataset(sets, section, attrs), output)
+
+
+def rebound_law_fit(section: dict, shots_path, output) -> None:
+    """Per-angle restitution and the constrained fit (law.nc): section = {"rebound"}."""
+    from .config import paper_rebound_law
+    from .dem.shots import fit_law
+
+    reb = section["rebound"]
+    shots = io.open_dataset(shots_path)
+    sets = io.shot_sets_from_dataset(shots)
+    result = fit_law(sets, int(reb["bootstrap"]), int(reb["bootstrap_seed"]))
+    contacts = [float(np.mean(s.contacts[s.status == 0])) if np.any(s.status == 0) else np.nan
+                for s in sets]
+    chosen = result[reb["fit_to"]]
+    log.info("rebound law fitted to %s: a = %.4f, b = %.4f, a_y = %.4f, b_y = %.4f, "
+             "chi2/dof = %.3g", reb["fit_to"], chosen["a"], chosen["b"], chosen["a_y"],
+             chosen["b_y"], chosen["chi2_per_dof"])
+    ds = io.law_dataset(result, reb["fit_to"], paper_rebound_law(section),
+                        [s.angle for s in sets], contacts, section,
+                        {"shot_speed": shots.attrs["shot_speed"], "shots_config": shots.attrs["config"]})
+    io.write_netcdf(ds, output)

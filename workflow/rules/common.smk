@@ -38,3 +38,9 @@ wildcard_constraints:
 def section(*keys):
     """The config sections a rule depends on, passed as params: a change re-runs the rule."""
     return {k: config[k] for k in keys}
+
+
+def rebound_law_input(wildcards=None):
+    """The fitted law when the PT stages take it from the impact shots, else nothing:
+    with rebound.source = paper, no DEM runs for them."""
+    return {"law": "results/rebound/law.nc"} if config["rebound"]["source"] == "fitted" else {}

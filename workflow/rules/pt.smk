@@ -3,6 +3,8 @@
 
 
 rule pt_analytic:
+    input:
+        unpack(rebound_law_input),
     output:
         "results/pt_analytic/{case}.nc",
     params:
@@ -17,6 +19,8 @@ rule pt_analytic:
 
 
 rule critical_shields:
+    input:
+        unpack(rebound_law_input),
     output:
         "results/pt_analytic/critical_shields.nc",
     params:
@@ -30,6 +34,8 @@ rule critical_shields:
 
 
 rule pt_trajectory:
+    input:
+        unpack(rebound_law_input),
     output:
         "results/pt_analytic/trajectory.nc",
     params:

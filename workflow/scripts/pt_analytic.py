@@ -3,4 +3,5 @@ from saltpipe import stages
 
 if __name__ == "__main__":
     stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.pt_analytic(dict(snakemake.params.config), snakemake.output[0])  # noqa: F821
+    stages.pt_analytic(dict(snakemake.params.config), snakemake.output[0],  # noqa: F821
+              law_path=snakemake.input.get("law"))  # noqa: F821

@@ -1,0 +1,332 @@
+"""One sphere against the rigid bumpy bed: free flight to the first touch, the contact
+phase, and the bounce that follows (impact-shot experiment; the DC stage reuses it).
+
+Equations (dimensionless, paper 2.12-2.13, no fluid): m dv/dt = -m e_y + sum_q f_q,
+I dw/dt = sum_q (-r f_t,q), with f_q the contact force of bed sphere q (contact.py) and
+I = m d^2 / 10. The tangential force acts at the contact point, at distance r from the
+centre.
+
+Numerics, chosen so that the error of a bounce falls as dt^2:
+- free flight (gravity only here) is exact, and the first touch is its exact time: the
+  earliest entering root, over the bed spheres under the flight, of a quartic polished by
+  Newton, so that a contact starts at zero overlap and none is missed;
+- contacts are integrated by velocity Verlet with the velocity-dependent force evaluated at
+  the predicted velocity v + a dt; the set of touching pairs is held fixed within a step,
+  and a step in which a pair would start or end its contact is shortened to end at that
+  event (the overlap over the step is modelled by a quadratic through its start value,
+  start rate and trial end value). The force is smooth within every step.
+Bed spheres are addressed by an unwrapped index u: sphere u mod n, shifted by
+(u div n) periods.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .contact import pair_force
+
+STATUS_OK = 0
+STATUS_STEP_LIMIT = 1      # the sphere stayed in contact for max_steps (trapped, resting)
+STATUS_FLIGHT_LIMIT = 2    # a flight crossed more than ten bed periods below the bed's reach
+STATUS_NO_CONTACT = 3      # the sphere never reached the bed
+STATUS_FLAGS = {STATUS_OK: "ok", STATUS_STEP_LIMIT: "contact_step_limit",
+                STATUS_FLIGHT_LIMIT: "flight_iteration_limit", STATUS_NO_CONTACT: "no_contact"}
+
+_MAX_ACTIVE = 8
+
+
+@njit(cache=True)
+def _centre(u, bx, by, period):
+    n = bx.shape[0]
+    j = u % n
+    return bx[j] + (u - j) // n * period, by[j], j
+
+
+@njit(cache=True)
+def _left_index(x, bx, period):
+    """Unwrapped index of the bed sphere whose centre is the last at or left of x."""
+    n = bx.shape[0]
+    wraps = math.floor(x / period)
+    k = np.searchsorted(bx, x - wraps * period, side="right") - 1
+    return k + wraps * n
+
+
+@njit(cache=True)
+def _below_reach(y0, vy, y_reach, t_limit):
+    """Time window [t_a, t_b] within [0, t_limit] in which y0 + vy t - t^2/2 <= y_reach,
+    for a flight that starts below y_reach or descends to it; t_a > t_b if there is none."""
+    # y(t) = y_reach <=> t^2/2 - vy t + (y_reach - y0) = 0
+    disc = vy * vy - 2.0 * (y_reach - y0)
+    if y0 <= y_reach:                       # starts below: until it rises above, if ever
+        if disc < 0.0:
+            return 0.0, t_limit
+        t_up = vy - math.sqrt(disc)
+        if t_up > 0.0:                      # rises through y_reach at t_up, back at t_down
+            return 0.0, min(t_up, t_limit)
+        return 0.0, t_limit
+    if disc < 0.0:                          # stays above the bed's reach
+        return 1.0, 0.0
+    t_down = vy + math.sqrt(disc)
+    return t_down, t_limit
+
+
+@njit(cache=True)
+def _first_root(x_rel, y_rel, vx, vy, reach, t_a, t_b):
+    """Earliest t in [t_a, t_b] at which the ballistic centre enters the circle of radius
+    reach around a bed centre: a root of the quartic
+    f(t) = (x_rel + vx t)^2 + (y_rel + vy t - t^2/2)^2 - reach^2 with f' < 0, polished by
+    Newton. Returns -1 if there is none."""
+    coeffs = np.array([0.25, -vy, vx * vx + vy * vy - y_rel, 2.0 * (x_rel * vx + y_rel * vy),
+                       x_rel * x_rel + y_rel * y_rel - reach * reach])
+    roots = np.roots(coeffs.astype(np.complex128))
+    scale = abs(t_b - t_a) + abs(t_a) + 1e-300
+    best = -1.0
+    for z in roots:
+        t = z.real
+        if abs(z.imag) > 1e-6 * (scale + abs(t)):
+            continue
+        for _ in range(3):
+            px, py = x_rel + vx * t, y_rel + vy * t - 0.5 * t * t
+            f = px * px + py * py - reach * reach
+            df = 2.0 * (px * vx + py * (vy - t))
+            if df == 0.0:
+                break
+            t -= f / df
+        px, py = x_rel + vx * t, y_rel + vy * t - 0.5 * t * t
+        entering = px * vx + py * (vy - t) < 0.0
+        if entering and t_a - 1e-12 * scale <= t <= t_b and t > 1e-13 * scale:
+            if best < 0.0 or t < best:
+                best = t
+    return best
+
+
+@njit(cache=True)
+def fly_to_contact(x, y, vx, vy, r, bx, by, br, period, t_limit):
+    """Exact ballistic flight until the first touch of a bed sphere or until t_limit.
+
+    Only bed spheres under the part of the flight below the bed's reach (their tops plus r)
+    are candidates; for each, the entry time solves a quartic. A sphere just left behind
+    (touching but receding) does not count. Returns (status, touched, t, x, y, vx, vy, u),
+    u the touched sphere's unwrapped index.
+    """
+    y_reach = np.max(by + br) + r
+    # a centre below the bed spheres' centres has hit one: the flight ends there at latest
+    t_floor = vy + math.sqrt(max(vy * vy + 2.0 * (y - np.min(by)), 0.0))
+    t_a, t_b = _below_reach(y, vy, y_reach, min(t_limit, t_floor))
+    if t_a <= t_b:
+        xa, xb = x + vx * t_a, x + vx * t_b
+        lo = _left_index(min(xa, xb) - r - 1.0, bx, period) - 1
+        hi = _left_index(max(xa, xb) + r + 1.0, bx, period) + 1
+        if hi - lo > 10 * bx.shape[0] + 10:
+            return STATUS_FLIGHT_LIMIT, False, 0.0, x, y, vx, vy, -1
+        best_t, best_u = -1.0, -1
+        for u in range(lo, hi + 1):
+            cx, cy, j = _centre(u, bx, by, period)
+            t = _first_root(x - cx, y - cy, vx, vy, r + br[j], t_a, t_b)
+            if t >= 0.0 and (best_u < 0 or t < best_t):
+                best_t, best_u = t, u
+        if best_u >= 0:
+            t = best_t
+            return STATUS_OK, True, t, x + vx * t, y + vy * t - 0.5 * t * t, vx, vy - t, best_u
+    t = t_limit
+    return STATUS_OK, False, t, x + vx * t, y + vy * t - 0.5 * t * t, vx, vy - t, -1
+
+
+@njit(cache=True)
+def _overlap(u, x, y, r, bx, by, br, period):
+    cx, cy, j = _centre(u, bx, by, period)
+    return r + br[j] - math.hypot(x - cx, y - cy)
+
+
+@njit(cache=True)
+def _overlap_rate(u, x, y, vx, vy, bx, by, period):
+    cx, cy, j = _centre(u, bx, by, period)
+    dx, dy = x - cx, y - cy
+    return -(dx * vx + dy * vy) / math.hypot(dx, dy)
+
+
+@njit(cache=True)
+def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
+                  bx, by, br, period, k_n, gamma_n, gamma_t, mu):
+    fx, fy, torque = 0.0, -mass, 0.0
+    for i in range(n_active):
+        cx, cy, j = _centre(active[i], bx, by, period)
+        dx, dy = x - cx, y - cy
+        dist = math.hypot(dx, dy)
+        nx, ny = dx / dist, dy / dist
+        tx, ty = -ny, nx
+        v_n = vx * nx + vy * ny
+        v_t = vx * tx + vy * ty - r * w
+        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, k_n, gamma_n, gamma_t, mu)
+        fx += f_n * nx + f_t * tx
+        fy += f_n * ny + f_t * ty
+        torque -= r * f_t
+    return fx / mass, fy / mass, torque / inertia
+
+
+@njit(cache=True)
+def _event_time(d0, rate0, d1, h):
+    """First s in (0, h] where the quadratic through d0, d0'(0) = rate0, d(h) = d1 is 0."""
+    c = (d1 - d0 - rate0 * h) / (h * h)
+    best = h
+    if abs(c) * h < 1e-12 * (abs(rate0) + 1e-300):
+        s = -d0 / rate0 if rate0 != 0.0 else h
+        if 0.0 < s <= h:
+            best = s
+        return best
+    disc = rate0 * rate0 - 4.0 * c * d0
+    if disc < 0.0:
+        return h
+    sq = math.sqrt(disc)
+    q = -0.5 * (rate0 + (sq if rate0 >= 0.0 else -sq))
+    for s in (q / c, d0 / q if q != 0.0 else -1.0):
+        if 0.0 < s < best:
+            best = s
+    return best
+
+
+@njit(cache=True)
+def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
+                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
+    """Integrate from a first touch until no pair is in contact.
+
+    active[:n_active] holds the touching pairs on entry. Returns
+    (status, x, y, vx, vy, w, steps, touches): touches counts the new contacts made.
+    """
+    ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
+                                  bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+    steps, touches = 0, 0
+    while n_active > 0:
+        if steps >= max_steps:
+            return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches
+        h = dt
+        for _attempt in range(4):
+            hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * alpha
+            x1, y1 = x + h * hx, y + h * hy
+            ax1, ay1, alpha1 = _acceleration(x1, y1, vx + h * ax, vy + h * ay, w + h * alpha,
+                                             r, mass, inertia, active, n_active,
+                                             bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+            vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
+            # events: an active pair separating, or a nearby pair starting to touch
+            s_event, event_u, event_on = h, -1, False
+            for i in range(n_active):
+                d1 = _overlap(active[i], x1, y1, r, bx, by, br, period)
+                if d1 <= 0.0:
+                    d0 = _overlap(active[i], x, y, r, bx, by, br, period)
+                    s = 0.0 if d0 <= 0.0 else _event_time(
+                        d0, _overlap_rate(active[i], x, y, vx, vy, bx, by, period), d1, h)
+                    if s < s_event or event_u < 0:
+                        s_event, event_u, event_on = s, active[i], False
+            k = _left_index(x1, bx, period)
+            for u in range(k - 2, k + 3):
+                is_active = False
+                for i in range(n_active):
+                    if active[i] == u:
+                        is_active = True
+                if is_active:
+                    continue
+                d1 = _overlap(u, x1, y1, r, bx, by, br, period)
+                if d1 > 0.0:
+                    d0 = _overlap(u, x, y, r, bx, by, br, period)
+                    s = 0.0 if d0 >= 0.0 else _event_time(
+                        d0, _overlap_rate(u, x, y, vx, vy, bx, by, period), d1, h)
+                    if s < s_event or event_u < 0:
+                        s_event, event_u, event_on = s, u, True
+            if event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < 1e-9 * dt:
+                break
+            h = s_event  # retake the step so that it ends at the event
+        if event_u >= 0 and s_event < 1e-9 * dt:
+            # the event is at the start of the step: switch the pair now, then step
+            n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
+            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
+                                          bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+            continue
+        x, y, vx, vy, w = x1, y1, vx1, vy1, w1
+        ax, ay, alpha = ax1, ay1, alpha1
+        steps += 1
+        if event_u >= 0:
+            n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
+            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
+                                          bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+    return STATUS_OK, x, y, vx, vy, w, steps, touches
+
+
+@njit(cache=True)
+def _toggle(active, n_active, u, switch_on, touches):
+    """Add u to (switch_on) or remove it from the touching pairs active[:n_active]."""
+    if switch_on:
+        if n_active < _MAX_ACTIVE:
+            active[n_active] = u
+            return n_active + 1, touches + 1
+        return n_active, touches
+    for i in range(n_active):
+        if active[i] == u:
+            active[i] = active[n_active - 1]
+            return n_active - 1, touches
+    return n_active, touches
+
+
+@njit(cache=True)
+def shoot(x, y, vx, vy, w, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
+    """One impact of a sphere of radius r (mass (2r)^3, inertia m (2r)^2 / 10).
+
+    The impact is everything from the last free-flight state before the first contact to
+    the first free-flight state after the last contact of that bounce; a later contact
+    belongs to the same bounce if it comes before the apex of the flight that follows a
+    separation (or if the sphere leaves a contact moving down).
+
+    Returns (status, impact, rebound, contacts, steps): impact = (x, y, vx, vy) at the first
+    touch, rebound = (x, y, vx, vy, w) after the last contact (NaN if there is none).
+    """
+    mass = (2.0 * r) ** 3
+    inertia = 0.1 * mass * (2.0 * r) ** 2
+    impact = np.full(4, np.nan)
+    rebound = np.full(5, np.nan)
+    status, touched, t, x, y, vx, vy, u = fly_to_contact(x, y, vx, vy, r, bx, by, br, period, 1e6)
+    if status != STATUS_OK or not touched:
+        return (STATUS_NO_CONTACT if status == STATUS_OK else status), impact, rebound, 0, 0
+    impact[0], impact[1], impact[2], impact[3] = x, y, vx, vy
+    active = np.empty(_MAX_ACTIVE, dtype=np.int64)
+    contacts, steps = 0, 0
+    while True:
+        active[0] = u
+        contacts += 1
+        status, x, y, vx, vy, w, n, touches = contact_phase(
+            x, y, vx, vy, w, r, mass, inertia, active, 1, bx, by, br, period,
+            k_n, gamma_n, gamma_t, mu, dt, max_steps - steps)
+        steps += n
+        contacts += touches
+        rebound[0], rebound[1], rebound[2], rebound[3], rebound[4] = x, y, vx, vy, w
+        if status != STATUS_OK:
+            return status, impact, rebound, contacts, steps
+        t_apex = vy if vy > 0.0 else 1e6
+        status, touched, t, x1, y1, vx1, vy1, u = fly_to_contact(
+            x, y, vx, vy, r, bx, by, br, period, t_apex)
+        if status != STATUS_OK or not touched:
+            return status, impact, rebound, contacts, steps
+        x, y, vx, vy = x1, y1, vx1, vy1
+
+
+@njit(cache=True)
+def shoot_many(x0, y0, vx0, vy0, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
+    """shoot() for each initial state (arrays of shape (n,)), spin-free at the start.
+
+    Returns status (n,), impact velocity (n, 2), rebound (n, 3) = (vx, vy, w),
+    contacts (n,), steps (n,).
+    """
+    n = x0.shape[0]
+    status = np.empty(n, dtype=np.int8)
+    impact = np.empty((n, 2))
+    rebound = np.empty((n, 3))
+    contacts = np.empty(n, dtype=np.int32)
+    steps = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        s, imp, reb, c, k = shoot(x0[i], y0[i], vx0[i], vy0[i], 0.0, r, bx, by, br,
+                                  period, k_n, gamma_n, gamma_t, mu, dt, max_steps)
+        status[i] = s
+        impact[i, 0], impact[i, 1] = imp[2], imp[3]
+        rebound[i, 0], rebound[i, 1], rebound[i, 2] = reb[2], reb[3], reb[4]
+        contacts[i], steps[i] = c, k
+    return status, impact, rebound, contacts, steps

@@ -1,0 +1,170 @@
+"""The impact-shot experiment (paper §3, first paragraphs; Oger et al. 2005).
+
+A sphere of diameter 1 is shot at the rigid bumpy bed with speed v at impact angle theta
+(between the incident velocity and the horizontal), aimed at a point drawn uniformly along
+the bed. It starts just above the bed's reach on the ballistic path that arrives at the aim
+point with exactly that velocity (or, where gravity makes that impossible at low speed,
+with that velocity at the start, aimed straight at the point). The measured impact velocity
+is the one at the first touch. Per angle:
+
+    e     = < |v_out| / |v_in| >                  per-shot mean
+    e_vec = | < v_out > | / < |v_in| >            mean-vector ratio (the PT model's law)
+    e_y   = - < v_y,out > / < v_y,in >
+
+with standard errors from the shot-to-shot scatter (delta method for e_vec).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..params import ContactLaw, ShotOptions
+from .bed import Bed, surface_height
+from .bounce import STATUS_OK, shoot_many
+from .contact import contact_time
+
+SHOT_RADIUS = 0.5
+
+
+def time_step(contact: ContactLaw, options: ShotOptions) -> float:
+    """dt = t_c / n_c, t_c the normal contact time of a unit sphere on an immobile one."""
+    return contact_time(contact.k_n, contact.gamma_n, 1.0) / options.steps_per_contact
+
+
+def initial_states(bed: Bed, speed: float, angle_deg: float, count: int, rng,
+                   clearance: float = 0.01):
+    """Start positions and velocities of `count` shots, and their aim points (n,)."""
+    theta = math.radians(angle_deg)
+    target_x = rng.uniform(0.0, bed.period, count)
+    target_y = surface_height(bed, target_x, SHOT_RADIUS)
+    start_y = bed.top + SHOT_RADIUS + clearance
+    vx, vy = speed * math.cos(theta), -speed * math.sin(theta)
+    drop = start_y - target_y
+    disc = vy * vy - 2.0 * drop
+    feasible = disc >= 0.0
+    # ballistic: y(T) = target with velocity (vx, vy) at T  =>  T = -vy - sqrt(vy^2 - 2 drop)
+    flight = np.where(feasible, -vy - np.sqrt(np.where(feasible, disc, 0.0)), 0.0)
+    straight = drop / max(-vy, 1e-300)  # fallback: the velocity holds at the start
+    x0 = np.where(feasible, target_x - vx * flight, target_x - vx * straight)
+    vy0 = np.where(feasible, vy + flight, vy)
+    return x0, np.full(count, start_y), np.full(count, vx), vy0, target_x
+
+
+@dataclass
+class ShotSet:
+    """Shots at one (speed, angle): per-shot arrays of shape (n,) and the cost."""
+
+    angle: float
+    speed: float
+    target_x: np.ndarray
+    status: np.ndarray
+    impact: np.ndarray       # (n, 2): vx, vy at the first touch
+    rebound: np.ndarray      # (n, 3): vx, vy, spin after the last contact
+    contacts: np.ndarray
+    steps: np.ndarray
+    wall_time: float
+
+
+def run_shots(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
+              angle_deg: float, count: int, rng) -> ShotSet:
+    """Shoot `count` spheres at one angle and speed."""
+    x0, y0, vx0, vy0, target_x = initial_states(bed, speed, angle_deg, count, rng,
+                                                options.clearance)
+    start = time.perf_counter()
+    status, impact, rebound, contacts, steps = shoot_many(
+        x0, y0, vx0, vy0, SHOT_RADIUS, bed.x, bed.y, bed.radius, bed.period,
+        contact.k_n, contact.gamma_n, contact.gamma_t, contact.mu,
+        time_step(contact, options), options.max_contact_steps)
+    return ShotSet(angle_deg, speed, target_x, status, impact, rebound, contacts, steps,
+                   time.perf_counter() - start)
+
+
+def restitution_statistics(impact, rebound, status) -> dict:
+    """Per-angle restitution and rebound statistics of one ShotSet's arrays (successful
+    shots only); each mean comes with its standard error."""
+    ok = status == STATUS_OK
+    n = int(np.count_nonzero(ok))
+    nan = float("nan")
+    if n < 2:
+        keys = ("impact_angle", "impact_speed", "e", "e_err", "e_vec", "e_vec_err", "e_y",
+                "e_y_err", "rebound_angle", "rebound_angle_std")
+        return {**{k: nan for k in keys}, "shots_ok": n, "shots_failed": int(ok.size - n)}
+    vin, vout = impact[ok], rebound[ok, :2]
+    speed_in = np.hypot(vin[:, 0], vin[:, 1])
+    ratio = np.hypot(vout[:, 0], vout[:, 1]) / speed_in
+    mean_in = speed_in.mean()
+    mx, my = vout[:, 0].mean(), vout[:, 1].mean()
+    cov = np.cov(vout[:, 0], vout[:, 1]) / n
+    norm = math.hypot(mx, my)
+    grad = np.array([mx, my]) / norm
+    vy_in = vin[:, 1].mean()
+    psi = np.degrees(np.arctan2(vout[:, 1], vout[:, 0]))
+    return {
+        "impact_angle": float(np.degrees(np.mean(np.arctan2(-vin[:, 1], vin[:, 0])))),
+        "impact_speed": float(mean_in),
+        "e": float(ratio.mean()), "e_err": float(ratio.std(ddof=1) / math.sqrt(n)),
+        "e_vec": float(norm / mean_in), "e_vec_err": float(math.sqrt(grad @ cov @ grad) / mean_in),
+        "e_y": float(-my / vy_in), "e_y_err": float(vout[:, 1].std(ddof=1) / math.sqrt(n) / abs(vy_in)),
+        "rebound_angle": float(psi.mean()), "rebound_angle_std": float(psi.std(ddof=1)),
+        "shots_ok": n, "shots_failed": int(ok.size - n),
+    }
+
+
+def campaign(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float, angles,
+             count: int, seed: int, progress=None) -> list[ShotSet]:
+    """Shots at each angle, each angle with its own seeded stream (seed, index)."""
+    sets = []
+    for i, angle in enumerate(angles):
+        rng = np.random.default_rng([seed, i])
+        sets.append(run_shots(bed, contact, options, speed, float(angle), count, rng))
+        if progress is not None:
+            progress(i + 1, len(angles), sets[-1])
+    return sets
+
+
+def _per_angle(sets: list[ShotSet]) -> dict:
+    stats = [restitution_statistics(s.impact, s.rebound, s.status) for s in sets]
+    return {k: np.array([st[k] for st in stats]) for k in stats[0]}
+
+
+def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
+    """Per-angle statistics and the constrained fit of the rebound laws to them, for both
+    readings of e (fit to e_vec and to the per-shot mean e), with bootstrap errors:
+    the shots of every angle are resampled with replacement `bootstrap` times and the fit
+    repeated. Returns {"angles": per-angle dict, "e_vec": fit, "e": fit}."""
+    from ..rebound import fit_rebound_law
+
+    per_angle = _per_angle(sets)
+    sin_theta = np.sin(np.radians(per_angle["impact_angle"]))
+    fits = {}
+    for name in ("e_vec", "e"):
+        fits[name] = fit_rebound_law(sin_theta, per_angle[name], per_angle[name + "_err"],
+                                     per_angle["e_y"], per_angle["e_y_err"])
+    rng = np.random.default_rng([seed, 7919])
+    samples = {name: [] for name in fits}
+    resampled = {"e_vec": [], "e": [], "e_y": []}
+    for s in sets:
+        ok = s.status == STATUS_OK
+        vin, vout = s.impact[ok], s.rebound[ok, :2]
+        n = vin.shape[0]
+        idx = rng.integers(0, n, (bootstrap, n))
+        speed_in = np.hypot(vin[:, 0], vin[:, 1])
+        ratio = np.hypot(vout[:, 0], vout[:, 1]) / speed_in
+        resampled["e"].append(ratio[idx].mean(1))
+        resampled["e_vec"].append(np.hypot(vout[idx, 0].mean(1), vout[idx, 1].mean(1))
+                                  / speed_in[idx].mean(1))
+        resampled["e_y"].append(-vout[idx, 1].mean(1) / vin[idx, 1].mean(1))
+    for k in resampled:
+        resampled[k] = np.array(resampled[k])  # (angle, bootstrap)
+    for name in fits:
+        for b in range(bootstrap):
+            f = fit_rebound_law(sin_theta, resampled[name][:, b], per_angle[name + "_err"],
+                                resampled["e_y"][:, b], per_angle["e_y_err"])
+            samples[name].append([f["a"], f["b"], f["a_y"], f["b_y"]])
+        spread = np.std(np.array(samples[name]), axis=0, ddof=1)
+        for key, value in zip(("a", "b", "a_y", "b_y"), spread):
+            fits[name][key + "_bootstrap_err"] = float(value)
+    return {"angles": per_angle, "e_vec": fits["e_vec"], "e": fits["e"]}
