@@ -16,4 +16,6 @@ rule all:
         expand("results/pt_analytic/{case}.nc", case=CASES),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
+        "results/rebound/sensitivity.nc",
+        "results/rebound/robustness.nc",
         expand("results/figures/fig{nn}.{ext}", nn=["02", "12", "13"], ext=FIGURE_FORMATS),

@@ -23,6 +23,19 @@ impact_shots:       # figure 2: DEM shots on the bed, no fluid
   max_contact_steps: 100000
   clearance: 0.01
 
+impact_shots_sensitivity:   # speed, bed variant and gamma_n reading
+  speeds: [5, 10, 20, 50, 100, 200]
+  angles: [3, 5, 10, 20, 40, 90]
+  shots_per_angle: 500
+  alternative_gamma_n: 257.1
+
+impact_shots_robustness:    # stiff and extreme cases, each at n_c and 2 n_c
+  stiffness: [1.0e+5, 1.0e+6, 1.0e+7, 1.0e+8, 1.0e+9]
+  angles: [0.5, 90]
+  speeds: [1, 200]
+  speed_angles: [5, 90]
+  shots: 200
+
 rebound:
   source: fitted    # the PT stages use the impact-shot fit; "paper" pins the coefficients below
   fit_to: e_vec

@@ -142,6 +142,53 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 0.01
+  impact_shots_sensitivity:
+    description: Sensitivity of the restitution to the shot speed, the bed variant and the reading of gamma_n (results/rebound/sensitivity.nc).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      speeds:
+        description: shot speeds of the sweep [sqrt(g'd)]
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [5, 10, 20, 50, 100, 200]
+      angles:
+        description: impact angles of the sweep and of the scenario comparison [degree]
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [3, 5, 10, 20, 40, 90]
+      shots_per_angle: {description: "shots at each (speed or scenario, angle) [-]", type: integer, minimum: 2, maximum: 10000000, default: 500}
+      alternative_gamma_n: {description: "the other reading of gamma_n (ERRATA: 257.1 gives e_n = 0.88 against the bed) [m sqrt(g'/d)]", type: number, minimum: 0, default: 257.1}
+  impact_shots_robustness:
+    description: Stiff and extreme impact shots, each run at n_c and 2 n_c (results/rebound/robustness.nc).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      stiffness:
+        description: k_n of the stiffness cases at 30 deg, damping scaled with sqrt(k_n) to keep e_n [m g'/d]
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0e+5, 1.0e+6, 1.0e+7, 1.0e+8, 1.0e+9]
+      angles:
+        description: impact angles of the grazing and normal cases [degree]
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [0.5, 90]
+      speeds:
+        description: shot speeds of the slow and fast cases [sqrt(g'd)]
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1, 200]
+      speed_angles:
+        description: impact angles at which the slow and fast cases are shot [degree]
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [5, 90]
+      shots: {description: "shots per case [-]", type: integer, minimum: 2, maximum: 10000000, default: 200}
   pt_analytic:
     description: Defaults of the analytical PT family, for every case (a case may override them).
     type: object

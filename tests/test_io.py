@@ -68,3 +68,52 @@ def test_a_failed_write_leaves_nothing_behind(datasets, tmp_path, monkeypatch):
 def test_unknown_variables_are_refused():
     with pytest.raises(KeyError, match="no entry"):
         io.annotate(xr.Dataset({"mystery": ((), 1.0)}))
+
+
+@pytest.fixture(scope="module")
+def dem_files(tmp_path_factory):
+    """The DEM stages on a tiny config, written to disk."""
+    from saltpipe import stages
+    from saltpipe.config import validate
+
+    out = tmp_path_factory.mktemp("rebound")
+    config = validate({
+        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
+        "impact_shots": {"angles": [5, 30, 90], "shots_per_angle": 30},
+        "impact_shots_sensitivity": {"speeds": [10, 50], "angles": [5, 90], "shots_per_angle": 10},
+        "impact_shots_robustness": {"stiffness": [1e6], "angles": [0.5], "speeds": [1],
+                                    "speed_angles": [90], "shots": 5},
+        "rebound": {"bootstrap": 5}})
+    pick = lambda *keys: {k: config[k] for k in keys}  # noqa: E731
+    stages.impact_shots(pick("contact", "bed", "impact_shots"), out / "shots.nc")
+    stages.rebound_law_fit(pick("rebound"), out / "shots.nc", out / "law.nc")
+    stages.shot_sensitivity(pick("contact", "bed", "impact_shots", "impact_shots_sensitivity",
+                                 "rebound"), out / "sensitivity.nc")
+    stages.shot_robustness(pick("contact", "bed", "impact_shots", "impact_shots_robustness"),
+                           out / "robustness.nc")
+    return out
+
+
+@pytest.mark.parametrize("name", ["shots", "law", "sensitivity", "robustness"])
+def test_dem_outputs_carry_units_and_survive_a_round_trip(dem_files, tmp_path, name):
+    ds = io.open_dataset(dem_files / f"{name}.nc")
+    for var, value in ds.variables.items():
+        assert value.attrs.get("units") and value.attrs.get("long_name"), var
+    again = io.write_netcdf(ds, tmp_path / "again.nc")
+    xr.testing.assert_identical(io.open_dataset(again), ds)
+
+
+def test_law_file_holds_both_fits_the_paper_and_a_consistent_law(dem_files):
+    law_ds = io.open_dataset(dem_files / "law.nc")
+    assert law_ds.attrs["fit_to"] == "e_vec" and law_ds.attrs["alt_fit_to"] == "e"
+    assert float(law_ds["paper_a"]) == 0.86 and float(law_ds["paper_b_y"]) == 0.68
+    law = io.rebound_law_from_dataset(law_ds)
+    assert law.source == "fitted" and law.b_y == pytest.approx(float(law_ds["b_y"]), abs=1e-12)
+    shots = io.shot_sets_from_dataset(io.open_dataset(dem_files / "shots.nc"))
+    assert [s.angle for s in shots] == [5.0, 30.0, 90.0] and shots[0].status.size == 30
+
+
+def test_robustness_rows_say_what_happened(dem_files):
+    rob = io.open_dataset(dem_files / "robustness.nc")
+    assert rob.sizes["case"] == 3
+    assert all(str(o).startswith(("converged", "failed")) for o in rob["outcome"].values)

@@ -343,6 +343,41 @@ def rebound_law_from_dataset(ds: xr.Dataset):
     return ReboundLaw(a=a, b=b, a_y=a_y, b_y=a_y - a + b, source="fitted")
 
 
+_SENSITIVITY = ("e", "e_err", "e_vec", "e_vec_err", "e_y", "e_y_err", "impact_angle")
+for _group, _dims in (("speed", "shot_speed"), ("scenario", "scenario")):
+    for _name in _SENSITIVITY:
+        VARIABLES[f"{_name}_by_{_group}"] = (
+            VARIABLES[_name][0], f"{VARIABLES[_name][1]}, by {_dims.replace('_', ' ')} and angle")
+    for _c in ("a", "b", "a_y", "b_y", "fit_chi2_per_dof"):
+        VARIABLES[f"{_c}_by_scenario"] = (VARIABLES[_c][0], f"{VARIABLES[_c][1]}, by scenario")
+
+
+def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, config_section):
+    """e, e_vec, e_y against shot speed and DEM scenario (results/rebound/sensitivity.nc)."""
+    data = {f"{k}_by_speed": (("shot_speed", "nominal_angle"), by_speed[k]) for k in _SENSITIVITY}
+    for k in _SENSITIVITY:
+        data[f"{k}_by_scenario"] = (("scenario", "nominal_angle"), np.array([r[k] for r in by_scenario]))
+    for c in ("a", "b", "a_y", "b_y"):
+        data[f"{c}_by_scenario"] = ("scenario", np.array([f[c] for f in fits]))
+    data["fit_chi2_per_dof_by_scenario"] = ("scenario", np.array([f["chi2_per_dof"] for f in fits]))
+    return make_dataset(data, {"shot_speed": np.asarray(speeds, float),
+                               "nominal_angle": np.asarray(angles, float),
+                               "scenario": np.array(scenarios, dtype=object)},
+                        "Sensitivity of the restitution to shot speed, bed variant and damping",
+                        config_section)
+
+
+def robustness_dataset(rows, steps_per_contact, shots, config_section):
+    """Stiff and extreme impact shots, one row per case (results/rebound/robustness.nc)."""
+    keys = [k for k in rows[0] if k not in ("case_label", "outcome")]
+    data = {k: ("case", np.array([r[k] for r in rows])) for k in keys}
+    data["case_label"] = ("case", np.array([r["case_label"] for r in rows], dtype=object))
+    data["outcome"] = ("case", np.array([r["outcome"] for r in rows], dtype=object))
+    return make_dataset(data, {"case": np.arange(len(rows))},
+                        "Impact shots in stiff and extreme cases", config_section,
+                        {"steps_per_contact": steps_per_contact, "shots_per_case": shots})
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
     so that a failed write never leaves a half-written file behind."""

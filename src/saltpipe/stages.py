@@ -114,3 +114,58 @@ def rebound_law_fit(section: dict, shots_path, output) -> None:
                         [s.angle for s in sets], contacts, section,
                         {"shot_speed": shots.attrs["shot_speed"], "shots_config": shots.attrs["config"]})
     io.write_netcdf(ds, output)
+
+
+def shot_sensitivity(section: dict, output) -> None:
+    """How e, e_vec and e_y depend on the shot speed, the bed variant and the reading of
+    gamma_n: section = {"contact", "bed", "impact_shots", "impact_shots_sensitivity"}."""
+    from .config import bed, contact_law, shot_options
+    from .dem.shots import _per_angle, campaign, fit_law, speed_sweep
+
+    sens, shots = section["impact_shots_sensitivity"], section["impact_shots"]
+    law, opts, regular = contact_law(section), shot_options(section), bed(section)
+    angles, count, seed = sens["angles"], int(sens["shots_per_angle"]), int(shots["seed"])
+    start = time.perf_counter()
+    by_speed = speed_sweep(regular, law, opts, sens["speeds"], angles, count, seed)
+    log.info("shot sensitivity: speed sweep done (%.1f s)", time.perf_counter() - start)
+    scenarios = {
+        f"{regular.variant} bed, gamma_n = {law.gamma_n:g}": (regular, law),
+        f"{'random' if regular.variant == 'regular' else 'regular'} bed, gamma_n = {law.gamma_n:g}":
+            (bed(section, variant="random" if regular.variant == "regular" else "regular"), law),
+        f"{regular.variant} bed, gamma_n = {float(sens['alternative_gamma_n']):g}":
+            (regular, contact_law(section, gamma_n=float(sens["alternative_gamma_n"]))),
+    }
+    by_scenario, fits = [], []
+    for name, (the_bed, the_law) in scenarios.items():
+        sets = campaign(the_bed, the_law, opts, float(shots["speed"]), angles, count, seed)
+        by_scenario.append(_per_angle(sets))
+        fits.append(fit_law(sets, 20, seed)[section["rebound"]["fit_to"]])
+        log.info("shot sensitivity: %s done", name)
+    ds = io.sensitivity_dataset(by_speed, by_scenario, fits, list(scenarios), sens["speeds"],
+                                angles, section)
+    io.write_netcdf(ds, output)
+
+
+def shot_robustness(section: dict, output) -> None:
+    """Stiff and extreme impact shots, each converged or with a clear outcome:
+    section = {"contact", "bed", "impact_shots", "impact_shots_robustness"}."""
+    from .config import bed, contact_law, shot_options
+    from .dem.shots import robustness_case, stiffness_scaled
+
+    rob, shots = section["impact_shots_robustness"], section["impact_shots"]
+    law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
+    speed, count, seed = float(shots["speed"]), int(rob["shots"]), int(shots["seed"])
+    cases = [(f"k_n = {k:g}", stiffness_scaled(law, float(k)), speed, 30.0)
+             for k in rob["stiffness"]]
+    cases += [(f"impact angle {a:g} deg", law, speed, float(a)) for a in rob["angles"]]
+    cases += [(f"shot speed {v:g}, angle {a:g} deg", law, float(v), float(a))
+              for v in rob["speeds"] for a in rob["speed_angles"]]
+    rows = []
+    for label, case_law, v, angle in cases:
+        row = robustness_case(the_bed, case_law, opts, v, angle, count, seed)
+        row.update(case_label=label, k_n=case_law.k_n, gamma_n=case_law.gamma_n,
+                   shot_speed=v, nominal_angle=angle)
+        log.info("robustness: %s: %s (e_vec %.4f, dt error %.1e)", label, row["outcome"],
+                 row["e_vec"], row["e_vec_dt_error"])
+        rows.append(row)
+    io.write_netcdf(io.robustness_dataset(rows, opts.steps_per_contact, count, section), output)

@@ -27,3 +27,29 @@ rule rebound_law:
         "benchmarks/out/rebound/rebound_law.tsv"
     script:
         "../scripts/rebound_law.py"
+
+
+rule shot_sensitivity:
+    output:
+        "results/rebound/sensitivity.nc",
+    params:
+        config=section("contact", "bed", "impact_shots", "impact_shots_sensitivity", "rebound"),
+    log:
+        "logs/rebound/shot_sensitivity.log",
+    benchmark:
+        "benchmarks/out/rebound/shot_sensitivity.tsv"
+    script:
+        "../scripts/shot_sensitivity.py"
+
+
+rule shot_robustness:
+    output:
+        "results/rebound/robustness.nc",
+    params:
+        config=section("contact", "bed", "impact_shots", "impact_shots_robustness"),
+    log:
+        "logs/rebound/shot_robustness.log",
+    benchmark:
+        "benchmarks/out/rebound/shot_robustness.tsv"
+    script:
+        "../scripts/shot_robustness.py"

@@ -35,6 +35,10 @@ STATUS_FLAGS = {STATUS_OK: "ok", STATUS_STEP_LIMIT: "contact_step_limit",
                 STATUS_FLIGHT_LIMIT: "flight_iteration_limit", STATUS_NO_CONTACT: "no_contact"}
 
 _MAX_ACTIVE = 8
+#: Bed spheres k - 1 .. k + 2 around the sphere k left of a moving sphere's centre can touch
+#: it: neighbouring centres are >= 0.9 apart (diameters >= 0.9) and a contact reaches at
+#: most r + r_b <= 1.1, so spheres k - 2 and k + 3 are out of reach.
+_WINDOW = 2
 
 
 @njit(cache=True)
@@ -124,7 +128,17 @@ def fly_to_contact(x, y, vx, vy, r, bx, by, br, period, t_limit):
         best_t, best_u = -1.0, -1
         for u in range(lo, hi + 1):
             cx, cy, j = _centre(u, bx, by, period)
-            t = _first_root(x - cx, y - cy, vx, vy, r + br[j], t_a, t_b)
+            reach = r + br[j]
+            # x is linear in t: the flight is within reach of this sphere only in [t1, t2]
+            t1, t2 = t_a, t_b
+            if vx != 0.0:
+                s1, s2 = (cx - reach - x) / vx, (cx + reach - x) / vx
+                t1, t2 = max(t1, min(s1, s2)), min(t2, max(s1, s2))
+            elif abs(x - cx) > reach:
+                continue
+            if t1 > t2 or (best_u >= 0 and t1 > best_t):
+                continue
+            t = _first_root(x - cx, y - cy, vx, vy, reach, t1, t2)
             if t >= 0.0 and (best_u < 0 or t < best_t):
                 best_t, best_u = t, u
         if best_u >= 0:
@@ -210,30 +224,34 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                                              bx, by, br, period, k_n, gamma_n, gamma_t, mu)
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
+            # (squared distances decide; square roots only where an event happens)
             s_event, event_u, event_on = h, -1, False
-            for i in range(n_active):
-                d1 = _overlap(active[i], x1, y1, r, bx, by, br, period)
-                if d1 <= 0.0:
-                    d0 = _overlap(active[i], x, y, r, bx, by, br, period)
-                    s = 0.0 if d0 <= 0.0 else _event_time(
-                        d0, _overlap_rate(active[i], x, y, vx, vy, bx, by, period), d1, h)
-                    if s < s_event or event_u < 0:
-                        s_event, event_u, event_on = s, active[i], False
             k = _left_index(x1, bx, period)
-            for u in range(k - 2, k + 3):
+            for u in range(k - _WINDOW + 1, k + _WINDOW + 1):
+                cx, cy, j = _centre(u, bx, by, period)
+                reach = r + br[j]
+                dx, dy = x1 - cx, y1 - cy
+                inside = dx * dx + dy * dy < reach * reach
                 is_active = False
                 for i in range(n_active):
                     if active[i] == u:
                         is_active = True
-                if is_active:
+                if inside == is_active:
                     continue
-                d1 = _overlap(u, x1, y1, r, bx, by, br, period)
-                if d1 > 0.0:
-                    d0 = _overlap(u, x, y, r, bx, by, br, period)
+                d0 = _overlap(u, x, y, r, bx, by, br, period)
+                if is_active:   # the pair separates within the step
+                    s = 0.0 if d0 <= 0.0 else _event_time(
+                        d0, _overlap_rate(u, x, y, vx, vy, bx, by, period),
+                        reach - math.sqrt(dx * dx + dy * dy), h)
+                else:           # a new pair starts to touch within the step
                     s = 0.0 if d0 >= 0.0 else _event_time(
-                        d0, _overlap_rate(u, x, y, vx, vy, bx, by, period), d1, h)
-                    if s < s_event or event_u < 0:
-                        s_event, event_u, event_on = s, u, True
+                        d0, _overlap_rate(u, x, y, vx, vy, bx, by, period),
+                        reach - math.sqrt(dx * dx + dy * dy), h)
+                if s < s_event or event_u < 0:
+                    s_event, event_u, event_on = s, u, not is_active
+            for i in range(n_active):   # an active pair left the window: it has separated
+                if active[i] < k - _WINDOW + 1 or active[i] > k + _WINDOW:
+                    s_event, event_u, event_on = 0.0, active[i], False
             if event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < 1e-9 * dt:
                 break
             h = s_event  # retake the step so that it ends at the event

@@ -168,3 +168,51 @@ def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
         for key, value in zip(("a", "b", "a_y", "b_y"), spread):
             fits[name][key + "_bootstrap_err"] = float(value)
     return {"angles": per_angle, "e_vec": fits["e_vec"], "e": fits["e"]}
+
+
+def speed_sweep(bed: Bed, contact: ContactLaw, options: ShotOptions, speeds, angles,
+                count: int, seed: int) -> dict:
+    """Per-angle statistics at each shot speed: {name: (speed, angle) array}."""
+    rows = [_per_angle(campaign(bed, contact, options, float(v), angles, count, seed))
+            for v in speeds]
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+
+
+def stiffness_scaled(contact: ContactLaw, k_n: float) -> ContactLaw:
+    """The contact law with stiffness k_n at the same restitution: damping scaled by
+    sqrt(k_n / k_n,0) (zeta and so e_n unchanged)."""
+    scale = math.sqrt(k_n / contact.k_n)
+    return ContactLaw(k_n=k_n, gamma_n=contact.gamma_n * scale,
+                      gamma_t=contact.gamma_t * scale, mu=contact.mu)
+
+
+def robustness_case(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
+                    angle: float, count: int, seed: int) -> dict:
+    """Shots of one stiff or extreme case at n_c and 2 n_c: statistics, time-step error
+    and an outcome sentence (converged, or what stopped the shots)."""
+    from .bounce import STATUS_FLAGS
+
+    fine = ShotOptions(steps_per_contact=2 * options.steps_per_contact,
+                       max_contact_steps=2 * options.max_contact_steps,
+                       clearance=options.clearance)
+    start = time.perf_counter()
+    runs = [run_shots(bed, contact, o, speed, angle, count, np.random.default_rng([seed, 1]))
+            for o in (options, fine)]
+    wall = time.perf_counter() - start
+    stats = [restitution_statistics(r.impact, r.rebound, r.status) for r in runs]
+    failures = {STATUS_FLAGS[int(code)]: int(n) for code, n in
+                zip(*np.unique(runs[0].status[runs[0].status != STATUS_OK], return_counts=True))}
+    if stats[0]["shots_ok"] < 2:
+        outcome = "failed: " + ", ".join(f"{n} {k}" for k, n in failures.items())
+    elif failures:
+        outcome = "converged; " + ", ".join(f"{n} of {count} shots ended with {k}"
+                                            for k, n in failures.items())
+    else:
+        outcome = "converged"
+    return {"e_vec": stats[0]["e_vec"], "e_y": stats[0]["e_y"], "e_vec_err": stats[0]["e_vec_err"],
+            "e_y_err": stats[0]["e_y_err"], "e_vec_fine": stats[1]["e_vec"], "e_y_fine": stats[1]["e_y"],
+            "e_vec_dt_error": abs(stats[0]["e_vec"] - stats[1]["e_vec"]),
+            "e_y_dt_error": abs(stats[0]["e_y"] - stats[1]["e_y"]),
+            "shots_ok": stats[0]["shots_ok"], "impact_angle": stats[0]["impact_angle"],
+            "contacts_mean": float(np.mean(runs[0].contacts)), "wall_time": wall,
+            "outcome": outcome}
