@@ -77,7 +77,8 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     jobs = scheduled(tmp_path)
     n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
-    assert set(jobs) == ANALYTIC_RULES | set(FITTED_LAW_RULES) | {"fig02", "fig12", "fig13", "all"}
+    assert set(jobs) == ANALYTIC_RULES | set(FITTED_LAW_RULES) | {
+        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"}
 
 
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):
