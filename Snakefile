@@ -14,6 +14,7 @@ include: "workflow/rules/figures.smk"
 rule all:
     input:
         expand("results/pt_analytic/{case}.nc", case=CASES),
+        expand("results/pt_numeric/{case}.nc", case=CASES),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",

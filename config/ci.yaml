@@ -47,6 +47,20 @@ pt_analytic:
   spacing: cosine
   jacobian_fd_step: 1.0e-6
 
+pt_numeric:
+  members: 15
+  tolerance: 1.0e-6
+  initial_nodes: 41
+  max_nodes: 5000
+  concentration_cap: 0.6
+  cap_alternative: 0.3
+  shooting_rtol: 1.0e-11
+  jacobian_fd_step: 1.0e-5
+  step_check_every: 7
+  cap_check_every: 7
+  profile_heights: 21
+  profile_hold_ups: [1.9e-4, 1.2e-2]
+
 trajectory:
   St: 100
   rebound_vy: 100

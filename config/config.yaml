@@ -48,6 +48,20 @@ pt_analytic:        # defaults for every case
   spacing: cosine
   jacobian_fd_step: 1.0e-6
 
+pt_numeric:         # defaults for every case: solve_bvp in sigma, shooting cross-check
+  members: 101
+  tolerance: 1.0e-6
+  initial_nodes: 41
+  max_nodes: 5000
+  concentration_cap: 0.6    # c_max of the cap of c inside 1/(1 - c) only
+  cap_alternative: 0.3
+  shooting_rtol: 1.0e-11
+  jacobian_fd_step: 1.0e-5
+  step_check_every: 10
+  cap_check_every: 10
+  profile_heights: 101
+  profile_hold_ups: [1.9e-4, 1.6e-3, 1.2e-2, 3.1e-2]   # figures 7 and 8
+
 trajectory:         # figure 12
   St: 100
   rebound_vy: 100

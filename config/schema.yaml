@@ -211,6 +211,28 @@ properties:
         exclusiveMinimum: 0
         maximum: 1.0e-2
         default: 1.0e-6
+  pt_numeric:
+    description: Defaults of the numerical PT family (collocation with solve_bvp; shooting cross-check), for every case (a case may override them).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      members: {description: "family members between the two M = 0 ends, cosine-spaced in w (the fold is added) [-]", type: integer, minimum: 5, maximum: 100000, default: 101}
+      tolerance: {description: "solve_bvp tolerance; near the M = 0 ends it is relaxed 100-fold where needed (see solver_message) [1]", type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6}
+      initial_nodes: {description: "uniform nodes of the initial mesh, besides the apex cluster [-]", type: integer, minimum: 5, maximum: 100000, default: 41}
+      max_nodes: {description: "largest collocation mesh [-]", type: integer, minimum: 100, maximum: 10000000, default: 5000}
+      concentration_cap: {description: "c_max of the smooth cap c_max tanh(c/c_max) of c inside 1/(1 - c) of eq. (2.4) [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
+      cap_alternative: {description: "second c_max, to report the sensitivity of M and Q to the cap [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.3}
+      shooting_rtol: {description: "relative tolerance of the shooting cross-check (DOP853) [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-11}
+      jacobian_fd_step: {description: "relative step of the central differences of the stability Jacobian [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-5}
+      step_check_every: {description: "check the Jacobian's step (halved) on every n-th member [-]", type: integer, minimum: 1, default: 10}
+      cap_check_every: {description: "solve every n-th member again with cap_alternative [-]", type: integer, minimum: 1, default: 10}
+      profile_heights: {description: "points of the normalised height grid y/H of the profiles [-]", type: integer, minimum: 3, maximum: 100000, default: 101}
+      profile_hold_ups:
+        description: hold-ups M of the stable-branch members whose profiles are stored (figures 7, 8) [rho_p d]
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.9e-4, 1.6e-3, 1.2e-2, 3.1e-2]
   trajectory:
     description: The single trajectory of figure 12 (analytical PT; independent of Sh).
     type: object
@@ -265,3 +287,15 @@ properties:
             members: {description: "as pt_analytic.members [-]", type: integer, minimum: 5, maximum: 100000}
             spacing: {description: "as pt_analytic.spacing [-]", enum: [cosine, uniform]}
             jacobian_fd_step: {description: "as pt_analytic.jacobian_fd_step [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2}
+        pt_numeric:
+          description: Per-case settings of the numerical PT family; missing keys take the values of the top-level pt_numeric section.
+          type: object
+          additionalProperties: false
+          default: {}
+          properties:
+            members: {description: "as pt_numeric.members [-]", type: integer, minimum: 5, maximum: 100000}
+            tolerance: {description: "as pt_numeric.tolerance [1]", type: number, exclusiveMinimum: 0, maximum: 0.1}
+            profile_hold_ups:
+              description: as pt_numeric.profile_hold_ups [rho_p d]
+              type: array
+              items: {type: number, exclusiveMinimum: 0}

@@ -13,6 +13,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
+NUMERIC_RULES = {"pt_numeric"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 
@@ -77,7 +78,8 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     jobs = scheduled(tmp_path)
     n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
-    assert set(jobs) == ANALYTIC_RULES | set(FITTED_LAW_RULES) | {
+    assert jobs["pt_numeric"] == n_cases
+    assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | set(FITTED_LAW_RULES) | {
         "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"}
 
 

@@ -182,24 +182,39 @@ class Case:
     analytic: AnalyticFamilyOptions
     config: dict
 
+    def numeric(self):
+        """NumericOptions of this case's numerical PT (from its resolved pt_numeric)."""
+        from .pt.numeric import NumericOptions
 
-def make_case(entry: dict, analytic_defaults: dict) -> Case:
+        n = self.config["pt_numeric"]
+        return NumericOptions(
+            members=int(n["members"]), tolerance=float(n["tolerance"]),
+            initial_nodes=int(n["initial_nodes"]), max_nodes=int(n["max_nodes"]),
+            concentration_cap=float(n["concentration_cap"]),
+            cap_alternative=float(n["cap_alternative"]), shooting_rtol=float(n["shooting_rtol"]),
+            jacobian_fd_step=float(n["jacobian_fd_step"]),
+            step_check_every=int(n["step_check_every"]), cap_check_every=int(n["cap_check_every"]))
+
+
+def make_case(entry: dict, analytic_defaults: dict, numeric_defaults: dict | None = None) -> Case:
     """One case from its config entry; per-stage keys it leaves out come from the
     top-level defaults. Case.config is the entry with every setting resolved."""
     analytic = {**analytic_defaults, **entry.get("pt_analytic", {})}
+    numeric = {**(numeric_defaults or {}), **entry.get("pt_numeric", {})}
     return Case(
         name=case_name(entry["St"], entry["Sh"]),
         flow=Flow(St=float(entry["St"]), Sh=float(entry["Sh"])),
         analytic=AnalyticFamilyOptions(members=int(analytic["members"]),
                                        spacing=analytic["spacing"],
                                        jacobian_fd_step=float(analytic["jacobian_fd_step"])),
-        config={**entry, "pt_analytic": analytic},
+        config={**entry, "pt_analytic": analytic, "pt_numeric": numeric},
     )
 
 
 def cases(config: dict) -> list[Case]:
     """The cases of a validated config, each with its settings resolved."""
-    return [make_case(entry, config["pt_analytic"]) for entry in config["cases"]]
+    return [make_case(entry, config["pt_analytic"], config["pt_numeric"])
+            for entry in config["cases"]]
 
 
 def case(config: dict, name: str) -> Case:

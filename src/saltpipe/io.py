@@ -58,6 +58,25 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "max_abs_eigenvalue": ("1", "largest eigenvalue modulus of the jump-map Jacobian"),
     "stable": ("1", "linearly stable periodic trajectory (1) or not (0)"),
     "status": ("1", "solver status"),
+    # numerical PT: profiles and solver diagnostics
+    "height_fraction": ("1", "normalised height y/H of the profiles"),
+    "profile_hold_up": ("rho_p d", "hold-up M of a stable-branch member whose profiles are given"),
+    "fluid_velocity": (VELOCITY, "fluid velocity U(y)"),
+    "particle_vx_ascending": (VELOCITY, "horizontal velocity of ascending particles xi_x+(y)"),
+    "particle_vx_descending": (VELOCITY, "horizontal velocity of descending particles xi_x-(y)"),
+    "particle_vx": (VELOCITY, "concentration-weighted mean horizontal particle velocity"),
+    "concentration": ("1", "particle volume concentration c(y) = c+ + c-"),
+    "particle_stress": (STRESS, "particle shear stress s(y)"),
+    "fluid_stress": (STRESS, "fluid shear stress S(y) = Sh - s(y)"),
+    "jacobian_step_check": ("1", "relative change of the FD Jacobian when its step is halved (NaN: not checked)"),
+    "stability_status": ("1", "status of the stability computation of the member"),
+    "solver_nodes": ("1", "mesh nodes (collocation) or integrator steps (shooting) of the member"),
+    "solver_message": ("1", "how the member was solved, or why it failed"),
+    "hold_up_cap_sensitivity": ("1", "relative change of M when the concentration cap goes to cap_alternative (NaN: not checked)"),
+    "flux_cap_sensitivity": ("1", "relative change of Q when the concentration cap goes to cap_alternative (NaN: not checked)"),
+    "stability_changes": ("1", "number of changes of stability along the family"),
+    "family_wall_time": ("s", "wall time of the family solve"),
+    "stability_wall_time": ("s", "wall time of the stability analysis"),
     # family-wide scalars
     "critical_shields": (STRESS, "critical Shields number Sh_c = min over w of S(0)"),
     "critical_rebound_vy": (VELOCITY, "rebound velocity w at which S(0) is smallest"),
@@ -376,6 +395,79 @@ def robustness_dataset(rows, steps_per_contact, shots, config_section):
     return make_dataset(data, {"case": np.arange(len(rows))},
                         "Impact shots in stiff and extreme cases", config_section,
                         {"steps_per_contact": steps_per_contact, "shots_per_case": shots})
+
+
+NUMERIC_PROFILES = ("fluid_velocity", "particle_vx_ascending", "particle_vx_descending",
+                    "particle_vx", "concentration", "particle_stress", "fluid_stress")
+for _name in NUMERIC_PROFILES + ("jump_height", "jump_length", "flux", "rebound_vy"):
+    VARIABLES["profile_" + _name] = (VARIABLES[_name][0],
+                                     VARIABLES[_name][1] + ", of the member at profile_hold_up")
+
+
+def numeric_family_dataset(family, stability, cap, profiles_by_member, profile_members,
+                           heights, config_section) -> xr.Dataset:
+    """Dataset of one numerical PT family (results/pt_numeric/<case>.nc): members along
+    rebound_vy with their profiles on height_fraction, and the profiles of the stable-branch
+    members at the config's hold-ups (profile_hold_up)."""
+    from .pt.numeric import STATUS_FLAGS, member_quantities
+
+    flow = family.flow
+    members = family.members
+    n = len(members)
+    names = [k for k in ANALYTIC_MEMBERS if k not in ("max_abs_eigenvalue", "stable",
+                                                      "jacobian_fd_discrepancy", "fluid_shear_rate")]
+    rows = [member_quantities(m, flow) if m.converged else {} for m in members]
+    data = {k: ("rebound_vy", np.array([r.get(k, np.nan) for r in rows])) for k in names}
+    data["status"] = ("rebound_vy", np.array([m.status for m in members], np.int8))
+    data["solver_message"] = ("rebound_vy", np.array([m.message for m in members], dtype=object))
+    data["solver_nodes"] = ("rebound_vy", np.array([m.nodes for m in members]))
+    data["wall_time"] = ("rebound_vy", np.array([m.wall_time for m in members]))
+    stab = stability or {}
+    if stab:
+        eig = stab["eigenvalues"]
+        data.update(
+            jacobian=(("rebound_vy", "jacobian_row", "jacobian_col"), stab["jacobian"]),
+            eigenvalue_real=(("rebound_vy", "mode"), eig.real),
+            eigenvalue_imag=(("rebound_vy", "mode"), eig.imag),
+            max_abs_eigenvalue=("rebound_vy", stab["max_abs_eigenvalue"]),
+            stable=("rebound_vy", stab["stable"]),
+            stability_status=("rebound_vy", stab["stability_status"]),
+            jacobian_step_check=("rebound_vy", stab["jacobian_step_check"]),
+            stability_boundary_rebound_vy=((), stab["stability_boundary_rebound_vy"]),
+            stability_changes=((), stab["stability_changes"]),
+            stability_wall_time=((), stab["wall_time"]))
+    if cap is not None:
+        data["hold_up_cap_sensitivity"] = ("rebound_vy", cap[0])
+        data["flux_cap_sensitivity"] = ("rebound_vy", cap[1])
+    for name in NUMERIC_PROFILES:
+        data[name] = (("rebound_vy", "height_fraction"),
+                      np.array([p[name] if p else np.full(len(heights), np.nan)
+                                for p in profiles_by_member]).reshape(n, len(heights)))
+        data["profile_" + name] = (("profile_hold_up", "height_fraction"),
+                                   np.array([p[name] for _, p in profile_members]).reshape(
+                                       len(profile_members), len(heights)))
+    for name in ("jump_height", "jump_length", "flux", "rebound_vy"):
+        data["profile_" + name] = ("profile_hold_up", np.array([q[name] for q, _ in profile_members]))
+    for name, value in family.scalars.items():
+        data[name] = ((), value)
+    data["family_wall_time"] = ((), family.wall_time)
+    coords = {"rebound_vy": [m.w for m in members], "height_fraction": np.asarray(heights, float),
+              "profile_hold_up": [q["hold_up"] for q, _ in profile_members],
+              "mode": [0, 1], "jacobian_row": ["rebound_vx", "rebound_vy"],
+              "jacobian_col": ["rebound_vx", "rebound_vy"]}
+    ds = make_dataset(data, coords, f"Numerical periodic-trajectory family, St = {flow.St:g}, "
+                      f"Sh = {flow.Sh:g}", config_section,
+                      {"St": flow.St, "Sh": flow.Sh, "members": n, "status": np.int8(family.status),
+                       "status_message": family.message, "rebound_source": family.law.source,
+                       "rebound_a": family.law.a, "rebound_b": family.law.b,
+                       "rebound_a_y": family.law.a_y, "rebound_b_y": family.law.b_y})
+    for var in ("status", "stability_status"):
+        if var in ds:
+            ds[var].attrs.update(_status_attrs(STATUS_FLAGS))
+    if "stable" in ds:
+        ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
+                                  flag_meanings="unstable stable")
+    return ds
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:

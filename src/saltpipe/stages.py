@@ -169,3 +169,53 @@ def shot_robustness(section: dict, output) -> None:
                  row["e_vec"], row["e_vec_dt_error"])
         rows.append(row)
     io.write_netcdf(io.robustness_dataset(rows, opts.steps_per_contact, count, section), output)
+
+
+def pt_numeric(section: dict, output, law_path=None) -> int:
+    """The numerical PT family of one case, its stability, the 1/(1 - c) cap sensitivity
+    and the profiles at the configured hold-ups: section = {"case": entry, "rebound"}."""
+    from .pt import numeric
+
+    case = make_case(section["case"], {})
+    law = rebound_law(section, law_path)
+    options = case.numeric()
+    settings = case.config["pt_numeric"]
+    heights = np.linspace(0.0, 1.0, int(settings["profile_heights"]))
+    last = [time.perf_counter()]
+
+    def progress(done, total, member):
+        if time.perf_counter() - last[0] > 5 or done == total:
+            last[0] = time.perf_counter()
+            log.info("%s: %s %d/%d (w = %.4g: %s)", case.name, stage_name[0], done, total,
+                     member.w, member.message)
+
+    stage_name = ["members"]
+    family = numeric.numeric_family(case.flow, law, options, progress)
+    stability, cap, by_member, at_hold_up = None, None, [], []
+    if family.status == numeric.STATUS_CONVERGED:
+        stage_name[0] = "stability"
+        start = time.perf_counter()
+        stability = numeric.family_stability(family, options, progress)
+        stability["wall_time"] = time.perf_counter() - start
+        cap = numeric.cap_sensitivity(family, options)
+        by_member = [numeric.profiles(m, case.flow, heights) if m.converged else None
+                     for m in family.members]
+        for target in settings["profile_hold_ups"]:
+            m = numeric.member_at_hold_up(family, float(target), options)
+            if m is None or not m.converged:
+                log.warning("%s: no stable member with M = %g (M_max = %.4g)", case.name,
+                            target, family.scalars["fold_hold_up"])
+                continue
+            at_hold_up.append((numeric.member_quantities(m, case.flow),
+                               numeric.profiles(m, case.flow, heights)))
+        failed = sum(1 for m in family.members if not m.converged)
+        s = family.scalars
+        log.info("%s: %d members (%d failed), fold M = %.6g at w = %.6g, stability changes at "
+                 "w = %.6g; %.1f s + %.1f s", case.name, len(family.members), failed,
+                 s["fold_hold_up"], s["fold_rebound_vy"], stability["stability_boundary_rebound_vy"],
+                 family.wall_time, stability["wall_time"])
+    else:
+        log.warning("%s: %s", case.name, family.message)
+    io.write_netcdf(io.numeric_family_dataset(family, stability, cap, by_member, at_hold_up,
+                                              heights, section), output)
+    return family.status

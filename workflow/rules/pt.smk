@@ -46,3 +46,19 @@ rule pt_trajectory:
         "benchmarks/out/pt_analytic/trajectory.tsv"
     script:
         "../scripts/pt_trajectory.py"
+
+
+rule pt_numeric:
+    input:
+        unpack(rebound_law_input),
+    output:
+        "results/pt_numeric/{case}.nc",
+    params:
+        config=lambda wc: {"case": next(c.config for c in cases(config) if c.name == wc.case),
+                           **section("rebound")},
+    log:
+        "logs/pt_numeric/{case}.log",
+    benchmark:
+        "benchmarks/out/pt_numeric/{case}.tsv"
+    script:
+        "../scripts/pt_numeric.py"

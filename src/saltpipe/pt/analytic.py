@@ -52,9 +52,12 @@ def drag_of(St):
     return STOKES_DRAG_FACTOR / St
 
 
-def trajectory_solution(w, St: float, law: ReboundLaw) -> dict:
+def trajectory_solution(w, St: float, law: ReboundLaw, small_angle: bool = True) -> dict:
     """The Sh-independent part of the analytical PT with rebound velocity w.
 
+    small_angle=True is Appendix A: xi_x-(0) = -xi_y-(0) / sin(theta) (A10).
+    small_angle=False takes the exact angle, xi_x-(0) = -xi_y-(0) / tan(theta): with the
+    undisturbed linear profile this is the numerical PT at M -> 0 (its family ends).
     Returns a dict of arrays (broadcast over w) named as in the output contract; members
     for which the rebound laws admit no trajectory are NaN.
     """
@@ -66,7 +69,10 @@ def trajectory_solution(w, St: float, law: ReboundLaw) -> dict:
     sin_theta = sin_impact_angle(law, e_y)
     with np.errstate(invalid="ignore"):
         sin_theta = np.where(sin_theta <= 1.0, sin_theta, np.nan)
-        impact_vx = -impact_vy / sin_theta
+        if small_angle:
+            impact_vx = -impact_vy / sin_theta
+        else:
+            impact_vx = -impact_vy * np.sqrt(1.0 - sin_theta**2) / sin_theta
         impact_speed = np.hypot(impact_vx, impact_vy)
         e = restitution(law, sin_theta)
         rebound_speed = e * impact_speed
@@ -112,9 +118,9 @@ def analytic_solution(w, flow: Flow, law: ReboundLaw) -> dict:
     return sol
 
 
-def fluid_stress_bed(w, St: float, law: ReboundLaw):
+def fluid_stress_bed(w, St: float, law: ReboundLaw, small_angle: bool = True):
     """S(0)(w) = U(H) / (St H), NaN where no trajectory exists (A21)."""
-    return trajectory_solution(w, St, law)["fluid_stress_bed"]
+    return trajectory_solution(w, St, law, small_angle)["fluid_stress_bed"]
 
 
 @dataclass
@@ -128,15 +134,15 @@ class CriticalShields:
     message: str
 
 
-def critical_shields(St: float, law: ReboundLaw) -> CriticalShields:
+def critical_shields(St: float, law: ReboundLaw, small_angle: bool = True) -> CriticalShields:
     """The transport threshold Sh_c(St) = min_w S(0)(w) (figure 13).
 
     A coarse scan in beta = C_D w brackets the minimum, a bounded Brent search in ln w
-    refines it.
+    refines it. small_angle=False: the threshold of the numerical PT model.
     """
     drag = drag_of(St)
     w_scan = _BETA_SCAN / drag
-    stress = fluid_stress_bed(w_scan, St, law)
+    stress = fluid_stress_bed(w_scan, St, law, small_angle)
     if not np.any(np.isfinite(stress)):
         return CriticalShields(St, np.nan, np.nan, STATUS_FAILED,
                                "no rebound velocity admits a trajectory")
@@ -146,7 +152,7 @@ def critical_shields(St: float, law: ReboundLaw) -> CriticalShields:
                                f"S(0)(w) has no interior minimum for beta in "
                                f"[{_BETA_SCAN[0]:g}, {_BETA_SCAN[-1]:g}]")
     res = minimize_scalar(
-        lambda lw: fluid_stress_bed(np.exp(lw), St, law),
+        lambda lw: fluid_stress_bed(np.exp(lw), St, law, small_angle),
         bounds=(np.log(w_scan[i - 1]), np.log(w_scan[i + 1])),
         method="bounded",
         options={"xatol": 1e-10},
@@ -224,23 +230,13 @@ def analytic_family(flow: Flow, law: ReboundLaw,
             f"{threshold.critical_shields:.6g}: no periodic trajectory exists",
             scalars=scalars)
 
-    def excess(w):
-        return float(fluid_stress_bed(w, flow.St, law)) - flow.Sh
-
-    drag = drag_of(flow.St)
-    w_scan = _BETA_SCAN / drag
-    stress = fluid_stress_bed(w_scan, flow.St, law)
-    w_c = threshold.rebound_vy
-    below, above = w_scan < w_c, w_scan > w_c
-    low_side = np.flatnonzero(below & (stress > flow.Sh))
-    high_side = np.flatnonzero(above & (stress > flow.Sh))
-    if low_side.size == 0 or high_side.size == 0:
+    ends = family_ends(flow, law, threshold.rebound_vy)
+    if ends is None:
         return AnalyticFamily(flow, law, STATUS_FAILED,
                               "S(0)(w) does not rise above Sh on both sides of its minimum "
                               f"within beta in [{_BETA_SCAN[0]:g}, {_BETA_SCAN[-1]:g}]",
                               scalars=scalars)
-    w_lo = brentq(excess, w_scan[low_side[-1]], w_c, xtol=1e-14 * w_c, rtol=1e-15)
-    w_hi = brentq(excess, w_c, w_scan[high_side[0]], xtol=1e-14 * w_c, rtol=1e-15)
+    w_lo, w_hi = ends
 
     def minus_hold_up(w):
         return -float(analytic_solution(w, flow, law)["hold_up"])
@@ -279,6 +275,22 @@ def analytic_family(flow: Flow, law: ReboundLaw,
         flux_per_hold_up_stable_end=float(members["jump_length"][-1] / members["flight_time"][-1]),
     )
     return AnalyticFamily(flow, law, STATUS_CONVERGED, "converged", members, scalars)
+
+
+def family_ends(flow: Flow, law: ReboundLaw, w_c: float, small_angle: bool = True):
+    """The two roots of S(0)(w) = Sh (M = 0) on either side of w_c, the minimum of S(0),
+    by Brent's method; None if S(0) does not exceed Sh on both sides within the scan."""
+    def excess(w):
+        return float(fluid_stress_bed(w, flow.St, law, small_angle)) - flow.Sh
+
+    w_scan = _BETA_SCAN / drag_of(flow.St)
+    stress = fluid_stress_bed(w_scan, flow.St, law, small_angle)
+    low_side = np.flatnonzero((w_scan < w_c) & (stress > flow.Sh))
+    high_side = np.flatnonzero((w_scan > w_c) & (stress > flow.Sh))
+    if low_side.size == 0 or high_side.size == 0:
+        return None
+    return (brentq(excess, w_scan[low_side[-1]], w_c, xtol=1e-14 * w_c, rtol=1e-15),
+            brentq(excess, w_c, w_scan[high_side[0]], xtol=1e-14 * w_c, rtol=1e-15))
 
 
 def _stability_boundary(w, max_abs, flow: Flow, law: ReboundLaw) -> float:

@@ -1,0 +1,698 @@
+"""Numerical solution of the PT model (paper §2.1, eqs 2.1-2.11; ERRATA).
+
+For a vertical rebound velocity w = xi_y+(0) the vertical motion is exact (flight.py), and
+with the exact impact angle the rebound laws fix both boundary velocities:
+u0 = xi_x+(0) and u1 = xi_x-(0) (boundary_velocities). What remains is the horizontal
+motion of the two branches coupled to the fluid, with the vertical flux Phi = c+ xi_y+ =
+-c- xi_y- (2.9) as unknown:
+
+    xi_y+- d xi_x+- / dy = C_D (U - xi_x+-)                    (2.1)
+    (1 - c) dU/dy = St S,   S = Sh - s,   s = Phi (xi_x- - xi_x+)   (2.4, 2.7-2.9)
+    c = Phi (1/xi_y+ - 1/xi_y-)
+
+with xi_x+(0) = u0, xi_x-(0) = u1, U(0) = 0 and xi_x+(H) = xi_x-(H). Then M = Phi t_f,
+Q = Phi L exactly.
+
+Apex singularity: xi_y+- ~ +-sqrt(2 (H - y)). With y = H (1 - sigma^2) (sigma = 0 at the
+apex, 1 at the bed) and xi_y+- = sigma z+-(sigma) / C_D, z+- smooth and non-zero, every
+right-hand side is finite: d xi_x+-/d sigma = -2 H C_D^2 (U - xi_x+-) / z+-. z+- solves
+phi(sigma z) = phi(beta) sigma^2 with phi(x) = x - ln(1 + x), the exact vertical motion
+written as height below the apex.
+
+The pole of 1/(1 - c): c ~ 1/sigma diverges at the apex (integrably in y), so 1 - c < 0 in
+a layer of thickness ~ Phi below it. Only inside the factor 1/(1 - c) of (2.4), c is
+replaced by the smooth cap c_max tanh(c / c_max) (`concentration_cap`); dm/dy = c is
+untouched, so M = Phi t_f stays exact. The sensitivity of M and Q to c_max is reported.
+
+Two independent methods: collocation (scipy.integrate.solve_bvp) on the sigma formulation,
+and shooting from the apex (unknowns xi_x(H), U(H), Phi) with an adaptive 8th-order
+integrator and Newton's method. The stability map re-solves the fluid for a perturbed
+trajectory at fixed M (all particles perturbed alike).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_bvp, solve_ivp
+from scipy.optimize import minimize_scalar
+
+from ..params import Flow, ReboundLaw
+from ..rebound import restitution, rebound_velocity, sin_impact_angle
+from . import flight
+from .analytic import critical_shields, family_ends, trajectory_solution
+from .stability import classify
+
+STATUS_CONVERGED = 0
+STATUS_NO_TRANSPORT = 1
+STATUS_FAILED = 2
+STATUS_FLAGS = {STATUS_CONVERGED: "converged",
+                STATUS_NO_TRANSPORT: "no_periodic_trajectory_below_threshold",
+                STATUS_FAILED: "solver_failed"}
+
+
+@dataclass(frozen=True)
+class NumericOptions:
+    """Numerics of the numerical PT.
+
+    members           : family members between the two M = 0 ends (the fold is added).
+    tolerance         : solve_bvp tolerance (relative residual of the collocation).
+    initial_nodes     : nodes of the initial sigma mesh (refined by the solver).
+    max_nodes         : largest mesh solve_bvp may build.
+    concentration_cap : c_max of the smooth cap of c inside 1/(1 - c).
+    cap_alternative   : second c_max, to report the sensitivity of M and Q to the cap.
+    shooting_rtol     : relative tolerance of the shooting integrator (DOP853).
+    jacobian_fd_step  : relative step of the finite-difference stability Jacobian.
+    """
+
+    members: int = 101
+    tolerance: float = 1e-6
+    step_check_every: int = 10
+    cap_check_every: int = 10
+    initial_nodes: int = 41
+    max_nodes: int = 5000
+    concentration_cap: float = 0.6
+    cap_alternative: float = 0.3
+    shooting_rtol: float = 1e-11
+    jacobian_fd_step: float = 1e-5
+
+
+def boundary_velocities(w, drag, law: ReboundLaw) -> dict:
+    """Exact-angle boundary velocities of the trajectory with rebound velocity w:
+    u0 = xi_x+(0), u1 = xi_x-(0), and the impact quantities (NaN where none exists)."""
+    w = np.asarray(w, dtype=float)
+    t_f = flight.flight_time(w, drag)
+    impact_vy = w - t_f
+    sin_theta = sin_impact_angle(law, w / (t_f - w))
+    with np.errstate(invalid="ignore"):
+        sin_theta = np.where(sin_theta <= 1.0, sin_theta, np.nan)
+        impact_speed = -impact_vy / sin_theta
+        impact_vx = impact_speed * np.sqrt(1.0 - sin_theta**2)
+        rebound_speed = restitution(law, sin_theta) * impact_speed
+        rebound_vx = np.sqrt(rebound_speed**2 - w**2)
+    return {"flight_time": t_f, "impact_vy": impact_vy, "impact_vx": impact_vx,
+            "impact_speed": impact_speed, "rebound_vx": rebound_vx,
+            "rebound_speed": rebound_speed, "sin_theta": sin_theta}
+
+
+def _phi_scaled(sigma, z):
+    """phi(sigma z) / sigma^2, phi(x) = x - ln(1 + x); a series where sigma z is small."""
+    x = sigma * z
+    with np.errstate(divide="ignore", invalid="ignore"):
+        direct = (x - np.log1p(x)) / sigma**2
+    series = z * z * (0.5 + x * (-1 / 3 + x * (0.25 + x * (-0.2 + x * (1 / 6 - x / 7)))))
+    return np.where(np.abs(x) < 1e-2, series, direct)
+
+
+def apex_coordinates(sigma, beta):
+    """z+ > 0 and z- < 0 with phi(sigma z) = phi(beta) sigma^2, so that the vertical
+    velocity at height H (1 - sigma^2) is xi_y+- = sigma z+- / C_D (safeguarded Newton)."""
+    sigma = np.asarray(sigma, dtype=float)
+    target = beta - np.log1p(beta)
+    out = []
+    for sign in (1.0, -1.0):
+        with np.errstate(divide="ignore"):
+            lo = np.where(sign > 0, 0.0, -1.0 / np.maximum(sigma, 1e-300))
+            hi = np.where(sign > 0, beta / np.maximum(sigma, 1e-300) * (1 + 1e-12), 0.0)
+        lo = np.maximum(lo, -1e300)
+        hi = np.minimum(hi, 1e300)
+        z = np.full(sigma.shape, sign * np.sqrt(2.0 * target))
+        z = np.clip(z, lo, hi)
+        for _ in range(100):
+            g = _phi_scaled(sigma, z) - target
+            # phi is decreasing in z for z < 0 and increasing for z > 0
+            if sign > 0:
+                hi = np.where(g > 0, z, hi)
+                lo = np.where(g <= 0, z, lo)
+            else:
+                lo = np.where(g > 0, z, lo)
+                hi = np.where(g <= 0, z, hi)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                slope = z / (1.0 + sigma * z)
+                step = g / slope
+            new = z - step
+            bad = ~np.isfinite(new) | (new < lo) | (new > hi)
+            new = np.where(bad, 0.5 * (lo + hi), new)
+            if np.all(np.abs(new - z) <= 1e-15 * np.abs(z) + 1e-300):
+                z = new
+                break
+            z = new
+        out.append(z)
+    return out[0], out[1]
+
+
+@dataclass
+class Geometry:
+    """The exact vertical motion of one member, as needed by the right-hand sides."""
+
+    w: float
+    drag: float
+    beta: float
+    height: float
+    flight_time: float
+    rebound_vx: float
+    impact_vx: float
+    boundary: dict
+
+    apex_spline: object = None
+
+    @classmethod
+    def of(cls, w: float, flow: Flow, law: ReboundLaw) -> "Geometry":
+        drag = flow.drag
+        b = boundary_velocities(w, drag, law)
+        return cls(w=w, drag=drag, beta=drag * w, height=float(flight.jump_height(w, drag)),
+                   flight_time=float(b["flight_time"]), rebound_vx=float(b["rebound_vx"]),
+                   impact_vx=float(b["impact_vx"]), boundary=b)
+
+    def apex(self, sigma, exact: bool = False):
+        """(z+, z-) at sigma: by default from a cubic spline through 2001 exact values
+        (relative error ~1e-13), which makes the collocation's many evaluations cheap;
+        exact=True solves for them (the shooting method does, to stay independent)."""
+        if exact:
+            return apex_coordinates(sigma, self.beta)
+        if self.apex_spline is None:
+            from scipy.interpolate import CubicSpline
+
+            grid = np.linspace(0.0, 1.0, 2001)
+            self.apex_spline = CubicSpline(grid, np.vstack(apex_coordinates(grid, self.beta)), axis=1)
+        zp, zm = self.apex_spline(sigma)
+        return zp, zm
+
+
+def _capped(c, cap):
+    return cap * np.tanh(c / cap)
+
+
+def rhs(sigma, state, phi, geo: Geometry, flow: Flow, cap: float, exact: bool = False):
+    """d/d sigma of (xi_x+, xi_x-, U, x+, x-) at sigma (m,), state (5, m)."""
+    zp, zm = geo.apex(sigma, exact)
+    xp, xm, fluid = state[0], state[1], state[2]
+    scale = -2.0 * geo.height * geo.drag
+    with np.errstate(divide="ignore", invalid="ignore"):
+        conc = phi * geo.drag * (1.0 / zp - 1.0 / zm) / sigma
+    conc = np.where(sigma > 0, conc, np.inf)
+    stress = flow.Sh - phi * (xm - xp)
+    return np.vstack([
+        scale * geo.drag * (fluid - xp) / zp,
+        scale * geo.drag * (fluid - xm) / zm,
+        -2.0 * geo.height * sigma * flow.St * stress / (1.0 - _capped(conc, cap)),
+        scale * xp / zp,
+        scale * xm / zm,
+    ])
+
+
+def rhs_jacobian(sigma, state, phi, geo: Geometry, flow: Flow, cap: float):
+    """d rhs / d state (5, 5, m) and d rhs / d Phi (5, 1, m), in closed form."""
+    zp, zm = geo.apex(sigma)
+    xp, xm = state[0], state[1]
+    m = sigma.size
+    a = -2.0 * geo.height * geo.drag**2
+    a_x = -2.0 * geo.height * geo.drag
+    b = -2.0 * geo.height * flow.St * sigma
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = geo.drag * (1.0 / zp - 1.0 / zm) / sigma
+        conc = np.where(sigma > 0, phi * kappa, np.inf)
+        capped = _capped(conc, cap)
+        slope = np.where(sigma > 0, 1.0 - np.tanh(conc / cap) ** 2, 0.0)
+        dcap_dphi = np.where(sigma > 0, slope * kappa, 0.0)
+    inv = 1.0 / (1.0 - capped)
+    stress = flow.Sh - phi * (xm - xp)
+    jac = np.zeros((5, 5, m))
+    jac[0, 0], jac[0, 2] = -a / zp, a / zp
+    jac[1, 1], jac[1, 2] = -a / zm, a / zm
+    jac[2, 0], jac[2, 1] = b * phi * inv, -b * phi * inv
+    jac[3, 0] = a_x / zp
+    jac[4, 1] = a_x / zm
+    dphi = np.zeros((5, 1, m))
+    dphi[2, 0] = b * (-(xm - xp) * inv + stress * dcap_dphi * inv**2)
+    return jac, dphi
+
+
+@dataclass
+class MemberSolution:
+    """One member of the numerical PT family (or a failure with its message)."""
+
+    w: float
+    status: int
+    message: str
+    vertical_flux: float = np.nan
+    sigma: np.ndarray = field(default_factory=lambda: np.empty(0))
+    state: np.ndarray = field(default_factory=lambda: np.empty((5, 0)))
+    geometry: Geometry | None = None
+    wall_time: float = 0.0
+    nodes: int = 0
+
+    @property
+    def converged(self) -> bool:
+        return self.status == STATUS_CONVERGED
+
+
+def _analytic_guess(geo: Geometry, flow: Flow, law: ReboundLaw, sigma):
+    """Initial guess: the analytical trajectory (linear U) at this w, sampled on sigma."""
+    sol = trajectory_solution(geo.w, flow.St, law, small_angle=False)
+    shear = float(sol["fluid_shear_rate"])
+    phi = max(float((flow.Sh - shear / flow.St) / (geo.impact_vx - geo.rebound_vx)), 0.0)
+    y = geo.height * (1.0 - sigma**2)
+    zp, zm = apex_coordinates(sigma, geo.beta)
+    # times on each branch from the closed-form heights
+    t_m = float(flight.apex_time(geo.w, geo.drag))
+    t = np.linspace(0.0, geo.flight_time, 4001)
+    heights = flight.height(t, geo.w, geo.drag)
+    up = t <= t_m
+    t_up = np.interp(y, heights[up], t[up])
+    t_down = np.interp(y, heights[~up][::-1], t[~up][::-1])
+    vx = lambda tt: flight.horizontal_velocity(tt, geo.rebound_vx, geo.w, shear, geo.drag)  # noqa: E731
+    px = lambda tt: flight.horizontal_position(tt, geo.rebound_vx, geo.w, shear, geo.drag)  # noqa: E731
+    return np.vstack([vx(t_up), vx(t_down), shear * y, px(t_up), px(t_down)]), phi
+
+
+def initial_mesh(geo: Geometry, phi: float, options: NumericOptions) -> np.ndarray:
+    """Uniform nodes plus a geometric cluster at the apex that reaches below the layer,
+    sigma ~ kappa / c_max with c ~ kappa / sigma, where 1/(1 - c) changes: the layer thins
+    as Phi -> 0 and collocation refinement alone would not find it in time."""
+    zp, zm = geo.apex(np.array([0.0]))
+    kappa = max(phi, 1e-14) * geo.drag * (1.0 / zp[0] - 1.0 / zm[0])
+    finest = min(max(0.05 * kappa / options.concentration_cap, 1e-12), 1e-2)
+    cluster = np.geomspace(finest, 0.1, 40)
+    return np.unique(np.concatenate([[0.0], cluster, np.linspace(0.0, 1.0, options.initial_nodes)]))
+
+
+def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
+                 guess: MemberSolution | None = None, cap: float | None = None) -> MemberSolution:
+    """The numerical PT with rebound velocity w, by collocation (solve_bvp).
+
+    guess: a neighbouring member to start from (else the analytical solution). Never
+    raises for a solver failure: the member comes back with status and message.
+    """
+    start = time.perf_counter()
+    cap = options.concentration_cap if cap is None else cap
+    geo = Geometry.of(w, flow, law)
+    if not (np.isfinite(geo.rebound_vx) and np.isfinite(geo.impact_vx)):
+        return MemberSolution(w, STATUS_FAILED, "the rebound laws admit no trajectory at this w")
+    if guess is not None and guess.converged:
+        phi0 = guess.vertical_flux
+        sigma = initial_mesh(geo, phi0, options)
+        order = np.argsort(guess.sigma)
+        state = np.array([np.interp(sigma, guess.sigma[order], row[order]) for row in guess.state])
+        # shift the guess's boundary values to this member's
+        state[0] += (geo.rebound_vx - state[0, -1]) * sigma**2
+        state[1] += (geo.impact_vx - state[1, -1]) * sigma**2
+    else:
+        _, phi0 = _analytic_guess(geo, flow, law, np.array([0.0, 1.0]))
+        sigma = initial_mesh(geo, phi0, options)
+        state, phi0 = _analytic_guess(geo, flow, law, sigma)
+
+    # collocation in rho = sqrt(sigma): the apex layer (sigma ~ kappa) is sqrt(kappa) wide
+    def fun(rho, y, p):
+        return 2.0 * rho * rhs(rho * rho, y, p[0], geo, flow, cap)
+
+    def fun_jac(rho, y, p):
+        jac, dphi = rhs_jacobian(rho * rho, y, p[0], geo, flow, cap)
+        return 2.0 * rho * jac, 2.0 * rho * dphi
+
+    def bc(ya, yb, p):
+        return np.array([ya[0] - ya[1], ya[3] - ya[4], yb[0] - geo.rebound_vx,
+                         yb[1] - geo.impact_vx, yb[2], yb[3]])
+
+    bc_a, bc_b = np.zeros((6, 5)), np.zeros((6, 5))
+    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
+    bc_b[2, 0] = bc_b[3, 1] = bc_b[4, 2] = bc_b[5, 3] = 1.0
+
+    def bc_jac(ya, yb, p):
+        return bc_a, bc_b, np.zeros((6, 1))
+
+    # near the M = 0 ends the apex layer gets too thin to resolve at the requested
+    # tolerance: relax it (Phi stays accurate to ~1e-6, see the convergence study), then
+    # fall back on shooting, which resolves the layer adaptively
+    message = ""
+    for tol in (options.tolerance, 100.0 * options.tolerance):
+        try:
+            with np.errstate(all="ignore"):
+                res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
+                                max_nodes=options.max_nodes, fun_jac=fun_jac, bc_jac=bc_jac)
+        except (ValueError, np.linalg.LinAlgError, FloatingPointError) as err:
+            message = f"solve_bvp raised: {err}"
+            continue
+        if res.success and np.all(np.isfinite(res.y)):
+            note = "converged" if tol == options.tolerance else f"converged at tolerance {tol:g}"
+            return MemberSolution(w, STATUS_CONVERGED, note, float(res.p[0]), res.x**2, res.y,
+                                  geo, time.perf_counter() - start, res.x.size)
+        message = f"solve_bvp: {res.message}"
+    seed = MemberSolution(w, STATUS_CONVERGED, "guess", phi0, sigma, state, geo)
+    shot = shoot_member(w, flow, law, options, seed, cap)
+    shot.wall_time = time.perf_counter() - start
+    if shot.converged:
+        shot.message = f"converged by shooting ({message})"
+        return shot
+    return MemberSolution(w, STATUS_FAILED, f"{message}; {shot.message}", geometry=geo,
+                          wall_time=shot.wall_time)
+
+
+def shoot_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
+                 guess: MemberSolution, cap: float | None = None) -> MemberSolution:
+    """The same member by shooting from the apex: unknowns (xi_x(H), U(H), Phi), residuals
+    xi_x+(0) - u0, xi_x-(0) - u1, U(0) at the bed; Newton with finite-difference Jacobian
+    on a DOP853 integration (rtol = shooting_rtol)."""
+    start = time.perf_counter()
+    cap = options.concentration_cap if cap is None else cap
+    geo = Geometry.of(w, flow, law)
+
+    def integrate(unknowns):
+        apex_vx, apex_u, phi = unknowns
+        sol = solve_ivp(lambda s, y: rhs(np.atleast_1d(s), y[:, None], phi, geo, flow, cap,
+                                         exact=True)[:, 0],
+                        (0.0, 1.0), [apex_vx, apex_vx, apex_u, 0.0, 0.0], method="DOP853",
+                        rtol=options.shooting_rtol, atol=1e-14 * max(abs(geo.impact_vx), 1.0),
+                        dense_output=True)
+        return sol
+
+    def residual(unknowns):
+        end = integrate(unknowns).y[:, -1]
+        return np.array([end[0] - geo.rebound_vx, end[1] - geo.impact_vx, end[2]])
+
+    x = np.array([guess.state[0, 0], guess.state[2, 0], guess.vertical_flux])
+    scale = np.array([abs(geo.impact_vx), abs(geo.impact_vx), max(guess.vertical_flux, 1e-8)])
+    with np.errstate(all="ignore"):
+        for _ in range(30):
+            r = residual(x)
+            if np.max(np.abs(r)) < 1e-10 * abs(geo.impact_vx):
+                break
+            jac = np.empty((3, 3))
+            for j in range(3):
+                h = 1e-7 * max(abs(x[j]), scale[j])
+                step = np.zeros(3)
+                step[j] = h
+                jac[:, j] = (residual(x + step) - r) / h
+            try:
+                x = x - np.linalg.solve(jac, r)
+            except np.linalg.LinAlgError:
+                break
+        else:
+            pass
+        r = residual(x)
+    elapsed = time.perf_counter() - start
+    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > 1e-8 * abs(geo.impact_vx):
+        return MemberSolution(w, STATUS_FAILED, f"shooting did not converge (residual {np.max(np.abs(r)):.2e})",
+                              geometry=geo, wall_time=elapsed)
+    sol = integrate(x)
+    sigma = np.linspace(0.0, 1.0, 401)
+    state = sol.sol(sigma)
+    state[3:] -= state[3, -1]  # x+(0) = 0 at the take-off point
+    return MemberSolution(w, STATUS_CONVERGED, "converged", float(x[2]), sigma, state, geo,
+                          elapsed, sol.t.size)
+
+
+def member_quantities(member: MemberSolution, flow: Flow) -> dict:
+    """Family variables of one converged member (names of the output contract)."""
+    geo, phi = member.geometry, member.vertical_flux
+    b = geo.boundary
+    length = float(member.state[4, -1] - member.state[3, -1])
+    sin_theta = float(b["sin_theta"])
+    stress = phi * (geo.impact_vx - geo.rebound_vx)
+    c_up, c_down = phi / geo.w, -phi / float(b["impact_vy"])
+    return {
+        "rebound_vy": geo.w,
+        "rebound_vx": geo.rebound_vx, "rebound_speed": float(b["rebound_speed"]),
+        "rebound_angle": float(np.degrees(np.arctan2(geo.w, geo.rebound_vx))),
+        "impact_vx": geo.impact_vx, "impact_vy": float(b["impact_vy"]),
+        "impact_speed": float(b["impact_speed"]),
+        "impact_angle": float(np.degrees(np.arcsin(sin_theta))),
+        "e": float(b["rebound_speed"] / b["impact_speed"]),
+        "e_y": float(geo.w / (geo.flight_time - geo.w)),
+        "flight_time": geo.flight_time,
+        "apex_time": float(flight.apex_time(geo.w, geo.drag)),
+        "jump_height": geo.height, "jump_length": length,
+        "fluid_velocity_apex": float(member.state[2, 0]),
+        "fluid_stress_bed": flow.Sh - stress, "particle_stress_bed": stress,
+        "vertical_mass_flux": phi, "concentration_bed": c_up + c_down,
+        "concentration_bed_ascending": c_up,
+        "flux": phi * length, "hold_up": phi * geo.flight_time,
+    }
+
+
+def profiles(member: MemberSolution, flow: Flow, heights) -> dict:
+    """Vertical profiles at y/H = heights (k,): U, xi_x+, xi_x-, mean xi_x, c, s, S."""
+    geo, phi = member.geometry, member.vertical_flux
+    sigma = np.sqrt(np.clip(1.0 - np.asarray(heights, float), 0.0, 1.0))
+    from scipy.interpolate import CubicSpline
+
+    order = np.argsort(member.sigma)
+    spline = CubicSpline(member.sigma[order], member.state[:, order], axis=1)
+    state = spline(sigma)
+    zp, zm = apex_coordinates(sigma, geo.beta)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c_up = phi * geo.drag / (sigma * zp)
+        c_down = -phi * geo.drag / (sigma * zm)
+        mean_vx = (c_up * state[0] + c_down * state[1]) / (c_up + c_down)
+    particle_stress = phi * (state[1] - state[0])
+    return {"fluid_velocity": state[2], "particle_vx_ascending": state[0],
+            "particle_vx_descending": state[1], "particle_vx": np.where(sigma > 0, mean_vx, state[0]),
+            "concentration": c_up + c_down, "particle_stress": particle_stress,
+            "fluid_stress": flow.Sh - particle_stress}
+
+
+# ---------------------------------------------------------------------------- stability
+
+def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, law: ReboundLaw,
+                      options: NumericOptions, guess: MemberSolution) -> tuple[float, MemberSolution]:
+    """Impact velocity xi_x-(0) after one jump started with (rebound_vx, w) at fixed M:
+    the fluid is re-solved for this (perturbed) trajectory, all particles alike, with
+    Phi = M / t_f(w). Returns (impact_vx, solution)."""
+    geo = Geometry.of(w, flow, law)
+    phi = hold_up / geo.flight_time
+    sigma, state = guess.sigma, guess.state.copy()
+    state[0] += (rebound_vx - guess.state[0, -1]) * sigma**2
+
+    def fun(rho, y):
+        return 2.0 * rho * rhs(rho * rho, y, phi, geo, flow, options.concentration_cap)
+
+    def fun_jac(rho, y):
+        return 2.0 * rho * rhs_jacobian(rho * rho, y, phi, geo, flow, options.concentration_cap)[0]
+
+    def bc(ya, yb):
+        return np.array([ya[0] - ya[1], ya[3] - ya[4], yb[0] - rebound_vx, yb[2], yb[3]])
+
+    bc_a, bc_b = np.zeros((5, 5)), np.zeros((5, 5))
+    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
+    bc_b[2, 0] = bc_b[3, 2] = bc_b[4, 3] = 1.0
+
+    for tol in (options.tolerance, 100.0 * options.tolerance):   # as in solve_member
+        with np.errstate(all="ignore"):
+            res = solve_bvp(fun, bc, np.sqrt(sigma), state, tol=tol,
+                            max_nodes=options.max_nodes, fun_jac=fun_jac,
+                            bc_jac=lambda ya, yb: (bc_a, bc_b))
+        if res.success:
+            break
+    status = STATUS_CONVERGED if res.success else STATUS_FAILED
+    sol = MemberSolution(w, status, res.message, phi, res.x**2, res.y, geo)
+    return float(res.y[1, -1]), sol
+
+
+def jump_map_numeric(state, hold_up, flow, law, options, guess) -> np.ndarray:
+    """F(z; M) of the numerical model: z = (xi_x+(0), xi_y+(0)) -> the next rebound velocity,
+    with the exact-angle rebound laws."""
+    rebound_vx, w = float(state[0]), float(state[1])
+    impact_vx, sol = flight_map_member(rebound_vx, w, hold_up, flow, law, options, guess)
+    if not sol.converged:
+        return np.array([np.nan, np.nan])
+    impact_vy = w - sol.geometry.flight_time
+    nx, ny = rebound_velocity(law, impact_vx, impact_vy, small_angle=False)
+    return np.array([float(nx), float(ny)])
+
+
+def _fd_step(member: MemberSolution, options: NumericOptions) -> float:
+    """The relative FD step: ten times larger for a member solved at the relaxed tolerance
+    (or by shooting), whose map values carry more solver noise."""
+    return options.jacobian_fd_step * (1.0 if member.message == "converged" else 10.0)
+
+
+def numeric_jacobian(member: MemberSolution, flow, law, options) -> tuple[np.ndarray, float]:
+    """Central-difference Jacobian of the numerical jump map at a member, and its
+    step-size check: the largest change of any entry when the step is halved."""
+    z = np.array([member.geometry.rebound_vx, member.w])
+    hold_up = member.vertical_flux * member.geometry.flight_time
+
+    def fd(rel):
+        jac = np.empty((2, 2))
+        for j in range(2):
+            h = rel * abs(z[j])
+            dz = np.zeros(2)
+            dz[j] = h
+            jac[:, j] = (jump_map_numeric(z + dz, hold_up, flow, law, options, member)
+                         - jump_map_numeric(z - dz, hold_up, flow, law, options, member)) / (2 * h)
+        return jac
+
+    coarse = fd(_fd_step(member, options))
+    fine = fd(0.5 * _fd_step(member, options))
+    return fine, float(np.max(np.abs(fine - coarse)) / max(np.max(np.abs(fine)), 1e-300))
+
+
+# ---------------------------------------------------------------------------- the family
+
+@dataclass
+class NumericFamily:
+    """The numerical PT family of one (St, Sh): members along w, fold, stability."""
+
+    flow: Flow
+    law: ReboundLaw
+    status: int
+    message: str
+    members: list = field(default_factory=list)
+    scalars: dict = field(default_factory=dict)
+    wall_time: float = 0.0
+
+
+def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = NumericOptions(),
+                   progress=None) -> NumericFamily:
+    """Trace the numerical PT family between its M = 0 ends (exact angle, undisturbed
+    fluid), through the fold, with a collocation solve per member warm-started from its
+    neighbour, the fold refined by Brent's method on M(w), and stability per member."""
+    start = time.perf_counter()
+    threshold = critical_shields(flow.St, law, small_angle=False)
+    scalars = {"critical_shields": threshold.critical_shields,
+               "critical_rebound_vy": threshold.rebound_vy}
+    if threshold.status != 0:
+        return NumericFamily(flow, law, STATUS_FAILED, threshold.message, scalars=scalars)
+    if flow.Sh <= threshold.critical_shields:
+        return NumericFamily(flow, law, STATUS_NO_TRANSPORT,
+                             f"Sh = {flow.Sh:g} is not above the transport threshold of the "
+                             f"numerical PT, Sh_c(St = {flow.St:g}) = {threshold.critical_shields:.6g}",
+                             scalars=scalars)
+    ends = family_ends(flow, law, threshold.rebound_vy, small_angle=False)
+    if ends is None:
+        return NumericFamily(flow, law, STATUS_FAILED, "family ends not found", scalars=scalars)
+    w_lo, w_hi = ends
+    n = options.members
+    unit = 0.5 * (1.0 - np.cos(np.pi * np.arange(n) / (n - 1)))
+    grid = w_hi - (w_hi - w_lo) * unit    # from the stable end towards the low-w end
+    solved, guess = {}, None
+    for k, w in enumerate(grid):
+        member = solve_member(float(w), flow, law, options, guess)
+        if not member.converged and guess is not None:
+            member = solve_member(float(w), flow, law, options, None)
+        solved[float(w)] = member
+        if member.converged:
+            guess = member
+        if progress is not None:
+            progress(k + 1, n, member)
+
+    def hold_up_of(w):
+        nearest = min((m for m in solved.values() if m.converged), key=lambda m: abs(m.w - w))
+        m = solve_member(float(w), flow, law, options, nearest)
+        solved[float(w)] = m
+        return -(m.vertical_flux * m.geometry.flight_time) if m.converged else np.inf
+
+    converged = [m for m in solved.values() if m.converged]
+    if not converged:
+        return NumericFamily(flow, law, STATUS_FAILED, "no member converged", scalars=scalars,
+                             wall_time=time.perf_counter() - start)
+    best = max(converged, key=lambda m: m.vertical_flux * m.geometry.flight_time)
+    i = int(np.argmin(np.abs(grid - best.w)))
+    lo, hi = grid[min(i + 1, n - 1)], grid[max(i - 1, 0)]
+    fold = minimize_scalar(hold_up_of, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
+                           options={"xatol": 1e-10 * best.w})
+    members = sorted(solved.values(), key=lambda m: m.w)
+    fold_member = solved[float(fold.x)]
+    scalars.update(rebound_vy_min=w_lo, rebound_vy_max=w_hi, fold_rebound_vy=float(fold.x),
+                   fold_hold_up=float(-fold.fun),
+                   fold_flux=member_quantities(fold_member, flow)["flux"] if fold_member.converged else np.nan)
+    return NumericFamily(flow, law, STATUS_CONVERGED, "converged", members, scalars,
+                         time.perf_counter() - start)
+
+
+def family_stability(family: NumericFamily, options: NumericOptions, progress=None) -> dict:
+    """Jacobian, eigenvalues and stable flag of every converged member (numerical jump map
+    at fixed M, central differences); the step-size check on every step_check_every-th
+    member (NaN elsewhere); and the w where the largest |eigenvalue| crosses 1."""
+    n = len(family.members)
+    out = {"jacobian": np.full((n, 2, 2), np.nan), "eigenvalues": np.full((n, 2), np.nan, complex),
+           "max_abs_eigenvalue": np.full(n, np.nan), "stable": np.zeros(n, np.int8),
+           "jacobian_step_check": np.full(n, np.nan),
+           "stability_status": np.array([STATUS_CONVERGED if m.converged else STATUS_FAILED
+                                         for m in family.members], np.int8)}
+    flow, law = family.flow, family.law
+    for i, m in enumerate(family.members):
+        if not m.converged:
+            continue
+        jac, check = _central_jacobian(m, flow, law, options, check=(i % options.step_check_every == 0))
+        if not np.all(np.isfinite(jac)):
+            out["stability_status"][i] = STATUS_FAILED
+            continue
+        eig, max_abs, stable = classify(jac)
+        out["jacobian"][i], out["eigenvalues"][i] = jac, eig
+        out["max_abs_eigenvalue"][i], out["stable"][i] = max_abs, stable
+        out["jacobian_step_check"][i] = check
+        if progress is not None:
+            progress(i + 1, n, m)
+    w = np.array([m.w for m in family.members])
+    margin = out["max_abs_eigenvalue"] - 1.0
+    ok = np.isfinite(margin)
+    crossings = np.flatnonzero(np.diff(np.sign(margin[ok])) != 0)
+    boundary = np.nan
+    if crossings.size >= 1:
+        wk, mk = w[ok], margin[ok]
+        k = int(crossings[0])
+        boundary = float(wk[k] - mk[k] * (wk[k + 1] - wk[k]) / (mk[k + 1] - mk[k]))
+    out["stability_boundary_rebound_vy"] = boundary
+    out["stability_changes"] = int(crossings.size)
+    return out
+
+
+def _central_jacobian(member, flow, law, options, check: bool):
+    if check:
+        return numeric_jacobian(member, flow, law, options)
+    z = np.array([member.geometry.rebound_vx, member.w])
+    hold_up = member.vertical_flux * member.geometry.flight_time
+    jac = np.empty((2, 2))
+    for j in range(2):
+        h = _fd_step(member, options) * abs(z[j])
+        dz = np.zeros(2)
+        dz[j] = h
+        jac[:, j] = (jump_map_numeric(z + dz, hold_up, flow, law, options, member)
+                     - jump_map_numeric(z - dz, hold_up, flow, law, options, member)) / (2 * h)
+    return jac, np.nan
+
+
+def cap_sensitivity(family: NumericFamily, options: NumericOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Relative change of M and Q when c_max goes from concentration_cap to
+    cap_alternative, on every cap_check_every-th member (NaN elsewhere)."""
+    n = len(family.members)
+    dm, dq = np.full(n, np.nan), np.full(n, np.nan)
+    for i, m in enumerate(family.members):
+        if i % options.cap_check_every or not m.converged or m.vertical_flux <= 0:
+            continue
+        alt = solve_member(m.w, family.flow, family.law, options, m, cap=options.cap_alternative)
+        if alt.converged:
+            a, b = member_quantities(m, family.flow), member_quantities(alt, family.flow)
+            dm[i] = b["hold_up"] / a["hold_up"] - 1.0
+            dq[i] = b["flux"] / a["flux"] - 1.0
+    return dm, dq
+
+
+def member_at_hold_up(family: NumericFamily, hold_up: float, options: NumericOptions):
+    """The stable-branch member (w above the fold) whose M equals hold_up, by Brent's
+    method on M(w); None if hold_up exceeds the fold's M."""
+    from scipy.optimize import brentq
+
+    w_fold = family.scalars["fold_rebound_vy"]
+    if not 0 < hold_up < family.scalars["fold_hold_up"]:
+        return None
+    branch = [m for m in family.members if m.converged and m.w >= w_fold]
+    cache = {}
+
+    def excess(w):
+        near = min(branch, key=lambda m: abs(m.w - w))
+        m = solve_member(float(w), family.flow, family.law, options, near)
+        cache[float(w)] = m
+        return m.vertical_flux * m.geometry.flight_time - hold_up if m.converged else np.nan
+
+    ms = np.array([m.vertical_flux * m.geometry.flight_time for m in branch])
+    ws = np.array([m.w for m in branch])
+    above = np.flatnonzero(ms >= hold_up)
+    if above.size == 0 or above[-1] + 1 >= ws.size:
+        return None
+    k = int(above[-1])
+    w = brentq(excess, ws[k], ws[k + 1], xtol=1e-12 * ws[k], rtol=1e-13)
+    return cache.get(float(w)) or solve_member(float(w), family.flow, family.law, options,
+                                               branch[k])

@@ -1,0 +1,125 @@
+"""Numerical PT (paper §2.1): two independent methods, the M = 0 end against Appendix A,
+exact identities and the momentum balance, the fold and its stability, failures."""
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.interpolate import CubicSpline
+
+from saltpipe.params import PAPER_REBOUND_LAW, Flow, ReboundLaw
+from saltpipe.pt import numeric as nm
+from saltpipe.pt.analytic import analytic_family
+
+FLOW = Flow(100.0, 0.05)
+OPTIONS = nm.NumericOptions(members=31, step_check_every=10, cap_check_every=10)
+
+
+@pytest.fixture(scope="module")
+def family():
+    fam = nm.numeric_family(FLOW, PAPER_REBOUND_LAW, OPTIONS)
+    assert fam.status == nm.STATUS_CONVERGED
+    return fam
+
+
+@pytest.fixture(scope="module")
+def stability(family):
+    return nm.family_stability(family, OPTIONS)
+
+
+def _member(family, w):
+    return min((m for m in family.members if m.converged), key=lambda m: abs(m.w - w))
+
+
+def test_collocation_and_shooting_agree(family):
+    """Stable branch: 1e-6 on M and Q; near the fold: 1e-4."""
+    for w, tol in ((20.0, 1e-6), (family.scalars["fold_rebound_vy"], 1e-4)):
+        bvp = _member(family, w)
+        shot = nm.shoot_member(bvp.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, bvp)
+        assert shot.converged, shot.message
+        a, b = nm.member_quantities(bvp, FLOW), nm.member_quantities(shot, FLOW)
+        assert b["hold_up"] == pytest.approx(a["hold_up"], rel=tol)
+        assert b["flux"] == pytest.approx(a["flux"], rel=tol)
+
+
+def test_vanishing_hold_up_end_matches_the_analytic_solution(family):
+    """At the high-w end (M = 0) the fluid is undisturbed: H and L differ from Appendix A
+    only through the small-angle approximation (impact angle ~2 deg here): < 0.5 %."""
+    end = nm.member_quantities(family.members[-1], FLOW)
+    # M = 0 to solver accuracy (the end member is solved at the relaxed tolerance)
+    assert abs(end["hold_up"]) < 1e-8 * family.scalars["fold_hold_up"]
+    assert end["impact_angle"] < 2.5
+    an = analytic_family(FLOW, PAPER_REBOUND_LAW).members
+    assert end["jump_height"] == pytest.approx(an["jump_height"][-1], rel=5e-3)
+    assert end["jump_length"] == pytest.approx(an["jump_length"][-1], rel=5e-3)
+
+
+@pytest.mark.parametrize("w", [3.0, 12.0, 30.0])
+def test_hold_up_flux_and_momentum_balance(family, w):
+    """M = int c dy = Phi t_f, Q = int (c+ xi_x+ + c- xi_x-) dy = Phi L, and
+    s(0) = Phi (xi_x-(0) - xi_x+(0)) = int C_D (c+ (U - xi_x+) + c- (U - xi_x-)) dy:
+    quadratures over sigma of the solution, with c+- dy = 2 H Phi C_D / |z+-| d sigma."""
+    m = _member(family, w)
+    geo, phi, drag = m.geometry, m.vertical_flux, m.geometry.drag
+    order = np.argsort(m.sigma)
+    spline = CubicSpline(m.sigma[order], m.state[:, order], axis=1)
+    q = nm.member_quantities(m, FLOW)
+
+    def integral(f):
+        return quad(f, 0.0, 1.0, limit=400, epsabs=0, epsrel=1e-10, points=[1e-4, 1e-2])[0]
+
+    def weights(s):
+        zp, zm = nm.apex_coordinates(np.array([s]), geo.beta)
+        return 2 * geo.height * phi * drag / zp[0], -2 * geo.height * phi * drag / zm[0]
+
+    hold_up = integral(lambda s: sum(weights(s)))
+    flux = integral(lambda s: weights(s)[0] * spline(s)[0] + weights(s)[1] * spline(s)[1])
+    drag_total = integral(lambda s: drag * (weights(s)[0] * (spline(s)[2] - spline(s)[0])
+                                            + weights(s)[1] * (spline(s)[2] - spline(s)[1])))
+    assert hold_up == pytest.approx(q["hold_up"], rel=1e-8)
+    assert flux == pytest.approx(q["flux"], rel=1e-5)
+    assert drag_total == pytest.approx(q["particle_stress_bed"], rel=1e-5)
+
+
+def test_hold_up_is_stationary_at_the_fold_and_stability_changes_there(family, stability):
+    w_fold, m_fold = family.scalars["fold_rebound_vy"], family.scalars["fold_hold_up"]
+    for factor in (1 - 1e-3, 1 + 1e-3):
+        m = nm.solve_member(w_fold * factor, FLOW, PAPER_REBOUND_LAW, OPTIONS, _member(family, w_fold))
+        assert m.vertical_flux * m.geometry.flight_time < m_fold
+    w = np.array([m.w for m in family.members])
+    step = np.max(np.diff(w[np.abs(w - w_fold) < 2.0]))
+    assert abs(stability["stability_boundary_rebound_vy"] - w_fold) < step
+    assert stability["stability_changes"] == 1
+    assert np.all(stability["stable"][w < 0.999 * w_fold] == 0)
+    assert np.all(stability["stable"][w > 1.001 * w_fold] == 1)
+    strict = np.array([m.message == "converged" for m in family.members])
+    check = stability["jacobian_step_check"]
+    checked = check[np.isfinite(check) & strict]
+    assert checked.size >= 2 and np.all(checked < 1e-6)
+    # members solved at the relaxed tolerance (next to the M = 0 end) carry more noise
+    assert np.all(check[np.isfinite(check)] < 1e-2)
+
+
+def test_the_jump_map_has_the_members_as_fixed_points(family):
+    m = _member(family, 12.0)
+    z = np.array([m.geometry.rebound_vx, m.w])
+    mapped = nm.jump_map_numeric(z, m.vertical_flux * m.geometry.flight_time, FLOW,
+                                 PAPER_REBOUND_LAW, OPTIONS, m)
+    np.testing.assert_allclose(mapped, z, rtol=1e-7)
+
+
+def test_cap_of_the_concentration_pole_matters_little_on_the_stable_branch(family):
+    dm, dq = nm.cap_sensitivity(family, OPTIONS)
+    w = np.array([m.w for m in family.members])
+    stable_side = np.isfinite(dm) & (w > 2 * family.scalars["fold_rebound_vy"])
+    # below 1e-5: near the M = 0 end that is the accuracy of the relaxed solves themselves
+    assert stable_side.any() and np.all(np.abs(dm[stable_side]) < 1e-5)
+
+
+def test_a_member_that_cannot_exist_returns_a_status_and_a_message():
+    weak = ReboundLaw(a=0.2, b=0.0, a_y=1.0, b_y=0.8)   # rebound slower than w
+    m = nm.solve_member(10.0, FLOW, weak, OPTIONS)
+    assert m.status == nm.STATUS_FAILED and "no trajectory" in m.message
+
+
+def test_below_the_numerical_threshold_the_family_is_empty():
+    fam = nm.numeric_family(Flow(20.0, 0.1), PAPER_REBOUND_LAW, OPTIONS)
+    assert fam.status == nm.STATUS_NO_TRANSPORT and fam.members == []
