@@ -15,8 +15,10 @@ rule all:
     input:
         expand("results/pt_analytic/{case}.nc", case=CASES),
         expand("results/pt_numeric/{case}.nc", case=CASES),
+        expand("results/stability/{case}.nc", case=CASES),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",
         "results/rebound/robustness.nc",
-        expand("results/figures/fig{nn}.{ext}", nn=["02", "12", "13"], ext=FIGURE_FORMATS),
+        expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
+               nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]),

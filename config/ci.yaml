@@ -77,6 +77,9 @@ critical_shields:
 
 figures:
   dpi: 100
+  main_case: {St: 100, Sh: 0.05}
+  fig14_cases: [{St: 100, Sh: 0.05}, {St: 60, Sh: 0.05}]
+  with_dc: false
 
 cases:
   - {St: 100, Sh: 0.05}

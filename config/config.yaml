@@ -78,6 +78,9 @@ critical_shields:   # figure 13
 
 figures:
   dpi: 300
+  main_case: {St: 100, Sh: 0.05}          # figures 3-8
+  fig14_cases: [{St: 100, Sh: 0.075}, {St: 100, Sh: 0.05}, {St: 60, Sh: 0.05}]
+  with_dc: false                          # the DC stage comes with issue 5
 
 cases:              # (St, Sh) of the paper's figures 3-11 and 14
   - {St: 100, Sh: 0.05}

@@ -267,6 +267,28 @@ properties:
     default: {}
     properties:
       dpi: {description: "resolution of the PNG files [dots per inch]", type: integer, minimum: 50, maximum: 1200, default: 300}
+      main_case:
+        description: the case of figures 3-8 (the paper's St = 100, Sh = 0.05); one of cases; default the first case
+        type: object
+        additionalProperties: false
+        required: [St, Sh]
+        properties:
+          St: {description: "St [1]", type: number, exclusiveMinimum: 0}
+          Sh: {description: "Sh [1]", type: number, exclusiveMinimum: 0}
+      fig14_cases:
+        description: the cases of figure 14, each one of cases; default every case
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [St, Sh]
+          properties:
+            St: {description: "St [1]", type: number, exclusiveMinimum: 0}
+            Sh: {description: "Sh [1]", type: number, exclusiveMinimum: 0}
+      with_dc:
+        description: "figures also draw the DC datasets (off until the DC stage exists) [-]"
+        type: boolean
+        default: false
   cases:
     description: The (St, Sh) cases of the study, each with its per-stage settings.
     type: array

@@ -12,7 +12,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def minimal():
-    return {"cases": [{"St": 100, "Sh": 0.05}]}
+    return {"cases": [{"St": 100, "Sh": 0.05}],
+            "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]}}
 
 
 @pytest.mark.parametrize("name", ["config.yaml", "ci.yaml"])
@@ -42,7 +43,7 @@ def test_defaults_are_filled_from_the_schema():
 
 
 def test_case_settings_override_the_top_level_defaults():
-    config = validate({"pt_analytic": {"members": 50},
+    config = validate({"pt_analytic": {"members": 50}, "figures": minimal()["figures"],
                        "cases": [{"St": 100, "Sh": 0.05}, {"St": 60, "Sh": 0.05,
                                                             "pt_analytic": {"members": 9}}]})
     assert [c.analytic.members for c in cases(config)] == [50, 9]
@@ -87,6 +88,8 @@ def _error(config) -> str:
     (lambda c: c["cases"].append({"St": 1e2, "Sh": "5e-2"}), ["cases[1]", "St100_Sh0.05", "cases[0]"]),
     (lambda c: c.update(rebound={"paper": {"a": 0.9}}), ["rebound.paper", "a_y - b_y"]),
     (lambda c: c.update(critical_shields={"St_min": 100, "St_max": 10}), ["critical_shields.St_min"]),
+    (lambda c: c["figures"].update(main_case={"St": 60, "Sh": 0.05}), ["figures.main_case", "St60_Sh0.05"]),
+    (lambda c: c["figures"].update(with_dc=True), ["figures.with_dc", "not implemented"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     config = copy.deepcopy(minimal())
@@ -98,7 +101,7 @@ def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(cha
 
 
 def test_every_problem_is_reported_in_one_message():
-    message = _error({"cases": [{"St": -1, "Sh": -2}], "bogus": 1})
+    message = _error({**minimal(), "cases": [{"St": -1, "Sh": -2}], "bogus": 1})
     assert message.count("\n  - ") == 3
 
 

@@ -79,6 +79,7 @@ def dem_files(tmp_path_factory):
     out = tmp_path_factory.mktemp("rebound")
     config = validate({
         "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
+        "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
         "impact_shots": {"angles": [5, 30, 90], "shots_per_angle": 30},
         "impact_shots_sensitivity": {"speeds": [10, 50], "angles": [5, 90], "shots_per_angle": 10},
         "impact_shots_robustness": {"stiffness": [1e6], "angles": [0.5], "speeds": [1],

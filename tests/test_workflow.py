@@ -13,7 +13,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
-NUMERIC_RULES = {"pt_numeric"}
+NUMERIC_RULES = {"pt_numeric", "stability"}
+PT_FIGURES = {"fig_pt_main", "fig14"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 
@@ -69,6 +70,17 @@ def test_figure_2_needs_only_the_shots_and_the_fit(tmp_path, ci_config):
         **FITTED_LAW_RULES, "fig02": 1}
 
 
+def test_figure_7_needs_only_the_main_cases_pt(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig07.pdf", *PAPER_LAW, config=ci_config) == {
+        "pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}
+
+
+def test_figure_14_needs_the_pt_of_its_cases(tmp_path, ci_config):
+    n = len(yaml.safe_load(ci_config)["figures"]["fig14_cases"])
+    assert scheduled(tmp_path, "results/figures/fig14.png", *PAPER_LAW, config=ci_config) == {
+        "pt_analytic": n, "pt_numeric": n, "fig14": 1}
+
+
 def test_one_case_needs_only_its_family(tmp_path, ci_config):
     assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", *PAPER_LAW,
                      config=ci_config) == {"pt_analytic": 1}
@@ -78,8 +90,8 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     jobs = scheduled(tmp_path)
     n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
-    assert jobs["pt_numeric"] == n_cases
-    assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | set(FITTED_LAW_RULES) | {
+    assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
+    assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
         "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"}
 
 
@@ -108,6 +120,7 @@ def test_a_config_override_on_the_command_line_is_validated(tmp_path):
 
 def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
     config = {"cases": [{"St": 100, "Sh": 0.05}, {"St": 20, "Sh": 0.1}], "rebound": {"source": "paper"},
+              "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
               "critical_shields": {"count": 4, "curves_St": [20, 100], "curves_samples": 20},
               "figures": {"dpi": 60}}
     run = snakemake(tmp_path, "results/figures/fig13.png", "results/pt_analytic/St20_Sh0.1.nc",

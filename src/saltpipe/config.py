@@ -128,6 +128,17 @@ def _cross_checks(config: dict) -> list[str]:
     if not cs["curves_rebound_vy_min"] < cs["curves_rebound_vy_max"]:
         problems.append(f"critical_shields.curves_rebound_vy_min = {cs['curves_rebound_vy_min']!r}: "
                         f"must be below curves_rebound_vy_max = {cs['curves_rebound_vy_max']!r}")
+    figures = config["figures"]
+    figures.setdefault("main_case", {k: config["cases"][0][k] for k in ("St", "Sh")})
+    figures.setdefault("fig14_cases", [{k: c[k] for k in ("St", "Sh")} for c in config["cases"]])
+    for key, entries in (("figures.main_case", [figures["main_case"]]),
+                         ("figures.fig14_cases", figures["fig14_cases"])):
+        for entry in entries:
+            name = case_name(entry["St"], entry["Sh"])
+            if name not in names:
+                problems.append(f"{key} = {name}: not one of the cases ({', '.join(names)})")
+    if figures["with_dc"]:
+        problems.append("figures.with_dc = True: the DC stage is not implemented yet; allowed: false")
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):

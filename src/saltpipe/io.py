@@ -470,6 +470,43 @@ def numeric_family_dataset(family, stability, cap, profiles_by_member, profile_m
     return ds
 
 
+for _model in ("analytic", "numeric"):
+    for _name in ("rebound_vy", "hold_up", "flux", "stable", "max_abs_eigenvalue"):
+        VARIABLES[f"{_model}_{_name}"] = (VARIABLES[_name][0], f"{_model} PT: {VARIABLES[_name][1]}")
+    for _name, _what in (("rebound_vy", "w"), ("hold_up", "M"), ("flux", "Q")):
+        VARIABLES[f"{_model}_boundary_{_name}"] = (
+            VARIABLES[_name][0], f"{_model} PT: {_what} where the stability label changes")
+        VARIABLES[f"{_model}_fold_{_name}"] = (VARIABLES[_name][0], f"{_model} PT: {_what} at the fold")
+VARIABLES["analytic_member"] = ("1", "index of an analytical PT family member")
+VARIABLES["numeric_member"] = ("1", "index of a numerical PT family member")
+
+
+def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_section) -> xr.Dataset:
+    """Both families in the (M, Q) plane with their stability labels, and where each
+    model's label changes (results/stability/<case>.nc)."""
+    data, coords = {}, {}
+    for model, ds in (("analytic", analytic_ds), ("numeric", numeric_ds)):
+        dim = f"{model}_member"
+        n = ds.sizes["rebound_vy"]
+        coords[dim] = np.arange(n)
+        for name in ("hold_up", "flux", "stable", "max_abs_eigenvalue"):
+            values = ds[name].values if name in ds else np.full(n, np.nan)
+            data[f"{model}_{name}"] = (dim, values)
+        data[f"{model}_rebound_vy"] = (dim, ds["rebound_vy"].values)
+        w_b = float(ds["stability_boundary_rebound_vy"]) if "stability_boundary_rebound_vy" in ds else np.nan
+        w = ds["rebound_vy"].values
+        inside = np.isfinite(w_b) and n > 1 and w[0] <= w_b <= w[-1]
+        for name in ("rebound_vy", "hold_up", "flux"):
+            key = "fold_" + name if name != "rebound_vy" else "fold_rebound_vy"
+            data[f"{model}_fold_{name}"] = ((), float(ds[key]) if key in ds else np.nan)
+            value = w_b if name == "rebound_vy" else (
+                float(np.interp(w_b, w, ds[name].values)) if inside else np.nan)
+            data[f"{model}_boundary_{name}"] = ((), value)
+    return make_dataset(data, coords, "Stability of the periodic trajectories: analytical and "
+                        "numerical families", config_section,
+                        {"St": analytic_ds.attrs.get("St"), "Sh": analytic_ds.attrs.get("Sh")})
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
     so that a failed write never leaves a half-written file behind."""

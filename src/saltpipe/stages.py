@@ -219,3 +219,14 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     io.write_netcdf(io.numeric_family_dataset(family, stability, cap, by_member, at_hold_up,
                                               heights, section), output)
     return family.status
+
+
+def stability_classification(section: dict, analytic_path, numeric_path, output) -> None:
+    """Both PT families of one case, labelled stable or unstable, with the stability
+    boundaries of both models side by side (results/stability/<case>.nc)."""
+    analytic_ds, numeric_ds = io.open_dataset(analytic_path), io.open_dataset(numeric_path)
+    ds = io.stability_dataset(analytic_ds, numeric_ds, section)
+    log.info("stability boundary: analytic w = %.6g (M = %.6g), numeric w = %.6g (M = %.6g)",
+             float(ds["analytic_boundary_rebound_vy"]), float(ds["analytic_boundary_hold_up"]),
+             float(ds["numeric_boundary_rebound_vy"]), float(ds["numeric_boundary_hold_up"]))
+    io.write_netcdf(ds, output)

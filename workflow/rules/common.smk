@@ -11,7 +11,7 @@ from pathlib import Path
 import yaml
 from snakemake.utils import update_config
 
-from saltpipe.config import ConfigError, cases, validate
+from saltpipe.config import ConfigError, case_name, cases, validate
 
 if not workflow.overwrite_configfiles:
     _given = dict(config)

@@ -38,3 +38,37 @@ rule fig13:
         "logs/figures/fig13.log",
     script:
         "../scripts/fig13.py"
+
+
+MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
+FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
+
+
+rule fig_pt_main:
+    input:
+        analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
+        numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
+    output:
+        expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
+    wildcard_constraints:
+        nn="03|04|05|06|07|08",
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/fig{nn}.log",
+    script:
+        "../scripts/fig_pt.py"
+
+
+rule fig14:
+    input:
+        numeric=expand("results/pt_numeric/{case}.nc", case=FIG14_CASES),
+        analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
+    output:
+        expand("results/figures/fig14.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/fig14.log",
+    script:
+        "../scripts/fig14.py"

@@ -62,3 +62,19 @@ rule pt_numeric:
         "benchmarks/out/pt_numeric/{case}.tsv"
     script:
         "../scripts/pt_numeric.py"
+
+
+rule stability:
+    input:
+        analytic=rules.pt_analytic.output[0],
+        numeric=rules.pt_numeric.output[0],
+    output:
+        "results/stability/{case}.nc",
+    params:
+        config=lambda wc: {"case": wc.case},
+    log:
+        "logs/stability/{case}.log",
+    benchmark:
+        "benchmarks/out/stability/{case}.tsv"
+    script:
+        "../scripts/stability.py"
