@@ -61,6 +61,11 @@ pt_numeric:
   profile_heights: 21
   profile_hold_ups: [1.9e-4, 1.2e-2]
 
+pt_convergence:
+  tolerances: [1.0e-4, 1.0e-6]
+  initial_nodes: [41]
+  shooting_rtols: [1.0e-8, 1.0e-11]
+
 trajectory:
   St: 100
   rebound_vy: 100

@@ -62,6 +62,11 @@ pt_numeric:         # defaults for every case: solve_bvp in sigma, shooting cros
   profile_heights: 101
   profile_hold_ups: [1.9e-4, 1.6e-3, 1.2e-2, 3.1e-2]   # figures 7 and 8
 
+pt_convergence:     # error against cost of the numerical PT, main case
+  tolerances: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
+  initial_nodes: [11, 41, 161]
+  shooting_rtols: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+
 trajectory:         # figure 12
   St: 100
   rebound_vy: 100

@@ -233,6 +233,30 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: [1.9e-4, 1.6e-3, 1.2e-2, 3.1e-2]
+  pt_convergence:
+    description: Error against cost of the numerical PT (results/convergence/pt_numeric.nc), for figures.main_case.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tolerances:
+        description: solve_bvp tolerances to try [1]
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
+      initial_nodes:
+        description: initial uniform mesh sizes to try [-]
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 5}
+        default: [11, 41, 161]
+      shooting_rtols:
+        description: shooting rtols to try; the smallest is the reference [1]
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
   trajectory:
     description: The single trajectory of figure 12 (analytical PT; independent of Sh).
     type: object

@@ -507,6 +507,28 @@ def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_se
                         {"St": analytic_ds.attrs.get("St"), "Sh": analytic_ds.attrs.get("Sh")})
 
 
+VARIABLES.update({
+    "setting": ("1", "index of a solver setting of the convergence study"),
+    "member": ("1", "which member: on the stable branch or at the fold"),
+    "method": ("1", "collocation (solve_bvp) or shooting (DOP853 + Newton)"),
+    "tolerance": ("1", "solve_bvp tolerance or shooting rtol"),
+    "initial_nodes": ("1", "initial mesh nodes (collocation)"),
+    "hold_up_error": ("1", "relative error of M against the finest shooting solution"),
+    "flux_error": ("1", "relative error of Q against the finest shooting solution"),
+})
+
+
+def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Dataset:
+    """Error against cost of the numerical PT methods (results/convergence/pt_numeric.nc)."""
+    data = {}
+    for key, value in study.items():
+        data[key] = ("setting", value.astype(object) if value.dtype.kind in "US" else value)
+    data["solver_nodes"] = ("setting", study["solver_nodes"])
+    return make_dataset(data, {"setting": np.arange(len(study["method"]))},
+                        "Numerical PT: error of M and Q against wall time", config_section,
+                        {f"default_{k}": v for k, v in defaults.items()})
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
     so that a failed write never leaves a half-written file behind."""

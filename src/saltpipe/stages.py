@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -230,3 +231,25 @@ def stability_classification(section: dict, analytic_path, numeric_path, output)
              float(ds["analytic_boundary_rebound_vy"]), float(ds["analytic_boundary_hold_up"]),
              float(ds["numeric_boundary_rebound_vy"]), float(ds["numeric_boundary_hold_up"]))
     io.write_netcdf(ds, output)
+
+
+def pt_convergence(section: dict, output, law_path=None) -> None:
+    """Work-precision data of the numerical PT for the main case: section = {"case",
+    "rebound", "pt_convergence"}."""
+    from .pt import numeric
+
+    case = make_case(section["case"], {})
+    law = rebound_law(section, law_path)
+    conv = section["pt_convergence"]
+    options = case.numeric()
+    family = numeric.numeric_family(case.flow, law, replace(options, members=9))
+    if family.status != numeric.STATUS_CONVERGED:
+        raise RuntimeError(f"{case.name}: {family.message}")
+    s = family.scalars
+    w_stable = s["fold_rebound_vy"] + 0.5 * (s["rebound_vy_max"] - s["fold_rebound_vy"])
+    study = numeric.convergence_study(case.flow, law, options, conv["tolerances"],
+                                      conv["initial_nodes"], conv["shooting_rtols"],
+                                      w_stable, s["fold_rebound_vy"])
+    defaults = {"tolerance": options.tolerance, "initial_nodes": options.initial_nodes,
+                "shooting_rtol": options.shooting_rtol}
+    io.write_netcdf(io.convergence_dataset(study, defaults, section), output)

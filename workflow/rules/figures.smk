@@ -72,3 +72,32 @@ rule fig14:
         "logs/figures/fig14.log",
     script:
         "../scripts/fig14.py"
+
+
+rule pt_convergence:
+    input:
+        unpack(rebound_law_input),
+    output:
+        "results/convergence/pt_numeric.nc",
+    params:
+        config={"case": next(c.config for c in cases(config) if c.name == MAIN_CASE),
+                **section("rebound", "pt_convergence")},
+    log:
+        "logs/convergence/pt_numeric.log",
+    benchmark:
+        "benchmarks/out/convergence/pt_numeric.tsv"
+    script:
+        "../scripts/pt_convergence.py"
+
+
+rule fig_pt_convergence:
+    input:
+        rules.pt_convergence.output[0],
+    output:
+        expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/convergence_pt_numeric.log",
+    script:
+        "../scripts/fig_pt_convergence.py"

@@ -116,3 +116,30 @@ def fig14(numerics: list, analytics: list):
         ax.set(xscale="log", yscale="log", xlabel="$M$", ylabel="$Q$")
         ax.legend(loc="lower right")
     return fig
+
+
+def work_precision(study: xr.Dataset):
+    """Relative error of (a) M and (b) Q against wall time for each method and member,
+    against the finest shooting solution (not drawn); the default settings are ringed."""
+    with figure_style():
+        fig, axes = plt.subplots(1, 2)
+        methods = [str(m) for m in study["method"].values]
+        members = [str(m) for m in study["member"].values]
+        tol_default = study.attrs.get("default_tolerance")
+        nodes_default = study.attrs.get("default_initial_nodes")
+        for ax, name, letter in zip(axes, ("hold_up_error", "flux_error"), "ab"):
+            for k, (method, member) in enumerate(sorted(set(zip(methods, members)))):
+                pick = np.array([(a, b) == (method, member) for a, b in zip(methods, members)])
+                pick &= study[name].values > 0       # the reference itself has no error
+                err = study[name].values[pick]
+                ax.plot(study["wall_time"].values[pick], err, "o" if method == "collocation" else "s",
+                        color=f"C{k}", ms=3.5, label=f"{method}, {member}")
+            default = np.array([m == "collocation" for m in methods]) & \
+                (study["tolerance"].values == tol_default) & (study["initial_nodes"].values == nodes_default)
+            ax.plot(study["wall_time"].values[default], np.maximum(study[name].values[default], 1e-16),
+                    "o", mfc="none", mec="k", ms=8, label="default")
+            ax.set(xscale="log", yscale="log", xlabel="wall time (s)",
+                   ylabel="relative error of " + ("$M$" if letter == "a" else "$Q$"))
+            panel_label(ax, letter)
+        axes[0].legend(loc="upper right", fontsize=6.5)
+    return fig

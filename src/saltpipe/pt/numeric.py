@@ -32,7 +32,7 @@ trajectory at fixed M (all particles perturbed alike).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.integrate import solve_bvp, solve_ivp
@@ -373,14 +373,18 @@ def shoot_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
 
     x = np.array([guess.state[0, 0], guess.state[2, 0], guess.vertical_flux])
     scale = np.array([abs(geo.impact_vx), abs(geo.impact_vx), max(guess.vertical_flux, 1e-8)])
+    # Newton to the accuracy the integrator allows, with differences above its noise
+    target = max(1e-10, 10.0 * options.shooting_rtol) * abs(geo.impact_vx)
+    accept = max(1e-8, 100.0 * options.shooting_rtol) * abs(geo.impact_vx)
+    rel_step = max(1e-7, np.sqrt(options.shooting_rtol))
     with np.errstate(all="ignore"):
         for _ in range(30):
             r = residual(x)
-            if np.max(np.abs(r)) < 1e-10 * abs(geo.impact_vx):
+            if np.max(np.abs(r)) < target:
                 break
             jac = np.empty((3, 3))
             for j in range(3):
-                h = 1e-7 * max(abs(x[j]), scale[j])
+                h = rel_step * max(abs(x[j]), scale[j])
                 step = np.zeros(3)
                 step[j] = h
                 jac[:, j] = (residual(x + step) - r) / h
@@ -392,7 +396,7 @@ def shoot_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
             pass
         r = residual(x)
     elapsed = time.perf_counter() - start
-    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > 1e-8 * abs(geo.impact_vx):
+    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > accept:
         return MemberSolution(w, STATUS_FAILED, f"shooting did not converge (residual {np.max(np.abs(r)):.2e})",
                               geometry=geo, wall_time=elapsed)
     sol = integrate(x)
@@ -696,3 +700,40 @@ def member_at_hold_up(family: NumericFamily, hold_up: float, options: NumericOpt
     w = brentq(excess, ws[k], ws[k + 1], xtol=1e-12 * ws[k], rtol=1e-13)
     return cache.get(float(w)) or solve_member(float(w), family.flow, family.law, options,
                                                branch[k])
+
+
+# ---------------------------------------------------------------------- error against cost
+
+def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tolerances,
+                      node_counts, shooting_rtols, w_stable: float, w_fold: float) -> dict:
+    """Relative error of M and Q against the finest setting (shooting at the smallest
+    rtol), with wall time, for a stable-branch member and one at the fold: collocation
+    over tolerance x initial nodes, shooting over rtol. Returns arrays keyed by name."""
+    rows = []
+    for label, w in (("stable", w_stable), ("fold", w_fold)):
+        base = solve_member(w, flow, law, options)
+        if not base.converged:
+            continue
+        reference = shoot_member(w, flow, law, replace(options, shooting_rtol=min(shooting_rtols)), base)
+        ref = member_quantities(reference, flow)
+        for tol in tolerances:
+            for nodes in node_counts:
+                opts = replace(options, tolerance=tol, initial_nodes=nodes)
+                times, m = [], None
+                for _ in range(3):
+                    m = solve_member(w, flow, law, opts)
+                    times.append(m.wall_time)
+                rows.append(_convergence_row(label, w, "collocation", tol, nodes, m, ref, flow,
+                                             float(np.median(times))))
+        for rtol in shooting_rtols:
+            m = shoot_member(w, flow, law, replace(options, shooting_rtol=rtol), base)
+            rows.append(_convergence_row(label, w, "shooting", rtol, 0, m, ref, flow, m.wall_time))
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}
+
+
+def _convergence_row(label, w, method, tol, nodes, member, ref, flow, wall):
+    q = member_quantities(member, flow) if member.converged else None
+    err = (lambda k: abs(q[k] / ref[k] - 1.0)) if q else (lambda k: np.nan)
+    return {"member": label, "rebound_vy": w, "method": method, "tolerance": tol,
+            "initial_nodes": nodes, "hold_up_error": err("hold_up"), "flux_error": err("flux"),
+            "wall_time": wall, "solver_nodes": member.nodes, "status": member.status}
