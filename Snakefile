@@ -16,6 +16,7 @@ rule all:
         expand("results/pt_analytic/{case}.nc", case=CASES),
         expand("results/pt_numeric/{case}.nc", case=CASES),
         expand("results/stability/{case}.nc", case=CASES),
+        "results/convergence/pt_numeric_extremes.nc",
         expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",

@@ -66,6 +66,11 @@ pt_convergence:
   initial_nodes: [41]
   shooting_rtols: [1.0e-8, 1.0e-11]
 
+pt_extremes:
+  St: [100]
+  shields_factors: [10]
+  near_threshold: 1.001
+
 trajectory:
   St: 100
   rebound_vy: 100

@@ -67,6 +67,11 @@ pt_convergence:     # error against cost of the numerical PT, main case
   initial_nodes: [11, 41, 161]
   shooting_rtols: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
 
+pt_extremes:        # numerical PT near threshold and far above it
+  St: [10, 100, 1000]
+  shields_factors: [1.2, 2, 10]
+  near_threshold: 1.001
+
 trajectory:         # figure 12
   St: 100
   rebound_vy: 100

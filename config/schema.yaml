@@ -257,6 +257,24 @@ properties:
         minItems: 2
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+  pt_extremes:
+    description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      St:
+        description: Stokes numbers [1]
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [10, 100, 1000]
+      shields_factors:
+        description: Sh / Sh_c(St) of the cases [1]
+        type: array
+        items: {type: number, exclusiveMinimum: 1}
+        default: [1.2, 2, 10]
+      near_threshold: {description: "Sh / Sh_c of the case just above threshold [1]", type: number, exclusiveMinimum: 1, default: 1.001}
   trajectory:
     description: The single trajectory of figure 12 (analytical PT; independent of Sh).
     type: object

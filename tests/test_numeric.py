@@ -123,3 +123,16 @@ def test_a_member_that_cannot_exist_returns_a_status_and_a_message():
 def test_below_the_numerical_threshold_the_family_is_empty():
     fam = nm.numeric_family(Flow(20.0, 0.1), PAPER_REBOUND_LAW, OPTIONS)
     assert fam.status == nm.STATUS_NO_TRANSPORT and fam.members == []
+
+
+def test_extreme_cases_end_with_an_outcome():
+    """Just above threshold the family shrinks to a point and still converges; far above
+    it (10 Sh_c at St = 100) the low-w end is dense (c(0) near or above c_max) and the
+    continuation leaves the M = 0 end there: that is flagged in the outcome, not hidden."""
+    rows = nm.extreme_cases(PAPER_REBOUND_LAW, OPTIONS, [100.0], [10.0], 1.001)
+    near, far = rows
+    assert near["status"] == nm.STATUS_CONVERGED and near["outcome"] == "converged"
+    assert near["fold_max_abs_eigenvalue"] == pytest.approx(1.0, abs=1e-4)
+    assert far["status"] == nm.STATUS_CONVERGED
+    assert far["outcome"].startswith("converged with warnings")
+    assert far["fold_max_abs_eigenvalue"] == pytest.approx(1.0, abs=1e-4)

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
 NUMERIC_RULES = {"pt_numeric", "stability"}
-PT_FIGURES = {"fig_pt_main", "fig14", "pt_convergence", "fig_pt_convergence"}
+PT_FIGURES = {"fig_pt_main", "fig14", "pt_convergence", "fig_pt_convergence", "pt_extremes"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 

@@ -195,16 +195,20 @@ class Case:
 
     def numeric(self):
         """NumericOptions of this case's numerical PT (from its resolved pt_numeric)."""
-        from .pt.numeric import NumericOptions
+        return numeric_options(self.config["pt_numeric"])
 
-        n = self.config["pt_numeric"]
-        return NumericOptions(
-            members=int(n["members"]), tolerance=float(n["tolerance"]),
-            initial_nodes=int(n["initial_nodes"]), max_nodes=int(n["max_nodes"]),
-            concentration_cap=float(n["concentration_cap"]),
-            cap_alternative=float(n["cap_alternative"]), shooting_rtol=float(n["shooting_rtol"]),
-            jacobian_fd_step=float(n["jacobian_fd_step"]),
-            step_check_every=int(n["step_check_every"]), cap_check_every=int(n["cap_check_every"]))
+
+def numeric_options(n: dict):
+    """NumericOptions from a (resolved) pt_numeric section."""
+    from .pt.numeric import NumericOptions
+
+    return NumericOptions(
+        members=int(n["members"]), tolerance=float(n["tolerance"]),
+        initial_nodes=int(n["initial_nodes"]), max_nodes=int(n["max_nodes"]),
+        concentration_cap=float(n["concentration_cap"]),
+        cap_alternative=float(n["cap_alternative"]), shooting_rtol=float(n["shooting_rtol"]),
+        jacobian_fd_step=float(n["jacobian_fd_step"]),
+        step_check_every=int(n["step_check_every"]), cap_check_every=int(n["cap_check_every"]))
 
 
 def make_case(entry: dict, analytic_defaults: dict, numeric_defaults: dict | None = None) -> Case:

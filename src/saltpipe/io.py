@@ -75,6 +75,8 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "hold_up_cap_sensitivity": ("1", "relative change of M when the concentration cap goes to cap_alternative (NaN: not checked)"),
     "flux_cap_sensitivity": ("1", "relative change of Q when the concentration cap goes to cap_alternative (NaN: not checked)"),
     "stability_changes": ("1", "number of changes of stability along the family"),
+    "low_end_hold_up": ("rho_p d", "M of the low-w end member (0 unless the continuation left that end)"),
+    "high_end_hold_up": ("rho_p d", "M of the high-w end member (0 to solver accuracy)"),
     "family_wall_time": ("s", "wall time of the family solve"),
     "stability_wall_time": ("s", "wall time of the stability analysis"),
     # family-wide scalars
@@ -416,7 +418,8 @@ def numeric_family_dataset(family, stability, cap, profiles_by_member, profile_m
     n = len(members)
     names = [k for k in ANALYTIC_MEMBERS if k not in ("max_abs_eigenvalue", "stable",
                                                       "jacobian_fd_discrepancy", "fluid_shear_rate")]
-    rows = [member_quantities(m, flow) if m.converged else {} for m in members]
+    rows = [member_quantities(m, flow) if m.geometry is not None and np.isfinite(m.vertical_flux)
+            else {} for m in members]
     data = {k: ("rebound_vy", np.array([r.get(k, np.nan) for r in rows])) for k in names}
     data["status"] = ("rebound_vy", np.array([m.status for m in members], np.int8))
     data["solver_message"] = ("rebound_vy", np.array([m.message for m in members], dtype=object))
@@ -527,6 +530,24 @@ def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Datas
     return make_dataset(data, {"setting": np.arange(len(study["method"]))},
                         "Numerical PT: error of M and Q against wall time", config_section,
                         {f"default_{k}": v for k, v in defaults.items()})
+
+
+VARIABLES.update({
+    "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
+    "members_failed": ("1", "members that did not converge"),
+    "low_end_jump_height": (LENGTH, "jump height H of the low-w end member"),
+    "fold_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the member nearest the fold"),
+    "low_end_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the low-w end member"),
+    "Sh": (STRESS, "Shields number Sh"),
+})
+
+
+def extremes_dataset(rows, config_section) -> xr.Dataset:
+    """Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc)."""
+    data = {k: ("case", np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
+            for k in rows[0]}
+    return make_dataset(data, {"case": np.arange(len(rows))},
+                        "Numerical PT in stiff and extreme cases", config_section)
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:

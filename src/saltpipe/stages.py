@@ -253,3 +253,21 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
     defaults = {"tolerance": options.tolerance, "initial_nodes": options.initial_nodes,
                 "shooting_rtol": options.shooting_rtol}
     io.write_netcdf(io.convergence_dataset(study, defaults, section), output)
+
+
+def pt_extremes(section: dict, output, law_path=None) -> None:
+    """The numerical PT near its threshold and far above it, across St: section =
+    {"rebound", "pt_numeric", "pt_extremes"}."""
+    from .pt import numeric
+
+    law = rebound_law(section, law_path)
+    ext = section["pt_extremes"]
+    from .config import numeric_options
+
+    options = numeric_options(section["pt_numeric"])
+    rows = numeric.extreme_cases(law, options, ext["St"], ext["shields_factors"],
+                                 float(ext["near_threshold"]))
+    for r in rows:
+        log.info("extreme: St = %g, Sh = %.4g x Sh_c: %s (%.1f s)", r["St"], r["shields_factor"],
+                 r["outcome"], r["wall_time"])
+    io.write_netcdf(io.extremes_dataset(rows, section), output)

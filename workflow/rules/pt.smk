@@ -78,3 +78,18 @@ rule stability:
         "benchmarks/out/stability/{case}.tsv"
     script:
         "../scripts/stability.py"
+
+
+rule pt_extremes:
+    input:
+        unpack(rebound_law_input),
+    output:
+        "results/convergence/pt_numeric_extremes.nc",
+    params:
+        config=section("rebound", "pt_numeric", "pt_extremes"),
+    log:
+        "logs/convergence/pt_numeric_extremes.log",
+    benchmark:
+        "benchmarks/out/convergence/pt_numeric_extremes.tsv"
+    script:
+        "../scripts/pt_extremes.py"

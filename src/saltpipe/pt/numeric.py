@@ -47,9 +47,11 @@ from .stability import classify
 STATUS_CONVERGED = 0
 STATUS_NO_TRANSPORT = 1
 STATUS_FAILED = 2
+STATUS_UNPHYSICAL = 3
 STATUS_FLAGS = {STATUS_CONVERGED: "converged",
                 STATUS_NO_TRANSPORT: "no_periodic_trajectory_below_threshold",
-                STATUS_FAILED: "solver_failed"}
+                STATUS_FAILED: "solver_failed",
+                STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
 
 
 @dataclass(frozen=True)
@@ -378,7 +380,7 @@ def shoot_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
     accept = max(1e-8, 100.0 * options.shooting_rtol) * abs(geo.impact_vx)
     rel_step = max(1e-7, np.sqrt(options.shooting_rtol))
     with np.errstate(all="ignore"):
-        for _ in range(30):
+        for _ in range(12):   # Newton converges in a few steps when it converges at all
             r = residual(x)
             if np.max(np.abs(r)) < target:
                 break
@@ -575,6 +577,7 @@ def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = Numeri
         member = solve_member(float(w), flow, law, options, guess)
         if not member.converged and guess is not None:
             member = solve_member(float(w), flow, law, options, None)
+        _check_physical(member, options)
         solved[float(w)] = member
         if member.converged:
             guess = member
@@ -584,6 +587,7 @@ def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = Numeri
     def hold_up_of(w):
         nearest = min((m for m in solved.values() if m.converged), key=lambda m: abs(m.w - w))
         m = solve_member(float(w), flow, law, options, nearest)
+        _check_physical(m, options)
         solved[float(w)] = m
         return -(m.vertical_flux * m.geometry.flight_time) if m.converged else np.inf
 
@@ -598,11 +602,36 @@ def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = Numeri
                            options={"xatol": 1e-10 * best.w})
     members = sorted(solved.values(), key=lambda m: m.w)
     fold_member = solved[float(fold.x)]
+    ends_hold_up = [m.vertical_flux * m.geometry.flight_time if m.converged else np.nan
+                    for m in (members[0], members[-1])]
+    scalars.update(low_end_hold_up=ends_hold_up[0], high_end_hold_up=ends_hold_up[1])
+    unphysical = sum(1 for m in members if m.status == STATUS_UNPHYSICAL)
+    notes = []
+    if unphysical:
+        notes.append(f"{unphysical} members with c(0) above the cap {options.concentration_cap:g}")
+    if not abs(ends_hold_up[0]) <= 1e-6 * max(-fold.fun, 0.0) + 1e-10:
+        notes.append(f"M = {ends_hold_up[0]:.3g} at the low-w end, not 0: the continuation "
+                     "followed another solution there")
+    if not -fold.fun > 0:
+        notes.append("M has no positive interior maximum")
     scalars.update(rebound_vy_min=w_lo, rebound_vy_max=w_hi, fold_rebound_vy=float(fold.x),
                    fold_hold_up=float(-fold.fun),
                    fold_flux=member_quantities(fold_member, flow)["flux"] if fold_member.converged else np.nan)
-    return NumericFamily(flow, law, STATUS_CONVERGED, "converged", members, scalars,
+    message = "converged" + (" with warnings: " + "; ".join(notes) if notes else "")
+    return NumericFamily(flow, law, STATUS_CONVERGED, message, members, scalars,
                          time.perf_counter() - start)
+
+
+def _check_physical(member: MemberSolution, options: NumericOptions) -> None:
+    """Mark a converged member whose bed concentration reaches the cap: the PT model (and
+    the cap of 1/(1 - c)) has no meaning there."""
+    if not member.converged:
+        return
+    geo = member.geometry
+    c_bed = member.vertical_flux * (1.0 / geo.w - 1.0 / float(geo.boundary["impact_vy"]))
+    if c_bed >= options.concentration_cap:
+        member.status = STATUS_UNPHYSICAL
+        member.message = f"c(0) = {c_bed:.3g} reaches the cap c_max = {options.concentration_cap:g}"
 
 
 def family_stability(family: NumericFamily, options: NumericOptions, progress=None) -> dict:
@@ -737,3 +766,38 @@ def _convergence_row(label, w, method, tol, nodes, member, ref, flow, wall):
     return {"member": label, "rebound_vy": w, "method": method, "tolerance": tol,
             "initial_nodes": nodes, "hold_up_error": err("hold_up"), "flux_error": err("flux"),
             "wall_time": wall, "solver_nodes": member.nodes, "status": member.status}
+
+
+def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, near_threshold: float):
+    """Stiff and extreme cases of the numerical PT, each converged or with a status:
+    Sh = factor x Sh_c(St) for each St and factor (near_threshold is the factor just above
+    1, where the family shrinks to a point), and in each family the member at the fold and
+    the one at the low-w end (H < 1 d there). Returns rows of a table."""
+    rows = []
+    for St in St_values:
+        threshold = critical_shields(float(St), law, small_angle=False)
+        for factor in (near_threshold, *factors):
+            flow = Flow(float(St), float(factor * threshold.critical_shields))
+            start = time.perf_counter()
+            fam = numeric_family(flow, law, replace(options, members=11, step_check_every=1000,
+                                                    cap_check_every=1000))
+            wall = time.perf_counter() - start
+            row = {"St": float(St), "Sh": flow.Sh, "shields_factor": float(factor),
+                   "status": fam.status, "outcome": fam.message, "wall_time": wall,
+                   "members_failed": sum(1 for m in fam.members if not m.converged),
+                   "fold_hold_up": fam.scalars.get("fold_hold_up", np.nan),
+                   "low_end_jump_height": np.nan, "fold_max_abs_eigenvalue": np.nan,
+                   "low_end_max_abs_eigenvalue": np.nan}
+            if fam.status == STATUS_CONVERGED:
+                good = [m for m in fam.members if m.converged]
+                low = good[0]
+                fold = min(good, key=lambda m: abs(m.w - fam.scalars["fold_rebound_vy"]))
+                row["low_end_jump_height"] = low.geometry.height
+                for name, m in (("fold", fold), ("low_end", low)):
+                    jac, _ = _central_jacobian(m, flow, law, options, check=False)
+                    if np.all(np.isfinite(jac)):
+                        row[f"{name}_max_abs_eigenvalue"] = float(classify(jac)[1])
+                failed = row["members_failed"]
+                row["outcome"] = fam.message + (f"; {failed} members failed" if failed else "")
+            rows.append(row)
+    return rows
