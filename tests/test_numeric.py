@@ -33,7 +33,8 @@ def test_collocation_and_shooting_agree(family):
     """Stable branch: 1e-6 on M and Q; near the fold: 1e-4."""
     for w, tol in ((20.0, 1e-6), (family.scalars["fold_rebound_vy"], 1e-4)):
         bvp = _member(family, w)
-        shot = nm.shoot_member(bvp.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, bvp)
+        # shooting starts from a guess 1e-3 off, not from the collocation's answer
+        shot = nm.shoot_member(bvp.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, nm.perturbed(bvp))
         assert shot.converged, shot.message
         a, b = nm.member_quantities(bvp, FLOW), nm.member_quantities(shot, FLOW)
         assert b["hold_up"] == pytest.approx(a["hold_up"], rel=tol)

@@ -41,17 +41,13 @@ from scipy.optimize import minimize_scalar
 from ..params import Flow, ReboundLaw
 from ..rebound import restitution, rebound_velocity, sin_impact_angle
 from . import flight
+from .analytic import STATUS_CONVERGED, STATUS_FAILED, STATUS_NO_TRANSPORT
+from .analytic import STATUS_FLAGS as ANALYTIC_STATUS_FLAGS
 from .analytic import critical_shields, family_ends, trajectory_solution
-from .stability import classify
+from .stability import classify, jacobian_finite_difference
 
-STATUS_CONVERGED = 0
-STATUS_NO_TRANSPORT = 1
-STATUS_FAILED = 2
 STATUS_UNPHYSICAL = 3
-STATUS_FLAGS = {STATUS_CONVERGED: "converged",
-                STATUS_NO_TRANSPORT: "no_periodic_trajectory_below_threshold",
-                STATUS_FAILED: "solver_failed",
-                STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
+STATUS_FLAGS = {**ANALYTIC_STATUS_FLAGS, STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
 
 
 @dataclass(frozen=True)
@@ -513,24 +509,22 @@ def _fd_step(member: MemberSolution, options: NumericOptions) -> float:
     return options.jacobian_fd_step * (1.0 if member.message == "converged" else 10.0)
 
 
-def numeric_jacobian(member: MemberSolution, flow, law, options) -> tuple[np.ndarray, float]:
-    """Central-difference Jacobian of the numerical jump map at a member, and its
-    step-size check: the largest change of any entry when the step is halved."""
+def numeric_jacobian(member: MemberSolution, flow, law, options, check: bool = True):
+    """Central-difference Jacobian of the numerical jump map at a member and, if check,
+    its step-size check: the largest relative change of an entry when the step is halved
+    (NaN without the check)."""
     z = np.array([member.geometry.rebound_vx, member.w])
     hold_up = member.vertical_flux * member.geometry.flight_time
 
     def fd(rel):
-        jac = np.empty((2, 2))
-        for j in range(2):
-            h = rel * abs(z[j])
-            dz = np.zeros(2)
-            dz[j] = h
-            jac[:, j] = (jump_map_numeric(z + dz, hold_up, flow, law, options, member)
-                         - jump_map_numeric(z - dz, hold_up, flow, law, options, member)) / (2 * h)
-        return jac
+        return jacobian_finite_difference(
+            lambda zz: jump_map_numeric(zz, hold_up, flow, law, options, member), z, rel)
 
-    coarse = fd(_fd_step(member, options))
-    fine = fd(0.5 * _fd_step(member, options))
+    step = _fd_step(member, options)
+    fine = fd(0.5 * step if check else step)
+    if not check:
+        return fine, np.nan
+    coarse = fd(step)
     return fine, float(np.max(np.abs(fine - coarse)) / max(np.max(np.abs(fine)), 1e-300))
 
 
@@ -648,7 +642,7 @@ def family_stability(family: NumericFamily, options: NumericOptions, progress=No
     for i, m in enumerate(family.members):
         if not m.converged:
             continue
-        jac, check = _central_jacobian(m, flow, law, options, check=(i % options.step_check_every == 0))
+        jac, check = numeric_jacobian(m, flow, law, options, check=(i % options.step_check_every == 0))
         if not np.all(np.isfinite(jac)):
             out["stability_status"][i] = STATUS_FAILED
             continue
@@ -670,21 +664,6 @@ def family_stability(family: NumericFamily, options: NumericOptions, progress=No
     out["stability_boundary_rebound_vy"] = boundary
     out["stability_changes"] = int(crossings.size)
     return out
-
-
-def _central_jacobian(member, flow, law, options, check: bool):
-    if check:
-        return numeric_jacobian(member, flow, law, options)
-    z = np.array([member.geometry.rebound_vx, member.w])
-    hold_up = member.vertical_flux * member.geometry.flight_time
-    jac = np.empty((2, 2))
-    for j in range(2):
-        h = _fd_step(member, options) * abs(z[j])
-        dz = np.zeros(2)
-        dz[j] = h
-        jac[:, j] = (jump_map_numeric(z + dz, hold_up, flow, law, options, member)
-                     - jump_map_numeric(z - dz, hold_up, flow, law, options, member)) / (2 * h)
-    return jac, np.nan
 
 
 def cap_sensitivity(family: NumericFamily, options: NumericOptions) -> tuple[np.ndarray, np.ndarray]:
@@ -743,7 +722,8 @@ def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tole
         base = solve_member(w, flow, law, options)
         if not base.converged:
             continue
-        reference = shoot_member(w, flow, law, replace(options, shooting_rtol=min(shooting_rtols)), base)
+        reference = shoot_member(w, flow, law, replace(options, shooting_rtol=min(shooting_rtols)),
+                                 perturbed(base))
         ref = member_quantities(reference, flow)
         for tol in tolerances:
             for nodes in node_counts:
@@ -755,9 +735,17 @@ def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tole
                 rows.append(_convergence_row(label, w, "collocation", tol, nodes, m, ref, flow,
                                              float(np.median(times))))
         for rtol in shooting_rtols:
-            m = shoot_member(w, flow, law, replace(options, shooting_rtol=rtol), base)
+            m = shoot_member(w, flow, law, replace(options, shooting_rtol=rtol), perturbed(base))
             rows.append(_convergence_row(label, w, "shooting", rtol, 0, m, ref, flow, m.wall_time))
     return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}
+
+
+def perturbed(member: MemberSolution, factor: float = 1e-3) -> MemberSolution:
+    """A copy of a member with Phi and the profiles scaled by 1 + factor: a starting guess
+    for shooting that does not already carry the collocation's answer."""
+    return MemberSolution(member.w, member.status, "perturbed guess",
+                          member.vertical_flux * (1 + factor), member.sigma,
+                          member.state * (1 + factor), member.geometry)
 
 
 def _convergence_row(label, w, method, tol, nodes, member, ref, flow, wall):
@@ -794,7 +782,7 @@ def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, 
                 fold = min(good, key=lambda m: abs(m.w - fam.scalars["fold_rebound_vy"]))
                 row["low_end_jump_height"] = low.geometry.height
                 for name, m in (("fold", fold), ("low_end", low)):
-                    jac, _ = _central_jacobian(m, flow, law, options, check=False)
+                    jac, _ = numeric_jacobian(m, flow, law, options, check=False)
                     if np.all(np.isfinite(jac)):
                         row[f"{name}_max_abs_eigenvalue"] = float(classify(jac)[1])
                 failed = row["members_failed"]
