@@ -103,9 +103,10 @@ def _phi_scaled(sigma, z):
     return np.where(np.abs(x) < 1e-2, series, direct)
 
 
-def apex_coordinates(sigma, beta):
+def apex_coordinates(sigma, beta, rtol: float = 1e-15):
     """z+ > 0 and z- < 0 with phi(sigma z) = phi(beta) sigma^2, so that the vertical
-    velocity at height H (1 - sigma^2) is xi_y+- = sigma z+- / C_D (safeguarded Newton)."""
+    velocity at height H (1 - sigma^2) is xi_y+- = sigma z+- / C_D (safeguarded Newton,
+    until no step exceeds rtol |z|, or 100 iterations)."""
     sigma = np.asarray(sigma, dtype=float)
     target = beta - np.log1p(beta)
     out = []
@@ -132,7 +133,7 @@ def apex_coordinates(sigma, beta):
             new = z - step
             bad = ~np.isfinite(new) | (new < lo) | (new > hi)
             new = np.where(bad, 0.5 * (lo + hi), new)
-            if np.all(np.abs(new - z) <= 1e-15 * np.abs(z) + 1e-300):
+            if np.all(np.abs(new - z) <= rtol * np.abs(z) + 1e-300):
                 z = new
                 break
             z = new
@@ -173,7 +174,9 @@ class Geometry:
             from scipy.interpolate import CubicSpline
 
             grid = np.linspace(0.0, 1.0, 2001)
-            self.apex_spline = CubicSpline(grid, np.vstack(apex_coordinates(grid, self.beta)), axis=1)
+            # 1e-14 is far below the spline's own error and saves most of the iterations
+            self.apex_spline = CubicSpline(grid, np.vstack(apex_coordinates(grid, self.beta, 1e-14)),
+                                           axis=1)
         zp, zm = self.apex_spline(sigma)
         return zp, zm
 
@@ -461,7 +464,7 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     """Impact velocity xi_x-(0) after one jump started with (rebound_vx, w) at fixed M:
     the fluid is re-solved for this (perturbed) trajectory, all particles alike, with
     Phi = M / t_f(w). Returns (impact_vx, solution)."""
-    geo = Geometry.of(w, flow, law)
+    geo = guess.geometry if w == guess.w else Geometry.of(w, flow, law)
     phi = hold_up / geo.flight_time
     sigma, state = guess.sigma, guess.state.copy()
     state[0] += (rebound_vx - guess.state[0, -1]) * sigma**2
