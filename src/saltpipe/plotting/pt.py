@@ -107,6 +107,8 @@ def fig14(numerics: list, analytics: list):
             if nu.sizes.get("rebound_vy", 0) == 0:
                 continue
             x, y, stable = _series(nu, "flux")
+            # the members crowd towards M = 0 at the end: show three decades below M_max
+            stable &= x > 1e-3 * x.max()
             label = f"St = {nu.attrs['St']:g}, Sh = {nu.attrs['Sh']:g}"
             ax.plot(x[stable][::2], y[stable][::2], markers[k % 5], mfc="none", color=f"C{k}",
                     ms=3.5, label=label)
