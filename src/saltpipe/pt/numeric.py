@@ -393,8 +393,6 @@ def shoot_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
                 x = x - np.linalg.solve(jac, r)
             except np.linalg.LinAlgError:
                 break
-        else:
-            pass
         r = residual(x)
     elapsed = time.perf_counter() - start
     if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > accept:
