@@ -212,6 +212,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                                   bx, by, br, period, k_n, gamma_n, gamma_t, mu)
     steps, touches = 0, 0
+    k = _left_index(x, bx, period)
     while n_active > 0:
         if steps >= max_steps:
             return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches
@@ -226,7 +227,12 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
             s_event, event_u, event_on = h, -1, False
-            k = _left_index(x1, bx, period)
+            # the sphere moves a tiny fraction of a bed sphere per step: keep k while x1
+            # stays between the centres of spheres k and k + 1
+            k_x, _, _ = _centre(k, bx, by, period)
+            k1_x, _, _ = _centre(k + 1, bx, by, period)
+            if not k_x <= x1 < k1_x:
+                k = _left_index(x1, bx, period)
             for u in range(k - _WINDOW + 1, k + _WINDOW + 1):
                 cx, cy, j = _centre(u, bx, by, period)
                 reach = r + br[j]
