@@ -13,8 +13,6 @@ import argparse
 import statistics
 import time
 
-import numpy as np
-
 from saltpipe.config import bed, contact_law, load_config, shot_options
 from saltpipe.dem.bed import surface_height
 from saltpipe.dem.bounce import shoot

@@ -120,7 +120,6 @@ def test_a_config_override_on_the_command_line_is_validated(tmp_path):
 
 def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
     config = {"cases": [{"St": 100, "Sh": 0.05}, {"St": 20, "Sh": 0.1}], "rebound": {"source": "paper"},
-              "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
               "critical_shields": {"count": 4, "curves_St": [20, 100], "curves_samples": 20},
               "figures": {"dpi": 60}}
     run = snakemake(tmp_path, "results/figures/fig13.png", "results/pt_analytic/St20_Sh0.1.nc",

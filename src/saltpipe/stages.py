@@ -182,21 +182,22 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     options = case.numeric()
     settings = case.config["pt_numeric"]
     heights = np.linspace(0.0, 1.0, int(settings["profile_heights"]))
-    last = [time.perf_counter()]
+    def progress_of(what):
+        """A progress callback that logs at most every 5 s, and at the end."""
+        last = [time.perf_counter()]
 
-    def progress(done, total, member):
-        if time.perf_counter() - last[0] > 5 or done == total:
-            last[0] = time.perf_counter()
-            log.info("%s: %s %d/%d (w = %.4g: %s)", case.name, stage_name[0], done, total,
-                     member.w, member.message)
+        def progress(done, total, member):
+            if time.perf_counter() - last[0] > 5 or done == total:
+                last[0] = time.perf_counter()
+                log.info("%s: %s %d/%d (w = %.4g: %s)", case.name, what, done, total,
+                         member.w, member.message)
+        return progress
 
-    stage_name = ["members"]
-    family = numeric.numeric_family(case.flow, law, options, progress)
+    family = numeric.numeric_family(case.flow, law, options, progress_of("members"))
     stability, cap, by_member, at_hold_up = None, None, [], []
     if family.status == numeric.STATUS_CONVERGED:
-        stage_name[0] = "stability"
         start = time.perf_counter()
-        stability = numeric.family_stability(family, options, progress)
+        stability = numeric.family_stability(family, options, progress_of("stability"))
         stability["wall_time"] = time.perf_counter() - start
         cap = numeric.cap_sensitivity(family, options)
         by_member = [numeric.profiles(m, case.flow, heights) if m.converged else None

@@ -249,13 +249,16 @@ class MemberSolution:
         return self.status == STATUS_CONVERGED
 
 
-def _analytic_guess(geo: Geometry, flow: Flow, law: ReboundLaw, sigma):
-    """Initial guess: the analytical trajectory (linear U) at this w, sampled on sigma."""
+def _analytic_flux(geo: Geometry, flow: Flow, law: ReboundLaw):
+    """Shear U(H)/H and flux Phi >= 0 of the analytical (linear U, exact angle) member."""
     sol = trajectory_solution(geo.w, flow.St, law, small_angle=False)
     shear = float(sol["fluid_shear_rate"])
-    phi = max(float((flow.Sh - shear / flow.St) / (geo.impact_vx - geo.rebound_vx)), 0.0)
+    return shear, max(float((flow.Sh - shear / flow.St) / (geo.impact_vx - geo.rebound_vx)), 0.0)
+
+
+def _analytic_guess(geo: Geometry, shear: float, sigma):
+    """Initial guess: the analytical trajectory in U = shear * y, sampled on sigma."""
     y = geo.height * (1.0 - sigma**2)
-    zp, zm = apex_coordinates(sigma, geo.beta)
     # times on each branch from the closed-form heights
     t_m = float(flight.apex_time(geo.w, geo.drag))
     t = np.linspace(0.0, geo.flight_time, 4001)
@@ -265,7 +268,7 @@ def _analytic_guess(geo: Geometry, flow: Flow, law: ReboundLaw, sigma):
     t_down = np.interp(y, heights[~up][::-1], t[~up][::-1])
     vx = lambda tt: flight.horizontal_velocity(tt, geo.rebound_vx, geo.w, shear, geo.drag)  # noqa: E731
     px = lambda tt: flight.horizontal_position(tt, geo.rebound_vx, geo.w, shear, geo.drag)  # noqa: E731
-    return np.vstack([vx(t_up), vx(t_down), shear * y, px(t_up), px(t_down)]), phi
+    return np.vstack([vx(t_up), vx(t_down), shear * y, px(t_up), px(t_down)])
 
 
 def initial_mesh(geo: Geometry, phi: float, options: NumericOptions) -> np.ndarray:
@@ -300,9 +303,9 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         state[0] += (geo.rebound_vx - state[0, -1]) * sigma**2
         state[1] += (geo.impact_vx - state[1, -1]) * sigma**2
     else:
-        _, phi0 = _analytic_guess(geo, flow, law, np.array([0.0, 1.0]))
+        shear, phi0 = _analytic_flux(geo, flow, law)
         sigma = initial_mesh(geo, phi0, options)
-        state, phi0 = _analytic_guess(geo, flow, law, sigma)
+        state = _analytic_guess(geo, shear, sigma)
 
     # collocation in rho = sqrt(sigma): the apex layer (sigma ~ kappa) is sqrt(kappa) wide
     def fun(rho, y, p):
