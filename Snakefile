@@ -7,6 +7,7 @@
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/rebound.smk"
+include: "workflow/rules/dc.smk"
 include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
 
@@ -22,5 +23,7 @@ rule all:
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",
         "results/rebound/robustness.nc",
+        expand("results/dc/{case}.nc", case=DC_CASES),
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
-               nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]),
+               nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]
+               + (["09", "10", "11"] if WITH_DC else [])),

@@ -85,13 +85,37 @@ critical_shields:
   curves_rebound_vy_max: 200
   curves_samples: 60
 
+dc:                 # a short sweep: small domain, short windows
+  seed: 11
+  domain_length: 1024
+  polydispersity: 0.1
+  fluid_origin: top
+  bin_height: 0.5
+  grid_height: 400
+  fluid_interval: 0.5
+  fluid_averaging_time: 1
+  flight_step: 0.5
+  steps_per_contact: 50
+  mode: multirate
+  coupling: two_way
+  freeze_speed: 0.01
+  family_split_height: 15
+  transient_min: 100
+  steady_window: 100
+  steady_tolerance: 0.05
+  averaging_time: 300
+  max_time: 900
+  block_time: 50
+  checkpoint_interval: 200
+
 figures:
   dpi: 100
   main_case: {St: 100, Sh: 0.05}
   fig14_cases: [{St: 100, Sh: 0.05}, {St: 60, Sh: 0.05}]
-  with_dc: false
+  with_dc: true
+  pdf_hold_up: 1.2e-2
 
 cases:
-  - {St: 100, Sh: 0.05}
-  - {St: 60, Sh: 0.05}
+  - {St: 100, Sh: 0.05, dc: {hold_ups: [1.6e-3, 1.2e-2, 5e-2]}}
+  - {St: 60, Sh: 0.05, dc: {hold_ups: [1e-3]}}
   - {St: 20, Sh: 1e-1}      # below threshold (Sh_c(20) = 0.373): an empty family, by design

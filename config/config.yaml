@@ -86,13 +86,47 @@ critical_shields:   # figure 13
   curves_rebound_vy_max: 200
   curves_samples: 400
 
+dc:                 # DC simulations (paper 2.3); every key is in config/schema.yaml
+  seed: 11
+  domain_length: 5120
+  polydispersity: 0.1
+  fluid_origin: top
+  bin_height: 0.5
+  grid_height: 400
+  fluid_interval: 0.5
+  fluid_averaging_time: 1
+  flight_step: 0.5
+  steps_per_contact: 50
+  mode: multirate
+  coupling: two_way
+  freeze_speed: 0.01
+  family_split_height: 15
+  transient_min: 200
+  steady_window: 200
+  steady_tolerance: 0.05
+  averaging_time: 2000
+  max_time: 6000
+  block_time: 100
+  checkpoint_interval: 1000
+
 figures:
   dpi: 300
   main_case: {St: 100, Sh: 0.05}          # figures 3-8
   fig14_cases: [{St: 100, Sh: 0.075}, {St: 100, Sh: 0.05}, {St: 60, Sh: 0.05}]
-  with_dc: false                          # the DC stage comes with issue 5
+  with_dc: true
+  pdf_hold_up: 1.2e-2                     # figures 9-11
 
-cases:              # (St, Sh) of the paper's figures 3-11 and 14
-  - {St: 100, Sh: 0.05}
-  - {St: 100, Sh: 0.075}
-  - {St: 60, Sh: 0.05}
+cases:              # (St, Sh) of the paper's figures 3-11 and 14, with their DC hold-ups
+  - St: 100
+    Sh: 0.05
+    dc:   # 12 values ~evenly spaced in log M from 1.9e-4 to 3.1e-2, and two beyond
+      hold_ups: [1.9e-4, 2.9e-4, 4.5e-4, 6.8e-4, 1.0e-3, 1.6e-3, 2.6e-3, 4.4e-3, 7.3e-3,
+                 1.2e-2, 1.9e-2, 3.1e-2, 4.0e-2, 5.0e-2]
+  - St: 100
+    Sh: 0.075
+    dc:   # across the stable PT branch (M_max = 0.13 with the fitted law)
+      hold_ups: [2.0e-4, 4.9e-4, 1.2e-3, 2.9e-3, 7.0e-3, 1.7e-2, 4.1e-2, 1.0e-1]
+  - St: 60
+    Sh: 0.05
+    dc:   # across the stable PT branch (M_max = 3.5e-3 with the fitted law)
+      hold_ups: [1.9e-4, 2.8e-4, 4.2e-4, 6.2e-4, 9.2e-4, 1.4e-3, 2.0e-3, 3.0e-3]

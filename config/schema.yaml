@@ -302,6 +302,39 @@ properties:
       curves_rebound_vy_min: {description: "smallest w of the curves [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 0.5}
       curves_rebound_vy_max: {description: "largest w of the curves [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 200}
       curves_samples: {description: "samples per curve, spaced evenly in log w [-]", type: integer, minimum: 2, maximum: 1000000, default: 400}
+  dc:
+    description: Defaults of the DC simulations (paper 2.3) for every case; the hold-up grid of a case is cases[i].dc.hold_ups.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seed: {description: "seed of the particle diameters (run k of a case uses seed + k) [-]", type: integer, minimum: 0, default: 11}
+      domain_length: {description: "streamwise length of the periodic domain (width 1) [d]", type: number, exclusiveMinimum: 0, default: 5120}
+      polydispersity: {description: "particle diameters uniform in [1 - p, 1 + p] [1]", type: number, minimum: 0, maximum: 0.5, default: 0.1}
+      fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}
+      bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
+      grid_height: {description: "top of the fluid grid; above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 400}
+      fluid_interval: {description: "interval between fluid updates; the profile is frozen in between [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5}
+      fluid_averaging_time: {description: "time of the exponential moving average of the particle moments fed to the fluid (the ensemble average of 2.14) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 2}
+      flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
+      steps_per_contact: {description: "contact time / contact time step n_c [-]", type: integer, minimum: 5, maximum: 10000, default: 50}
+      mode: {description: "multirate (closed-form flight, event-located contacts) or uniform (fine step everywhere: the reference) [-]", enum: [multirate, uniform], default: multirate}
+      coupling: {description: "two_way (the fluid responds to the particles) or one_way (undisturbed profile U = St Sh y) [-]", enum: [two_way, one_way], default: two_way}
+      freeze_speed: {description: "a particle in a pocket slower than this, held by the pocket against the drag, is frozen; 0: never [sqrt(g'd)]", type: number, minimum: 0, default: 0.01}
+      deposition_fraction: {description: "time-averaged frozen fraction of the hold-up above which a run is flagged as deposition [1]", type: number, minimum: 0, maximum: 1, default: 0.01}
+      family_split_height: {description: "jump height separating the low and the high (energetic) family [d]", type: number, exclusiveMinimum: 0, default: 15}
+      bed_layer: {description: "c(0) is the mean concentration of the layer 0 < y < bed_layer [d]", type: number, exclusiveMinimum: 0, default: 1}
+      transient_min: {description: "no steady state is declared before this time [sqrt(d/g')]", type: number, minimum: 0, default: 200}
+      steady_window: {description: "window of the stationarity test of the flux [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 200}
+      steady_tolerance: {description: "relative change of the windowed mean flux accepted as stationary [1]", type: number, exclusiveMinimum: 0, default: 0.05}
+      averaging_time: {description: "averaging window after the steady state is reached (>= 2000 for the paper's statistics) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 2000}
+      max_time: {description: "a run that is not steady by max_time - averaging_time averages anyway, flagged not_steady [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 6000}
+      block_time: {description: "block length of the block-average errors and of the driver's chunks, a multiple of fluid_interval [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 100}
+      checkpoint_interval: {description: "simulated time between checkpoints [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
+      progress_interval: {description: "simulated time between progress messages in the log [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
+      initial_height: {description: "initial gap between the particles' bottoms and the bed top [d]", type: number, minimum: 0, default: 2}
+      initial_spacing: {description: "initial distance between neighbouring particles in the row [d]", type: number, exclusiveMinimum: 0, default: 2}
+      max_contact_steps: {description: "contact steps of one particle in one call before the contact phase yields [-]", type: integer, minimum: 1000, default: 10000000}
   figures:
     description: Rendering of the figures.
     type: object
@@ -328,9 +361,10 @@ properties:
             St: {description: "St [1]", type: number, exclusiveMinimum: 0}
             Sh: {description: "Sh [1]", type: number, exclusiveMinimum: 0}
       with_dc:
-        description: "figures also draw the DC datasets (off until the DC stage exists) [-]"
+        description: "figures also draw the DC datasets (and so need the DC runs) [-]"
         type: boolean
-        default: false
+        default: true
+      pdf_hold_up: {description: "the DC run of the main case drawn in figures 9-11 and in figure 2; one of its dc.hold_ups [rho_p d]", type: number, exclusiveMinimum: 0, default: 0.012}
   cases:
     description: The (St, Sh) cases of the study, each with its per-stage settings.
     type: array
@@ -351,6 +385,21 @@ properties:
             members: {description: "as pt_analytic.members [-]", type: integer, minimum: 5, maximum: 100000}
             spacing: {description: "as pt_analytic.spacing [-]", enum: [cosine, uniform]}
             jacobian_fd_step: {description: "as pt_analytic.jacobian_fd_step [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2}
+        dc:
+          description: Per-case DC settings; hold_ups is the case's M grid; other keys override the top-level dc section.
+          type: object
+          additionalProperties: false
+          default: {}
+          properties:
+            hold_ups:
+              description: the hold-ups M of the DC runs of this case [rho_p d]
+              type: array
+              items: {type: number, exclusiveMinimum: 0}
+              default: []
+            seed: {description: "as dc.seed [-]", type: integer, minimum: 0}
+            averaging_time: {description: "as dc.averaging_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0}
+            max_time: {description: "as dc.max_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0}
+            domain_length: {description: "as dc.domain_length [d]", type: number, exclusiveMinimum: 0}
         pt_numeric:
           description: Per-case settings of the numerical PT family; missing keys take the values of the top-level pt_numeric section.
           type: object

@@ -137,8 +137,30 @@ def _cross_checks(config: dict) -> list[str]:
             name = case_name(entry["St"], entry["Sh"])
             if name not in names:
                 problems.append(f"{key} = {name}: not one of the cases ({', '.join(names)})")
+    for i, entry in enumerate(config["cases"]):
+        grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
+        if len(set(grid)) != len(grid):
+            problems.append(f"cases[{i}].dc.hold_ups = {entry['dc']['hold_ups']!r}: a hold-up appears twice")
     if figures["with_dc"]:
-        problems.append("figures.with_dc = True: the DC stage is not implemented yet; allowed: false")
+        main = next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) ==
+                     case_name(figures["main_case"]["St"], figures["main_case"]["Sh"])), None)
+        grid = [number_name(m) for m in (main or {}).get("dc", {}).get("hold_ups", [])]
+        if main is not None and number_name(figures["pdf_hold_up"]) not in grid:
+            problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
+                            f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
+    dc = config["dc"]
+    ratio = dc["block_time"] / dc["fluid_interval"]
+    if abs(ratio - round(ratio)) > 1e-9:
+        problems.append(f"dc.block_time = {dc['block_time']!r}: must be a whole multiple of "
+                        f"dc.fluid_interval = {dc['fluid_interval']!r}")
+    for key in ("steady_window", "averaging_time", "checkpoint_interval"):
+        if dc[key] < dc["block_time"]:
+            problems.append(f"dc.{key} = {dc[key]!r}: must be at least dc.block_time = {dc['block_time']!r}")
+    for i, entry in enumerate(config["cases"]):
+        merged = {**dc, **{k: v for k, v in entry.get("dc", {}).items() if k != "hold_ups"}}
+        if merged["max_time"] < merged["averaging_time"]:
+            problems.append(f"cases[{i}].dc: max_time = {merged['max_time']!r} is below "
+                            f"averaging_time = {merged['averaging_time']!r}")
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
@@ -258,6 +280,21 @@ def rebound_law(config: dict, law_path=None) -> ReboundLaw:
     return rebound_law_from_dataset(open_dataset(law_path))
 
 
+def dc_settings(config: dict, entry: dict) -> dict:
+    """The resolved DC settings of one case entry: top-level dc with the case's overrides
+    (hold_ups removed)."""
+    own = {k: v for k, v in entry.get("dc", {}).items() if k != "hold_ups"}
+    return {**config["dc"], **own}
+
+
+def dc_options(settings: dict):
+    """DCOptions from resolved DC settings (seed is not an option of one run)."""
+    from .dc.run import DCOptions
+
+    fields = DCOptions.__dataclass_fields__
+    return DCOptions(**{k: v for k, v in settings.items() if k in fields})
+
+
 def contact_law(config: dict, **changes) -> ContactLaw:
     c = {**config["contact"], **changes}
     return ContactLaw(k_n=float(c["k_n"]), gamma_n=float(c["gamma_n"]),
@@ -280,4 +317,4 @@ def bed(config: dict, **changes):
 
 __all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
            "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
-           "shot_options", "bed", "section_hash"]
+           "shot_options", "bed", "section_hash", "dc_settings", "dc_options"]

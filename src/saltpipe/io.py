@@ -568,3 +568,184 @@ def open_dataset(path) -> xr.Dataset:
     """Open a saltpipe netCDF file fully into memory (the file is closed on return)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+# --- DC simulations -------------------------------------------------------------------
+_PER = {  # per-jump / per-bounce records: name -> (units, meaning)
+    "impact_vx": (VELOCITY, "horizontal impact velocity xi_x-(0) at the first touch"),
+    "impact_vy": (VELOCITY, "vertical impact velocity xi_y-(0) at the first touch (negative)"),
+    "impact_spin": (RATE, "angular velocity at the first touch (counter-clockwise positive)"),
+    "rebound_vx": (VELOCITY, "horizontal rebound velocity xi_x+(0) at the last separation"),
+    "rebound_vy": (VELOCITY, "vertical rebound velocity xi_y+(0) at the last separation"),
+    "rebound_spin": (RATE, "angular velocity at the last separation"),
+}
+VARIABLES.update({
+    "hold_up_target": ("rho_p d", "hold-up M asked for in the config (hold_up: the one simulated)"),
+    "n_particles": ("1", "number of particles of the run"),
+    "moving_hold_up": ("rho_p d", "time-averaged hold-up of the particles not frozen at rest"),
+    "frozen_fraction": ("1", "time-averaged fraction of the hold-up frozen at rest on the bed"),
+    "deposition": ("1", "deposition regime: particles at rest on the bed (1) or not (0)"),
+    "drag_rate": (STRESS, "drag the fluid gives the particles per unit bed area (particle side)"),
+    "bed_momentum_rate": (STRESS, "horizontal momentum the particles give the bed in contacts "
+                                  "per unit bed area and time"),
+    "momentum_balance_residual": (STRESS, "s(0) from the fluid solve minus bed_momentum_rate"),
+    "jump_count": ("1", "number of jumps completed in the averaging window"),
+    "high_family_fraction": ("1", "fraction of the jumps higher than family_split_height"),
+    "wall_time": ("s", "wall-clock time of the run"),
+    "seed": ("1", "seed of the particle diameters"),
+    "contact_steps": ("1", "contact-phase time steps"),
+    "flight_steps": ("1", "closed-form flight steps (multirate mode)"),
+    "fine_steps": ("1", "fine steps of the uniform mode"),
+    "touches": ("1", "first touches of bed spheres"),
+    "fluid_updates": ("1", "fluid solves (one per fluid interval)"),
+    "dropped_records": ("1", "jump or bounce records lost to a full buffer (should be 0)"),
+    "freezes": ("1", "times a particle was frozen at rest"),
+    "releases": ("1", "times a frozen particle was released by the flow"),
+    "above_grid_samples": ("1", "particle samples above the fluid grid (should be 0)"),
+    "steady_time": (TIME, "time at which the flux was found stationary (averaging starts)"),
+    "end_time": (TIME, "simulated time at the end of the run"),
+    "averaging_time": (TIME, "length of the averaging window"),
+    "contact_time_step": (TIME, "contact time step t_c / n_c"),
+    "time": (TIME, "simulated time"),
+    "flux_series": ("rho_p d sqrt(g' d)", "instantaneous flux Q(t) at each fluid update"),
+    "moving_hold_up_series": ("rho_p d", "hold-up of the particles not frozen, at each fluid update"),
+    "particle_stress_bed_series": (STRESS, "s(0)(t) from the fluid solve at each fluid update"),
+    "concentration_bed_series": ("1", "c(0)(t) at each fluid update"),
+    "height": (LENGTH, "height y above the fluid origin (bin centres)"),
+    "dc_profile_fluid_velocity": (VELOCITY, "fluid velocity U(y), time average"),
+    "dc_profile_particle_vx": (VELOCITY, "mean horizontal particle velocity xi_x(y) (volume weighted)"),
+    "dc_profile_concentration": ("1", "particle volume concentration c(y)"),
+    "dc_profile_particle_stress": (STRESS, "particle shear stress s(y) = Sh - S(y)"),
+    "dc_profile_fluid_stress": (STRESS, "fluid shear stress S(y)"),
+    "jump": ("1", "index of a jump (completed in the averaging window)"),
+    "bounce": ("1", "index of a bounce (completed in the averaging window)"),
+    "per_jump_end_time": (TIME, "time of the impact that ends the jump"),
+    "per_jump_particle": ("1", "index of the particle"),
+    "per_jump_diameter": (LENGTH, "diameter of the particle"),
+    "per_jump_height": (LENGTH, "jump height H: highest centre position minus take-off height"),
+    "per_jump_length": (LENGTH, "jump length L: landing x minus take-off x"),
+    "per_jump_flight_time": (TIME, "duration of the jump"),
+    "per_jump_impact_speed": (VELOCITY, "impact speed |xi-(0)| at the end of the jump"),
+    "per_jump_rebound_speed": (VELOCITY, "rebound speed |xi+(0)| that starts the jump"),
+    "per_jump_impact_angle": ("degree", "impact angle theta = atan(-xi_y-(0)/xi_x-(0))"),
+    "per_jump_rebound_angle": ("degree", "rebound angle psi = atan(xi_y+(0)/xi_x+(0))"),
+    "per_jump_family": ("1", "1: high family (H >= family_split_height), 0: low family"),
+    "per_bounce_time": (TIME, "time of the last separation of the bounce"),
+    "per_bounce_particle": ("1", "index of the particle"),
+    "per_bounce_diameter": (LENGTH, "diameter of the particle"),
+    **{f"per_jump_{k}": (u, m + " (of the jump's rebound and impact)") for k, (u, m) in _PER.items()},
+    **{f"per_bounce_{k}": v for k, v in _PER.items()},
+})
+for _name in ("flux", "impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
+              "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
+              "flight_time", "concentration_bed", "particle_stress_bed", "fluid_stress_bed",
+              "drag_rate", "bed_momentum_rate", "momentum_balance_residual"):
+    VARIABLES[_name + "_err"] = (VARIABLES[_name][0], "statistical error (block averages) of " + _name)
+_DC_SCALARS = ("hold_up", "hold_up_target", "n_particles", "flux", "flux_err", "particle_stress_bed",
+               "particle_stress_bed_err", "fluid_stress_bed", "fluid_stress_bed_err",
+               "concentration_bed", "concentration_bed_err", "moving_hold_up", "frozen_fraction",
+               "deposition", "drag_rate", "drag_rate_err", "bed_momentum_rate",
+               "bed_momentum_rate_err", "momentum_balance_residual",
+               "momentum_balance_residual_err", "jump_count", "high_family_fraction",
+               *[n + s for n in ("impact_angle", "impact_speed", "impact_vx", "impact_vy",
+                                 "rebound_angle", "rebound_speed", "rebound_vx", "rebound_vy",
+                                 "jump_height", "jump_length", "flight_time") for s in ("", "_err")])
+_DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fine_steps", "touches",
+            "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples",
+            "steady_time", "end_time", "averaging_time", "contact_time_step")
+_DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
+
+
+def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dataset:
+    """One DC run (results/dc/<case>/M<value>.nc): steady averages with errors, run
+    metadata, time series, profiles, every jump and bounce of the averaging window."""
+    from .dc.run import STATUS_FLAGS
+
+    s, m = result["scalars"], result["meta"]
+    data = {name: ((), s[name]) for name in _DC_SCALARS}
+    data.update({name: ((), m[name]) for name in _DC_META})
+    series = result["series"]
+    for k, name in enumerate(("flux_series", "moving_hold_up_series", "particle_stress_bed_series",
+                              "concentration_bed_series"), start=1):
+        data[name] = ("time", series[:, k])
+    for name in _DC_PROFILES:
+        data["dc_profile_" + name] = ("height", result["profiles"][name])
+    jumps, bounces = result["jumps"], result["bounces"]
+    jump_names = {"end_time": "time", "particle": "particle", "diameter": "diameter",
+                  "height": "jump_height", "length": "jump_length", "flight_time": "flight_time",
+                  "impact_speed": "impact_speed", "rebound_speed": "rebound_speed",
+                  "impact_angle": "impact_angle", "rebound_angle": "rebound_angle",
+                  "family": "family", **{k: k for k in _PER}}
+    for out, key in jump_names.items():
+        data["per_jump_" + out] = ("jump", jumps[key])
+    bounce_names = {"time": "time", "particle": "particle", "diameter": "diameter",
+                    **{k: k for k in _PER}}
+    for out, key in bounce_names.items():
+        data["per_bounce_" + out] = ("bounce", bounces[key])
+    coords = {"time": series[:, 0], "height": result["height"],
+              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size)}
+    opts = result["options"]
+    ds = make_dataset(data, coords, "DC simulation: one run", config_section,
+                      {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
+                       "mode": opts["mode"], "coupling": opts["coupling"],
+                       "fluid_origin": opts["fluid_origin"]})
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
+    """One case's DC runs collected over the M grid (results/dc/<case>.nc): the scalars of
+    every run on hold_up_target, and their profiles on (hold_up_target, height)."""
+    runs = sorted(runs, key=lambda r: float(r["hold_up_target"]))
+    targets = np.array([float(r["hold_up_target"]) for r in runs])
+    names = list(_DC_SCALARS[:1]) + [n for n in _DC_SCALARS[2:]] + list(_DC_META)
+    data = {name: ("hold_up_target", np.array([float(r[name]) for r in runs])) for name in names}
+    n_height = max((r.sizes["height"] for r in runs), default=0)
+    height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
+    for name in _DC_PROFILES:
+        table = np.full((len(runs), n_height), np.nan)
+        for k, r in enumerate(runs):
+            v = r["dc_profile_" + name].values
+            table[k, :v.size] = v
+        data["dc_profile_" + name] = (("hold_up_target", "height"), table)
+    attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
+                                                 "coupling", "fluid_origin")} if runs else {}
+    ds = make_dataset(data, {"hold_up_target": targets, "height": height},
+                      "DC simulations of one case over the hold-up grid", config_section, attrs)
+    from .dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+def dc_stability_variables(stability: xr.Dataset, dc: xr.Dataset) -> xr.Dataset:
+    """Where each DC run sits relative to the numerical PT branches: its hold-up over the
+    fold's, and its flux over the stable branch's flux at that hold-up (NaN beyond the fold)."""
+    M = dc["hold_up"].values
+    fold = float(stability["numeric_fold_hold_up"])
+    stable = stability["numeric_stable"].values.astype(bool)
+    x, y = stability["numeric_hold_up"].values[stable], stability["numeric_flux"].values[stable]
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q_pt = np.where((M <= fold) & (x.size > 1), np.interp(M, x, y, left=np.nan, right=np.nan)
+                        if x.size > 1 else np.nan, np.nan)
+        data = {"dc_hold_up": ("dc_run", M), "dc_flux": ("dc_run", dc["flux"].values),
+                "dc_hold_up_over_fold": ("dc_run", M / fold if fold > 0 else np.full(M.size, np.nan)),
+                "dc_flux_over_stable_pt": ("dc_run", dc["flux"].values / q_pt),
+                "dc_beyond_fold": ("dc_run", (M > fold).astype(np.int8)),
+                "dc_deposition": ("dc_run", dc["deposition"].values.astype(np.int8))}
+    out = stability.assign(data).assign_coords(dc_run=np.arange(M.size))
+    return annotate(out)
+
+
+VARIABLES.update({
+    "dc_run": ("1", "index of a DC run of the case (increasing hold-up)"),
+    "dc_hold_up": ("rho_p d", "hold-up of a DC run"),
+    "dc_flux": ("rho_p d sqrt(g' d)", "flux Q of a DC run"),
+    "dc_hold_up_over_fold": ("1", "hold-up of a DC run over the numerical PT's fold hold-up M_max"),
+    "dc_flux_over_stable_pt": ("1", "flux of a DC run over the stable numerical PT's flux at its "
+                                    "hold-up (NaN beyond the fold)"),
+    "dc_beyond_fold": ("1", "the DC run's hold-up exceeds the numerical PT's M_max (1) or not (0)"),
+    "dc_deposition": ("1", "the DC run is in the deposition regime (1) or not (0)"),
+})

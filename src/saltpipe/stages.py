@@ -223,11 +223,15 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     return family.status
 
 
-def stability_classification(section: dict, analytic_path, numeric_path, output) -> None:
+def stability_classification(section: dict, analytic_path, numeric_path, output,
+                             dc_path=None) -> None:
     """Both PT families of one case, labelled stable or unstable, with the stability
-    boundaries of both models side by side (results/stability/<case>.nc)."""
+    boundaries of both models side by side, and (given the case's DC dataset) where each
+    DC run sits relative to them (results/stability/<case>.nc)."""
     analytic_ds, numeric_ds = io.open_dataset(analytic_path), io.open_dataset(numeric_path)
     ds = io.stability_dataset(analytic_ds, numeric_ds, section)
+    if dc_path is not None:
+        ds = io.dc_stability_variables(ds, io.open_dataset(dc_path))
     log.info("stability boundary: analytic w = %.6g (M = %.6g), numeric w = %.6g (M = %.6g)",
              float(ds["analytic_boundary_rebound_vy"]), float(ds["analytic_boundary_hold_up"]),
              float(ds["numeric_boundary_rebound_vy"]), float(ds["numeric_boundary_hold_up"]))
@@ -272,3 +276,32 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
         log.info("extreme: St = %g, Sh = %.4g x Sh_c: %s (%.1f s)", r["St"], r["shields_factor"],
                  r["outcome"], r["wall_time"])
     io.write_netcdf(io.extremes_dataset(rows, section), output)
+
+
+def dc_run(section: dict, output, checkpoint=None) -> int:
+    """One DC run: section = {"case": entry, "hold_up": M, "run_index": k, "dc": resolved
+    settings, "contact", "bed"}. Resumes from `checkpoint` if one made with the same section
+    exists. Returns the run's status."""
+    from .config import bed, contact_law, dc_options, section_hash
+    from .dc.run import STATUS_FLAGS, simulate
+
+    case = make_case(section["case"], {})
+    opts = dc_options(section["dc"])
+    seed = int(section["dc"]["seed"]) + int(section["run_index"])
+    M = float(section["hold_up"])
+    result = simulate(case.flow.St, case.flow.Sh, M, opts, bed(section), contact_law(section),
+                      seed, checkpoint=checkpoint, key=section_hash(section))
+    s, m = result["scalars"], result["meta"]
+    log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
+             "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", case.name, M,
+             s["n_particles"], STATUS_FLAGS[m["status"]], s["flux"], s["flux_err"], s["jump_height"],
+             s["jump_length"], s["impact_angle"], s["impact_speed"], s["momentum_balance_residual"],
+             s["momentum_balance_residual_err"], s["deposition"], m["wall_time"])
+    io.write_netcdf(io.dc_run_dataset(result, case.flow.St, case.flow.Sh, section), output)
+    return m["status"]
+
+
+def dc_collect(section: dict, run_paths, output) -> None:
+    """One case's DC runs over its M grid (results/dc/<case>.nc)."""
+    runs = [io.open_dataset(p) for p in run_paths]
+    io.write_netcdf(io.dc_case_dataset(runs, section), output)

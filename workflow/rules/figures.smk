@@ -1,8 +1,22 @@
 # Figures of the paper, each from the datasets it draws and nothing else.
 
 
+MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
+FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
+WITH_DC = bool(config["figures"]["with_dc"])
+PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
+
+
+def _with_dc(**inputs):
+    """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
+    def chosen(wildcards):
+        return inputs if WITH_DC else {}
+    return chosen
+
+
 rule fig02:
     input:
+        unpack(_with_dc(dc_run=PDF_RUN)),
         law=rules.rebound_law.output[0],
     output:
         expand("results/figures/fig02.{ext}", ext=FIGURE_FORMATS),
@@ -40,12 +54,9 @@ rule fig13:
         "../scripts/fig13.py"
 
 
-MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
-FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
-
-
 rule fig_pt_main:
     input:
+        unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
         analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
@@ -60,8 +71,25 @@ rule fig_pt_main:
         "../scripts/fig_pt.py"
 
 
+rule fig_dc_pdf:
+    input:
+        run=PDF_RUN,
+        numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
+    output:
+        expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
+    wildcard_constraints:
+        nn="09|10|11",
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/fig{nn}.log",
+    script:
+        "../scripts/fig_dc_pdf.py"
+
+
 rule fig14:
     input:
+        unpack(_with_dc(dc=[f"results/dc/{c}.nc" for c in FIG14_CASES if c in DC_CASES])),
         numeric=expand("results/pt_numeric/{case}.nc", case=FIG14_CASES),
         analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
     output:

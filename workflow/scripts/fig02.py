@@ -1,7 +1,10 @@
-"""Snakemake adapter: figure 2 of the paper from the rebound-law dataset."""
+"""Snakemake adapter: figure 2 of the paper from the rebound-law dataset and, if the rule has
+a `dc_run` input, the bed impacts of that DC run."""
 from saltpipe import io, plotting
 from saltpipe.plotting.rebound import fig02
 
 if __name__ == "__main__":
-    dataset = io.open_dataset(snakemake.input[0])  # noqa: F821 (injected by Snakemake)
-    plotting.save(fig02(dataset), snakemake.output, dpi=snakemake.params.dpi)  # noqa: F821
+    law = io.open_dataset(snakemake.input.law)  # noqa: F821 (injected by Snakemake)
+    has_run = "dc_run" in snakemake.input.keys()  # noqa: F821
+    dc_run = io.open_dataset(snakemake.input.dc_run) if has_run else None  # noqa: F821
+    plotting.save(fig02(law, dc_run), snakemake.output, dpi=snakemake.params.dpi)  # noqa: F821

@@ -31,14 +31,21 @@ STATUS_OK = 0
 STATUS_STEP_LIMIT = 1      # the sphere stayed in contact for max_steps (trapped, resting)
 STATUS_FLIGHT_LIMIT = 2    # a flight crossed more than ten bed periods below the bed's reach
 STATUS_NO_CONTACT = 3      # the sphere never reached the bed
+STATUS_TIME_LIMIT = 4      # contact_phase reached its time limit with pairs still touching
 STATUS_FLAGS = {STATUS_OK: "ok", STATUS_STEP_LIMIT: "contact_step_limit",
-                STATUS_FLIGHT_LIMIT: "flight_iteration_limit", STATUS_NO_CONTACT: "no_contact"}
+                STATUS_FLIGHT_LIMIT: "flight_iteration_limit", STATUS_NO_CONTACT: "no_contact",
+                STATUS_TIME_LIMIT: "time_limit"}
 
 _MAX_ACTIVE = 8
 #: Bed spheres k - 1 .. k + 2 around the sphere k left of a moving sphere's centre can touch
 #: it: neighbouring centres are >= 0.9 apart (diameters >= 0.9) and a contact reaches at
 #: most r + r_b <= 1.1, so spheres k - 2 and k + 3 are out of reach.
 _WINDOW = 2
+#: an event within this fraction of a step from its start switches its pair at the start
+_EVENT_AT_START = 1e-3
+#: after this many consecutive shortened steps (a pair chattering at zero overlap), a step
+#: is no longer shortened: its events switch their pairs at its end
+_MAX_SHORT_STEPS = 20
 
 
 @njit(cache=True)
@@ -163,7 +170,9 @@ def _overlap_rate(u, x, y, vx, vy, bx, by, period):
 
 @njit(cache=True)
 def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                  bx, by, br, period, k_n, gamma_n, gamma_t, mu):
+                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c):
+    """Accelerations (x, y, spin): gravity, contacts, and the linear drag
+    c_d (U - v) in the fluid velocity U(y) = u_c + g_c (y - y_c) (c_d = 0: no fluid)."""
     fx, fy, torque = 0.0, -mass, 0.0
     for i in range(n_active):
         cx, cy, j = _centre(active[i], bx, by, period)
@@ -177,7 +186,8 @@ def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         fx += f_n * nx + f_t * tx
         fy += f_n * ny + f_t * ty
         torque -= r * f_t
-    return fx / mass, fy / mass, torque / inertia
+    return (fx / mass + c_d * (u_c + g_c * (y - y_c) - vx), fy / mass - c_d * vy,
+            torque / inertia)
 
 
 @njit(cache=True)
@@ -203,26 +213,38 @@ def _event_time(d0, rate0, d1, h):
 
 @njit(cache=True)
 def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
-    """Integrate from a first touch until no pair is in contact.
+                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps,
+                  c_d=0.0, u_c=0.0, g_c=0.0, y_c=0.0, t_limit=np.inf):
+    """Integrate from a first touch until no pair is in contact, or until t_limit.
 
-    active[:n_active] holds the touching pairs on entry. Returns
-    (status, x, y, vx, vy, w, steps, touches): touches counts the new contacts made.
+    active[:n_active] holds the touching pairs on entry (updated in place). The drag
+    c_d (u_c + g_c (y - y_c) - v) acts if c_d > 0 (the DC stage; impact shots: none).
+    Returns (status, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x): touches
+    counts the new contacts made, drag_x the drag impulse per unit mass along x;
+    status is STATUS_TIME_LIMIT if pairs still touch at t_limit.
     """
     ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                  bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+                                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
     steps, touches = 0, 0
+    elapsed, drag_x = 0.0, 0.0
     k = _left_index(x, bx, period)
+    skip_u = -(2**62)
+    short_run, start_toggles = 0, 0
     while n_active > 0:
         if steps >= max_steps:
-            return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches
+            return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
         h = dt
-        for _attempt in range(4):
+        if elapsed + h >= t_limit:
+            h = t_limit - elapsed
+            if h <= 1e-12 * dt:
+                return (STATUS_TIME_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed,
+                        drag_x)
+        for attempt in range(4):
             hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * alpha
             x1, y1 = x + h * hx, y + h * hy
             ax1, ay1, alpha1 = _acceleration(x1, y1, vx + h * ax, vy + h * ay, w + h * alpha,
-                                             r, mass, inertia, active, n_active,
-                                             bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+                                             r, mass, inertia, active, n_active, bx, by, br,
+                                             period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
@@ -242,7 +264,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                 for i in range(n_active):
                     if active[i] == u:
                         is_active = True
-                if inside == is_active:
+                if inside == is_active or u == skip_u or start_toggles >= 8:
                     continue
                 d0 = _overlap(u, x, y, r, bx, by, br, period)
                 if is_active:   # the pair separates within the step
@@ -258,23 +280,33 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             for i in range(n_active):   # an active pair left the window: it has separated
                 if active[i] < k - _WINDOW + 1 or active[i] > k + _WINDOW:
                     s_event, event_u, event_on = 0.0, active[i], False
-            if event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < 1e-9 * dt:
-                break
+            if (event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < _EVENT_AT_START * dt
+                    or attempt == 3 or short_run >= _MAX_SHORT_STEPS):
+                break   # (after the last retake, or when chattering: the event ends the step)
             h = s_event  # retake the step so that it ends at the event
-        if event_u >= 0 and s_event < 1e-9 * dt:
-            # the event is at the start of the step: switch the pair now, then step
+        if event_u >= 0 and s_event < _EVENT_AT_START * dt:
+            # the event is at the start of the step: switch the pair now, then take a full
+            # step in which that pair keeps its new state (no chattering at zero overlap)
+            skip_u = event_u
+            start_toggles += 1
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
-            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                          bx, by, br, period, k_n, gamma_n, gamma_t, mu)
+            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
+                                          by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
             continue
+        skip_u = -(2**62)
+        start_toggles = 0
+        short_run = short_run + 1 if h < 0.5 * dt else 0
+        if c_d > 0.0:   # trapezoidal drag impulse over the step
+            drag_x += 0.5 * h * c_d * (2.0 * u_c + g_c * (y + y1 - 2.0 * y_c) - vx - vx1)
+        elapsed += h
         x, y, vx, vy, w = x1, y1, vx1, vy1, w1
         ax, ay, alpha = ax1, ay1, alpha1
         steps += 1
         if event_u >= 0:
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
-            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                          bx, by, br, period, k_n, gamma_n, gamma_t, mu)
-    return STATUS_OK, x, y, vx, vy, w, steps, touches
+            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
+                                          by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
+    return STATUS_OK, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
 
 
 @njit(cache=True)
@@ -317,7 +349,7 @@ def shoot(x, y, vx, vy, w, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt,
     while True:
         active[0] = u
         contacts += 1
-        status, x, y, vx, vy, w, n, touches = contact_phase(
+        status, x, y, vx, vy, w, n, touches, _, _, _ = contact_phase(
             x, y, vx, vy, w, r, mass, inertia, active, 1, bx, by, br, period,
             k_n, gamma_n, gamma_t, mu, dt, max_steps - steps)
         steps += n

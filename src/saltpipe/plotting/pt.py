@@ -1,5 +1,6 @@
-"""Figures 3-8 and 14 of the paper, PT parts: numerical solution as circles (stable branch
-filled, unstable open), analytical solution as lines (stable solid, unstable dashed)."""
+"""Figures 3-8 and 14 of the paper: numerical PT as circles (stable branch filled, unstable
+open), analytical PT as lines (stable solid, unstable dashed) and, when a DC case dataset is
+given, the DC simulations as squares (figures 3-6, 14) or circles (profiles, figures 7-8)."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -30,11 +31,35 @@ def _against_hold_up(ax, analytic: xr.Dataset, numeric: xr.Dataset, name: str, l
     ax.set(xscale="log", xlabel="$M$", ylabel=label)
 
 
-def _pair(analytic, numeric, names, labels, logy=(False, False)):
+DC_COLOR = "C1"
+
+
+def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,
+                        label: str | None = "DC", deposition: dict | None = None):
+    """DC means against the simulated hold-up as squares with their standard errors: filled
+    if the particles kept saltating, open (or the marker style `deposition`) in the
+    deposition regime (deposition == 1). Runs whose value is NaN (not converged, or nothing
+    measured) are left out."""
+    x, y = dc["hold_up"].values.astype(float), dc[name].values.astype(float)
+    err = dc[name + "_err"].values.astype(float) if name + "_err" in dc else np.zeros(x.size)
+    err = np.where(np.isfinite(err), err, 0.0)
+    deposit = (dc["deposition"].values == 1) if "deposition" in dc else np.zeros(x.size, bool)
+    keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
+    for mask, style, lab in ((keep & ~deposit, {}, label),
+                             (keep & deposit, deposition or {"mfc": "none"},
+                              label and label + ", deposition")):
+        if mask.any():
+            ax.errorbar(x[mask], y[mask], yerr=err[mask], fmt="s", color=color, ms=3.5,
+                        elinewidth=0.6, capsize=1.5, label=lab, zorder=3, **style)
+
+
+def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
     with figure_style():
         fig, axes = plt.subplots(1, 2)
         for ax, name, label, log, letter in zip(axes, names, labels, logy, "ab"):
             _against_hold_up(ax, analytic, numeric, name, label)
+            if dc is not None:
+                _dc_against_hold_up(ax, dc, name)
             if log:
                 ax.set_yscale("log")
             panel_label(ax, letter)
@@ -42,41 +67,79 @@ def _pair(analytic, numeric, names, labels, logy=(False, False)):
     return fig
 
 
-def fig03(analytic: xr.Dataset, numeric: xr.Dataset):
-    """Figure 3: Q against M (St = 100, Sh = 0.05 in the paper)."""
+def fig03(analytic: xr.Dataset, numeric: xr.Dataset, dc: xr.Dataset | None = None):
+    """Figure 3: Q against M (St = 100, Sh = 0.05 in the paper); with the DC case dataset
+    dc, its means as squares against the simulated hold-up."""
     with figure_style():
         fig, ax = plt.subplots(figsize=(3.4, 2.8))
         _against_hold_up(ax, analytic, numeric, "flux", "$Q$")
+        if dc is not None:
+            _dc_against_hold_up(ax, dc, "flux")
         ax.set_yscale("log")
         ax.legend(loc="lower right")
     return fig
 
 
-def fig04(analytic, numeric):
-    """Figure 4: (a) impact angle, (b) impact speed against M."""
+def fig04(analytic, numeric, dc=None):
+    """Figure 4: (a) impact angle, (b) impact speed against M (DC squares if dc is given)."""
     return _pair(analytic, numeric, ("impact_angle", "impact_speed"),
-                 (r"$\theta$ (deg)", r"$|\xi^-(0)|$"))
+                 (r"$\theta$ (deg)", r"$|\xi^-(0)|$"), dc=dc)
 
 
-def fig05(analytic, numeric):
-    """Figure 5: (a) jump height H, (b) jump length L against M."""
-    return _pair(analytic, numeric, ("jump_height", "jump_length"), ("$H$", "$L$"), (True, True))
+def fig05(analytic, numeric, dc=None):
+    """Figure 5: (a) jump height H, (b) jump length L against M (DC squares if dc is given)."""
+    return _pair(analytic, numeric, ("jump_height", "jump_length"), ("$H$", "$L$"), (True, True),
+                 dc=dc)
 
 
-def fig06(analytic, numeric):
-    """Figure 6: (a) concentration c(0), (b) particle shear stress s(0) at the bed against M."""
+def fig06(analytic, numeric, dc=None):
+    """Figure 6: (a) concentration c(0), (b) particle shear stress s(0) at the bed against M
+    (DC squares if dc is given)."""
     return _pair(analytic, numeric, ("concentration_bed", "particle_stress_bed"),
-                 ("$c(0)$", "$s(0)$"), (True, True))
+                 ("$c(0)$", "$s(0)$"), (True, True), dc=dc)
 
 
-def _profiles(numeric: xr.Dataset, names, labels, xlog=(False, False)):
+def dc_run_near(dc: xr.Dataset, hold_up: float, factor: float = 1.5):
+    """Index along hold_up_target of the DC run whose target is closest to hold_up (in
+    log M), or None if none is within the given factor."""
+    target = dc["hold_up_target"].values.astype(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distance = np.abs(np.log(target / hold_up))
+    distance[~np.isfinite(distance)] = np.inf
+    if distance.size == 0 or distance.min() > np.log(factor):
+        return None
+    return int(np.argmin(distance))
+
+
+def _dc_profiles(axes, dc: xr.Dataset, names, xlog, k: int, hold_up: float, points: int = 25):
+    """DC profiles of the run nearest hold_up as open circles, every few bins, colour C{k}."""
+    i = dc_run_near(dc, hold_up)
+    if i is None:
+        return False
+    height = dc["height"].values.astype(float)
+    every = max(1, int(round(height.size / points)))
+    for ax, name, log in zip(axes, names, xlog):
+        value = dc["dc_profile_" + name].isel(hold_up_target=i).values.astype(float)
+        keep = np.isfinite(value) & np.isfinite(height) & ((value > 0) if log else True)
+        idx = np.flatnonzero(keep)[::every]
+        ax.plot(value[idx], height[idx], "o", color=f"C{k}", mfc="none", ms=3, mew=0.7)
+    return True
+
+
+def _profiles(numeric: xr.Dataset, names, labels, xlog=(False, False), dc=None):
     with figure_style():
         fig, axes = plt.subplots(1, 2)
+        drawn = False
         for k, hold_up in enumerate(numeric["profile_hold_up"].values):
             height = numeric["height_fraction"].values * float(numeric["profile_jump_height"][k])
             for ax, name in zip(axes, names):
                 ax.plot(numeric["profile_" + name].values[k], height, color=f"C{k}",
                         label=f"$M = {hold_up:.2g}$")
+            if dc is not None:
+                drawn |= _dc_profiles(axes, dc, names, xlog, k, float(hold_up))
+        if drawn:
+            axes[0].plot([], [], "o", color="0.3", mfc="none", ms=3, label="DC")
+            axes[0].plot([], [], "-", color="0.3", label="numerical PT")
         for ax, label, log, letter in zip(axes, labels, xlog, "ab"):
             ax.set(xlabel=label, ylabel="$y$", ylim=(0, None))
             if log:
@@ -86,24 +149,56 @@ def _profiles(numeric: xr.Dataset, names, labels, xlog=(False, False)):
     return fig
 
 
-def fig07(numeric):
+def fig07(numeric, dc=None):
     """Figure 7: profiles of (a) the fluid velocity U and (b) the mean particle velocity
-    xi_x at the configured hold-ups (numerical PT)."""
-    return _profiles(numeric, ("fluid_velocity", "particle_vx"), ("$U$", r"$\xi_x$"))
+    xi_x at the configured hold-ups (numerical PT, lines); with the DC case dataset dc, the
+    profiles of the DC run whose hold_up_target is nearest each profile_hold_up (within a
+    factor 1.5) as circles of the same colour."""
+    return _profiles(numeric, ("fluid_velocity", "particle_vx"), ("$U$", r"$\xi_x$"), dc=dc)
 
 
-def fig08(numeric):
-    """Figure 8: profiles of (a) the concentration c and (b) the particle shear stress s."""
-    return _profiles(numeric, ("concentration", "particle_stress"), ("$c$", "$s$"), (True, False))
+def fig08(numeric, dc=None):
+    """Figure 8: profiles of (a) the concentration c and (b) the particle shear stress s
+    (DC circles as in :func:`fig07`)."""
+    return _profiles(numeric, ("concentration", "particle_stress"), ("$c$", "$s$"), (True, False),
+                     dc=dc)
 
 
-def fig14(numerics: list, analytics: list):
-    """Figure 14: Q against M on the stable numerical branch for several (St, Sh), with the
-    small-M law (C7) dashed."""
+def _matching_dc(nu: xr.Dataset, k: int, dcs):
+    """The DC case dataset of the PT case nu: the one with the same (St, Sh) attributes, or
+    the k-th of the list if its attributes do not tell."""
+    if not dcs:
+        return None
+
+    def key(ds):
+        return (ds.attrs.get("St"), ds.attrs.get("Sh"))
+
+    if None not in key(nu):
+        for dc in dcs:
+            if dc is not None and key(dc) == key(nu):
+                return dc
+    fallback = dcs[k] if k < len(dcs) else None
+    if fallback is not None and None not in key(fallback) and None not in key(nu):
+        return None     # it belongs to another case
+    return fallback
+
+
+def fig14(numerics: list, analytics: list, dcs: list | None = None):
+    """Figure 14: Q against M on the stable numerical branch for several (St, Sh) (open
+    markers), with the small-M law (C7) dashed; with the DC case datasets dcs (matched to the
+    cases by their St, Sh attributes, else by position), the DC fluxes as filled squares of
+    the case's colour (half-filled in the deposition regime)."""
     markers = "sov^D"
     with figure_style():
         fig, ax = plt.subplots(figsize=(3.6, 2.9))
+        any_dc = False
         for k, (nu, an) in enumerate(zip(numerics, analytics)):
+            dc = _matching_dc(nu, k, dcs)
+            if dc is not None and dc.sizes.get("hold_up_target", 0):
+                # open symbols are the PT here: deposition runs are half-filled squares
+                _dc_against_hold_up(ax, dc, "flux", color=f"C{k}", label=None,
+                                    deposition={"fillstyle": "bottom"})
+                any_dc = True
             if nu.sizes.get("rebound_vy", 0) == 0:
                 continue
             x, y, stable = _series(nu, "flux")
@@ -115,6 +210,8 @@ def fig14(numerics: list, analytics: list):
             slope = float(an["flux_per_hold_up_c7"])
             span = np.geomspace(x[stable].min(), x[stable].max(), 50)
             ax.plot(span, slope * span, "--", color=f"C{k}", lw=0.9)
+        if any_dc:
+            ax.plot([], [], "s", color="0.3", ms=3.5, label="DC (filled)")
         ax.set(xscale="log", yscale="log", xlabel="$M$", ylabel="$Q$")
         ax.legend(loc="lower right")
     return fig

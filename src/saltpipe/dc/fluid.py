@@ -1,0 +1,108 @@
+"""The mean-field fluid of the DC simulations (paper 2.14-2.16) on a grid of height bins.
+
+Heights z are measured from the fluid origin (the top of the bed spheres by default, or
+their centres). Nodes z_i = i dz, i = 0..n; bin k is [z_k, z_k+1). The fluid velocity U is
+piecewise linear between the nodes, U = 0 at and below z = 0 (no slip) and
+U = U_n + St Sh (z - z_n) above the grid (no particles up there: S = Sh).
+
+Drag on the particles per unit bed area in bin k, for particles of volume V_p at
+z_p = z_k + lambda_p dz with velocity xi_p (A the bed area of the domain):
+    G_k = (C_D / A) sum_p V_p (U(z_p) - xi_p) = (C_D / A) (a0_k U_k + a1_k U_k+1 - b_k),
+    a0_k = sum V_p (1 - lambda_p),  a1_k = sum V_p lambda_p,  b_k = sum V_p xi_p.
+The fluid stress at the nodes is S_i = Sh - sum_{k >= i} G_k (2.15: the force density of a
+bin is spread uniformly over it, so S is linear within a bin) and U follows from (2.16) by
+the trapezoidal rule, U_i+1 - U_i = St dz (S_i + S_i+1) / 2, exact for that S. Because G is
+linear in U, the particles' drag response to U enters the solve implicitly: U and S are
+solved together as one tridiagonal system (unconditionally stable in the fluid interval).
+The moments a0, a1, b are time-averaged (exponential moving average over the fluid
+averaging time) before the solve: the ensemble average of (2.14).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: rows of the moment array: a0, a1, b (see the module docstring) and the volume
+A0, A1, B, VOL = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def bin_of(z, dz, n_bins):
+    """Bin index and fractional position lambda in [0, 1] of height z (clamped to the grid)."""
+    if z <= 0.0:
+        return 0, 0.0
+    k = int(z / dz)
+    if k >= n_bins:
+        return n_bins - 1, 1.0
+    return k, z / dz - k
+
+
+@njit(cache=True)
+def deposit(moments, z, vx, vol, dz):
+    """Add the moments of particles at heights z (velocities vx, volumes vol) to moments
+    (shape (4, n_bins)). A particle at or below z = 0 sees U = 0 there: a0 = a1 = 0."""
+    n_bins = moments.shape[1]
+    for p in range(z.shape[0]):
+        k, lam = bin_of(z[p], dz, n_bins)
+        if z[p] > 0.0:
+            moments[A0, k] += vol[p] * (1.0 - lam)
+            moments[A1, k] += vol[p] * lam
+        moments[B, k] += vol[p] * vx[p]
+        moments[VOL, k] += vol[p]
+
+
+@njit(cache=True)
+def solve(moments, c_d, area, St, Sh, dz, U, S):
+    """Solve (2.15)-(2.16) for the node values U (n + 1) and S (n + 1) in place, given the
+    bin moments (4, n). Returns the drag on the particles per unit bed area, sum_k G_k
+    (= Sh - S(0), the particle shear stress at the bed)."""
+    n = moments.shape[1]
+    kappa = c_d / area
+    beta = 0.5 * St * dz * kappa
+    # unknowns U_1..U_n -> index 0..n-1; rows i = 1..n-1 (interior) and the top row
+    lower = np.zeros(n)
+    diag = np.zeros(n)
+    upper = np.zeros(n)
+    rhs = np.zeros(n)
+    for i in range(1, n):
+        a0m, a1m, bm = moments[A0, i - 1], moments[A1, i - 1], moments[B, i - 1]
+        a0, a1, b = moments[A0, i], moments[A1, i], moments[B, i]
+        row = i - 1
+        lower[row] = 1.0 - beta * a0m          # coefficient of U_{i-1} (U_0 = 0 for i = 1)
+        diag[row] = -2.0 - beta * (a0 + a1m)   # U_i
+        upper[row] = 1.0 - beta * a1           # U_{i+1}
+        rhs[row] = -beta * (b + bm)
+    a0, a1, b = moments[A0, n - 1], moments[A1, n - 1], moments[B, n - 1]
+    lower[n - 1] = -1.0 + beta * a0
+    diag[n - 1] = 1.0 + beta * a1
+    rhs[n - 1] = St * dz * Sh + beta * b
+    # Thomas algorithm (row r couples unknowns r-1, r, r+1; row 0 has no U_0 term)
+    for r in range(1, n):
+        m = lower[r] / diag[r - 1]
+        diag[r] -= m * upper[r - 1]
+        rhs[r] -= m * rhs[r - 1]
+    sol = np.empty(n)
+    sol[n - 1] = rhs[n - 1] / diag[n - 1]
+    for r in range(n - 2, -1, -1):
+        sol[r] = (rhs[r] - upper[r] * sol[r + 1]) / diag[r]
+    U[0] = 0.0
+    U[1:] = sol
+    S[n] = Sh
+    total = 0.0
+    for k in range(n - 1, -1, -1):
+        total += kappa * (moments[A0, k] * U[k] + moments[A1, k] * U[k + 1] - moments[B, k])
+        S[k] = Sh - total
+    return total
+
+
+@njit(cache=True)
+def velocity(z, U, dz, St, Sh):
+    """U(z) and dU/dz of the piecewise-linear profile (node values U)."""
+    n = U.shape[0] - 1
+    if z <= 0.0:
+        return 0.0, 0.0
+    k = int(z / dz)
+    if k >= n:
+        return U[n] + St * Sh * (z - n * dz), St * Sh
+    g = (U[k + 1] - U[k]) / dz
+    return U[k] + g * (z - k * dz), g

@@ -1,0 +1,539 @@
+"""The DC time loop (numba): particles over the rigid bumpy bed, coupled to the fluid.
+
+Time is cut into fluid intervals of length dt_fluid. At the start of each interval the
+particles' moments are taken, time-averaged and the fluid profile is solved (fluid.py);
+the profile is then frozen while every particle is advanced to the end of the interval:
+
+- multi-rate mode (the default): free flight in closed form (flight.py) in steps of at
+  most flight_step, ended at the apex; near the bed (centre below the bed's reach) the
+  first touch of a bed sphere is located exactly (a quartic from the local second-order
+  expansion of the flight, then Newton on the closed form); contacts are integrated by the
+  DEM contact phase of the impact shots (dem/bounce.contact_phase: velocity Verlet, every
+  contact start and end landed on), with the drag included;
+- uniform mode (the reference): every particle, in flight or not, advances by velocity
+  Verlet with the fine contact step dt and the same forces (contacts switch on at the
+  first step that finds an overlap), the same fluid and the same fluid interval.
+
+Particles do not collide with each other (the paper's choice): nothing searches for
+particle pairs. Bed spheres come from dem/bed.py, addressed by unwrapped index.
+
+Jump bookkeeping (both modes, one set of event handlers): a bounce runs from the first
+touch after an apex to the first apex after a separation (contacts in between belong to
+it); its rebound is the state at its last separation. A jump runs from a bounce's rebound
+to the next first touch: H = apex height - take-off height (centres), L = landing x -
+take-off x, t_f its duration.
+
+Resting particles: a particle in contact with at least two bed spheres, slower than
+freeze_speed, whose drag cannot roll it out of its pocket (C_D U(z_p) < tan(alpha) for the
+steepest downstream contact, alpha the angle of its normal from the vertical: the static
+balance of gravity, drag and the downstream contact) is frozen: it stays put, still feels
+(and exerts) drag, and costs no contact steps. At every fluid update it is released if the
+drag has become large enough to roll it out.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..dem.bounce import (_MAX_ACTIVE, STATUS_OK, STATUS_STEP_LIMIT, _centre, _left_index,
+                          contact_phase)
+from ..dem.contact import pair_force
+from . import fluid, flight
+
+FLIGHT, CONTACT, FROZEN = 0, 1, 2
+MULTIRATE, UNIFORM = 0, 1
+
+# book columns (per particle, float)
+B_T0, B_X0, B_Y0, B_VX0, B_VY0, B_W0 = 0, 1, 2, 3, 4, 5      # take-off of the current jump
+B_APEX = 6                                                  # apex height of the jump
+B_IVX, B_IVY, B_IW = 7, 8, 9                                # first touch of the bounce
+B_TS, B_XS, B_YS, B_VXS, B_VYS, B_WS = 10, 11, 12, 13, 14, 15  # last separation
+N_BOOK = 16
+# flag columns (per particle, int)
+F_JUMP, F_PAST_APEX, F_BOUNCE = 0, 1, 2
+N_FLAGS = 3
+# jump record columns
+J_T_END, J_PARTICLE, J_RVX, J_RVY, J_RW, J_IVX, J_IVY, J_IW, J_H, J_L, J_TF, J_R = range(12)
+N_JUMP = 12
+# bounce record columns
+K_T, K_PARTICLE, K_IVX, K_IVY, K_IW, K_RVX, K_RVY, K_RW, K_R = range(9)
+N_BOUNCE = 9
+# counters
+C_CONTACT_STEPS, C_FLIGHT_STEPS, C_FINE_STEPS, C_TOUCHES, C_FLUID, C_DROPPED, C_FREEZE, \
+    C_RELEASE, C_STEP_LIMIT, C_ABOVE_GRID = range(10)
+N_COUNTERS = 10
+# accumulators (sums over time, volume-weighted, of the averaging window)
+A_TIME, A_DRAG, A_CONTACT, A_S0, A_FLUX, A_MOVING = range(6)
+N_ACC = 6
+VOL_ROW, B_ROW = fluid.VOL, fluid.B
+
+
+@njit(cache=True)
+def _emit_jump(jumps, n_jumps, counters, row):
+    i = n_jumps[0]
+    if i >= jumps.shape[0]:
+        counters[C_DROPPED] += 1
+        return
+    for c in range(N_JUMP):
+        jumps[i, c] = row[c]
+    n_jumps[0] = i + 1
+
+
+@njit(cache=True)
+def _on_touch(p, t, x, y, vx, vy, w, r, book, flags, jumps, n_jumps, counters, recording):
+    """First touch of a bed sphere: ends the current jump if an apex came since the last
+    separation (then a new bounce begins, with this impact)."""
+    if flags[p, F_PAST_APEX] == 0:
+        return
+    if flags[p, F_JUMP] == 1 and recording:
+        row = np.empty(N_JUMP)
+        row[J_T_END], row[J_PARTICLE] = t, p
+        row[J_RVX], row[J_RVY], row[J_RW] = book[p, B_VX0], book[p, B_VY0], book[p, B_W0]
+        row[J_IVX], row[J_IVY], row[J_IW] = vx, vy, w
+        row[J_H] = book[p, B_APEX] - book[p, B_Y0]
+        row[J_L] = x - book[p, B_X0]
+        row[J_TF] = t - book[p, B_T0]
+        row[J_R] = r
+        _emit_jump(jumps, n_jumps, counters, row)
+    flags[p, F_JUMP] = 0
+    flags[p, F_PAST_APEX] = 0
+    flags[p, F_BOUNCE] = 1
+    book[p, B_IVX], book[p, B_IVY], book[p, B_IW] = vx, vy, w
+
+
+@njit(cache=True)
+def _on_separation(p, t, x, y, vx, vy, w, book):
+    book[p, B_TS], book[p, B_XS], book[p, B_YS] = t, x, y
+    book[p, B_VXS], book[p, B_VYS], book[p, B_WS] = vx, vy, w
+
+
+@njit(cache=True)
+def _on_apex(p, t, y, r, book, flags, bounces, n_bounces, counters, recording):
+    """Apex of a flight: the first after a separation completes the bounce (its rebound is
+    the last separation) and starts a jump from there."""
+    if flags[p, F_PAST_APEX] == 1:
+        book[p, B_APEX] = max(book[p, B_APEX], y)
+        return
+    flags[p, F_PAST_APEX] = 1
+    if flags[p, F_BOUNCE] == 1:
+        if recording:
+            i = n_bounces[0]
+            if i < bounces.shape[0]:
+                bounces[i, K_T], bounces[i, K_PARTICLE] = book[p, B_TS], p
+                bounces[i, K_IVX], bounces[i, K_IVY] = book[p, B_IVX], book[p, B_IVY]
+                bounces[i, K_IW] = book[p, B_IW]
+                bounces[i, K_RVX], bounces[i, K_RVY] = book[p, B_VXS], book[p, B_VYS]
+                bounces[i, K_RW], bounces[i, K_R] = book[p, B_WS], r
+                n_bounces[0] = i + 1
+            else:
+                counters[C_DROPPED] += 1
+        flags[p, F_BOUNCE] = 0
+        flags[p, F_JUMP] = 1
+        for c in range(6):
+            book[p, B_T0 + c] = book[p, B_TS + c]
+    book[p, B_APEX] = y
+
+
+@njit(cache=True)
+def _flight_derivatives(y, vx, vy, c, u0):
+    return c * (u0 - vx), -1.0 - c * vy
+
+
+@njit(cache=True)
+def _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, t_a, t_b):
+    """Earliest entering touch of the circle (cx, cy, reach) by the closed-form flight
+    within [t_a, t_b] (times from the state (x, y, vx, vy)); -1 if none.
+
+    Candidates are the roots of the quartic of the second-order expansion of the flight
+    about t_a, each polished by Newton on the exact closed form."""
+    xa, ya, vxa, vya = flight.state(t_a, x, y, vx, vy, c, u0, g)
+    ua = u0 + g * (ya - y)
+    ax, ay = _flight_derivatives(ya, vxa, vya, c, ua)
+    X, Y = xa - cx, ya - cy
+    coeffs = np.array([0.25 * (ax * ax + ay * ay), ax * vxa + ay * vya,
+                       vxa * vxa + vya * vya + ax * X + ay * Y, 2.0 * (X * vxa + Y * vya),
+                       X * X + Y * Y - reach * reach])
+    roots = np.roots(coeffs.astype(np.complex128))
+    span = t_b - t_a
+    best = -1.0
+    for z in roots:
+        s = z.real
+        if abs(z.imag) > 1e-6 * (span + abs(s)) + 1e-9:
+            continue
+        if s < -1e-9 * (span + 1.0) or s > span * (1.0 + 1e-9) + 1e-12:
+            continue
+        t = t_a + max(s, 0.0)
+        ok = False
+        for _ in range(8):
+            px, py, pvx, pvy = flight.state(t, x, y, vx, vy, c, u0, g)
+            dx, dy = px - cx, py - cy
+            f = dx * dx + dy * dy - reach * reach
+            df = 2.0 * (dx * pvx + dy * pvy)
+            if df == 0.0:
+                break
+            step = f / df
+            t -= step
+            if abs(step) <= 1e-14 * (1.0 + abs(t)):
+                ok = True
+                break
+        if not ok:
+            continue
+        px, py, pvx, pvy = flight.state(t, x, y, vx, vy, c, u0, g)
+        entering = (px - cx) * pvx + (py - cy) * pvy < 0.0
+        if entering and t_a - 1e-12 <= t <= t_b + 1e-12 and (best < 0.0 or t < best):
+            best = t
+    return best
+
+
+@njit(cache=True)
+def _bisect_touch(x, y, vx, vy, c, u0, g, cx, cy, reach, t_a, t_b):
+    """Touch time by bisection when the end of [t_a, t_b] overlaps and its start does not."""
+    lo, hi = t_a, t_b
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        px, py, _, _ = flight.state(mid, x, y, vx, vy, c, u0, g)
+        if (px - cx) ** 2 + (py - cy) ** 2 < reach * reach:
+            hi = mid
+        else:
+            lo = mid
+    return lo
+
+
+#: a touch search window spans at most this distance of travel (in d): the second-order
+#: expansion behind the quartic is then accurate to ~1e-6 d and few bed spheres are candidates
+_SEARCH_TRAVEL = 0.25
+
+
+@njit(cache=True)
+def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
+    """First touch within [s0, s1] over the nearby bed spheres: (t, u) or (-1, -1)."""
+    xa, ya, _, _ = flight.state(s0, x, y, vx, vy, c, u0, g)
+    xb, yb, _, _ = flight.state(s1, x, y, vx, vy, c, u0, g)
+    lo = _left_index(min(xa, xb) - r - 0.6, bx, period) - 1
+    hi = _left_index(max(xa, xb) + r + 0.6, bx, period) + 1
+    best_t, best_u = -1.0, -1
+    for u in range(lo, hi + 1):
+        cx, cy, j = _centre(u, bx, by, period)
+        reach = r + br[j]
+        t = _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
+        if t < 0.0:   # safety net: an overlap at the end that the quartic did not see
+            if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
+                    and (xa - cx) ** 2 + (ya - cy) ** 2 >= reach * reach):
+                t = _bisect_touch(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
+        if t >= 0.0 and (best_u < 0 or t < best_t):
+            best_t, best_u = t, u
+    return best_t, best_u
+
+
+@njit(cache=True)
+def _first_touch(x, y, vx, vy, c, u0, g, h, r, bx, by, br, period, y_reach):
+    """First touch of a bed sphere by the flight step of length h: (t, u) or (-1, -1).
+    The part of the (monotone) step below the bed's reach is searched in windows of at
+    most _SEARCH_TRAVEL of travel, in order."""
+    y1, vy1 = flight.vertical(h, y, vy, c)
+    if y > y_reach and y1 > y_reach:
+        return -1.0, -1
+    if y > y_reach:
+        t_a, t_b = flight.time_to_height(y, vy, c, y_reach, h), h
+    elif y1 > y_reach:
+        t_a, t_b = 0.0, flight.time_to_height(y, vy, c, y_reach, h)
+    else:
+        t_a, t_b = 0.0, h
+    s0 = t_a
+    while s0 < t_b:
+        _, _, pvx, pvy = flight.state(s0, x, y, vx, vy, c, u0, g)
+        s1 = min(t_b, s0 + _SEARCH_TRAVEL / max(math.hypot(pvx, pvy), 1e-6))
+        if t_b - s1 < 1e-12 * (1.0 + t_b):
+            s1 = t_b
+        t, u = _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period)
+        if u >= 0:
+            return t, u
+        s0 = s1
+    return -1.0, -1
+
+
+@njit(cache=True)
+def _pocket_holds(x, y, r, active, n_active, bx, by, period, drag_accel):
+    """Static check of a resting particle: the drag (per unit mass, along +x) cannot roll it
+    over its steepest downstream contact: drag < tan(alpha) for every downstream contact
+    (alpha = angle of the contact normal from the vertical); with no downstream contact
+    the pocket does not hold."""
+    held = False
+    for i in range(n_active):
+        cx, cy, _ = _centre(active[i], bx, by, period)
+        dx, dy = cx - x, y - cy
+        if dx > 0.0 and dy > 0.0:      # contact downstream of the centre, below it
+            held = True
+            if drag_accel * dy >= dx:  # tan(alpha) = dx / dy
+                return False
+    return held
+
+
+@njit(cache=True)
+def _contact_search(x, y, r, bx, by, br, period, active):
+    """Pairs overlapping now (uniform mode): fills active, returns their number."""
+    k = _left_index(x, bx, period)
+    n = 0
+    for u in range(k - 1, k + 3):
+        cx, cy, j = _centre(u, bx, by, period)
+        reach = r + br[j]
+        if (x - cx) ** 2 + (y - cy) ** 2 < reach * reach and n < _MAX_ACTIVE:
+            active[n] = u
+            n += 1
+    return n
+
+
+@njit(cache=True)
+def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, k_n, gamma_n,
+                   gamma_t, mu, c_d, U, dz, St, Sh, z0, active):
+    """Accelerations of the uniform mode: gravity, drag in the frozen profile, and every
+    overlapping bed sphere; also the contact-only x acceleration and the pair count."""
+    n = _contact_search(x, y, r, bx, by, br, period, active)
+    fx, fy, torque = 0.0, 0.0, 0.0
+    for i in range(n):
+        cx, cy, j = _centre(active[i], bx, by, period)
+        dx, dy = x - cx, y - cy
+        dist = math.hypot(dx, dy)
+        nx, ny = dx / dist, dy / dist
+        v_n = vx * nx + vy * ny
+        v_t = -vx * ny + vy * nx - r * w
+        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, k_n, gamma_n, gamma_t, mu)
+        fx += f_n * nx - f_t * ny
+        fy += f_n * ny + f_t * nx
+        torque -= r * f_t
+    u_f, _ = fluid.velocity(y - z0, U, dz, St, Sh)
+    return (fx / mass + c_d * (u_f - vx), fy / mass - 1.0 - c_d * vy, torque / inertia,
+            fx / mass, n)
+
+
+@njit(cache=True)
+def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
+                     bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, c_d, U, dz, St, Sh,
+                     z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
+    """Velocity Verlet with the fine step dt from t to t_end (the reference mode)."""
+    r = radius[p]
+    mass = (2.0 * r) ** 3
+    inertia = 0.1 * mass * (2.0 * r) ** 2
+    x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
+    active = np.empty(_MAX_ACTIVE, dtype=np.int64)
+    ax, ay, al, cxa, n_on = _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br,
+                                           period, k_n, gamma_n, gamma_t, mu, c_d, U, dz,
+                                           St, Sh, z0, active)
+    while t < t_end - 1e-12:
+        h = min(dt, t_end - t)
+        hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * al
+        x1, y1 = x + h * hx, y + h * hy
+        ax1, ay1, al1, cxa1, n1 = _uniform_force(x1, y1, vx + h * ax, vy + h * ay, w + h * al,
+                                                 r, mass, inertia, bx, by, br, period, k_n,
+                                                 gamma_n, gamma_t, mu, c_d, U, dz, St, Sh,
+                                                 z0, active)
+        vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * al1
+        acc_p[0] += 0.5 * h * (cxa + cxa1)   # contact impulse per unit mass
+        t += h
+        counters[C_FINE_STEPS] += 1
+        if n_on == 0 and n1 > 0:
+            _on_touch(p, t, x1, y1, vx1, vy1, w1, r, book, flags, jumps, n_jumps, counters,
+                      recording)
+            counters[C_TOUCHES] += 1
+        elif n_on > 0 and n1 == 0:
+            _on_separation(p, t, x1, y1, vx1, vy1, w1, book)
+        elif n_on == 0 and n1 == 0 and vy > 0.0 >= vy1:
+            _on_apex(p, t, max(y, y1), r, book, flags, bounces, n_bounces, counters, recording)
+        x, y, vx, vy, w = x1, y1, vx1, vy1, w1
+        ax, ay, al, cxa, n_on = ax1, ay1, al1, cxa1, n1
+    pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p] = x, y, vx, vy, w
+    phase[p] = CONTACT if n_on > 0 else FLIGHT
+
+
+@njit(cache=True)
+def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_active, book,
+                       flags, bx, by, br, period, y_reach_bed, k_n, gamma_n, gamma_t, mu, dt,
+                       max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
+                       jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
+    """Advance particle p from t to t_end: closed-form flights, event-located touches and
+    the DEM contact phase. acc_p[0] accumulates the contact impulse per unit mass (x)."""
+    r = radius[p]
+    mass = (2.0 * r) ** 3
+    inertia = 0.1 * mass * (2.0 * r) ** 2
+    y_reach = y_reach_bed + r
+    x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
+    act = active[p]
+    while t < t_end - 1e-12:
+        if phase[p] == FROZEN:
+            break
+        if phase[p] == CONTACT:
+            u_c, g_c = fluid.velocity(y - z0, U, dz, St, Sh)
+            vx0 = vx
+            status, x, y, vx, vy, w, steps, touches, n_act, elapsed, drag_x = contact_phase(
+                x, y, vx, vy, w, r, mass, inertia, act, n_active[p], bx, by, br, period,
+                k_n, gamma_n, gamma_t, mu, dt, max_steps, c_d, u_c, g_c, y, t_end - t)
+            n_active[p] = n_act
+            t += elapsed
+            counters[C_CONTACT_STEPS] += steps
+            counters[C_TOUCHES] += touches
+            acc_p[0] += vx - vx0 - drag_x
+            if status == STATUS_OK:
+                phase[p] = FLIGHT
+                _on_separation(p, t, x, y, vx, vy, w, book)
+            elif status == STATUS_STEP_LIMIT:
+                counters[C_STEP_LIMIT] += 1
+                if steps == 0:
+                    break
+            else:
+                break   # the interval ends in contact
+            continue
+        # free flight: one closed-form step, ended at the apex
+        h = min(flight_step, t_end - t)
+        t_apex = flight.apex_time(vy, c_d)
+        at_apex = t_apex <= h
+        if at_apex:
+            h = t_apex
+        # a descending step ends where it enters the bed's reach; below the reach (a layer
+        # thinner than a diameter, next to the no-slip kink of U at z = 0) the step uses
+        # the local slope of U instead of the chord
+        below = y <= y_reach
+        if not below and vy < 0.0:
+            y_h, _ = flight.vertical(h, y, vy, c_d)
+            if y_h < y_reach:   # (just past the crossing, so that the next step is below)
+                h_in = flight.time_to_height(y, vy, c_d, y_reach, h) + 1e-9
+                if h_in < h:
+                    h = h_in
+                    at_apex = False
+        elif below and vy > 0.0:    # leaving the layer: the step ends just above its top
+            y_h, _ = flight.vertical(h, y, vy, c_d)
+            if y_h > y_reach:
+                h_exit = flight.time_to_height(y, vy, c_d, y_reach, h) + 1e-9
+                if 2e-9 < h_exit < h:
+                    h = h_exit
+                    at_apex = False
+        z_a = y - z0
+        y1, _ = flight.vertical(h, y, vy, c_d)
+        u_a, g_a = fluid.velocity(z_a, U, dz, St, Sh)
+        if not below and abs(y1 - y) > 1e-9:
+            u_b, _ = fluid.velocity(y1 - z0, U, dz, St, Sh)
+            g = (u_b - u_a) / (y1 - y)
+        else:
+            g = g_a
+        counters[C_FLIGHT_STEPS] += 1
+        t_hit, u_hit = _first_touch(x, y, vx, vy, c_d, u_a, g, h, r, bx, by, br, period,
+                                    y_reach)
+        if u_hit >= 0:
+            x, y, vx, vy = flight.state(t_hit, x, y, vx, vy, c_d, u_a, g)
+            t += t_hit
+            _on_touch(p, t, x, y, vx, vy, w, r, book, flags, jumps, n_jumps, counters,
+                      recording)
+            counters[C_TOUCHES] += 1
+            act[0] = u_hit
+            n_active[p] = 1
+            phase[p] = CONTACT
+            continue
+        x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+        t += h
+        if at_apex:
+            vy = 0.0
+            _on_apex(p, t, y, r, book, flags, bounces, n_bounces, counters, recording)
+    pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p] = x, y, vx, vy, w
+    # resting in a pocket: freeze (see the module docstring)
+    if (phase[p] == CONTACT and n_active[p] >= 2 and freeze_speed > 0.0
+            and math.hypot(vx, vy) + abs(w) * r < freeze_speed):
+        u_f, _ = fluid.velocity(y - z0, U, dz, St, Sh)
+        if _pocket_holds(x, y, r, act, n_active[p], bx, by, period, c_d * u_f):
+            phase[p] = FROZEN
+            vel[p, 0], vel[p, 1], spin[p] = 0.0, 0.0, 0.0
+            counters[C_FREEZE] += 1
+
+
+@njit(cache=True)
+def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, volume,
+            phase, active, n_active, book, flags, bx, by, br, period, y_reach_bed,
+            k_n, gamma_n, gamma_t, mu, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
+            area, U, S, moments, ema_weight, freeze_speed, series, recording,
+            profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer):
+    """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
+    every time is an integer multiple of dt_fluid, so chunking does not change a result).
+
+    Per interval: moments of the particles -> time-averaged moments -> fluid solve (if
+    two_way, else U stays as given) -> every particle to the interval end -> frozen
+    particles released where the drag now rolls them out. series[i] receives
+    (t, flux, moving hold-up, s(0), c(0)) at the start of interval i (c(0): the
+    concentration of the layer z < bed_layer); when recording, the
+    averaging window's sums (profiles, momentum balance) accumulate.
+    Returns the time reached.
+    """
+    n_p = pos.shape[0]
+    n_bins = moments.shape[1]
+    snap = np.zeros((4, n_bins))
+    z = np.empty(n_p)
+    acc_p = np.zeros(1)
+    t = k0 * dt_fluid
+    for it in range(n_intervals):
+        # 1. moments and fluid
+        snap[:, :] = 0.0
+        for p in range(n_p):
+            z[p] = pos[p, 1] - z0
+        fluid.deposit(snap, z, vel[:, 0], volume, dz)
+        if counters[C_FLUID] == 0:
+            moments[:, :] = snap
+        else:
+            moments[:, :] = (1.0 - ema_weight) * moments + ema_weight * snap
+        counters[C_FLUID] += 1
+        if two_way:
+            s0 = fluid.solve(moments, c_d, area, St, Sh, dz, U, S)
+        else:
+            s0 = 0.0
+        flux, moving, low = 0.0, 0.0, 0.0
+        for p in range(n_p):
+            flux += volume[p] * vel[p, 0]
+            if z[p] < bed_layer:
+                low += volume[p]
+            if phase[p] != FROZEN:
+                moving += volume[p]
+            if z[p] > n_bins * dz:
+                counters[C_ABOVE_GRID] += 1
+        series[it, 0], series[it, 1] = t, flux / area
+        series[it, 2], series[it, 3] = moving / area, s0
+        series[it, 4] = low / (area * bed_layer)
+        if recording:
+            acc[A_TIME] += dt_fluid
+            acc[A_S0] += s0 * dt_fluid
+            acc[A_FLUX] += flux / area * dt_fluid
+            acc[A_MOVING] += moving / area * dt_fluid
+            for k in range(n_bins):
+                profile_sums[0, k] += snap[VOL_ROW, k] * dt_fluid
+                profile_sums[1, k] += snap[B_ROW, k] * dt_fluid
+                profile_sums[2, k] += 0.5 * (U[k] + U[k + 1]) * dt_fluid
+                profile_sums[3, k] += 0.5 * (S[k] + S[k + 1]) * dt_fluid
+        # 2. particles
+        t_end = (k0 + it + 1) * dt_fluid
+        for p in range(n_p):
+            if phase[p] == FROZEN:
+                u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
+                if _pocket_holds(pos[p, 0], pos[p, 1], radius[p], active[p], n_active[p],
+                                 bx, by, period, c_d * u_f):
+                    if recording:   # held by the bed against the drag
+                        acc[A_DRAG] += volume[p] * c_d * u_f * dt_fluid
+                        acc[A_CONTACT] -= volume[p] * c_d * u_f * dt_fluid
+                    continue
+                phase[p] = CONTACT
+                counters[C_RELEASE] += 1
+            vx0 = vel[p, 0]
+            acc_p[0] = 0.0
+            if mode == UNIFORM:
+                _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
+                                 bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, c_d, U,
+                                 dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
+                                 recording, acc_p)
+            else:
+                _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
+                                   n_active, book, flags, bx, by, br, period, y_reach_bed,
+                                   k_n, gamma_n, gamma_t, mu, dt, max_steps, flight_step, c_d,
+                                   U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
+                                   n_bounces, counters, recording, acc_p)
+            if recording:
+                acc[A_CONTACT] += volume[p] * acc_p[0]
+                acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])
+        t = t_end
+    return t
+

@@ -1,0 +1,411 @@
+"""One DC run: set-up, time loop in chunks, steady state, averages, checkpoints.
+
+A run proceeds in chunks of block_time (a whole number of fluid intervals). After each
+chunk the driver (this module) decides:
+- steady state: once t >= transient_min, the mean flux over the last steady_window and over
+  the window before it differ by less than steady_tolerance (relative) or by less than
+  twice their combined standard error (from the chunk means): the paper's "flux averaged
+  over a window is stationary". Averaging (recording) starts at the next chunk and lasts
+  averaging_time. A run that is not steady by max_time - averaging_time averages anyway,
+  with status not_steady.
+- deposition: particles frozen at rest on the bed (kernel.py) for more than
+  deposition_fraction of the hold-up on average over the averaging window.
+- checkpoints every checkpoint_interval (atomic npz); a run started with an existing
+  checkpoint of the same settings resumes from it and ends bit-identical to an
+  uninterrupted one (every chunk is a pure function of the state at its start).
+
+The domain is periodic in x with length domain_length and width 1; as particles interact
+only through the horizontally averaged fluid (no particle-particle contacts), the length
+enters through the particle count N (hold-up M = sum of particle volumes / bed area) and
+the size of the ensemble, while the bed row keeps its own period (bed.count spheres).
+"""
+from __future__ import annotations
+
+import logging
+import math
+import os
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..dem.bed import Bed
+from ..dem.contact import contact_time
+from ..params import ContactLaw
+from . import kernel
+
+log = logging.getLogger("saltpipe.dc")
+
+STATUS_CONVERGED = 0
+STATUS_NOT_STEADY = 1
+STATUS_FAILED = 2
+STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
+                STATUS_FAILED: "failed"}
+
+
+class DCError(ValueError):
+    """Settings a DC run cannot start from; the message names the key and the value."""
+
+
+@dataclass(frozen=True)
+class DCOptions:
+    """Settings of the DC runs (config section dc; units of d, sqrt(d/g'), sqrt(g'd))."""
+
+    domain_length: float = 5120.0
+    polydispersity: float = 0.1
+    fluid_origin: str = "top"          # "top" of the bed spheres or their "centres"
+    bin_height: float = 0.5
+    grid_height: float = 400.0
+    fluid_interval: float = 0.5
+    fluid_averaging_time: float = 20.0
+    flight_step: float = 0.5
+    steps_per_contact: int = 50
+    mode: str = "multirate"            # or "uniform" (the fine-step reference)
+    coupling: str = "two_way"          # or "one_way": the undisturbed profile, no solve
+    freeze_speed: float = 0.01
+    deposition_fraction: float = 0.01
+    family_split_height: float = 15.0
+    bed_layer: float = 1.0
+    transient_min: float = 200.0
+    steady_window: float = 200.0
+    steady_tolerance: float = 0.05
+    averaging_time: float = 2000.0
+    max_time: float = 8000.0
+    block_time: float = 100.0
+    checkpoint_interval: float = 500.0
+    progress_interval: float = 500.0
+    initial_height: float = 2.0
+    initial_spacing: float = 2.0
+    max_contact_steps: int = 10_000_000
+
+    def check(self) -> None:
+        ratio = self.block_time / self.fluid_interval
+        if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
+            raise DCError(f"dc.block_time = {self.block_time:g}: must be a whole multiple of "
+                          f"dc.fluid_interval = {self.fluid_interval:g}")
+        for key in ("steady_window", "averaging_time", "checkpoint_interval"):
+            value = getattr(self, key)
+            if value < self.block_time:
+                raise DCError(f"dc.{key} = {value:g}: must be at least dc.block_time = "
+                              f"{self.block_time:g}")
+        if self.max_time < self.averaging_time:
+            raise DCError(f"dc.max_time = {self.max_time:g}: must be at least "
+                          f"dc.averaging_time = {self.averaging_time:g}")
+
+
+def particle_count(hold_up: float, opts: DCOptions) -> int:
+    """N whose expected volume per bed area is the target M (diameters uniform in
+    [1 - p, 1 + p]: E[d^3] = ((1 + p)^4 - (1 - p)^4) / (8 p))."""
+    p = opts.polydispersity
+    mean_d3 = ((1 + p) ** 4 - (1 - p) ** 4) / (8 * p) if p > 0 else 1.0
+    return max(1, int(round(hold_up * opts.domain_length / (math.pi / 6 * mean_d3))))
+
+
+@dataclass
+class _State:
+    """Everything the kernel advances; the checkpoint holds exactly this."""
+
+    t: float
+    pos: np.ndarray
+    vel: np.ndarray
+    spin: np.ndarray
+    radius: np.ndarray
+    volume: np.ndarray
+    phase: np.ndarray
+    active: np.ndarray
+    n_active: np.ndarray
+    book: np.ndarray
+    flags: np.ndarray
+    U: np.ndarray
+    S: np.ndarray
+    moments: np.ndarray
+    profile_sums: np.ndarray
+    acc: np.ndarray
+    jumps: np.ndarray
+    n_jumps: np.ndarray
+    bounces: np.ndarray
+    n_bounces: np.ndarray
+    counters: np.ndarray
+    series: np.ndarray                # (intervals so far, 5)
+    blocks: np.ndarray                # per-chunk deltas of acc while recording (n, N_ACC)
+    recording: bool = False
+    t_record: float = -1.0
+    status: int = STATUS_CONVERGED
+    wall_time: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Bed,
+                  seed: int) -> _State:
+    """The paper's start: a row of particles at rest, their bottoms initial_height above
+    the bed top, initial_spacing apart; diameters drawn from the seed."""
+    rng = np.random.default_rng(seed)
+    n = particle_count(hold_up, opts)
+    if n * opts.initial_spacing > opts.domain_length:
+        raise DCError(f"hold-up {hold_up:g}: {n} particles do not fit in one row "
+                      f"dc.initial_spacing = {opts.initial_spacing:g} apart along "
+                      f"dc.domain_length = {opts.domain_length:g}")
+    p = opts.polydispersity
+    diameter = rng.uniform(1 - p, 1 + p, n) if p > 0 else np.ones(n)
+    radius = 0.5 * diameter
+    pos = np.empty((n, 2))
+    pos[:, 0] = (np.arange(n) + 0.5) * opts.initial_spacing
+    pos[:, 1] = bed.top + opts.initial_height + radius
+    n_bins = int(math.ceil(opts.grid_height / opts.bin_height))
+    z = np.arange(n_bins + 1) * opts.bin_height
+    flags = np.zeros((n, kernel.N_FLAGS), dtype=np.int64)
+    flags[:, kernel.F_PAST_APEX] = 1      # falling from rest: the first touch opens a bounce
+    cap = max(1024, 64 * n)
+    return _State(
+        t=0.0, pos=pos, vel=np.zeros((n, 2)), spin=np.zeros(n), radius=radius,
+        volume=math.pi / 6 * diameter**3, phase=np.zeros(n, dtype=np.int64),
+        active=np.zeros((n, 8), dtype=np.int64), n_active=np.zeros(n, dtype=np.int64),
+        book=np.zeros((n, kernel.N_BOOK)), flags=flags, U=St * Sh * z, S=np.full(n_bins + 1, Sh),
+        moments=np.zeros((4, n_bins)), profile_sums=np.zeros((4, n_bins)),
+        acc=np.zeros(kernel.N_ACC), jumps=np.zeros((cap, kernel.N_JUMP)),
+        n_jumps=np.zeros(1, dtype=np.int64), bounces=np.zeros((cap, kernel.N_BOUNCE)),
+        n_bounces=np.zeros(1, dtype=np.int64), counters=np.zeros(kernel.N_COUNTERS, dtype=np.int64),
+        series=np.zeros((0, 5)), blocks=np.zeros((0, kernel.N_ACC + 1)))
+
+
+_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active", "book",
+           "flags", "U", "S", "moments", "profile_sums", "acc", "jumps", "n_jumps", "bounces",
+           "n_bounces", "counters", "series", "blocks")
+
+
+def save_checkpoint(state: _State, path: Path, key: str) -> None:
+    """Write the state atomically (temporary file, then rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, key=np.array(key), t=state.t, recording=state.recording,
+             t_record=state.t_record, status=state.status, wall_time=state.wall_time,
+             **{name: getattr(state, name) for name in _ARRAYS})
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: Path, key: str) -> _State | None:
+    """The checkpointed state if it exists and was made with the same settings."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        if str(data["key"]) != key:
+            log.warning("checkpoint %s was made with other settings: starting afresh", path)
+            return None
+        return _State(t=float(data["t"]), recording=bool(data["recording"]),
+                      t_record=float(data["t_record"]), status=int(data["status"]),
+                      wall_time=float(data["wall_time"]),
+                      **{name: data[name].copy() for name in _ARRAYS})
+
+
+def _steady(block_flux: np.ndarray, t: float, opts: DCOptions) -> bool:
+    """The stationarity test of the module docstring on the chunk-mean flux."""
+    k = int(round(opts.steady_window / opts.block_time))
+    if t < opts.transient_min or block_flux.size < 2 * k:
+        return False
+    last, before = block_flux[-k:], block_flux[-2 * k:-k]
+    diff = abs(last.mean() - before.mean())
+    se = math.sqrt((last.var(ddof=1) / k if k > 1 else 0.0) + (before.var(ddof=1) / k if k > 1 else 0.0))
+    scale = max(abs(last.mean()), abs(before.mean()))
+    return diff <= opts.steady_tolerance * scale or diff <= 2.0 * se
+
+
+def _grow(state: _State) -> None:
+    for name, count in (("jumps", "n_jumps"), ("bounces", "n_bounces")):
+        buf = getattr(state, name)
+        if getattr(state, count)[0] > buf.shape[0] // 2:
+            bigger = np.zeros((2 * buf.shape[0], buf.shape[1]))
+            bigger[:buf.shape[0]] = buf
+            setattr(state, name, bigger)
+
+
+class Interrupted(RuntimeError):
+    """Raised by simulate(interrupt_after=k) after k chunks (tests of resuming)."""
+
+
+def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
+             contact: ContactLaw, seed: int, checkpoint=None, key: str = "",
+             interrupt_after: int | None = None, state: _State | None = None) -> dict:
+    """Run one DC simulation to the end of its averaging window; returns its results
+    (see results())."""
+    opts.check()
+    c_d = 18.0 / St
+    dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
+    z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
+    y_reach_bed = float(np.max(bed.y + bed.radius))
+    area = opts.domain_length * 1.0
+    per_chunk = int(round(opts.block_time / opts.fluid_interval))
+    ema = 1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time)
+    if state is None and checkpoint is not None:
+        state = load_checkpoint(checkpoint, key)
+        if state is not None:
+            log.info("resuming from %s at t = %g", checkpoint, state.t)
+    if state is None:
+        state = initial_state(hold_up, St, Sh, opts, bed, seed)
+    mode = kernel.UNIFORM if opts.mode == "uniform" else kernel.MULTIRATE
+    two_way = opts.coupling == "two_way"
+    chunks_done = 0
+    last_checkpoint = state.t
+    last_progress = state.t
+    while True:
+        if state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9:
+            break
+        start = time.perf_counter()
+        series = np.zeros((per_chunk, 5))
+        acc_before = state.acc.copy()
+        k0 = int(round(state.t / opts.fluid_interval))
+        state.t = kernel.advance(
+            per_chunk, k0, opts.fluid_interval, mode, two_way, state.pos, state.vel,
+            state.spin, state.radius, state.volume, state.phase, state.active, state.n_active,
+            state.book, state.flags, bed.x, bed.y, bed.radius, bed.period, y_reach_bed,
+            contact.k_n, contact.gamma_n, contact.gamma_t, contact.mu, dt,
+            opts.max_contact_steps, opts.flight_step, c_d, St, Sh, z0, opts.bin_height, area,
+            state.U, state.S, state.moments, ema, opts.freeze_speed if mode == kernel.MULTIRATE else 0.0,
+            series, state.recording, state.profile_sums, state.acc, state.jumps, state.n_jumps,
+            state.bounces, state.n_bounces, state.counters, opts.bed_layer)
+        state.wall_time += time.perf_counter() - start
+        state.series = np.concatenate([state.series, series])
+        if state.recording:
+            delta = np.concatenate([[state.t], state.acc - acc_before])
+            state.blocks = np.concatenate([state.blocks, delta[None, :]])
+        _grow(state)
+        if not state.recording:
+            block_flux = state.series[:, 1].reshape(-1, per_chunk).mean(axis=1)
+            steady = _steady(block_flux, state.t, opts)
+            late = state.t >= opts.max_time - opts.averaging_time - 1e-9
+            if steady or late:
+                state.recording = True
+                state.t_record = state.t
+                state.status = STATUS_CONVERGED if steady else STATUS_NOT_STEADY
+                state.n_jumps[0] = 0
+                state.n_bounces[0] = 0
+                log.info("M = %g: %s at t = %g, averaging over %g", hold_up,
+                         "steady" if steady else "NOT steady (max_time reached)", state.t,
+                         opts.averaging_time)
+        chunks_done += 1
+        if state.t - last_progress >= opts.progress_interval - 1e-9:
+            last_progress = state.t
+            rate = state.wall_time / max(state.t, 1e-9)
+            end = (state.t_record + opts.averaging_time if state.recording
+                   else max(opts.transient_min + 2 * opts.steady_window, state.t) + opts.averaging_time)
+            log.info("M = %g: t = %g, flux = %.4g, moving hold-up = %.4g, ~%.0f s left",
+                     hold_up, state.t, state.series[-per_chunk:, 1].mean(),
+                     state.series[-1, 2], rate * max(end - state.t, 0.0))
+        if checkpoint is not None and state.t - last_checkpoint >= opts.checkpoint_interval - 1e-9:
+            last_checkpoint = state.t
+            save_checkpoint(state, checkpoint, key)
+        if interrupt_after is not None and chunks_done >= interrupt_after:
+            if checkpoint is not None:
+                save_checkpoint(state, checkpoint, key)
+            raise Interrupted(f"interrupted at t = {state.t:g}")
+    out = results(state, St, Sh, hold_up, opts, seed, dt, area)
+    if checkpoint is not None and Path(checkpoint).exists():
+        Path(checkpoint).unlink()
+    return out
+
+
+def _block_error(values: np.ndarray) -> float:
+    values = values[np.isfinite(values)]
+    if values.size < 2:
+        return float("nan")
+    return float(values.std(ddof=1) / math.sqrt(values.size))
+
+
+def jump_table(state: _State, opts: DCOptions) -> dict:
+    """Per-jump arrays of the averaging window (impact/rebound velocities, angles, H, L)."""
+    j = state.jumps[:state.n_jumps[0]]
+    K = kernel
+    out = {"time": j[:, K.J_T_END], "particle": j[:, K.J_PARTICLE].astype(np.int64),
+           "rebound_vx": j[:, K.J_RVX], "rebound_vy": j[:, K.J_RVY], "rebound_spin": j[:, K.J_RW],
+           "impact_vx": j[:, K.J_IVX], "impact_vy": j[:, K.J_IVY], "impact_spin": j[:, K.J_IW],
+           "jump_height": j[:, K.J_H], "jump_length": j[:, K.J_L], "flight_time": j[:, K.J_TF],
+           "diameter": 2 * j[:, K.J_R]}
+    out["impact_speed"] = np.hypot(out["impact_vx"], out["impact_vy"])
+    out["rebound_speed"] = np.hypot(out["rebound_vx"], out["rebound_vy"])
+    out["impact_angle"] = np.degrees(np.arctan2(-out["impact_vy"], out["impact_vx"]))
+    out["rebound_angle"] = np.degrees(np.arctan2(out["rebound_vy"], out["rebound_vx"]))
+    out["family"] = (out["jump_height"] >= opts.family_split_height).astype(np.int8)
+    return out
+
+
+def bounce_table(state: _State) -> dict:
+    b = state.bounces[:state.n_bounces[0]]
+    K = kernel
+    return {"time": b[:, K.K_T], "particle": b[:, K.K_PARTICLE].astype(np.int64),
+            "impact_vx": b[:, K.K_IVX], "impact_vy": b[:, K.K_IVY], "impact_spin": b[:, K.K_IW],
+            "rebound_vx": b[:, K.K_RVX], "rebound_vy": b[:, K.K_RVY], "rebound_spin": b[:, K.K_RW],
+            "diameter": 2 * b[:, K.K_R]}
+
+
+_JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
+               "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
+               "flight_time")
+
+
+def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area) -> dict:
+    """Steady averages with block errors, time series, profiles, jumps and run metadata."""
+    K = kernel
+    T = state.acc[K.A_TIME]
+    per_chunk = int(round(opts.block_time / opts.fluid_interval))
+    rec = state.series[state.series[:, 0] >= state.t_record - 1e-9]
+    blocks = rec[: rec.shape[0] // per_chunk * per_chunk].reshape(-1, per_chunk, 5).mean(axis=1)
+    scalars = {
+        "hold_up": float(state.volume.sum() / area), "hold_up_target": float(hold_up_target),
+        "n_particles": int(state.volume.size),
+        "flux": state.acc[K.A_FLUX] / T, "flux_err": _block_error(blocks[:, 1]),
+        "particle_stress_bed": state.acc[K.A_S0] / T, "particle_stress_bed_err": _block_error(blocks[:, 3]),
+        "concentration_bed": float(rec[:, 4].mean()), "concentration_bed_err": _block_error(blocks[:, 4]),
+        "moving_hold_up": state.acc[K.A_MOVING] / T,
+    }
+    scalars["fluid_stress_bed"] = Sh - scalars["particle_stress_bed"]
+    scalars["fluid_stress_bed_err"] = scalars["particle_stress_bed_err"]
+    # momentum balance: drag the particles receive vs momentum they give the bed, per area
+    b = state.blocks
+    dT = np.diff(np.concatenate([[state.t_record], b[:, 0]]))
+    drag_blocks = b[:, 1 + K.A_DRAG] / area / dT
+    contact_blocks = -b[:, 1 + K.A_CONTACT] / area / dT
+    scalars["drag_rate"] = state.acc[K.A_DRAG] / area / T
+    scalars["drag_rate_err"] = _block_error(drag_blocks)
+    scalars["bed_momentum_rate"] = -state.acc[K.A_CONTACT] / area / T
+    scalars["bed_momentum_rate_err"] = _block_error(contact_blocks)
+    resid = blocks[:, 3][: contact_blocks.size] - contact_blocks[: blocks.shape[0]]
+    scalars["momentum_balance_residual"] = scalars["particle_stress_bed"] - scalars["bed_momentum_rate"]
+    scalars["momentum_balance_residual_err"] = _block_error(resid)
+    jumps = jump_table(state, opts)
+    nb = max(1, int(round(opts.averaging_time / opts.block_time)))
+    which = np.clip(((jumps["time"] - state.t_record) / opts.block_time).astype(int), 0, nb - 1)
+    for name in _JUMP_MEANS:
+        v = jumps[name]
+        scalars[name] = float(v.mean()) if v.size else float("nan")
+        means = np.array([v[which == k].mean() if np.any(which == k) else np.nan for k in range(nb)])
+        scalars[name + "_err"] = _block_error(means)
+    scalars["jump_count"] = int(jumps["time"].size)
+    high = jumps["family"] == 1
+    scalars["high_family_fraction"] = float(high.mean()) if high.size else float("nan")
+    frozen_fraction = 1.0 - scalars["moving_hold_up"] / scalars["hold_up"]
+    scalars["frozen_fraction"] = frozen_fraction
+    scalars["deposition"] = int(frozen_fraction > opts.deposition_fraction)
+    # profiles on the bins, trimmed above the highest occupied bin
+    ps = state.profile_sums
+    dz = opts.bin_height
+    occupied = np.nonzero(ps[0] > 0)[0]
+    top = min(ps.shape[1], (occupied[-1] + 1 if occupied.size else 1) + int(round(10 / dz)))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        profiles = {"concentration": ps[0, :top] / (T * area * dz),
+                    "particle_vx": np.where(ps[0, :top] > 0, ps[1, :top] / ps[0, :top], np.nan),
+                    "fluid_velocity": ps[2, :top] / T, "fluid_stress": ps[3, :top] / T}
+    profiles["particle_stress"] = Sh - profiles["fluid_stress"]
+    c = state.counters
+    meta = {"wall_time": state.wall_time, "seed": int(seed), "status": int(state.status),
+            "contact_steps": int(c[K.C_CONTACT_STEPS]), "flight_steps": int(c[K.C_FLIGHT_STEPS]),
+            "fine_steps": int(c[K.C_FINE_STEPS]), "touches": int(c[K.C_TOUCHES]),
+            "fluid_updates": int(c[K.C_FLUID]), "dropped_records": int(c[K.C_DROPPED]),
+            "freezes": int(c[K.C_FREEZE]), "releases": int(c[K.C_RELEASE]),
+            "above_grid_samples": int(c[K.C_ABOVE_GRID]),
+            "steady_time": float(state.t_record), "end_time": float(state.t),
+            "averaging_time": float(T), "contact_time_step": float(dt)}
+    return {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,
+            "height": (np.arange(top) + 0.5) * dz, "jumps": jumps, "bounces": bounce_table(state),
+            "options": asdict(opts)}

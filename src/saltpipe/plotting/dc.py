@@ -1,0 +1,125 @@
+"""Figures 9-11 of the paper: statistics of the jumps of one DC run (results/dc/<case>/M*.nc).
+
+Each panel is a PDF drawn as bars split by family: the high (energetic) family, jumps with
+H >= family_split_height (15 d in the paper), in blue; the low family in yellow. The two
+families share the bins and are normalised together, so that the two PDFs sum to one PDF of
+all the jumps drawn (their integrals are the fractions of jumps in each family). The mean of
+each family is a black vertical line (solid: high, dashed: low); the numerical PT value at the
+run's hold-up, interpolated along the stable branch, is a red vertical line.
+"""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+
+from . import figure_style, panel_label
+
+HIGH_COLOR, LOW_COLOR, PT_COLOR = "C0", "C4", "red"
+
+
+def stable_pt_value(numeric: xr.Dataset, name: str, hold_up: float):
+    """The numerical PT value of name at hold_up, interpolated linearly in log M between the
+    stable members of the family; None if hold_up is outside the stable members' range (in
+    particular beyond the fold) or there is no stable member."""
+    if numeric is None or name not in numeric or "hold_up" not in numeric:
+        return None
+    m = numeric["hold_up"].values.astype(float)
+    v = numeric[name].values.astype(float)
+    stable = numeric["stable"].values == 1 if "stable" in numeric else np.ones(m.size, bool)
+    keep = stable & np.isfinite(m) & np.isfinite(v) & (m > 0)
+    if not keep.any() or not np.isfinite(hold_up) or hold_up <= 0:
+        return None
+    m, v = m[keep], v[keep]
+    order = np.argsort(m)
+    m, v = m[order], v[order]
+    if hold_up < m[0] or hold_up > m[-1]:
+        return None
+    return float(np.interp(np.log(hold_up), np.log(m), v))
+
+
+def _edges(values: np.ndarray, log_ok: bool, bins: int | None = None):
+    """Shared bin edges and whether they are log-spaced (positive data spanning more than a
+    decade, for heights and lengths)."""
+    n = values.size
+    bins = bins or int(np.clip(np.sqrt(n), 5, 40))
+    positive = values[values > 0]
+    if log_ok and positive.size and positive.max() > 10 * positive.min():
+        return np.geomspace(positive.min(), positive.max(), bins + 1), True
+    low, high = (values.min(), values.max()) if n else (0.0, 1.0)
+    if high <= low:
+        low, high = low - 0.5, high + 0.5
+    return np.linspace(low, high, bins + 1), False
+
+
+def _pdf_panel(ax, run: xr.Dataset, numeric, name: str, pt_name: str, label: str,
+               log_ok: bool = False):
+    """One panel: family PDFs of run[name], family means and the PT value of pt_name."""
+    values = np.asarray(run[name].values, float) if name in run else np.empty(0)
+    family = (np.asarray(run["per_jump_family"].values) if "per_jump_family" in run
+              else np.zeros(values.size, int))
+    ok = np.isfinite(values)
+    values, family = values[ok], family[ok]
+    edges, log = _edges(values, log_ok)
+    if log:
+        inside = values > 0
+        values, family = values[inside], family[inside]
+    split = float(run.attrs.get("family_split_height", 15.0))
+    total = values.size
+    widths = np.diff(edges)
+    for fam, color, lab, style in ((1, HIGH_COLOR, rf"$H \geq {split:g}\,d$", "-"),
+                                   (0, LOW_COLOR, rf"$H < {split:g}\,d$", "--")):
+        v = values[family == fam]
+        if v.size == 0:
+            continue
+        counts, _ = np.histogram(v, edges)
+        ax.bar(edges[:-1], counts / (total * widths), width=widths, align="edge",
+               color=color, alpha=0.6, edgecolor=color, linewidth=0.4, label=lab)
+        ax.axvline(v.mean(), color="k", ls=style, lw=1.0, label=f"mean, {lab}")
+    hold_up = float(run["hold_up"]) if "hold_up" in run else np.nan
+    pt = stable_pt_value(numeric, pt_name, hold_up)
+    if pt is not None:
+        ax.axvline(pt, color=PT_COLOR, lw=1.2, label="numerical PT")
+    else:
+        ax.plot([], [], color=PT_COLOR, lw=1.2, alpha=0.4,
+                label=f"no stable PT at $M = {hold_up:.2g}$")
+    if total == 0:
+        ax.text(0.5, 0.5, "no jumps", transform=ax.transAxes, ha="center", va="center")
+    ax.set(xlabel=label, ylabel="PDF")
+    if log:
+        ax.set_xscale("log")
+    ax.set_ylim(bottom=0)
+
+
+def _pair(run: xr.Dataset, numeric, names, pt_names, labels, log_ok=False):
+    with figure_style():
+        fig, axes = plt.subplots(1, 2)
+        for ax, name, pt_name, label, letter in zip(axes, names, pt_names, labels, "ab"):
+            _pdf_panel(ax, run, numeric, name, pt_name, label, log_ok)
+            panel_label(ax, letter)
+        hold_up = float(run["hold_up"]) if "hold_up" in run else np.nan
+        axes[1].set_title(f"DC, $M = {hold_up:.2g}$", loc="right")
+        axes[0].legend(loc="upper right", fontsize=6.5)
+    return fig
+
+
+def fig09(run: xr.Dataset, numeric: xr.Dataset):
+    """Figure 9: PDFs of (a) the impact speed and (b) the rebound speed of the jumps of a DC
+    run by family (a rebound is coloured by the family of the jump it starts), their means
+    and the stable numerical PT at the run's hold-up."""
+    return _pair(run, numeric, ("per_jump_impact_speed", "per_jump_rebound_speed"),
+                 ("impact_speed", "rebound_speed"), (r"$|\xi^-(0)|$", r"$|\xi^+(0)|$"))
+
+
+def fig10(run: xr.Dataset, numeric: xr.Dataset):
+    """Figure 10: PDFs of (a) the impact angle theta and (b) the rebound angle psi, in
+    degrees, as figure 9."""
+    return _pair(run, numeric, ("per_jump_impact_angle", "per_jump_rebound_angle"),
+                 ("impact_angle", "rebound_angle"), (r"$\theta$ (deg)", r"$\psi$ (deg)"))
+
+
+def fig11(run: xr.Dataset, numeric: xr.Dataset):
+    """Figure 11: PDFs of (a) the jump height H and (b) the jump length L, as figure 9, on
+    log-spaced bins and a log axis when the data span more than a decade."""
+    return _pair(run, numeric, ("per_jump_height", "per_jump_length"),
+                 ("jump_height", "jump_length"), ("$H$", "$L$"), log_ok=True)

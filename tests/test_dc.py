@@ -1,0 +1,316 @@
+"""DC simulations: flight, fluid, multi-rate against uniform stepping, momentum balance,
+bookkeeping and resuming (issue 5). Reference values come from closed forms, from
+scipy's ODE integrator or from sums done here, not from the code under test."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from saltpipe.dc import flight, fluid, kernel, run
+from saltpipe.dem.bed import make_bed
+from saltpipe.dem.contact import contact_time
+from saltpipe.params import ContactLaw
+from saltpipe.pt import flight as pt_flight
+
+ST, SH = 100.0, 0.05
+C_D = 18.0 / ST
+CONTACT = ContactLaw(k_n=1e7, gamma_n=181.8, gamma_t=181.8, mu=0.5)
+
+
+@pytest.fixture(scope="module")
+def bed():
+    return make_bed("regular", 64)
+
+
+def _particle(x, y, vx, vy, w=0.0, r=0.5):
+    """Arrays of one particle, as the kernel holds them."""
+    flags = np.zeros((1, kernel.N_FLAGS), dtype=np.int64)
+    flags[0, kernel.F_PAST_APEX] = 1
+    return dict(pos=np.array([[x, y]]), vel=np.array([[vx, vy]]), spin=np.array([w]),
+                radius=np.array([r]), phase=np.zeros(1, np.int64), active=np.zeros((1, 8), np.int64),
+                n_active=np.zeros(1, np.int64), book=np.zeros((1, kernel.N_BOOK)), flags=flags,
+                jumps=np.zeros((64, kernel.N_JUMP)), n_jumps=np.zeros(1, np.int64),
+                bounces=np.zeros((64, kernel.N_BOUNCE)), n_bounces=np.zeros(1, np.int64),
+                counters=np.zeros(kernel.N_COUNTERS, np.int64), acc=np.zeros(1))
+
+
+def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, n_c=50):
+    """Advance the one particle p from t0 to t1 in the frozen profile U (node values)."""
+    dt = contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / n_c
+    z0 = bed.top
+    args = (bed.x, bed.y, bed.radius, bed.period)
+    if mode == kernel.MULTIRATE:
+        kernel._advance_multirate(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
+                                  p["active"], p["n_active"], p["book"], p["flags"], *args, bed.top,
+                                  CONTACT.k_n, CONTACT.gamma_n, CONTACT.gamma_t, CONTACT.mu, dt,
+                                  10**8, flight_step, C_D, U, dz, ST, SH, z0, 0.0, p["jumps"],
+                                  p["n_jumps"], p["bounces"], p["n_bounces"], p["counters"], True,
+                                  p["acc"])
+    else:
+        kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
+                                p["book"], p["flags"], *args, CONTACT.k_n, CONTACT.gamma_n,
+                                CONTACT.gamma_t, CONTACT.mu, dt, C_D, U, dz, ST, SH, z0,
+                                p["jumps"], p["n_jumps"], p["bounces"], p["n_bounces"],
+                                p["counters"], True, p["acc"])
+    return p
+
+
+def _undisturbed(n_bins=800, dz=0.5):
+    return ST * SH * np.arange(n_bins + 1) * dz
+
+
+def test_closed_form_flight_is_the_analytical_flight():
+    """dc.flight.state from the bed (U = G y) against Appendix A (A2-A3, A17)."""
+    G, u0, w = ST * SH, 3.0, 20.0
+    for t in (0.1, 1.0, 10.0, 30.0):
+        x, y, vx, vy = flight.state(t, 0.0, 0.0, u0, w, C_D, 0.0, G)
+        assert y == pytest.approx(float(pt_flight.height(t, w, C_D)), rel=1e-12, abs=1e-12)
+        assert vy == pytest.approx(float(pt_flight.vertical_velocity(t, w, C_D)), rel=1e-12, abs=1e-12)
+        assert vx == pytest.approx(float(pt_flight.horizontal_velocity(t, u0, w, G, C_D)), rel=1e-11)
+        assert x == pytest.approx(float(pt_flight.horizontal_position(t, u0, w, G, C_D)), rel=1e-11)
+
+
+def _ode_reference(state, t1, U, dz):
+    def rhs(t, s):
+        u, _ = fluid.velocity(s[1], U, dz, ST, SH)
+        return [s[2], s[3], C_D * (u - s[2]), -1.0 - C_D * s[3]]
+    sol = solve_ivp(rhs, (0.0, t1), state, method="DOP853", rtol=1e-12, atol=1e-12)
+    return sol.y[:, -1]
+
+
+def test_kernel_flight_in_the_undisturbed_profile_is_exact(bed):
+    """One particle, no contacts: the multi-rate flight in U = St Sh y matches an
+    independent ODE integration to round-off (the closed form is exact there)."""
+    U = _undisturbed()
+    z0 = bed.top
+    p = _particle(10.0, z0 + 50.0, 40.0, 15.0)
+    _advance(p, bed, 0.0, 12.0, U)
+    ref = _ode_reference([10.0, 50.0, 40.0, 15.0], 12.0, U, 0.5)
+    got = [p["pos"][0, 0], p["pos"][0, 1] - z0, p["vel"][0, 0], p["vel"][0, 1]]
+    np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-9)
+    assert p["counters"][kernel.C_CONTACT_STEPS] == 0
+
+
+def test_flight_step_error_falls_at_second_order(bed):
+    """In a curved (frozen, piecewise-linear) profile the secant flight step is second
+    order: halving the step divides the error by about 4."""
+    dz = 0.5
+    z = np.arange(801) * dz
+    U = 60.0 * np.sqrt(z + 1.0) - 60.0        # concave, like a profile loaded near the bed
+    z0 = bed.top
+    start = [0.0, 20.0, 10.0, 12.0]
+    ref = _ode_reference(start, 8.0, U, dz)
+    errors = []
+    for h in (0.4, 0.2, 0.1, 0.05):
+        p = _particle(start[0], z0 + start[1], start[2], start[3])
+        _advance(p, bed, 0.0, 8.0, U, dz=dz, flight_step=h)
+        errors.append(abs(p["pos"][0, 0] - ref[0]) + abs(p["vel"][0, 0] - ref[2]))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(orders > 1.7), (errors, orders)
+
+
+def test_fluid_profile_from_a_manufactured_force():
+    """A uniform drag density f on 0 < z < Z, independent of U (b only): S = Sh - f (Z - z)
+    below Z, U = St (Sh z - f (Z z - z^2 / 2)); the trapezoidal rule is exact for it."""
+    n, dz, area = 40, 0.5, 100.0
+    Z, f = 10.0, 0.02
+    moments = np.zeros((4, n))
+    # G_k = -(C_D / area) b_k = f dz on bins below Z
+    moments[fluid.B, : int(Z / dz)] = -f * dz * area / C_D
+    U, S = np.zeros(n + 1), np.zeros(n + 1)
+    total = fluid.solve(moments, C_D, area, ST, SH, dz, U, S)
+    z = np.arange(n + 1) * dz
+    S_exact = np.where(z < Z, SH - f * (Z - z), SH)
+    U_exact = ST * np.where(z < Z, SH * z - f * (Z * z - z**2 / 2), SH * z - f * Z**2 / 2)
+    np.testing.assert_allclose(S, S_exact, atol=1e-14)
+    np.testing.assert_allclose(U, U_exact, rtol=1e-12, atol=1e-12)
+    assert total == pytest.approx(f * Z, rel=1e-12)
+
+
+def test_fluid_solve_satisfies_its_equations_with_implicit_drag():
+    """With drag depending on U (a0, a1 > 0), the tridiagonal solve satisfies (2.15) and
+    the trapezoidal (2.16) exactly: checked against a dense solve built here."""
+    rng = np.random.default_rng(3)
+    n, dz, area = 30, 0.5, 200.0
+    m = np.zeros((4, n))
+    m[fluid.A0], m[fluid.A1] = rng.uniform(0, 3, n), rng.uniform(0, 3, n)
+    m[fluid.B] = rng.uniform(-10, 60, n)
+    U, S = np.zeros(n + 1), np.zeros(n + 1)
+    fluid.solve(m, C_D, area, ST, SH, dz, U, S)
+    kappa = C_D / area
+    # unknowns U_1..U_n: U_{i+1} - U_i = St dz (S_i + S_{i+1}) / 2, S_i = Sh - sum_{k>=i} G_k
+    A = np.zeros((n, n))
+    rhs = np.zeros(n)
+
+    def G_row(k):   # G_k as coefficients on (U_0..U_n) and a constant
+        row = np.zeros(n + 1)
+        row[k], row[k + 1] = kappa * m[fluid.A0, k], kappa * m[fluid.A1, k]
+        return row, -kappa * m[fluid.B, k]
+
+    for i in range(n):
+        coef = np.zeros(n + 1)
+        const = 0.0
+        coef[i + 1] += 1.0
+        coef[i] -= 1.0
+        for node in (i, i + 1):   # - St dz / 2 * S_node, S_node = Sh - sum_{k >= node} G_k
+            const -= ST * dz / 2 * SH
+            for k in range(node, n):
+                row, c0 = G_row(k)
+                coef += ST * dz / 2 * row
+                const += ST * dz / 2 * c0
+        A[i] = coef[1:]
+        rhs[i] = -const
+    np.testing.assert_allclose(U[1:], np.linalg.solve(A, rhs), rtol=1e-10, atol=1e-10)
+
+
+def _first_bounce(bed, mode, n_c):
+    U = _undisturbed()
+    p = _particle(bed.x[10] + 0.23, bed.top + 3.0, 6.0, -4.0)
+    t = 0.0
+    while p["n_bounces"][0] == 0 and t < 20.0:
+        _advance(p, bed, t, t + 0.5, U, mode=mode, n_c=n_c)
+        t += 0.5
+    b = p["bounces"][0]
+    return b, p
+
+
+def test_multirate_and_uniform_agree_on_a_single_impact(bed):
+    """The same impact in the same frozen profile: multi-rate (closed-form flight,
+    event-located touch) and uniform fine stepping give the same impact and rebound to
+    the fine step's accuracy (uniform: first order in dt from its unlocated touch)."""
+    b_m, pm = _first_bounce(bed, kernel.MULTIRATE, 50)
+    b_u, pu = _first_bounce(bed, kernel.UNIFORM, 400)
+    K = kernel
+    impact_m = np.array([b_m[K.K_IVX], b_m[K.K_IVY]])
+    impact_u = np.array([b_u[K.K_IVX], b_u[K.K_IVY]])
+    rebound_m = np.array([b_m[K.K_RVX], b_m[K.K_RVY], b_m[K.K_RW] * 0.5])
+    rebound_u = np.array([b_u[K.K_RVX], b_u[K.K_RVY], b_u[K.K_RW] * 0.5])
+    np.testing.assert_allclose(impact_m, impact_u, atol=2e-3 * np.abs(impact_m).max())
+    np.testing.assert_allclose(rebound_m, rebound_u, atol=1e-2 * np.abs(rebound_m).max())
+    assert pm["counters"][kernel.C_FINE_STEPS] == 0 and pu["counters"][kernel.C_FINE_STEPS] > 10**5
+    # the uniform mode converges to the multirate result as its step falls
+    b_u2, _ = _first_bounce(bed, kernel.UNIFORM, 100)
+    err = [np.abs(np.array([b[K.K_RVX], b[K.K_RVY]]) - rebound_m[:2]).max() for b in (b_u2, b_u)]
+    assert err[1] < err[0]
+
+
+def test_bounces_do_not_create_energy(bed):
+    """Over many impacts in a frozen profile, a bounce never leaves with more kinetic
+    (translational + rotational, I = m d^2 / 10) energy than it arrived with: contacts
+    only dissipate."""
+    U = _undisturbed()
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for _ in range(40):
+        p = _particle(rng.uniform(0, 60), bed.top + 2.0, rng.uniform(5, 150), -rng.uniform(1, 5),
+                      w=-rng.uniform(0, 300))
+        _advance(p, bed, 0.0, 3.0, U)
+        b = p["bounces"][: p["n_bounces"][0]]
+        K = kernel
+        for row in b:
+            e_in = 0.5 * (row[K.K_IVX] ** 2 + row[K.K_IVY] ** 2) + 0.05 * row[K.K_IW] ** 2
+            e_out = 0.5 * (row[K.K_RVX] ** 2 + row[K.K_RVY] ** 2) + 0.05 * row[K.K_RW] ** 2
+            worst = max(worst, e_out / e_in)
+    assert worst < 1.0 + 1e-3
+
+
+def _short_options(**changes):
+    base = dict(domain_length=512.0, averaging_time=200.0, max_time=600.0, transient_min=50.0,
+                steady_window=50.0, block_time=25.0, checkpoint_interval=50.0,
+                progress_interval=1e9, fluid_averaging_time=1.0)
+    base.update(changes)
+    return run.DCOptions(**base)
+
+
+@pytest.fixture(scope="module")
+def short_run(bed):
+    return run.simulate(ST, SH, 1.2e-2, _short_options(), bed, CONTACT, seed=3)
+
+
+def test_particle_count_and_hold_up_bookkeeping(short_run):
+    s = short_run["scalars"]
+    n = run.particle_count(1.2e-2, _short_options())
+    assert s["n_particles"] == n
+    # hold-up from the count: particle volume pi d^3 / 6 per bed area (domain x 1 d)
+    assert s["hold_up"] == pytest.approx(1.2e-2, rel=0.15)
+    # every fluid update saw the whole hold-up (no particle lost or gained)
+    assert np.allclose(short_run["series"][:, 2], s["hold_up"], rtol=1e-12)
+    assert short_run["meta"]["dropped_records"] == 0
+
+
+def test_momentum_balance(short_run):
+    """Time-averaged, the drag per unit bed area the fluid solve reports (s(0) = Sh - S(0))
+    equals the horizontal momentum the particles give the bed per unit area and time,
+    within the statistical error; the particle-side drag agrees too."""
+    s = short_run["scalars"]
+    err = math.hypot(s["particle_stress_bed_err"], s["bed_momentum_rate_err"])
+    assert abs(s["particle_stress_bed"] - s["bed_momentum_rate"]) < 3 * err + 0.05 * s["bed_momentum_rate"]
+    assert abs(s["drag_rate"] - s["bed_momentum_rate"]) < 3 * math.hypot(
+        s["drag_rate_err"], s["bed_momentum_rate_err"]) + 0.02 * s["bed_momentum_rate"]
+    assert s["bed_momentum_rate"] > 0 and s["flux"] > 0
+
+
+def test_jump_records_are_consistent(short_run):
+    j = short_run["jumps"]
+    assert j["time"].size > 50
+    assert np.all(j["jump_height"] >= -1e-9) and np.all(j["flight_time"] > 0)
+    assert np.all(j["impact_vy"] < 0) and np.all(j["rebound_vy"] > 0)
+    np.testing.assert_array_equal(j["family"], (j["jump_height"] >= 15.0).astype(np.int8))
+    # the mean jump length is the mean horizontal speed times the flight time, roughly
+    assert np.all(j["jump_length"] > 0)
+
+
+def test_kill_and_resume_is_bit_identical(bed, tmp_path):
+    opts = _short_options(averaging_time=100.0, max_time=300.0)
+    whole = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9)
+    ck = tmp_path / "run.checkpoint.npz"
+    with pytest.raises(run.Interrupted):
+        run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k",
+                     interrupt_after=5)
+    assert ck.exists()
+    resumed = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
+    assert not ck.exists()
+    for part in ("scalars", "profiles", "jumps", "bounces"):
+        for name, value in whole[part].items():
+            np.testing.assert_array_equal(np.asarray(value), np.asarray(resumed[part][name]),
+                                          err_msg=f"{part}.{name}")
+    np.testing.assert_array_equal(whole["series"], resumed["series"])
+    meta_w = {k: v for k, v in whole["meta"].items() if k != "wall_time"}
+    meta_r = {k: v for k, v in resumed["meta"].items() if k != "wall_time"}
+    assert meta_w == meta_r
+
+
+def test_a_resting_particle_is_frozen_and_costs_nothing(bed):
+    """A particle at rest in a pocket of the regular bed, with a drag too weak to roll it
+    out (C_D U < tan 30 deg), is frozen: no contact steps once frozen."""
+    U = _undisturbed()           # C_D U(0.37) = 0.33 < tan(30 deg) = 0.577
+    x = 0.5 * (bed.x[10] + bed.x[11])
+    y = bed.y[10] + math.sqrt(1.0 - 0.25) + 1e-7
+    p = _particle(x, y, 0.0, -1e-3)
+    dt = contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / 50
+    for t in np.arange(0.0, 20.0, 0.5):
+        kernel._advance_multirate(0, t, t + 0.5, p["pos"], p["vel"], p["spin"], p["radius"],
+                                  p["phase"], p["active"], p["n_active"], p["book"], p["flags"],
+                                  bed.x, bed.y, bed.radius, bed.period, bed.top, CONTACT.k_n,
+                                  CONTACT.gamma_n, CONTACT.gamma_t, CONTACT.mu, dt, 10**8, 0.5,
+                                  C_D, U, 0.5, ST, SH, bed.top, 0.01, p["jumps"], p["n_jumps"],
+                                  p["bounces"], p["n_bounces"], p["counters"], True, p["acc"])
+        if p["phase"][0] == kernel.FROZEN:
+            break
+    assert p["phase"][0] == kernel.FROZEN
+    steps = p["counters"][kernel.C_CONTACT_STEPS]
+    assert steps < 0.5 * 20.0 / dt
+    # a strong drag rolls it out: the pocket no longer holds
+    assert not kernel._pocket_holds(p["pos"][0, 0], p["pos"][0, 1], 0.5, p["active"][0],
+                                    p["n_active"][0], bed.x, bed.y, bed.period, 0.6)
+    assert kernel._pocket_holds(p["pos"][0, 0], p["pos"][0, 1], 0.5, p["active"][0],
+                                p["n_active"][0], bed.x, bed.y, bed.period, 0.5)
+
+
+def test_bad_dc_settings_fail_clearly(bed):
+    with pytest.raises(run.DCError, match="block_time"):
+        run.simulate(ST, SH, 1e-3, _short_options(block_time=0.3, fluid_interval=0.5), bed,
+                     CONTACT, seed=1)
+    with pytest.raises(run.DCError, match="do not fit"):
+        run.simulate(ST, SH, 0.5, _short_options(domain_length=64.0), bed, CONTACT, seed=1)

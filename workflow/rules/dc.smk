@@ -1,0 +1,60 @@
+# DC simulations (paper 2.3): one job per (case, hold-up), then one dataset per case.
+# A killed run resumes from its checkpoint (results/dc/<case>/M<value>.checkpoint.npz).
+
+from saltpipe.config import dc_settings, number_name
+
+
+def _dc_grid():
+    grid = {}
+    for entry in config["cases"]:
+        name = case_name(entry["St"], entry["Sh"])
+        hold_ups = entry.get("dc", {}).get("hold_ups", [])
+        grid[name] = {number_name(m): (float(m), k) for k, m in enumerate(sorted(map(float, hold_ups)))}
+    return grid
+
+
+DC_GRID = _dc_grid()
+DC_CASES = [name for name, runs in DC_GRID.items() if runs]
+
+
+def dc_runs(case):
+    return [f"results/dc/{case}/M{value}.nc" for value in DC_GRID.get(case, {})]
+
+
+def _dc_run_config(wc):
+    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
+    hold_up, index = DC_GRID[wc.case][wc.value]
+    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": hold_up, "run_index": index,
+            "dc": dc_settings(config, entry), **section("contact", "bed")}
+
+
+rule dc_run:
+    output:
+        "results/dc/{case}/M{value}.nc",
+    wildcard_constraints:
+        value=r"[0-9.e+-]+",
+    params:
+        config=_dc_run_config,
+        checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
+    log:
+        "logs/dc/{case}/M{value}.log",
+    benchmark:
+        "benchmarks/out/dc/{case}/M{value}.tsv"
+    threads: 1
+    script:
+        "../scripts/dc_run.py"
+
+
+rule dc_case:
+    input:
+        lambda wc: dc_runs(wc.case),
+    output:
+        "results/dc/{case}.nc",
+    params:
+        config=lambda wc: {"case": wc.case},
+    log:
+        "logs/dc/{case}.log",
+    benchmark:
+        "benchmarks/out/dc/{case}.tsv"
+    script:
+        "../scripts/dc_collect.py"
