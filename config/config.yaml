@@ -92,7 +92,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   polydispersity: 0.1
   fluid_origin: top
   bin_height: 0.5
-  grid_height: 400
+  grid_height: 2000
   fluid_interval: 0.5
   fluid_averaging_time: 1
   flight_step: 0.5

@@ -313,7 +313,7 @@ properties:
       polydispersity: {description: "particle diameters uniform in [1 - p, 1 + p] [1]", type: number, minimum: 0, maximum: 0.5, default: 0.1}
       fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}
       bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
-      grid_height: {description: "top of the fluid grid; above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 400}
+      grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 2000}
       fluid_interval: {description: "interval between fluid updates; the profile is frozen in between [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5}
       fluid_averaging_time: {description: "time of the exponential moving average of the particle moments fed to the fluid (the ensemble average of 2.14) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 2}
       flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
@@ -361,7 +361,7 @@ properties:
             St: {description: "St [1]", type: number, exclusiveMinimum: 0}
             Sh: {description: "Sh [1]", type: number, exclusiveMinimum: 0}
       with_dc:
-        description: "figures also draw the DC datasets (and so need the DC runs) [-]"
+        description: "figures also draw the DC datasets (and so need the DC runs) when the main case has a DC grid [-]"
         type: boolean
         default: true
       pdf_hold_up: {description: "the DC run of the main case drawn in figures 9-11 and in figure 2; one of its dc.hold_ups [rho_p d]", type: number, exclusiveMinimum: 0, default: 0.012}

@@ -89,7 +89,12 @@ def _error(config) -> str:
     (lambda c: c.update(rebound={"paper": {"a": 0.9}}), ["rebound.paper", "a_y - b_y"]),
     (lambda c: c.update(critical_shields={"St_min": 100, "St_max": 10}), ["critical_shields.St_min"]),
     (lambda c: c["figures"].update(main_case={"St": 60, "Sh": 0.05}), ["figures.main_case", "St60_Sh0.05"]),
-    (lambda c: c["figures"].update(with_dc=True), ["figures.with_dc", "not implemented"]),
+    (lambda c: (c["figures"].update(pdf_hold_up=0.02), c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["figures.pdf_hold_up", "0.02", "0.012"]),
+    (lambda c: c["cases"][0].update(dc={"hold_ups": [0.012, 1.2e-2]}), ["cases[0].dc.hold_ups", "twice"]),
+    (lambda c: c.update(dc={"block_time": 0.3}), ["dc.block_time", "fluid_interval"]),
+    (lambda c: c.update(dc={"mode": "fast"}), ["dc.mode", "'fast'", "multirate, uniform"]),
+    (lambda c: c.update(dc={"averaging_time": 7000}), ["max_time", "averaging_time"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     config = copy.deepcopy(minimal())

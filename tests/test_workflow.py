@@ -17,6 +17,8 @@ NUMERIC_RULES = {"pt_numeric", "stability"}
 PT_FIGURES = {"fig_pt_main", "fig14", "pt_convergence", "fig_pt_convergence", "pt_extremes"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
+NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
+DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -65,19 +67,42 @@ def test_figure_12_needs_only_its_trajectory(tmp_path, ci_config):
         "pt_trajectory": 1, "fig12": 1}
 
 
-def test_figure_2_needs_only_the_shots_and_the_fit(tmp_path, ci_config):
+def _dc_grid(ci_config, case=0):
+    return len(yaml.safe_load(ci_config)["cases"][case].get("dc", {}).get("hold_ups", []))
+
+
+def test_figure_2_needs_the_shots_the_fit_and_one_dc_run(tmp_path, ci_config):
     assert scheduled(tmp_path, "results/figures/fig02.pdf", config=ci_config) == {
-        **FITTED_LAW_RULES, "fig02": 1}
+        **FITTED_LAW_RULES, "fig02": 1, "dc_run": 1}
 
 
-def test_figure_7_needs_only_the_main_cases_pt(tmp_path, ci_config):
+def test_figure_2_without_dc_needs_only_the_shots_and_the_fit(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig02.pdf", "--config", "figures={with_dc: false}",
+                     config=ci_config) == {**FITTED_LAW_RULES, "fig02": 1}
+
+
+def test_figure_7_needs_the_main_cases_pt_and_dc(tmp_path, ci_config):
     assert scheduled(tmp_path, "results/figures/fig07.pdf", *PAPER_LAW, config=ci_config) == {
+        "pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1, "dc_run": _dc_grid(ci_config),
+        "dc_case": 1}
+
+
+def test_figure_7_without_dc_needs_only_the_main_cases_pt(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig07.pdf", *NO_DC, config=ci_config) == {
         "pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}
 
 
-def test_figure_14_needs_the_pt_of_its_cases(tmp_path, ci_config):
+def test_figure_9_needs_one_dc_run_and_the_numerical_pt(tmp_path, ci_config):
+    assert scheduled(tmp_path, "results/figures/fig09.pdf", *PAPER_LAW, config=ci_config) == {
+        "pt_numeric": 1, "dc_run": 1, "fig_dc_pdf": 1}
+
+
+def test_figure_14_needs_the_pt_and_dc_of_its_cases(tmp_path, ci_config):
     n = len(yaml.safe_load(ci_config)["figures"]["fig14_cases"])
+    runs = _dc_grid(ci_config, 0) + _dc_grid(ci_config, 1)
     assert scheduled(tmp_path, "results/figures/fig14.png", *PAPER_LAW, config=ci_config) == {
+        "pt_analytic": n, "pt_numeric": n, "fig14": 1, "dc_run": runs, "dc_case": 2}
+    assert scheduled(tmp_path, "results/figures/fig14.png", *NO_DC, config=ci_config) == {
         "pt_analytic": n, "pt_numeric": n, "fig14": 1}
 
 
@@ -92,7 +117,9 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
     assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
-        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"}
+        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES
+    grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
+    assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3
 
 
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):

@@ -44,6 +44,8 @@ def _coerce_numbers(value, schema: dict):
     """Read numbers that YAML left as strings (PyYAML takes 1e-4, without a dot, for a
     string) wherever the schema expects a number."""
     kind = schema.get("type")
+    if isinstance(value, str) and kind == "boolean" and value.lower() in ("true", "false"):
+        return value.lower() == "true"   # snakemake --config 'figures={with_dc: false}'
     if isinstance(value, str) and kind in ("number", "integer"):
         try:
             number = float(value)
@@ -145,7 +147,7 @@ def _cross_checks(config: dict) -> list[str]:
         main = next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) ==
                      case_name(figures["main_case"]["St"], figures["main_case"]["Sh"])), None)
         grid = [number_name(m) for m in (main or {}).get("dc", {}).get("hold_ups", [])]
-        if main is not None and number_name(figures["pdf_hold_up"]) not in grid:
+        if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
             problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
                             f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
     dc = config["dc"]

@@ -282,22 +282,24 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "run_index": k, "dc": resolved
     settings, "contact", "bed"}. Resumes from `checkpoint` if one made with the same section
     exists. Returns the run's status."""
-    from .config import bed, contact_law, dc_options, section_hash
+    from .config import bed, case_name, contact_law, dc_options, section_hash
     from .dc.run import STATUS_FLAGS, simulate
+    from .params import Flow
 
-    case = make_case(section["case"], {})
+    St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
+    name, flow = case_name(St, Sh), Flow(St=St, Sh=Sh)
     opts = dc_options(section["dc"])
     seed = int(section["dc"]["seed"]) + int(section["run_index"])
     M = float(section["hold_up"])
-    result = simulate(case.flow.St, case.flow.Sh, M, opts, bed(section), contact_law(section),
+    result = simulate(St, Sh, M, opts, bed(section), contact_law(section),
                       seed, checkpoint=checkpoint, key=section_hash(section))
     s, m = result["scalars"], result["meta"]
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
-             "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", case.name, M,
+             "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", name, M,
              s["n_particles"], STATUS_FLAGS[m["status"]], s["flux"], s["flux_err"], s["jump_height"],
              s["jump_length"], s["impact_angle"], s["impact_speed"], s["momentum_balance_residual"],
              s["momentum_balance_residual_err"], s["deposition"], m["wall_time"])
-    io.write_netcdf(io.dc_run_dataset(result, case.flow.St, case.flow.Sh, section), output)
+    io.write_netcdf(io.dc_run_dataset(result, flow.St, flow.Sh, section), output)
     return m["status"]
 
 

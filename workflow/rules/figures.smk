@@ -3,7 +3,8 @@
 
 MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
-WITH_DC = bool(config["figures"]["with_dc"])
+# figures draw the DC runs when asked to and the main case has a DC grid
+WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
 
 

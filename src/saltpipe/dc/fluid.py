@@ -3,7 +3,8 @@
 Heights z are measured from the fluid origin (the top of the bed spheres by default, or
 their centres). Nodes z_i = i dz, i = 0..n; bin k is [z_k, z_k+1). The fluid velocity U is
 piecewise linear between the nodes, U = 0 at and below z = 0 (no slip) and
-U = U_n + St Sh (z - z_n) above the grid (no particles up there: S = Sh).
+U = U_n + St Sh (z - z_n) above the grid (S = Sh there: the grid should reach above the
+highest jumps; a particle above it still loads the stress below, see deposit()).
 
 Drag on the particles per unit bed area in bin k, for particles of volume V_p at
 z_p = z_k + lambda_p dz with velocity xi_p (A the bed area of the domain):
@@ -38,11 +39,19 @@ def bin_of(z, dz, n_bins):
 
 
 @njit(cache=True)
-def deposit(moments, z, vx, vol, dz):
+def deposit(moments, z, vx, vol, dz, U, St, Sh):
     """Add the moments of particles at heights z (velocities vx, volumes vol) to moments
-    (shape (4, n_bins)). A particle at or below z = 0 sees U = 0 there: a0 = a1 = 0."""
+    (shape (4, n_bins)). A particle at or below z = 0 sees U = 0 there: a0 = a1 = 0. A
+    particle above the grid exerts its drag, with U from the profile's extension above the
+    grid (S = Sh there), as a fixed force on the top bin: the stress below it is right and
+    no spurious velocity is imposed on the top bin."""
     n_bins = moments.shape[1]
+    top = n_bins * dz
     for p in range(z.shape[0]):
+        if z[p] > top:
+            u_ext = U[n_bins] + St * Sh * (z[p] - top)
+            moments[B, n_bins - 1] += vol[p] * (vx[p] - u_ext)
+            continue
         k, lam = bin_of(z[p], dz, n_bins)
         if z[p] > 0.0:
             moments[A0, k] += vol[p] * (1.0 - lam)

@@ -473,7 +473,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
         snap[:, :] = 0.0
         for p in range(n_p):
             z[p] = pos[p, 1] - z0
-        fluid.deposit(snap, z, vel[:, 0], volume, dz)
+        fluid.deposit(snap, z, vel[:, 0], volume, dz, U, St, Sh)
         if counters[C_FLUID] == 0:
             moments[:, :] = snap
         else:

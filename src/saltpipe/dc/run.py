@@ -4,8 +4,8 @@ A run proceeds in chunks of block_time (a whole number of fluid intervals). Afte
 chunk the driver (this module) decides:
 - steady state: once t >= transient_min, the mean flux over the last steady_window and over
   the window before it differ by less than steady_tolerance (relative) or by less than
-  twice their combined standard error (from the chunk means): the paper's "flux averaged
-  over a window is stationary". Averaging (recording) starts at the next chunk and lasts
+  twice their combined standard error (from ten sub-blocks of each window): the paper's
+  "flux averaged over a window is stationary". Averaging (recording) starts at the next chunk and lasts
   averaging_time. A run that is not steady by max_time - averaging_time averages anyway,
   with status not_steady.
 - deposition: particles frozen at rest on the bed (kernel.py) for more than
@@ -56,7 +56,7 @@ class DCOptions:
     polydispersity: float = 0.1
     fluid_origin: str = "top"          # "top" of the bed spheres or their "centres"
     bin_height: float = 0.5
-    grid_height: float = 400.0
+    grid_height: float = 2000.0
     fluid_interval: float = 0.5
     fluid_averaging_time: float = 20.0
     flight_step: float = 0.5
@@ -200,14 +200,18 @@ def load_checkpoint(path: Path, key: str) -> _State | None:
                       **{name: data[name].copy() for name in _ARRAYS})
 
 
-def _steady(block_flux: np.ndarray, t: float, opts: DCOptions) -> bool:
-    """The stationarity test of the module docstring on the chunk-mean flux."""
-    k = int(round(opts.steady_window / opts.block_time))
-    if t < opts.transient_min or block_flux.size < 2 * k:
+def _steady(flux: np.ndarray, t: float, opts: DCOptions) -> bool:
+    """The stationarity test of the module docstring on the flux samples (one per fluid
+    interval): the last two windows' means, each with its standard error from ten
+    sub-blocks."""
+    n = int(round(opts.steady_window / opts.fluid_interval))
+    if t < opts.transient_min or flux.size < 2 * n or n < 10:
         return False
-    last, before = block_flux[-k:], block_flux[-2 * k:-k]
+    last, before = flux[-n:], flux[-2 * n:-n]
+    sub = n // 10
+    means = [w[: 10 * sub].reshape(10, sub).mean(axis=1) for w in (last, before)]
     diff = abs(last.mean() - before.mean())
-    se = math.sqrt((last.var(ddof=1) / k if k > 1 else 0.0) + (before.var(ddof=1) / k if k > 1 else 0.0))
+    se = math.sqrt(sum(m.var(ddof=1) / 10 for m in means))
     scale = max(abs(last.mean()), abs(before.mean()))
     return diff <= opts.steady_tolerance * scale or diff <= 2.0 * se
 
@@ -219,6 +223,18 @@ def _grow(state: _State) -> None:
             bigger = np.zeros((2 * buf.shape[0], buf.shape[1]))
             bigger[:buf.shape[0]] = buf
             setattr(state, name, bigger)
+
+
+def _compile(state: _State, bed: Bed) -> None:
+    """Compile the kernel before the clock starts (a call with no interval changes
+    nothing), so that wall_time measures the simulation, not numba's compiler."""
+    kernel.advance(0, 0, 1.0, kernel.MULTIRATE, True, state.pos, state.vel, state.spin,
+                   state.radius, state.volume, state.phase, state.active, state.n_active,
+                   state.book, state.flags, bed.x, bed.y, bed.radius, bed.period, 1.0, 1e7, 1.0,
+                   1.0, 0.5, 1e-5, 10, 0.5, 0.18, 100.0, 0.05, 1.0, 0.5, 1.0, state.U, state.S,
+                   state.moments, 0.5, 0.0, np.zeros((0, 5)), False, state.profile_sums, state.acc,
+                   state.jumps, state.n_jumps, state.bounces, state.n_bounces,
+                   state.counters.copy(), 1.0)
 
 
 class Interrupted(RuntimeError):
@@ -235,7 +251,7 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
     z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
     y_reach_bed = float(np.max(bed.y + bed.radius))
-    area = opts.domain_length * 1.0
+    area = float(opts.domain_length) * 1.0
     per_chunk = int(round(opts.block_time / opts.fluid_interval))
     ema = 1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time)
     if state is None and checkpoint is not None:
@@ -246,6 +262,8 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
         state = initial_state(hold_up, St, Sh, opts, bed, seed)
     mode = kernel.UNIFORM if opts.mode == "uniform" else kernel.MULTIRATE
     two_way = opts.coupling == "two_way"
+    freeze = float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0
+    _compile(state, bed)
     chunks_done = 0
     last_checkpoint = state.t
     last_progress = state.t
@@ -257,14 +275,14 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
         acc_before = state.acc.copy()
         k0 = int(round(state.t / opts.fluid_interval))
         state.t = kernel.advance(
-            per_chunk, k0, opts.fluid_interval, mode, two_way, state.pos, state.vel,
+            per_chunk, k0, float(opts.fluid_interval), mode, two_way, state.pos, state.vel,
             state.spin, state.radius, state.volume, state.phase, state.active, state.n_active,
             state.book, state.flags, bed.x, bed.y, bed.radius, bed.period, y_reach_bed,
-            contact.k_n, contact.gamma_n, contact.gamma_t, contact.mu, dt,
-            opts.max_contact_steps, opts.flight_step, c_d, St, Sh, z0, opts.bin_height, area,
-            state.U, state.S, state.moments, ema, opts.freeze_speed if mode == kernel.MULTIRATE else 0.0,
-            series, state.recording, state.profile_sums, state.acc, state.jumps, state.n_jumps,
-            state.bounces, state.n_bounces, state.counters, opts.bed_layer)
+            float(contact.k_n), float(contact.gamma_n), float(contact.gamma_t), float(contact.mu),
+            dt, int(opts.max_contact_steps), float(opts.flight_step), c_d, float(St), float(Sh),
+            float(z0), float(opts.bin_height), area, state.U, state.S, state.moments, ema,
+            freeze, series, state.recording, state.profile_sums, state.acc, state.jumps,
+            state.n_jumps, state.bounces, state.n_bounces, state.counters, float(opts.bed_layer))
         state.wall_time += time.perf_counter() - start
         state.series = np.concatenate([state.series, series])
         if state.recording:
@@ -272,8 +290,7 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
             state.blocks = np.concatenate([state.blocks, delta[None, :]])
         _grow(state)
         if not state.recording:
-            block_flux = state.series[:, 1].reshape(-1, per_chunk).mean(axis=1)
-            steady = _steady(block_flux, state.t, opts)
+            steady = _steady(state.series[:, 1], state.t, opts)
             late = state.t >= opts.max_time - opts.averaging_time - 1e-9
             if steady or late:
                 state.recording = True
