@@ -602,6 +602,7 @@ VARIABLES.update({
     "freezes": ("1", "times a particle was frozen at rest"),
     "releases": ("1", "times a frozen particle was released by the flow"),
     "above_grid_samples": ("1", "particle samples above the fluid grid (should be 0)"),
+    "stalls": ("1", "fluid intervals in which a particle exceeded its cycle budget (should be 0)"),
     "steady_time": (TIME, "time at which the flux was found stationary (averaging starts)"),
     "end_time": (TIME, "simulated time at the end of the run"),
     "averaging_time": (TIME, "length of the averaging window"),
@@ -651,7 +652,7 @@ _DC_SCALARS = ("hold_up", "hold_up_target", "n_particles", "flux", "flux_err", "
                                  "rebound_angle", "rebound_speed", "rebound_vx", "rebound_vy",
                                  "jump_height", "jump_length", "flight_time") for s in ("", "_err")])
 _DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fine_steps", "touches",
-            "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples",
+            "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples", "stalls",
             "steady_time", "end_time", "averaging_time", "contact_time_step")
 _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
 

@@ -42,7 +42,7 @@ from ..dem.bounce import (_MAX_ACTIVE, STATUS_OK, STATUS_STEP_LIMIT, _centre, _l
 from ..dem.contact import pair_force
 from . import fluid, flight
 
-FLIGHT, CONTACT, FROZEN = 0, 1, 2
+FLIGHT, CONTACT, FROZEN, STALLED = 0, 1, 2, 3
 MULTIRATE, UNIFORM = 0, 1
 
 # book columns (per particle, float)
@@ -62,8 +62,14 @@ K_T, K_PARTICLE, K_IVX, K_IVY, K_IW, K_RVX, K_RVY, K_RW, K_R = range(9)
 N_BOUNCE = 9
 # counters
 C_CONTACT_STEPS, C_FLIGHT_STEPS, C_FINE_STEPS, C_TOUCHES, C_FLUID, C_DROPPED, C_FREEZE, \
-    C_RELEASE, C_STEP_LIMIT, C_ABOVE_GRID = range(10)
-N_COUNTERS = 10
+    C_RELEASE, C_STEP_LIMIT, C_ABOVE_GRID, C_STALLS = range(11)
+N_COUNTERS = 11
+#: guards that should never trigger: a particle that takes more flight/contact cycles than
+#: _MAX_CYCLES, or more contact steps than _STEP_BUDGET fluid intervals' worth, in one fluid
+#: interval, or whose state becomes non-finite or runaway, is taken out of the run (phase
+#: STALLED, at rest) and counted in C_STALLS
+_MAX_CYCLES = 100_000
+_STEP_BUDGET = 20
 # accumulators (sums over time, volume-weighted, of the averaging window)
 A_TIME, A_DRAG, A_CONTACT, A_S0, A_FLUX, A_MOVING = range(6)
 N_ACC = 6
@@ -142,6 +148,26 @@ def _flight_derivatives(y, vx, vy, c, u0):
 
 
 @njit(cache=True)
+def _poly_roots(coeffs):
+    """np.roots, guarded: leading coefficients negligible against the largest are dropped
+    (a sphere falling at its terminal velocity has no t^4 term), and non-finite
+    coefficients give no roots (LAPACK's eigenvalue iteration may not return on them)."""
+    scale = 0.0
+    for c in coeffs:
+        if not math.isfinite(c):
+            return np.empty(0, dtype=np.complex128)
+        scale = max(scale, abs(c))
+    if scale == 0.0:
+        return np.empty(0, dtype=np.complex128)
+    first = 0
+    while first < coeffs.shape[0] - 1 and abs(coeffs[first]) <= 1e-13 * scale:
+        first += 1
+    if first >= coeffs.shape[0] - 1:
+        return np.empty(0, dtype=np.complex128)
+    return np.roots((coeffs[first:] / scale).astype(np.complex128))
+
+
+@njit(cache=True)
 def _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, t_a, t_b):
     """Earliest entering touch of the circle (cx, cy, reach) by the closed-form flight
     within [t_a, t_b] (times from the state (x, y, vx, vy)); -1 if none.
@@ -155,7 +181,7 @@ def _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, t_a, t_b):
     coeffs = np.array([0.25 * (ax * ax + ay * ay), ax * vxa + ay * vya,
                        vxa * vxa + vya * vya + ax * X + ay * Y, 2.0 * (X * vxa + Y * vya),
                        X * X + Y * Y - reach * reach])
-    roots = np.roots(coeffs.astype(np.complex128))
+    roots = _poly_roots(coeffs)
     span = t_b - t_a
     best = -1.0
     for z in roots:
@@ -211,6 +237,8 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
     """First touch within [s0, s1] over the nearby bed spheres: (t, u) or (-1, -1)."""
     xa, ya, _, _ = flight.state(s0, x, y, vx, vy, c, u0, g)
     xb, yb, _, _ = flight.state(s1, x, y, vx, vy, c, u0, g)
+    if not (math.isfinite(xa) and math.isfinite(xb) and abs(xb - xa) < 64.0):
+        return -1.0, -2      # a non-finite or runaway state: the caller stalls the particle
     lo = _left_index(min(xa, xb) - r - 0.6, bx, period) - 1
     hi = _left_index(max(xa, xb) + r + 0.6, bx, period) + 1
     best_t, best_u = -1.0, -1
@@ -242,13 +270,16 @@ def _first_touch(x, y, vx, vy, c, u0, g, h, r, bx, by, br, period, y_reach):
     else:
         t_a, t_b = 0.0, h
     s0 = t_a
-    while s0 < t_b:
+    for _ in range(1024):   # (a step below the reach never needs more windows than this)
+        if not s0 < t_b:
+            break
         _, _, pvx, pvy = flight.state(s0, x, y, vx, vy, c, u0, g)
-        s1 = min(t_b, s0 + _SEARCH_TRAVEL / max(math.hypot(pvx, pvy), 1e-6))
+        s1 = min(t_b, s0 + max(_SEARCH_TRAVEL / max(math.hypot(pvx, pvy), 1e-6),
+                               1e-12 * (1.0 + s0)))
         if t_b - s1 < 1e-12 * (1.0 + t_b):
             s1 = t_b
         t, u = _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period)
-        if u >= 0:
+        if u >= 0 or u == -2:
             return t, u
         s0 = s1
     return -1.0, -1
@@ -360,7 +391,16 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
     y_reach = y_reach_bed + r
     x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
     act = active[p]
+    cycles = 0
+    budget = _STEP_BUDGET * (t_end - t) / dt + 1000
+    used = 0
     while t < t_end - 1e-12:
+        cycles += 1
+        if cycles > _MAX_CYCLES or used > budget:
+            counters[C_STALLS] += 1
+            phase[p] = STALLED
+            vx, vy, w = 0.0, 0.0, 0.0
+            break
         if phase[p] == FROZEN:
             break
         if phase[p] == CONTACT:
@@ -372,6 +412,7 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
             n_active[p] = n_act
             t += elapsed
             counters[C_CONTACT_STEPS] += steps
+            used += steps
             counters[C_TOUCHES] += touches
             acc_p[0] += vx - vx0 - drag_x
             if status == STATUS_OK:
@@ -419,6 +460,12 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
         counters[C_FLIGHT_STEPS] += 1
         t_hit, u_hit = _first_touch(x, y, vx, vy, c_d, u_a, g, h, r, bx, by, br, period,
                                     y_reach)
+        if u_hit == -2 or not (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
+                               and math.isfinite(vy) and math.isfinite(h) and abs(vx) < 1e5):
+            counters[C_STALLS] += 1
+            phase[p] = STALLED
+            vx, vy, w = 0.0, 0.0, 0.0
+            break
         if u_hit >= 0:
             x, y, vx, vy = flight.state(t_hit, x, y, vx, vy, c_d, u_a, g)
             t += t_hit
@@ -488,7 +535,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             flux += volume[p] * vel[p, 0]
             if z[p] < bed_layer:
                 low += volume[p]
-            if phase[p] != FROZEN:
+            if phase[p] != FROZEN and phase[p] != STALLED:
                 moving += volume[p]
             if z[p] > n_bins * dz:
                 counters[C_ABOVE_GRID] += 1
@@ -508,6 +555,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
         # 2. particles
         t_end = (k0 + it + 1) * dt_fluid
         for p in range(n_p):
+            if phase[p] == STALLED:
+                continue
             if phase[p] == FROZEN:
                 u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
                 if _pocket_holds(pos[p, 0], pos[p, 1], radius[p], active[p], n_active[p],

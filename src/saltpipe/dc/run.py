@@ -41,7 +41,7 @@ STATUS_CONVERGED = 0
 STATUS_NOT_STEADY = 1
 STATUS_FAILED = 2
 STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
-                STATUS_FAILED: "failed"}
+                STATUS_FAILED: "failed_stalled_particles"}
 
 
 class DCError(ValueError):
@@ -241,28 +241,53 @@ class Interrupted(RuntimeError):
     """Raised by simulate(interrupt_after=k) after k chunks (tests of resuming)."""
 
 
+def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: DCOptions,
+                  bed: Bed, contact: ContactLaw) -> None:
+    """Advance state by n_intervals fluid intervals (one kernel call), appending the time
+    series and, while recording, the block sums; wall_time accumulates."""
+    mode = kernel.UNIFORM if opts.mode == "uniform" else kernel.MULTIRATE
+    dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
+    z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
+    series = np.zeros((n_intervals, 5))
+    acc_before = state.acc.copy()
+    k0 = int(round(state.t / opts.fluid_interval))
+    start = time.perf_counter()
+    state.t = kernel.advance(
+        n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
+        state.vel, state.spin, state.radius, state.volume, state.phase, state.active,
+        state.n_active, state.book, state.flags, bed.x, bed.y, bed.radius, bed.period,
+        float(np.max(bed.y + bed.radius)), float(contact.k_n), float(contact.gamma_n),
+        float(contact.gamma_t), float(contact.mu), dt,
+        int(min(opts.max_contact_steps, 10 * opts.fluid_interval / dt + 1000)),
+        float(opts.flight_step), 18.0 / St, float(St), float(Sh), float(z0),
+        float(opts.bin_height), float(opts.domain_length), state.U, state.S, state.moments,
+        1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time),
+        float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
+        state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
+        state.n_bounces, state.counters, float(opts.bed_layer))
+    state.wall_time += time.perf_counter() - start
+    state.series = np.concatenate([state.series, series])
+    if state.recording:
+        delta = np.concatenate([[state.t], state.acc - acc_before])
+        state.blocks = np.concatenate([state.blocks, delta[None, :]])
+    _grow(state)
+
+
 def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
              contact: ContactLaw, seed: int, checkpoint=None, key: str = "",
              interrupt_after: int | None = None, state: _State | None = None) -> dict:
     """Run one DC simulation to the end of its averaging window; returns its results
     (see results())."""
     opts.check()
-    c_d = 18.0 / St
     dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
-    z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
-    y_reach_bed = float(np.max(bed.y + bed.radius))
     area = float(opts.domain_length) * 1.0
     per_chunk = int(round(opts.block_time / opts.fluid_interval))
-    ema = 1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time)
     if state is None and checkpoint is not None:
         state = load_checkpoint(checkpoint, key)
         if state is not None:
             log.info("resuming from %s at t = %g", checkpoint, state.t)
     if state is None:
         state = initial_state(hold_up, St, Sh, opts, bed, seed)
-    mode = kernel.UNIFORM if opts.mode == "uniform" else kernel.MULTIRATE
-    two_way = opts.coupling == "two_way"
-    freeze = float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0
     _compile(state, bed)
     chunks_done = 0
     last_checkpoint = state.t
@@ -270,25 +295,7 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     while True:
         if state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9:
             break
-        start = time.perf_counter()
-        series = np.zeros((per_chunk, 5))
-        acc_before = state.acc.copy()
-        k0 = int(round(state.t / opts.fluid_interval))
-        state.t = kernel.advance(
-            per_chunk, k0, float(opts.fluid_interval), mode, two_way, state.pos, state.vel,
-            state.spin, state.radius, state.volume, state.phase, state.active, state.n_active,
-            state.book, state.flags, bed.x, bed.y, bed.radius, bed.period, y_reach_bed,
-            float(contact.k_n), float(contact.gamma_n), float(contact.gamma_t), float(contact.mu),
-            dt, int(opts.max_contact_steps), float(opts.flight_step), c_d, float(St), float(Sh),
-            float(z0), float(opts.bin_height), area, state.U, state.S, state.moments, ema,
-            freeze, series, state.recording, state.profile_sums, state.acc, state.jumps,
-            state.n_jumps, state.bounces, state.n_bounces, state.counters, float(opts.bed_layer))
-        state.wall_time += time.perf_counter() - start
-        state.series = np.concatenate([state.series, series])
-        if state.recording:
-            delta = np.concatenate([[state.t], state.acc - acc_before])
-            state.blocks = np.concatenate([state.blocks, delta[None, :]])
-        _grow(state)
+        advance_state(state, per_chunk, St, Sh, opts, bed, contact)
         if not state.recording:
             steady = _steady(state.series[:, 1], state.t, opts)
             late = state.t >= opts.max_time - opts.averaging_time - 1e-9
@@ -415,12 +422,16 @@ def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, ar
                     "fluid_velocity": ps[2, :top] / T, "fluid_stress": ps[3, :top] / T}
     profiles["particle_stress"] = Sh - profiles["fluid_stress"]
     c = state.counters
+    if c[K.C_STALLS] > 0:
+        state.status = STATUS_FAILED
+        log.error("%d particle-intervals stalled (a particle taken out of the run): the run is "
+                  "flagged failed; see the README's known problem", int(c[K.C_STALLS]))
     meta = {"wall_time": state.wall_time, "seed": int(seed), "status": int(state.status),
             "contact_steps": int(c[K.C_CONTACT_STEPS]), "flight_steps": int(c[K.C_FLIGHT_STEPS]),
             "fine_steps": int(c[K.C_FINE_STEPS]), "touches": int(c[K.C_TOUCHES]),
             "fluid_updates": int(c[K.C_FLUID]), "dropped_records": int(c[K.C_DROPPED]),
             "freezes": int(c[K.C_FREEZE]), "releases": int(c[K.C_RELEASE]),
-            "above_grid_samples": int(c[K.C_ABOVE_GRID]),
+            "above_grid_samples": int(c[K.C_ABOVE_GRID]), "stalls": int(c[K.C_STALLS]),
             "steady_time": float(state.t_record), "end_time": float(state.t),
             "averaging_time": float(T), "contact_time_step": float(dt)}
     return {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,

@@ -230,8 +230,10 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     k = _left_index(x, bx, period)
     skip_u = -(2**62)
     short_run, start_toggles = 0, 0
+    iterations = 0
     while n_active > 0:
-        if steps >= max_steps:
+        iterations += 1
+        if steps >= max_steps or iterations > 4 * max_steps + 100:
             return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
         h = dt
         if elapsed + h >= t_limit:

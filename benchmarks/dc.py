@@ -1,0 +1,120 @@
+"""Benchmark of the DC simulations (St = 100, Sh = 0.05, full config's dc section).
+
+    python benchmarks/dc.py [--repeats 3] [--time 3000] [--uniform-time 10] [--paired]
+
+Prints, for M = 1.6e-3, 1.2e-2 and 3.1e-2: wall time per simulated time unit and
+particle-steps per second of the multi-rate mode (medians of repeats, one core); the
+speed-up over the uniform-fine-step mode at equal simulated time from the same state;
+with --paired, paired multi-particle runs of both modes (small domain, same seed) with
+their flux, mean impact angle and speed, and restitution statistics and statistical errors.
+
+Targets (issue 5): a 3000-time-unit run at M = 1.2e-2 (about 120 particles) under 10 s;
+a speed-up over uniform stepping >= 100 (aim 300); the whole DC sweep under 5 minutes.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import time
+from dataclasses import replace
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from saltpipe.config import bed, contact_law, dc_options, dc_settings, load_config  # noqa: E402
+from saltpipe.dc import kernel, run  # noqa: E402
+
+ST, SH = 100.0, 0.05
+
+
+def timed_run(opts, the_bed, contact, M, T, seed=11):
+    state = run.initial_state(M, ST, SH, opts, the_bed, seed)
+    run._compile(state, the_bed)
+    per = int(round(opts.block_time / opts.fluid_interval))
+    while state.t < T - 1e-9:
+        run.advance_state(state, per, ST, SH, opts, the_bed, contact)
+    return state
+
+
+def particle_steps(state):
+    c = state.counters
+    return int(c[kernel.C_CONTACT_STEPS] + c[kernel.C_FLIGHT_STEPS] + c[kernel.C_FINE_STEPS])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--time", type=float, default=3000.0, help="simulated time per run")
+    parser.add_argument("--uniform-time", type=float, default=10.0,
+                        help="simulated time of the speed-up comparison")
+    parser.add_argument("--paired", action="store_true", help="paired statistics of both modes")
+    args = parser.parse_args()
+    config = load_config(os.path.join(os.path.dirname(__file__), "..", "config", "config.yaml"))
+    entry = next(c for c in config["cases"] if (c["St"], c["Sh"]) == (ST, SH))
+    opts = dc_options(dc_settings(config, entry))
+    the_bed, contact = bed(config), contact_law(config)
+    print(f"DC benchmark, St = {ST:g}, Sh = {SH:g}, domain {opts.domain_length:g} d, "
+          f"fluid interval {opts.fluid_interval:g}, flight step {opts.flight_step:g}, "
+          f"n_c = {opts.steps_per_contact}")
+    print(f"{'M':>8} {'N':>5} {'wall (s)':>9} {'s per t.u.':>11} {'particle-steps/s':>17} "
+          f"{'contact':>9} {'flight':>9} {'flux':>8}")
+    for M in (1.6e-3, 1.2e-2, 3.1e-2):
+        walls, state = [], None
+        for _ in range(args.repeats):
+            state = timed_run(opts, the_bed, contact, M, args.time)
+            walls.append(state.wall_time)
+        wall = statistics.median(walls)
+        steps = particle_steps(state)
+        flux = state.series[state.series[:, 0] > args.time / 2, 1].mean()
+        print(f"{M:8.2g} {state.volume.size:5d} {wall:9.3f} {wall / args.time:11.2e} "
+              f"{steps / wall:17.3e} {state.counters[kernel.C_CONTACT_STEPS]:9d} "
+              f"{state.counters[kernel.C_FLIGHT_STEPS]:9d} {flux:8.4f}")
+    # speed-up at equal simulated time, from the same developed state
+    M = 1.2e-2
+    base = timed_run(opts, the_bed, contact, M, 500.0)
+    rates = {}
+    for mode in ("multirate", "uniform"):
+        o = replace(opts, mode=mode, block_time=opts.fluid_interval)
+        s = _copy(base)
+        s.wall_time = 0.0
+        t0 = s.t
+        while s.t < t0 + args.uniform_time - 1e-9:
+            run.advance_state(s, 1, ST, SH, o, the_bed, contact)
+        rates[mode] = s.wall_time / args.uniform_time
+    print(f"speed-up at M = {M:g} over {args.uniform_time:g} time units from t = 500: "
+          f"multirate {rates['multirate']:.2e} s/t.u., uniform {rates['uniform']:.2e} s/t.u., "
+          f"speed-up {rates['uniform'] / rates['multirate']:.0f}x")
+    if args.paired:
+        paired(opts, the_bed, contact)
+
+
+def _copy(state):
+    import copy
+    return copy.deepcopy(state)
+
+
+def paired(opts, the_bed, contact):
+    """Both modes from the same seed on a small domain: steady statistics side by side."""
+    small = replace(opts, domain_length=512.0, averaging_time=400.0, max_time=1200.0,
+                    transient_min=100.0, steady_window=100.0, block_time=50.0,
+                    progress_interval=1e9)
+    print("paired runs, M = 1.2e-2, domain 512 d:")
+    print(f"{'mode':>10} {'Q':>16} {'theta (deg)':>16} {'|xi-|':>16} {'e_y(<5 deg)':>12} {'wall (s)':>9}")
+    for mode in ("multirate", "uniform"):
+        out = run.simulate(ST, SH, 1.2e-2, replace(small, mode=mode), the_bed, contact, seed=5)
+        s, b = out["scalars"], out["bounces"]
+        theta = np.degrees(np.arctan2(-b["impact_vy"], b["impact_vx"]))
+        pick = theta < 5
+        e_y = -b["rebound_vy"][pick].mean() / b["impact_vy"][pick].mean() if pick.any() else math.nan
+        print(f"{mode:>10} {s['flux']:8.4f}+-{s['flux_err']:6.4f} {s['impact_angle']:8.3f}+-"
+              f"{s['impact_angle_err']:6.3f} {s['impact_speed']:8.3f}+-{s['impact_speed_err']:6.3f} "
+              f"{e_y:12.3f} {out['meta']['wall_time']:9.2f}")
+
+
+if __name__ == "__main__":
+    start = time.perf_counter()
+    main()
+    print(f"total {time.perf_counter() - start:.1f} s")
