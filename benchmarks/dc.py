@@ -32,7 +32,8 @@ ST, SH = 100.0, 0.05
 
 def timed_run(opts, the_bed, contact, M, T, seed=11):
     state = run.initial_state(M, ST, SH, opts, the_bed, seed)
-    run._compile(state, the_bed)
+    run.advance_state(state, 0, ST, SH, opts, the_bed, contact)   # compile first
+    state.wall_time = 0.0
     per = int(round(opts.block_time / opts.fluid_interval))
     while state.t < T - 1e-9:
         run.advance_state(state, per, ST, SH, opts, the_bed, contact)

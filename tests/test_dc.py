@@ -257,8 +257,7 @@ def test_jump_records_are_consistent(short_run):
     assert np.all(j["jump_height"] >= -1e-9) and np.all(j["flight_time"] > 0)
     assert np.all(j["impact_vy"] < 0) and np.all(j["rebound_vy"] > 0)
     np.testing.assert_array_equal(j["family"], (j["jump_height"] >= 15.0).astype(np.int8))
-    # the mean jump length is the mean horizontal speed times the flight time, roughly
-    assert np.all(j["jump_length"] > 0)
+    assert np.all(j["jump_length"] > 0)   # the flow carries every jump downstream
 
 
 def test_kill_and_resume_is_bit_identical(bed, tmp_path):

@@ -150,19 +150,18 @@ def _cross_checks(config: dict) -> list[str]:
         if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
             problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
                             f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
-    dc = config["dc"]
-    ratio = dc["block_time"] / dc["fluid_interval"]
-    if abs(ratio - round(ratio)) > 1e-9:
-        problems.append(f"dc.block_time = {dc['block_time']!r}: must be a whole multiple of "
-                        f"dc.fluid_interval = {dc['fluid_interval']!r}")
-    for key in ("steady_window", "averaging_time", "checkpoint_interval"):
-        if dc[key] < dc["block_time"]:
-            problems.append(f"dc.{key} = {dc[key]!r}: must be at least dc.block_time = {dc['block_time']!r}")
+    from .dc.run import DCError   # the run's own checks, with the key paths of the config
+
+    try:
+        dc_options(config["dc"]).check()
+    except DCError as err:
+        problems.append(str(err))
     for i, entry in enumerate(config["cases"]):
-        merged = {**dc, **{k: v for k, v in entry.get("dc", {}).items() if k != "hold_ups"}}
-        if merged["max_time"] < merged["averaging_time"]:
-            problems.append(f"cases[{i}].dc: max_time = {merged['max_time']!r} is below "
-                            f"averaging_time = {merged['averaging_time']!r}")
+        if set(entry.get("dc", {})) - {"hold_ups"}:   # the case overrides some settings
+            try:
+                dc_options(dc_settings(config, entry)).check()
+            except DCError as err:
+                problems.append(f"cases[{i}].dc: {err}")
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):

@@ -699,7 +699,7 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
     every run on hold_up_target, and their profiles on (hold_up_target, height)."""
     runs = sorted(runs, key=lambda r: float(r["hold_up_target"]))
     targets = np.array([float(r["hold_up_target"]) for r in runs])
-    names = list(_DC_SCALARS[:1]) + [n for n in _DC_SCALARS[2:]] + list(_DC_META)
+    names = [n for n in _DC_SCALARS if n != "hold_up_target"] + list(_DC_META)
     data = {name: ("hold_up_target", np.array([float(r[name]) for r in runs])) for name in names}
     n_height = max((r.sizes["height"] for r in runs), default=0)
     height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
@@ -728,9 +728,10 @@ def dc_stability_variables(stability: xr.Dataset, dc: xr.Dataset) -> xr.Dataset:
     x, y = stability["numeric_hold_up"].values[stable], stability["numeric_flux"].values[stable]
     order = np.argsort(x)
     x, y = x[order], y[order]
+    q_pt = np.full(M.size, np.nan)
+    if x.size > 1:
+        q_pt = np.where(M <= fold, np.interp(M, x, y, left=np.nan, right=np.nan), np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
-        q_pt = np.where((M <= fold) & (x.size > 1), np.interp(M, x, y, left=np.nan, right=np.nan)
-                        if x.size > 1 else np.nan, np.nan)
         data = {"dc_hold_up": ("dc_run", M), "dc_flux": ("dc_run", dc["flux"].values),
                 "dc_hold_up_over_fold": ("dc_run", M / fold if fold > 0 else np.full(M.size, np.nan)),
                 "dc_flux_over_stable_pt": ("dc_run", dc["flux"].values / q_pt),

@@ -37,9 +37,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..dem.bounce import (_MAX_ACTIVE, STATUS_OK, STATUS_STEP_LIMIT, _centre, _left_index,
-                          contact_phase)
-from ..dem.contact import pair_force
+from ..dem.bounce import (_MAX_ACTIVE, STATUS_OK, STATUS_STEP_LIMIT, _acceleration, _centre,
+                          _left_index, contact_phase)
 from . import fluid, flight
 
 FLIGHT, CONTACT, FROZEN, STALLED = 0, 1, 2, 3
@@ -320,23 +319,13 @@ def _contact_search(x, y, r, bx, by, br, period, active):
 def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, k_n, gamma_n,
                    gamma_t, mu, c_d, U, dz, St, Sh, z0, active):
     """Accelerations of the uniform mode: gravity, drag in the frozen profile, and every
-    overlapping bed sphere; also the contact-only x acceleration and the pair count."""
+    overlapping bed sphere (the contact phase's force law); also the contact-only x
+    acceleration and the pair count."""
     n = _contact_search(x, y, r, bx, by, br, period, active)
-    fx, fy, torque = 0.0, 0.0, 0.0
-    for i in range(n):
-        cx, cy, j = _centre(active[i], bx, by, period)
-        dx, dy = x - cx, y - cy
-        dist = math.hypot(dx, dy)
-        nx, ny = dx / dist, dy / dist
-        v_n = vx * nx + vy * ny
-        v_t = -vx * ny + vy * nx - r * w
-        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, k_n, gamma_n, gamma_t, mu)
-        fx += f_n * nx - f_t * ny
-        fy += f_n * ny + f_t * nx
-        torque -= r * f_t
     u_f, _ = fluid.velocity(y - z0, U, dz, St, Sh)
-    return (fx / mass + c_d * (u_f - vx), fy / mass - 1.0 - c_d * vy, torque / inertia,
-            fx / mass, n)
+    ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
+                                  period, k_n, gamma_n, gamma_t, mu, c_d, u_f, 0.0, y)
+    return ax, ay, alpha, ax - c_d * (u_f - vx), n
 
 
 @njit(cache=True)

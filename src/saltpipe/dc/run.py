@@ -225,18 +225,6 @@ def _grow(state: _State) -> None:
             setattr(state, name, bigger)
 
 
-def _compile(state: _State, bed: Bed) -> None:
-    """Compile the kernel before the clock starts (a call with no interval changes
-    nothing), so that wall_time measures the simulation, not numba's compiler."""
-    kernel.advance(0, 0, 1.0, kernel.MULTIRATE, True, state.pos, state.vel, state.spin,
-                   state.radius, state.volume, state.phase, state.active, state.n_active,
-                   state.book, state.flags, bed.x, bed.y, bed.radius, bed.period, 1.0, 1e7, 1.0,
-                   1.0, 0.5, 1e-5, 10, 0.5, 0.18, 100.0, 0.05, 1.0, 0.5, 1.0, state.U, state.S,
-                   state.moments, 0.5, 0.0, np.zeros((0, 5)), False, state.profile_sums, state.acc,
-                   state.jumps, state.n_jumps, state.bounces, state.n_bounces,
-                   state.counters.copy(), 1.0)
-
-
 class Interrupted(RuntimeError):
     """Raised by simulate(interrupt_after=k) after k chunks (tests of resuming)."""
 
@@ -288,7 +276,11 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
             log.info("resuming from %s at t = %g", checkpoint, state.t)
     if state is None:
         state = initial_state(hold_up, St, Sh, opts, bed, seed)
-    _compile(state, bed)
+    # compile the kernel first (an advance of no interval changes nothing), so that
+    # wall_time measures the simulation, not numba's compiler
+    wall = state.wall_time
+    advance_state(state, 0, St, Sh, opts, bed, contact)
+    state.wall_time = wall
     chunks_done = 0
     last_checkpoint = state.t
     last_progress = state.t
