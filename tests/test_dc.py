@@ -110,6 +110,53 @@ def test_flight_step_error_falls_at_second_order(bed):
     assert np.all(orders > 1.7), (errors, orders)
 
 
+@pytest.mark.parametrize("speed", [0.05, 0.15, 0.36, 0.6, 1.0])
+def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed):
+    """A particle leaving a bed sphere's surface slowly falls back onto the same sphere
+    within one flight step: the touch search must find the re-entry (a Newton tolerance
+    below round-off once let such hops tunnel into the bed). Reference: the sign change
+    of the gap on a dense grid of the closed form, refined by scipy's brentq."""
+    from scipy.optimize import brentq
+    from saltpipe.dem.bounce import _centre
+
+    r, u0, g = 0.46, 0.705, 2.15
+    cx, cy, j = _centre(30, bed.x, bed.y, bed.period)
+    reach = r + bed.radius[j]
+    for angle_deg in range(60, 121, 5):   # where on the top of sphere 30 it leaves
+        angle = math.radians(angle_deg)
+        # on the surface to round-off, as a contact phase leaves it; moving out at 17 deg
+        # to the normal, downstream
+        x = cx + (reach - 4e-15) * math.cos(angle)
+        y = cy + (reach - 4e-15) * math.sin(angle)
+        vx, vy = speed * math.cos(angle - 0.3), speed * math.sin(angle - 0.3)
+
+        def gap(t, u):
+            bx, by, k = _centre(u, bed.x, bed.y, bed.period)
+            px, py, _, _ = flight.state(t, x, y, vx, vy, C_D, u0, g)
+            return math.hypot(px - bx, py - by) - (r + bed.radius[k])
+
+        ts = np.linspace(1e-7, 3.0, 6001)
+        hits = []
+        for u in (29, 30, 31):
+            gaps = np.array([gap(t, u) for t in ts])
+            first = int(np.argmax(gaps < 0.0))
+            if first > 0:
+                hits.append((brentq(gap, ts[first - 1], ts[first], args=(u,), xtol=1e-14), u))
+        t_ref, u_ref = min(hits)      # (every one of these hops lands within t = 3)
+        # the kernel's steps: up to the apex, then down
+        t_apex = flight.apex_time(vy, C_D)
+        t_hit, u_hit = kernel._first_touch(x, y, vx, vy, C_D, u0, g, t_apex, r, bed.x,
+                                           bed.y, bed.radius, bed.period, bed.top + r)
+        if u_hit < 0:
+            xa, ya, vxa, _ = flight.state(t_apex, x, y, vx, vy, C_D, u0, g)
+            t_hit, u_hit = kernel._first_touch(xa, ya, vxa, 0.0, C_D, u0 + g * (ya - y), g,
+                                               3.0, r, bed.x, bed.y, bed.radius, bed.period,
+                                               bed.top + r)
+            t_hit += t_apex
+        assert (u_hit, angle_deg) == (u_ref, angle_deg)
+        assert abs(t_hit - t_ref) < 1e-9, angle_deg
+
+
 def test_fluid_profile_from_a_manufactured_force():
     """A uniform drag density f on 0 < z < Z, independent of U (b only): S = Sh - f (Z - z)
     below Z, U = St (Sh z - f (Z z - z^2 / 2)); the trapezoidal rule is exact for it."""

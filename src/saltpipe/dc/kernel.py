@@ -190,17 +190,22 @@ def _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, t_a, t_b):
         if s < -1e-9 * (span + 1.0) or s > span * (1.0 + 1e-9) + 1e-12:
             continue
         t = t_a + max(s, 0.0)
+        # converged when the step or the residual reaches round-off (a slow particle has a
+        # small df, so its last steps are round-off of f / df, far above 1e-14 t)
         ok = False
-        for _ in range(8):
+        for _ in range(12):
             px, py, pvx, pvy = flight.state(t, x, y, vx, vy, c, u0, g)
             dx, dy = px - cx, py - cy
             f = dx * dx + dy * dy - reach * reach
             df = 2.0 * (dx * pvx + dy * pvy)
+            if abs(f) <= 1e-13 * reach * reach:
+                ok = True
+                break
             if df == 0.0:
                 break
             step = f / df
             t -= step
-            if abs(step) <= 1e-14 * (1.0 + abs(t)):
+            if abs(step) <= 1e-13 * (1.0 + abs(t)):
                 ok = True
                 break
         if not ok:
@@ -247,7 +252,7 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
         t = _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
         if t < 0.0:   # safety net: an overlap at the end that the quartic did not see
             if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
-                    and (xa - cx) ** 2 + (ya - cy) ** 2 >= reach * reach):
+                    and (xa - cx) ** 2 + (ya - cy) ** 2 >= reach * reach * (1.0 - 1e-12)):
                 t = _bisect_touch(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
         if t >= 0.0 and (best_u < 0 or t < best_t):
             best_t, best_u = t, u
