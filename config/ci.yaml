@@ -116,6 +116,6 @@ figures:
   pdf_hold_up: 1.2e-2
 
 cases:
-  - {St: 100, Sh: 0.05, dc: {hold_ups: [1.6e-3, 1.2e-2, 3.1e-2]}}
+  - {St: 100, Sh: 0.05, dc: {hold_ups: [1.6e-3, 1.2e-2, 3.1e-2, 5e-2]}}
   - {St: 60, Sh: 0.05, dc: {hold_ups: [1e-3]}}
   - {St: 20, Sh: 1e-1}      # below threshold (Sh_c(20) = 0.373): an empty family, by design

@@ -119,15 +119,14 @@ figures:
 cases:              # (St, Sh) of the paper's figures 3-11 and 14, with their DC hold-ups
   - St: 100
     Sh: 0.05
-    dc:   # 12 values ~evenly spaced in log M from 1.9e-4 to 3.1e-2, and 4e-2 beyond
-      # (5e-2 is left out until the tunnelling of fast particles into the bed is fixed:
-      # see the README, "Known problem")
+    dc:   # 12 values ~evenly spaced in log M from 1.9e-4 to 3.1e-2, then 4e-2 and 5e-2
+      # (saturation of Q and the onset of deposition)
       hold_ups: [1.9e-4, 2.9e-4, 4.5e-4, 6.8e-4, 1.0e-3, 1.6e-3, 2.6e-3, 4.4e-3, 7.3e-3,
-                 1.2e-2, 1.9e-2, 3.1e-2, 4.0e-2]
+                 1.2e-2, 1.9e-2, 3.1e-2, 4.0e-2, 5.0e-2]
   - St: 100
     Sh: 0.075
     dc:   # across the stable PT branch (M_max = 0.13 with the fitted law)
-      hold_ups: [2.0e-4, 4.9e-4, 1.2e-3, 2.9e-3, 7.0e-3, 1.7e-2, 4.1e-2]   # 1e-1: see 5e-2 above
+      hold_ups: [2.0e-4, 4.9e-4, 1.2e-3, 2.9e-3, 7.0e-3, 1.7e-2, 4.1e-2, 1.0e-1]
   - St: 60
     Sh: 0.05
     dc:   # across the stable PT branch (M_max = 3.5e-3 with the fitted law)
