@@ -93,7 +93,7 @@ dc:                 # a short sweep: small domain, short windows
   bin_height: 0.5
   grid_height: 2000
   fluid_interval: 0.5
-  fluid_averaging_time: 1
+  fluid_averaging_time: 0
   flight_step: 0.5
   steps_per_contact: 50
   mode: multirate
@@ -107,6 +107,22 @@ dc:                 # a short sweep: small domain, short windows
   max_time: 900
   block_time: 50
   checkpoint_interval: 200
+
+dc_convergence:     # tiny: two values per knob, two seeds
+  hold_up: 1.2e-2
+  domain_length: 256
+  averaging_time: 200
+  max_time: 600
+  seeds: 2
+  seed: 101
+  knobs:
+    steps_per_contact: [25, 50]
+    flight_step: [0.5, 0.25]
+    fluid_interval: [1, 0.5]
+    fluid_averaging_time: [1, 0]
+    averaging_time: [100, 200]
+    domain_length: [128, 256]
+    seeds: [2, 4]
 
 figures:
   dpi: 100

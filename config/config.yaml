@@ -94,7 +94,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   bin_height: 0.5
   grid_height: 2000
   fluid_interval: 0.5
-  fluid_averaging_time: 1
+  fluid_averaging_time: 0       # no moving average (see the schema)
   flight_step: 0.5
   steps_per_contact: 50
   mode: multirate
@@ -108,6 +108,22 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   max_time: 6000
   block_time: 100
   checkpoint_interval: 1000
+
+dc_convergence:     # DC error against cost (report): main case, one hold-up, reduced domain
+  hold_up: 1.2e-2
+  domain_length: 1024
+  averaging_time: 1000
+  max_time: 3000
+  seeds: 4
+  seed: 101
+  knobs:            # the last value of each list is its reference
+    steps_per_contact: [12, 25, 50, 100]
+    flight_step: [0.5, 0.2, 0.1, 0.05]
+    fluid_interval: [2, 1, 0.5, 0.25]
+    fluid_averaging_time: [2, 1, 0.5, 0]
+    averaging_time: [250, 500, 1000, 2000]
+    domain_length: [256, 512, 1024, 2048]
+    seeds: [2, 4, 8]
 
 figures:
   dpi: 300

@@ -257,6 +257,90 @@ properties:
         minItems: 2
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+  dc_convergence:
+    description: Error against cost of the DC runs (results/convergence/dc/<knob>.nc), for figures.main_case at one hold-up in a reduced domain, every other setting as in its dc section; in each list of knobs the last value is the reference.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      hold_up:
+        description: hold-up M of the study [rho_p d]
+        type: number
+        exclusiveMinimum: 0
+        default: 1.2e-2
+      domain_length:
+        description: streamwise domain length of the study's runs (knob domain_length overrides it) [d]
+        type: number
+        minimum: 16
+        default: 1024
+      averaging_time:
+        description: averaging window of the study's runs (knob averaging_time overrides it) [sqrt(d/g')]
+        type: number
+        exclusiveMinimum: 0
+        default: 1000
+      max_time:
+        description: simulated time limit of the study's runs (transient + window) [sqrt(d/g')]
+        type: number
+        exclusiveMinimum: 0
+        default: 3000
+      seeds:
+        description: independent seeds per setting (their spread gives the statistical error) [-]
+        type: integer
+        minimum: 2
+        default: 4
+      seed:
+        description: first seed of the study [-]
+        type: integer
+        minimum: 0
+        default: 101
+      knobs:
+        description: values of each knob to try; seeds is the number of seeds averaged [-]
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          steps_per_contact:
+            description: contact steps per contact duration n_c [-]
+            type: array
+            minItems: 2
+            items: {type: integer, minimum: 4}
+            default: [12, 25, 50, 100]
+          flight_step:
+            description: longest free-flight step [sqrt(d/g')]
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0}
+            default: [0.5, 0.2, 0.1, 0.05]
+          fluid_interval:
+            description: fluid-update intervals (must divide dc.block_time) [sqrt(d/g')]
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0}
+            default: [2, 1, 0.5, 0.25]
+          fluid_averaging_time:
+            description: times of the moving average of the moments fed to the fluid; the last, normally 0 (none), is the reference [sqrt(d/g')]
+            type: array
+            minItems: 2
+            items: {type: number, minimum: 0}
+            default: [2, 1, 0.5, 0]
+          averaging_time:
+            description: averaging windows [sqrt(d/g')]
+            type: array
+            minItems: 2
+            items: {type: number, exclusiveMinimum: 0}
+            default: [250, 500, 1000, 2000]
+          domain_length:
+            description: domain lengths [d]
+            type: array
+            minItems: 2
+            items: {type: number, minimum: 16}
+            default: [256, 512, 1024, 2048]
+          seeds:
+            description: numbers of seeds averaged (the largest is run) [-]
+            type: array
+            minItems: 2
+            items: {type: integer, minimum: 2}
+            default: [2, 4, 8]
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object
@@ -315,7 +399,7 @@ properties:
       bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
       grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 2000}
       fluid_interval: {description: "interval between fluid updates; the profile is frozen in between [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5}
-      fluid_averaging_time: {description: "time of the exponential moving average of the particle moments fed to the fluid (the ensemble average of 2.14) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 2}
+      fluid_averaging_time: {description: "time of an exponential moving average of the particle moments fed to the fluid; 0 (the default, the paper's choice): none, each update takes the ensemble average (2.14) over the particles in each slice at that instant. A moving average over few particles biases the drag the fluid loses against the drag the particles feel (a covariance of order 1/N): see the DC work-precision study [sqrt(d/g')]", type: number, minimum: 0, default: 0}
       flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
       steps_per_contact: {description: "contact time / contact time step n_c [-]", type: integer, minimum: 5, maximum: 10000, default: 50}
       mode: {description: "multirate (closed-form flight, event-located contacts) or uniform (fine step everywhere: the reference) [-]", enum: [multirate, uniform], default: multirate}

@@ -265,7 +265,7 @@ def test_bounces_do_not_create_energy(bed):
 def _short_options(**changes):
     base = dict(domain_length=512.0, averaging_time=200.0, max_time=600.0, transient_min=50.0,
                 steady_window=50.0, block_time=25.0, checkpoint_interval=50.0,
-                progress_interval=1e9, fluid_averaging_time=1.0)
+                progress_interval=1e9)
     base.update(changes)
     return run.DCOptions(**base)
 

@@ -162,6 +162,7 @@ def _cross_checks(config: dict) -> list[str]:
                 dc_options(dc_settings(config, entry)).check()
             except DCError as err:
                 problems.append(f"cases[{i}].dc: {err}")
+    problems += _dc_study_checks(config, names)
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
@@ -288,6 +289,40 @@ def dc_settings(config: dict, entry: dict) -> dict:
     return {**config["dc"], **own}
 
 
+def dc_study_settings(config: dict) -> dict:
+    """Resolved DC settings of the work-precision study (section dc_convergence): the main
+    case's, with the study's domain length, averaging window and time limit."""
+    main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
+    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main)
+    study = config["dc_convergence"]
+    return {**dc_settings(config, entry),
+            **{k: study[k] for k in ("domain_length", "averaging_time", "max_time")}}
+
+
+def _dc_study_checks(config: dict, names: dict) -> list[str]:
+    from .dc.convergence import knob_options
+    from .dc.run import DCError
+
+    main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
+    if main not in names:
+        return []     # (reported above)
+    base = dc_options(dc_study_settings(config))
+    problems = []
+    try:
+        base.check()
+    except DCError as err:
+        problems.append(f"dc_convergence: {err}")
+    for knob, values in config["dc_convergence"]["knobs"].items():
+        if knob == "seeds":
+            continue
+        for v in values:
+            try:
+                knob_options(base, knob, v).check()
+            except DCError as err:
+                problems.append(f"dc_convergence.knobs.{knob} = {v!r}: {err}")
+    return problems
+
+
 def dc_options(settings: dict):
     """DCOptions from resolved DC settings (seed is not an option of one run)."""
     from .dc.run import DCOptions
@@ -318,4 +353,5 @@ def bed(config: dict, **changes):
 
 __all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
            "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
-           "shot_options", "bed", "section_hash", "dc_settings", "dc_options"]
+           "shot_options", "bed", "section_hash", "dc_settings", "dc_options",
+           "dc_study_settings"]

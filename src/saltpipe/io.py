@@ -657,6 +657,45 @@ _DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fin
 _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
 
 
+
+# --- DC work-precision study (results/convergence/dc/<knob>.nc) ---------------------------
+_DC_STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+VARIABLES.update({
+    "knob_value": ("1", "value of the knob varied (units of the DC setting of that name)"),
+    "n_particles_mean": ("1", "number of particles of a run"),
+    "contact_steps_mean": ("1", "contact steps of a run"),
+    "flight_steps_mean": ("1", "free-flight steps of a run"),
+    **{f"{q}_mean": (VARIABLES[q][0], f"mean of {q} over the seeds of the setting")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_seed_err": (VARIABLES[q][0], f"statistical error of {q}_mean (seed spread / sqrt(seeds))")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_diff": (VARIABLES[q][0], f"{q}_mean minus that of the reference (last) setting: "
+                     "the discretisation error, to within its _err")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_diff_err": (VARIABLES[q][0], f"statistical error of {q}_diff")
+       for q in _DC_STUDY_QUANTITIES},
+})
+
+
+def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh: float,
+                           config_section) -> xr.Dataset:
+    """Error against cost of one DC knob (see saltpipe.dc.convergence)."""
+    rename = {"value": "knob_value", "n_particles": "n_particles_mean",
+              "contact_steps": "contact_steps_mean", "flight_steps": "flight_steps_mean",
+              **{f"{q}_err": f"{q}_seed_err" for q in _DC_STUDY_QUANTITIES}}
+    data = {rename.get(k, k): ("setting", np.asarray(v)) for k, v in study.items()}
+    data["status"] = ("setting", data["status"][1].astype(np.int8))
+    ds = make_dataset(data, {"setting": np.arange(len(study["value"]))},
+                      f"DC: error against wall time, knob {knob}", config_section,
+                      {"knob": knob, "default_value": default, "St": St, "Sh": Sh,
+                       "reference": "the last setting"})
+    from .dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds["wall_time"].attrs["long_name"] = ("wall-clock time of one estimate (one run; for the "
+                                          "knob seeds, all its runs)")
+    return ds
+
 def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dataset:
     """One DC run (results/dc/<case>/M<value>.nc): steady averages with errors, run
     metadata, time series, profiles, every jump and bounce of the averaging window."""

@@ -307,3 +307,26 @@ def dc_collect(section: dict, run_paths, output) -> None:
     """One case's DC runs over its M grid (results/dc/<case>.nc)."""
     runs = [io.open_dataset(p) for p in run_paths]
     io.write_netcdf(io.dc_case_dataset(runs, section), output)
+
+
+def dc_convergence(section: dict, knob: str, output) -> None:
+    """Work-precision runs of one DC knob (results/convergence/dc/<knob>.nc): section =
+    {"case": {St, Sh}, "dc": resolved study settings, "dc_convergence", "contact", "bed"}."""
+    from .config import bed, contact_law, dc_options
+    from .dc import convergence
+
+    St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
+    study = section["dc_convergence"]
+    base = dc_options(section["dc"])
+
+    def progress(label, done, total, row):
+        log.info("%s: seed %d/%d: Q = %.4g, H = %.3g, L = %.4g, %.2f s", label, done, total,
+                 row["flux"], row["jump_height"], row["jump_length"], row["wall_time"])
+
+    result = convergence.knob_study(St, Sh, float(study["hold_up"]), base, bed(section),
+                                    contact_law(section), knob, study["knobs"][knob],
+                                    int(study["seeds"]), int(study["seed"]), progress)
+    default = (float(study["seeds"]) if knob == "seeds"
+               else float(section["dc"][knob]) if knob in section["dc"] else float("nan"))
+    io.write_netcdf(io.dc_convergence_dataset(result, knob, default, St, Sh, section), output)
+

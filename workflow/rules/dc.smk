@@ -58,3 +58,26 @@ rule dc_case:
         "benchmarks/out/dc/{case}.tsv"
     script:
         "../scripts/dc_collect.py"
+
+
+# Work-precision study (the report): one job per knob, at one hold-up of the main case.
+from saltpipe.config import dc_study_settings
+
+DC_KNOBS = list(config["dc_convergence"]["knobs"])
+
+
+rule dc_convergence:
+    output:
+        "results/convergence/dc/{knob}.nc",
+    wildcard_constraints:
+        knob="|".join(DC_KNOBS),
+    params:
+        config={"case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
+                "dc": dc_study_settings(config), **section("dc_convergence", "contact", "bed")},
+    log:
+        "logs/convergence/dc/{knob}.log",
+    benchmark:
+        "benchmarks/out/convergence/dc/{knob}.tsv"
+    threads: 1
+    script:
+        "../scripts/dc_convergence.py"

@@ -130,3 +130,16 @@ rule fig_pt_convergence:
         "logs/figures/convergence_pt_numeric.log",
     script:
         "../scripts/fig_pt_convergence.py"
+
+
+rule fig_dc_convergence:
+    input:
+        expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
+    output:
+        expand("results/figures/convergence_dc.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/convergence_dc.log",
+    script:
+        "../scripts/fig_dc_convergence.py"

@@ -15,8 +15,8 @@ bin is spread uniformly over it, so S is linear within a bin) and U follows from
 the trapezoidal rule, U_i+1 - U_i = St dz (S_i + S_i+1) / 2, exact for that S. Because G is
 linear in U, the particles' drag response to U enters the solve implicitly: U and S are
 solved together as one tridiagonal system (unconditionally stable in the fluid interval).
-The moments a0, a1, b are time-averaged (exponential moving average over the fluid
-averaging time) before the solve: the ensemble average of (2.14).
+The moments a0, a1, b of the particles in a bin at the update are the ensemble average of
+(2.14); an exponential moving average in time over them is optional (run.py).
 """
 from __future__ import annotations
 

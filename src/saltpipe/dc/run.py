@@ -58,7 +58,7 @@ class DCOptions:
     bin_height: float = 0.5
     grid_height: float = 2000.0
     fluid_interval: float = 0.5
-    fluid_averaging_time: float = 20.0
+    fluid_averaging_time: float = 0.0    # 0: no time averaging
     flight_step: float = 0.5
     steps_per_contact: int = 50
     mode: str = "multirate"            # or "uniform" (the fine-step reference)
@@ -229,6 +229,14 @@ class Interrupted(RuntimeError):
     """Raised by simulate(interrupt_after=k) after k chunks (tests of resuming)."""
 
 
+def _moving_average_weight(opts: DCOptions) -> float:
+    """Weight of the newest moments in the moving average fed to the fluid: 1 (none) for
+    fluid_averaging_time = 0, else 1 - exp(-fluid_interval / fluid_averaging_time)."""
+    if opts.fluid_averaging_time == 0:
+        return 1.0
+    return 1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time)
+
+
 def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: DCOptions,
                   bed: Bed, contact: ContactLaw) -> None:
     """Advance state by n_intervals fluid intervals (one kernel call), appending the time
@@ -249,7 +257,7 @@ def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: D
         int(min(opts.max_contact_steps, 10 * opts.fluid_interval / dt + 1000)),
         float(opts.flight_step), 18.0 / St, float(St), float(Sh), float(z0),
         float(opts.bin_height), float(opts.domain_length), state.U, state.S, state.moments,
-        1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time),
+        _moving_average_weight(opts),
         float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
         state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
         state.n_bounces, state.counters, float(opts.bed_layer))
@@ -400,7 +408,8 @@ def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, ar
     scalars["jump_count"] = int(jumps["time"].size)
     high = jumps["family"] == 1
     scalars["high_family_fraction"] = float(high.mean()) if high.size else float("nan")
-    frozen_fraction = 1.0 - scalars["moving_hold_up"] / scalars["hold_up"]
+    # (clipped: with nothing frozen the difference is round-off, +-1e-14)
+    frozen_fraction = max(0.0, 1.0 - scalars["moving_hold_up"] / scalars["hold_up"])
     scalars["frozen_fraction"] = frozen_fraction
     scalars["deposition"] = int(frozen_fraction > opts.deposition_fraction)
     # profiles on the bins, trimmed above the highest occupied bin
@@ -417,7 +426,7 @@ def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, ar
     if c[K.C_STALLS] > 0:
         state.status = STATUS_FAILED
         log.error("%d particle-intervals stalled (a particle taken out of the run): the run is "
-                  "flagged failed; see the README's known problem", int(c[K.C_STALLS]))
+                  "flagged failed (see the README, DC simulations)", int(c[K.C_STALLS]))
     meta = {"wall_time": state.wall_time, "seed": int(seed), "status": int(state.status),
             "contact_steps": int(c[K.C_CONTACT_STEPS]), "flight_steps": int(c[K.C_FLIGHT_STEPS]),
             "fine_steps": int(c[K.C_FINE_STEPS]), "touches": int(c[K.C_TOUCHES]),

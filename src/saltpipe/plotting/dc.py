@@ -123,3 +123,65 @@ def fig11(run: xr.Dataset, numeric: xr.Dataset):
     log-spaced bins and a log axis when the data span more than a decade."""
     return _pair(run, numeric, ("per_jump_height", "per_jump_length"),
                  ("jump_height", "jump_length"), ("$H$", "$L$"), log_ok=True)
+
+
+_KNOB_LABELS = {"steps_per_contact": "contact step: $n_c$ per contact",
+                "flight_step": "flight step", "fluid_interval": "fluid-update interval",
+                "fluid_averaging_time": "fluid moving-average time",
+                "averaging_time": "averaging window", "domain_length": "domain length",
+                "seeds": "number of seeds"}
+_STUDY_QUANTITIES = (("flux", "$Q$", "C0", "o"), ("jump_height", "$H$", "C1", "s"),
+                     ("jump_length", "$L$", "C2", "^"))
+
+
+def work_precision(studies: list[xr.Dataset]):
+    """Error against cost of the DC runs, one panel per knob (results/convergence/dc/*.nc):
+    filled symbols |q_k - q_ref| / q_ref (q = Q, H, L; the reference, the last setting, is
+    not drawn), open symbols on dotted lines its statistical error (seed spread); a filled
+    symbol above its open one is a discretisation (or finite-size) error, one below it is
+    not measurable at that cost. The default of the config is ringed; numbers are the knob
+    values."""
+    with figure_style():
+        ncol = 3
+        nrow = -(-len(studies) // ncol)
+        fig, axes = plt.subplots(nrow, ncol, figsize=(7.0, 2.4 * nrow + 0.5), squeeze=False)
+        for ax in axes.flat[len(studies):]:
+            ax.set_visible(False)
+        for k, (ax, ds) in enumerate(zip(axes.flat, studies)):
+            knob = ds.attrs["knob"]
+            wall = ds["wall_time"].values
+            values = ds["knob_value"].values
+            show = np.arange(values.size) < values.size - 1
+            for name, label, color, marker in _STUDY_QUANTITIES:
+                ref = abs(ds[name + "_mean"].values[-1])
+                diff = np.abs(ds[name + "_diff"].values) / ref
+                err = ds[name + "_diff_err"].values / ref
+                ax.plot(wall[show], np.maximum(diff[show], 1e-6), marker, color=color, ms=4,
+                        ls="none")
+                ax.plot(wall[show], err[show], marker, color=color, ms=4, mfc="none", ls=":",
+                        lw=0.8)
+            default = np.isclose(values, ds.attrs.get("default_value", np.nan)) & show
+            if default.any():
+                q = np.abs(ds["flux_diff"].values) / abs(ds["flux_mean"].values[-1])
+                ax.plot(wall[default], np.maximum(q[default], 1e-6), "o", mfc="none", mec="k",
+                        ms=9)
+            for x, v, q in zip(wall[show], values[show],
+                               np.abs(ds["flux_diff"].values[show]) / abs(ds["flux_mean"].values[-1])):
+                ax.annotate(f"{v:g}", (x, max(q, 1e-6)), textcoords="offset points",
+                            xytext=(3, 3), fontsize=6)
+            ax.set(xscale="log", yscale="log", xlabel="wall time per estimate (s)",
+                   ylabel="relative difference" if k % ncol == 0 else None)
+            ax.text(0.5, 1.02, _KNOB_LABELS.get(knob, knob), transform=ax.transAxes,
+                    ha="center", va="bottom", fontsize=7.5)
+            panel_label(ax, "abcdefghijkl"[k])
+        handles = [plt.Line2D([], [], marker=m, color=c, ls="none", ms=4, label=lab)
+                   for _, lab, c, m in _STUDY_QUANTITIES]
+        handles += [plt.Line2D([], [], marker="o", color="0.4", mfc="none", ls=":", ms=4,
+                               label="statistical error"),
+                    plt.Line2D([], [], marker="o", mfc="none", mec="k", ls="none", ms=8,
+                               label="default")]
+        fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7,
+                   frameon=False)
+        fig.tight_layout(rect=(0, 0.06, 1, 1))
+        fig.tight_layout()
+    return fig

@@ -1,0 +1,107 @@
+"""Work-precision study of the DC simulations: error of the steady means against cost for
+each numerical knob (the report's work-precision figure, issue 6).
+
+For one knob, every value is run over `seeds` independent seeds (seed0 + i) with every
+other setting at its base value. For each value the seed mean m_k of each quantity q (Q, H,
+L, the momentum-balance residual), its statistical error e_k = std_k / sqrt(seeds) and the
+mean wall time of a run are kept. The reference is the last (finest, longest or largest)
+value: the discretisation error is m_k - m_ref, known to within sqrt(e_k^2 + e_ref^2) —
+the statistical error of the difference, kept apart from it, so that a difference inside
+its error bar says "no discretisation error measurable at this cost".
+
+The knob "seeds" is the number N of seeds averaged: its runs are the base runs; for each N
+the mean over the first N seeds, the statistical error std / sqrt(N) (std over all seeds)
+and the cost N times the mean wall time of a run.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..dem.bed import Bed
+from ..params import ContactLaw
+from .run import DCOptions, simulate
+
+#: the knobs a study can vary: DCOptions fields, plus the number of seeds averaged
+KNOBS = ("steps_per_contact", "flight_step", "fluid_interval", "fluid_averaging_time",
+         "averaging_time", "domain_length", "seeds")
+#: the steady means compared
+QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+
+
+def _runs(St, Sh, M, opts, bed, contact, seeds, seed0, progress, label):
+    rows = []
+    for i in range(seeds):
+        result = simulate(St, Sh, M, opts, bed, contact, seed0 + i)
+        s, m = result["scalars"], result["meta"]
+        rows.append({**{q: s[q] for q in QUANTITIES}, "wall_time": m["wall_time"],
+                     "status": m["status"], "n_particles": s["n_particles"],
+                     "contact_steps": m["contact_steps"], "flight_steps": m["flight_steps"]})
+        if progress is not None:
+            progress(label, i + 1, seeds, rows[-1])
+    return rows
+
+
+def knob_options(base: DCOptions, knob: str, value: float) -> DCOptions:
+    """base with knob = value (an averaging window keeps the transient allowance
+    max_time - averaging_time of base)."""
+    opts = replace(base, **{knob: int(value) if knob == "steps_per_contact" else float(value)})
+    if knob == "averaging_time":
+        opts = replace(opts, max_time=base.max_time - base.averaging_time + float(value))
+    return opts
+
+
+def knob_study(St: float, Sh: float, M: float, base: DCOptions, bed: Bed, contact: ContactLaw,
+               knob: str, values, seeds: int, seed0: int, progress=None) -> dict:
+    """Runs of one knob over its values (see the module docstring). Returns arrays over
+    the values: value, <q>_mean, <q>_err (statistical error of the mean), <q>_diff
+    (m_k - m_ref), <q>_diff_err, wall_time (s, per estimate), n_particles, contact_steps,
+    flight_steps (per run, means), status (the largest status code of its runs)."""
+    if knob not in KNOBS:
+        raise ValueError(f"knob {knob!r}: must be one of {', '.join(KNOBS)}")
+    values = [float(v) for v in values]
+    if knob == "seeds":
+        rows = _runs(St, Sh, M, base, bed, contact, int(max(values)), seed0, progress,
+                     "seeds")
+        table = []
+        all_q = {q: np.array([r[q] for r in rows]) for q in QUANTITIES}
+        for n in values:
+            k = int(n)
+            sub = rows[:k]
+            entry = {"wall_time": k * float(np.mean([r["wall_time"] for r in rows])),
+                     "status": max(r["status"] for r in sub)}
+            for q in QUANTITIES:
+                entry[q + "_mean"] = float(np.mean(all_q[q][:k]))
+                entry[q + "_err"] = float(np.std(all_q[q], ddof=1) / np.sqrt(k))
+            for name in ("n_particles", "contact_steps", "flight_steps"):
+                entry[name] = float(np.mean([r[name] for r in sub]))
+            table.append(entry)
+    else:
+        table = []
+        for v in values:
+            opts = knob_options(base, knob, v)
+            opts.check()
+            rows = _runs(St, Sh, M, opts, bed, contact, seeds, seed0, progress, f"{knob} = {v:g}")
+            entry = {"wall_time": float(np.mean([r["wall_time"] for r in rows])),
+                     "status": max(r["status"] for r in rows)}
+            for q in QUANTITIES:
+                x = np.array([r[q] for r in rows])
+                entry[q + "_mean"] = float(x.mean())
+                entry[q + "_err"] = float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 else np.nan
+            for name in ("n_particles", "contact_steps", "flight_steps"):
+                entry[name] = float(np.mean([r[name] for r in rows]))
+            table.append(entry)
+    out = {"value": np.array(values)}
+    for key in table[0]:
+        out[key] = np.array([e[key] for e in table])
+    ref = table[-1]
+    for q in QUANTITIES:
+        out[q + "_diff"] = out[q + "_mean"] - ref[q + "_mean"]
+        if knob == "seeds":   # nested in the reference (all n seeds): var = std^2 (1/k - 1/n)
+            k = out["value"]
+            std = out[q + "_err"] * np.sqrt(k)
+            out[q + "_diff_err"] = std * np.sqrt(np.clip(1.0 / k - 1.0 / k[-1], 0.0, None))
+        else:
+            out[q + "_diff_err"] = np.hypot(out[q + "_err"], ref[q + "_err"])
+    return out

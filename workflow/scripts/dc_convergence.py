@@ -1,0 +1,7 @@
+"""Snakemake adapter of saltpipe.stages.dc_convergence (runs by hand too: see the function)."""
+from saltpipe import stages
+
+if __name__ == "__main__":
+    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
+    stages.dc_convergence(dict(snakemake.params.config), snakemake.wildcards.knob,  # noqa: F821
+                          snakemake.output[0])  # noqa: F821
