@@ -10,6 +10,7 @@ include: "workflow/rules/rebound.smk"
 include: "workflow/rules/dc.smk"
 include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -18,7 +19,10 @@ rule all:
         expand("results/pt_numeric/{case}.nc", case=CASES),
         expand("results/stability/{case}.nc", case=CASES),
         "results/convergence/pt_numeric_extremes.nc",
-        expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
+        expand("results/figures/convergence_{name}.{ext}", ext=FIGURE_FORMATS,
+               name=["pt_numeric", "dc"]),
+        "results/convergence/dc_extremes.nc",
+        "results/report/index.html",
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",

@@ -122,7 +122,16 @@ dc_convergence:     # tiny: two values per knob, two seeds
     fluid_averaging_time: [1, 0]
     averaging_time: [100, 200]
     domain_length: [128, 256]
-    seeds: [2, 4]
+    seeds: [1, 2]
+
+dc_extremes:        # tiny
+  domain_length: 128
+  averaging_time: 100
+  max_time: 300
+  seed: 201
+  runs:
+    - {label: twice the PT fold (deposition), St: 100, Sh: 0.05, hold_up: 0.14}
+    - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
 
 figures:
   dpi: 100

@@ -122,8 +122,20 @@ dc_convergence:     # DC error against cost (report): main case, one hold-up, re
     fluid_interval: [2, 1, 0.5, 0.25]
     fluid_averaging_time: [2, 1, 0.5, 0]
     averaging_time: [250, 500, 1000, 2000]
-    domain_length: [256, 512, 1024, 2048]
-    seeds: [2, 4, 8]
+    domain_length: [256, 512, 1024, 2048, 5120]
+    seeds: [1, 2, 4, 8]
+
+dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
+  domain_length: 512
+  averaging_time: 500
+  max_time: 1500
+  seed: 201
+  runs:
+    - {label: M at the PT fold, St: 100, Sh: 0.05, hold_up: 0.068}
+    - {label: twice the PT fold (deposition), St: 100, Sh: 0.05, hold_up: 0.14}
+    - {label: Sh = 1.13 Sh_c (near the threshold), St: 100, Sh: 0.02, hold_up: 1.0e-3}
+    - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
+    - {label: soft contacts (k_n = 1e5), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+5}
 
 figures:
   dpi: 300

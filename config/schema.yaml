@@ -334,13 +334,53 @@ properties:
             type: array
             minItems: 2
             items: {type: number, minimum: 16}
-            default: [256, 512, 1024, 2048]
+            default: [256, 512, 1024, 2048, 5120]
           seeds:
-            description: numbers of seeds averaged (the largest is run) [-]
+            description: numbers of seeds averaged (the largest, at least 2, is run; the DC runs of the cases use 1) [-]
             type: array
             minItems: 2
-            items: {type: integer, minimum: 2}
-            default: [2, 4, 8]
+            items: {type: integer, minimum: 1}
+            default: [1, 2, 4, 8]
+  dc_extremes:
+    description: DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc), each in a reduced domain with the top-level dc settings otherwise.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      domain_length:
+        description: streamwise domain length of these runs [d]
+        type: number
+        minimum: 16
+        default: 512
+      averaging_time:
+        description: averaging window of these runs [sqrt(d/g')]
+        type: number
+        exclusiveMinimum: 0
+        default: 500
+      max_time:
+        description: simulated time limit of these runs [sqrt(d/g')]
+        type: number
+        exclusiveMinimum: 0
+        default: 1500
+      seed:
+        description: seed of the first run (run i uses seed + i) [-]
+        type: integer
+        minimum: 0
+        default: 201
+      runs:
+        description: the cases; k_n (optional) overrides contact.k_n [-]
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [label, St, Sh, hold_up]
+          properties:
+            label: {description: "what the case tests [-]", type: string}
+            St: {description: "Stokes number [1]", type: number, exclusiveMinimum: 0}
+            Sh: {description: "Shields number [1]", type: number, exclusiveMinimum: 0}
+            hold_up: {description: "hold-up M [rho_p d]", type: number, exclusiveMinimum: 0}
+            k_n: {description: "contact stiffness, replacing contact.k_n [m g'/d]", type: number, exclusiveMinimum: 0}
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object

@@ -19,6 +19,7 @@ FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
 DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
+REPORT_RULES = {"report", "dc_extremes", "dc_convergence", "fig_dc_convergence"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -117,9 +118,18 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
     assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
-        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES
+        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES | REPORT_RULES
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
     assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3
+    knobs = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["dc_convergence"]["knobs"]
+    assert jobs["dc_convergence"] == len(knobs) and jobs["report"] == 1
+
+
+def test_the_report_alone_needs_every_study_but_no_figure_it_does_not_show(tmp_path, ci_config):
+    jobs = scheduled(tmp_path, "results/report/index.html", config=ci_config)
+    assert jobs["report"] == 1 and jobs["dc_extremes"] == 1 and jobs["fig_dc_convergence"] == 1
+    assert jobs["dc_convergence"] == len(yaml.safe_load(ci_config)["dc_convergence"]["knobs"])
+    assert "all" not in jobs
 
 
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):

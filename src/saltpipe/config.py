@@ -289,13 +289,17 @@ def dc_settings(config: dict, entry: dict) -> dict:
     return {**config["dc"], **own}
 
 
+def main_case_entry(config: dict) -> dict:
+    """The cases entry of figures.main_case."""
+    main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
+    return next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main)
+
+
 def dc_study_settings(config: dict) -> dict:
     """Resolved DC settings of the work-precision study (section dc_convergence): the main
     case's, with the study's domain length, averaging window and time limit."""
-    main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
-    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main)
     study = config["dc_convergence"]
-    return {**dc_settings(config, entry),
+    return {**dc_settings(config, main_case_entry(config)),
             **{k: study[k] for k in ("domain_length", "averaging_time", "max_time")}}
 
 
@@ -354,4 +358,4 @@ def bed(config: dict, **changes):
 __all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
            "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
            "shot_options", "bed", "section_hash", "dc_settings", "dc_options",
-           "dc_study_settings"]
+           "dc_study_settings", "main_case_entry"]

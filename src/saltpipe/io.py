@@ -602,7 +602,8 @@ VARIABLES.update({
     "freezes": ("1", "times a particle was frozen at rest"),
     "releases": ("1", "times a frozen particle was released by the flow"),
     "above_grid_samples": ("1", "particle samples above the fluid grid (should be 0)"),
-    "stalls": ("1", "fluid intervals in which a particle exceeded its cycle budget (should be 0)"),
+    "stalls": ("1", "particle-intervals taken out of the run by its guards (non-finite or runaway "
+               "state, work budget exceeded); should be 0"),
     "steady_time": (TIME, "time at which the flux was found stationary (averaging starts)"),
     "end_time": (TIME, "simulated time at the end of the run"),
     "averaging_time": (TIME, "length of the averaging window"),
@@ -695,6 +696,26 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
     ds["wall_time"].attrs["long_name"] = ("wall-clock time of one estimate (one run; for the "
                                           "knob seeds, all its runs)")
     return ds
+
+
+VARIABLES.update({
+    "run": ("1", "index of a run of the study"),
+    "label": ("1", "what the case tests"),
+})
+
+
+def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
+    """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc)."""
+    data = {k: ("run", np.array([r[k] for r in rows], dtype=object if k in ("label", "outcome")
+                                 else None)) for k in rows[0]}
+    ds = make_dataset(data, {"run": np.arange(len(rows))}, "DC runs in stiff and extreme cases",
+                      config_section)
+    from .dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds["outcome"].attrs["long_name"] = "how the run ended (the status flag)"
+    return ds
+
 
 def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dataset:
     """One DC run (results/dc/<case>/M<value>.nc): steady averages with errors, run

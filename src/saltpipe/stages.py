@@ -311,7 +311,8 @@ def dc_collect(section: dict, run_paths, output) -> None:
 
 def dc_convergence(section: dict, knob: str, output) -> None:
     """Work-precision runs of one DC knob (results/convergence/dc/<knob>.nc): section =
-    {"case": {St, Sh}, "dc": resolved study settings, "dc_convergence", "contact", "bed"}."""
+    {"case": {St, Sh}, "dc": resolved study settings, "defaults": the main case's own DC
+    settings (the defaults marked), "dc_convergence", "contact", "bed"}."""
     from .config import bed, contact_law, dc_options
     from .dc import convergence
 
@@ -326,7 +327,50 @@ def dc_convergence(section: dict, knob: str, output) -> None:
     result = convergence.knob_study(St, Sh, float(study["hold_up"]), base, bed(section),
                                     contact_law(section), knob, study["knobs"][knob],
                                     int(study["seeds"]), int(study["seed"]), progress)
-    default = (float(study["seeds"]) if knob == "seeds"
-               else float(section["dc"][knob]) if knob in section["dc"] else float("nan"))
+    default = (1.0 if knob == "seeds"   # (each run of a case's M grid is one seed)
+               else float(section["defaults"].get(knob, float("nan"))))
     io.write_netcdf(io.dc_convergence_dataset(result, knob, default, St, Sh, section), output)
+
+
+def dc_extremes(section: dict, output) -> None:
+    """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc): section =
+    {"dc": top-level settings, "dc_extremes", "contact", "bed"}. A run that fails or does
+    not become steady is a row with its status, not a crash."""
+    from .config import bed, contact_law, dc_options
+    from .dc.run import STATUS_FLAGS, simulate
+
+    ext = section["dc_extremes"]
+    opts = dc_options({**section["dc"], **{k: ext[k] for k in ("domain_length", "averaging_time",
+                                                                "max_time")}})
+    rows = []
+    for i, case in enumerate(ext["runs"]):
+        contact = contact_law(section, **({"k_n": case["k_n"]} if "k_n" in case else {}))
+        result = simulate(float(case["St"]), float(case["Sh"]), float(case["hold_up"]), opts,
+                          bed(section), contact, int(ext["seed"]) + i)
+        s, m = result["scalars"], result["meta"]
+        rows.append({"label": case["label"], "St": float(case["St"]), "Sh": float(case["Sh"]),
+                     "hold_up_target": float(case["hold_up"]), "k_n": contact.k_n,
+                     "status": m["status"], "outcome": STATUS_FLAGS[m["status"]],
+                     **{k: s[k] for k in ("n_particles", "flux", "flux_err", "frozen_fraction",
+                                          "deposition", "momentum_balance_residual",
+                                          "momentum_balance_residual_err", "particle_stress_bed")},
+                     **{k: m[k] for k in ("wall_time", "contact_steps", "stalls", "end_time")}})
+        log.info("extreme DC: %s: %s, Q = %.4g, frozen %.3g, %.1f s", case["label"],
+                 STATUS_FLAGS[m["status"]], s["flux"], s["frozen_fraction"], m["wall_time"])
+    io.write_netcdf(io.dc_extremes_dataset(rows, section), output)
+
+
+def report(inputs: dict, main_case: str, benchmarks, output_html) -> None:
+    """The report (results/report/): inputs maps the keys of saltpipe.report.build to paths;
+    per-case lists (numeric, stability, dc) are keyed by their file's case name."""
+    from pathlib import Path
+
+    from . import report as rep
+
+    paths = dict(inputs)
+    for key in ("numeric", "stability", "dc"):
+        paths[key] = {Path(p).stem: p for p in inputs.get(key, [])}
+    paths["benchmarks"] = list(benchmarks)
+    out = rep.build(paths, main_case, Path(output_html).parent)
+    log.info("report written: %s", out)
 

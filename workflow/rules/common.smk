@@ -35,6 +35,12 @@ wildcard_constraints:
     case="|".join(map(re.escape, CASES)),
 
 
+def bench(rule, job=None):
+    """Benchmark file of a job: benchmarks/out/<rule>.tsv, or benchmarks/out/<rule>/<job>.tsv
+    for a rule with wildcards (the report groups the files by rule from this layout)."""
+    return f"benchmarks/out/{rule}.tsv" if job is None else f"benchmarks/out/{rule}/{job}.tsv"
+
+
 def section(*keys):
     """The config sections a rule depends on, passed as params: a change re-runs the rule."""
     return {k: config[k] for k in keys}

@@ -39,7 +39,7 @@ rule dc_run:
     log:
         "logs/dc/{case}/M{value}.log",
     benchmark:
-        "benchmarks/out/dc/{case}/M{value}.tsv"
+        bench("dc_run", "{case}/M{value}")
     threads: 1
     script:
         "../scripts/dc_run.py"
@@ -55,13 +55,13 @@ rule dc_case:
     log:
         "logs/dc/{case}.log",
     benchmark:
-        "benchmarks/out/dc/{case}.tsv"
+        bench("dc_case", "{case}")
     script:
         "../scripts/dc_collect.py"
 
 
 # Work-precision study (the report): one job per knob, at one hold-up of the main case.
-from saltpipe.config import dc_study_settings
+from saltpipe.config import dc_study_settings, main_case_entry
 
 DC_KNOBS = list(config["dc_convergence"]["knobs"])
 
@@ -73,11 +73,27 @@ rule dc_convergence:
         knob="|".join(DC_KNOBS),
     params:
         config={"case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
-                "dc": dc_study_settings(config), **section("dc_convergence", "contact", "bed")},
+                "dc": dc_study_settings(config),
+                "defaults": dc_settings(config, main_case_entry(config)),
+                **section("dc_convergence", "contact", "bed")},
     log:
         "logs/convergence/dc/{knob}.log",
     benchmark:
-        "benchmarks/out/convergence/dc/{knob}.tsv"
+        bench("dc_convergence", "{knob}")
     threads: 1
     script:
         "../scripts/dc_convergence.py"
+
+
+rule dc_extremes:
+    output:
+        "results/convergence/dc_extremes.nc",
+    params:
+        config=section("dc", "dc_extremes", "contact", "bed"),
+    log:
+        "logs/convergence/dc_extremes.log",
+    benchmark:
+        bench("dc_extremes")
+    threads: 1
+    script:
+        "../scripts/dc_extremes.py"

@@ -25,6 +25,8 @@ rule fig02:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig02.log",
+    benchmark:
+        bench("fig02")
     script:
         "../scripts/fig02.py"
 
@@ -38,6 +40,8 @@ rule fig12:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig12.log",
+    benchmark:
+        bench("fig12")
     script:
         "../scripts/fig12.py"
 
@@ -51,6 +55,8 @@ rule fig13:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig13.log",
+    benchmark:
+        bench("fig13")
     script:
         "../scripts/fig13.py"
 
@@ -68,6 +74,8 @@ rule fig_pt_main:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig{nn}.log",
+    benchmark:
+        bench("fig_pt_main", "fig{nn}")
     script:
         "../scripts/fig_pt.py"
 
@@ -84,6 +92,8 @@ rule fig_dc_pdf:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig{nn}.log",
+    benchmark:
+        bench("fig_dc_pdf", "fig{nn}")
     script:
         "../scripts/fig_dc_pdf.py"
 
@@ -99,6 +109,8 @@ rule fig14:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig14.log",
+    benchmark:
+        bench("fig14")
     script:
         "../scripts/fig14.py"
 
@@ -114,7 +126,7 @@ rule pt_convergence:
     log:
         "logs/convergence/pt_numeric.log",
     benchmark:
-        "benchmarks/out/convergence/pt_numeric.tsv"
+        bench("pt_convergence")
     script:
         "../scripts/pt_convergence.py"
 
@@ -128,6 +140,8 @@ rule fig_pt_convergence:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/convergence_pt_numeric.log",
+    benchmark:
+        bench("fig_pt_convergence")
     script:
         "../scripts/fig_pt_convergence.py"
 
@@ -141,5 +155,7 @@ rule fig_dc_convergence:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/convergence_dc.log",
+    benchmark:
+        bench("fig_dc_convergence")
     script:
         "../scripts/fig_dc_convergence.py"

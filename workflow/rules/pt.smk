@@ -13,7 +13,7 @@ rule pt_analytic:
     log:
         "logs/pt_analytic/{case}.log",
     benchmark:
-        "benchmarks/out/pt_analytic/{case}.tsv"
+        bench("pt_analytic", "{case}")
     script:
         "../scripts/pt_analytic.py"
 
@@ -28,7 +28,7 @@ rule critical_shields:
     log:
         "logs/pt_analytic/critical_shields.log",
     benchmark:
-        "benchmarks/out/pt_analytic/critical_shields.tsv"
+        bench("critical_shields")
     script:
         "../scripts/critical_shields.py"
 
@@ -43,7 +43,7 @@ rule pt_trajectory:
     log:
         "logs/pt_analytic/trajectory.log",
     benchmark:
-        "benchmarks/out/pt_analytic/trajectory.tsv"
+        bench("pt_trajectory")
     script:
         "../scripts/pt_trajectory.py"
 
@@ -59,7 +59,7 @@ rule pt_numeric:
     log:
         "logs/pt_numeric/{case}.log",
     benchmark:
-        "benchmarks/out/pt_numeric/{case}.tsv"
+        bench("pt_numeric", "{case}")
     script:
         "../scripts/pt_numeric.py"
 
@@ -82,7 +82,7 @@ rule stability:
     log:
         "logs/stability/{case}.log",
     benchmark:
-        "benchmarks/out/stability/{case}.tsv"
+        bench("stability", "{case}")
     script:
         "../scripts/stability.py"
 
@@ -97,6 +97,6 @@ rule pt_extremes:
     log:
         "logs/convergence/pt_numeric_extremes.log",
     benchmark:
-        "benchmarks/out/convergence/pt_numeric_extremes.tsv"
+        bench("pt_extremes")
     script:
         "../scripts/pt_extremes.py"

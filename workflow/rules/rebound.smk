@@ -9,7 +9,7 @@ rule impact_shots:
     log:
         "logs/rebound/impact_shots.log",
     benchmark:
-        "benchmarks/out/rebound/impact_shots.tsv"
+        bench("impact_shots")
     script:
         "../scripts/impact_shots.py"
 
@@ -24,7 +24,7 @@ rule rebound_law:
     log:
         "logs/rebound/rebound_law.log",
     benchmark:
-        "benchmarks/out/rebound/rebound_law.tsv"
+        bench("rebound_law")
     script:
         "../scripts/rebound_law.py"
 
@@ -37,7 +37,7 @@ rule shot_sensitivity:
     log:
         "logs/rebound/shot_sensitivity.log",
     benchmark:
-        "benchmarks/out/rebound/shot_sensitivity.tsv"
+        bench("shot_sensitivity")
     script:
         "../scripts/shot_sensitivity.py"
 
@@ -50,6 +50,6 @@ rule shot_robustness:
     log:
         "logs/rebound/shot_robustness.log",
     benchmark:
-        "benchmarks/out/rebound/shot_robustness.tsv"
+        bench("shot_robustness")
     script:
         "../scripts/shot_robustness.py"

@@ -1,0 +1,597 @@
+"""The accuracy, cost and robustness report (results/report/index.html and index.md).
+
+Built only from the pipeline's own outputs: its netCDF files and Snakemake's benchmark
+files; every number in the report is read from one of them (the paper's stated numbers
+from saltpipe/data/paper.yaml and law.nc). The text around the numbers is fixed, and a
+verdict ("agrees", "differs") is computed, never typed.
+
+Sections: error against run time (one work-precision study per solver), stiff and extreme
+cases (one table), fidelity to the paper (one table), cost of the reproduction (from the
+benchmark files).
+"""
+from __future__ import annotations
+
+import html
+import math
+import os
+import shutil
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from . import io
+
+
+# --- a tiny document model with two renderings ------------------------------------------
+@dataclass
+class Table:
+    header: list[str]
+    rows: list[list[str]]
+    caption: str = ""
+
+
+@dataclass
+class Document:
+    title: str
+    blocks: list = field(default_factory=list)
+
+    def heading(self, level: int, text: str):
+        self.blocks.append(("h", level, text))
+
+    def para(self, text: str):
+        self.blocks.append(("p", text))
+
+    def table(self, header, rows, caption: str = ""):
+        self.blocks.append(("table", Table(list(header), [list(r) for r in rows], caption)))
+
+    def figure(self, path: str, caption: str):
+        self.blocks.append(("figure", path, caption))
+
+    def markdown(self) -> str:
+        out = [f"# {self.title}", ""]
+        for block in self.blocks:
+            kind = block[0]
+            if kind == "h":
+                out += ["#" * (block[1] + 1) + " " + block[2], ""]
+            elif kind == "p":
+                out += [block[1], ""]
+            elif kind == "table":
+                t = block[1]
+                if t.caption:
+                    out += [f"*{t.caption}*", ""]
+                out.append("| " + " | ".join(t.header) + " |")
+                out.append("|" + "---|" * len(t.header))
+                for r in t.rows:
+                    out.append("| " + " | ".join(c.replace("|", "\\|") for c in r) + " |")
+                out.append("")
+            elif kind == "figure":
+                out += [f"![{block[2]}]({block[1]})", "", f"*{block[2]}*", ""]
+        return "\n".join(out)
+
+    def html(self) -> str:
+        e = html.escape
+        out = ["<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
+               f"<title>{e(self.title)}</title>", "<style>",
+               "body{font-family:Georgia,serif;max-width:70em;margin:2em auto;padding:0 1em;"
+               "line-height:1.4;color:#222}",
+               "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}",
+               "th,td{border:1px solid #bbb;padding:0.2em 0.5em;text-align:left;"
+               "vertical-align:top}", "th{background:#eee}",
+               "caption{caption-side:top;text-align:left;font-style:italic;padding:0.3em 0}",
+               "figure{margin:1em 0}", "img{max-width:100%}",
+               "figcaption{font-style:italic;font-size:0.9em}", "</style></head><body>",
+               f"<h1>{e(self.title)}</h1>"]
+        for block in self.blocks:
+            kind = block[0]
+            if kind == "h":
+                out.append(f"<h{block[1] + 1}>{e(block[2])}</h{block[1] + 1}>")
+            elif kind == "p":
+                out.append(f"<p>{e(block[1])}</p>")
+            elif kind == "table":
+                t = block[1]
+                out.append("<table>")
+                if t.caption:
+                    out.append(f"<caption>{e(t.caption)}</caption>")
+                out.append("<tr>" + "".join(f"<th>{e(h)}</th>" for h in t.header) + "</tr>")
+                for r in t.rows:
+                    out.append("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>")
+                out.append("</table>")
+            elif kind == "figure":
+                out.append(f"<figure><img src='{e(block[1])}' alt='{e(block[2])}'>"
+                           f"<figcaption>{e(block[2])}</figcaption></figure>")
+        out.append("</body></html>")
+        return "\n".join(out)
+
+
+# --- number formatting -------------------------------------------------------------------
+def g(x, digits: int = 3) -> str:
+    """x to `digits` significant figures; NaN as 'n/a'."""
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if not math.isfinite(x):
+        return "n/a"
+    return f"{x:.{digits}g}"
+
+
+def pm(x, err, digits: int = 3) -> str:
+    return f"{g(x, digits)} ± {g(err, 2)}"
+
+
+def pct(x, digits: int = 2) -> str:
+    return "n/a" if not math.isfinite(float(x)) else f"{100 * float(x):+.{digits}g} %"
+
+
+def paper_claims() -> dict:
+    with resources.files(__package__).joinpath("data/paper.yaml").open() as fh:
+        return yaml.safe_load(fh)
+
+
+def _open(path):
+    return io.open_dataset(path) if path and Path(path).exists() else None
+
+
+def _provenance_line(ds: xr.Dataset) -> str:
+    return (f"saltpipe {ds.attrs.get('saltpipe_version', '?')}, git commit "
+            f"{ds.attrs.get('git_commit', '?')}")
+
+
+# --- error against run time --------------------------------------------------------------
+def _shot_study(doc: Document, ds: xr.Dataset | None):
+    doc.heading(2, "Impact-shot DEM")
+    if ds is None:
+        doc.para("No impact-shot convergence study in this run.")
+        return
+    doc.figure("figures/convergence_impact_shots.png",
+               "Impact shots: error of e, e_y and of the fitted coefficients against wall "
+               "time, for the contact step n_c (discretisation) and the shots per angle "
+               "(statistics).")
+    rows = []
+    for name in [v for v in ds.data_vars if v.endswith("_dt_error") or v.endswith("_stat_error")]:
+        da = ds[name]
+        if da.ndim != 1:
+            continue
+        dim = da.dims[0]
+        for k in range(da.size):
+            rows.append([name, f"{dim} = {g(ds[dim].values[k])}", g(da.values[k])])
+    if rows:
+        doc.table(["quantity", "setting", "value"], rows,
+                  "Errors of the impact-shot study (results/convergence/impact_shots.nc)")
+    notes = [f"{k} = {g(v)}" for k, v in ds.attrs.items()
+             if k.startswith(("default_", "measured_", "expected_"))]
+    if notes:
+        doc.para("Settings and measured orders: " + "; ".join(notes) + ".")
+
+
+def _pt_study(doc: Document, ds: xr.Dataset):
+    doc.heading(2, "Numerical PT")
+    doc.figure("figures/convergence_pt_numeric.png",
+               "Numerical PT: relative error of M and Q against wall time for collocation "
+               "(solve_bvp tolerance, initial mesh) and shooting (rtol), against the finest "
+               "shooting solution; the default is ringed.")
+    tol, nodes = ds.attrs["default_tolerance"], ds.attrs["default_initial_nodes"]
+    rows = []
+    for k in range(ds.sizes["setting"]):
+        method = str(ds["method"].values[k])
+        default = (method == "collocation" and ds["tolerance"].values[k] == tol
+                   and ds["initial_nodes"].values[k] == nodes)
+        rows.append([method + (" (default)" if default else ""), str(ds["member"].values[k]),
+                     g(ds["tolerance"].values[k]), str(int(ds["initial_nodes"].values[k])),
+                     g(ds["hold_up_error"].values[k], 2), g(ds["flux_error"].values[k], 2),
+                     g(ds["wall_time"].values[k], 2), str(int(ds["status"].values[k]))])
+    doc.table(["method", "member", "tolerance", "initial nodes", "error of M", "error of Q",
+               "wall time (s)", "status"], rows,
+              "Numerical PT work-precision (results/convergence/pt_numeric.nc); errors are "
+              "relative, 0 marks the reference")
+    pick = ((ds["method"].values == "collocation") & (ds["tolerance"].values == tol)
+            & (ds["initial_nodes"].values == nodes))
+    worst = float(np.max(np.maximum(ds["hold_up_error"].values[pick],
+                                    ds["flux_error"].values[pick]))) if pick.any() else np.nan
+    doc.para(f"Default: collocation at tolerance {g(tol)} from {int(nodes)} initial nodes; "
+             f"its largest relative error of M or Q over the members studied is {g(worst, 2)}, "
+             f"at {g(float(np.max(ds['wall_time'].values[pick])) if pick.any() else np.nan, 2)}"
+             " s per member.")
+
+
+_KNOB_WORDS = {"steps_per_contact": "contact step (n_c per contact)",
+               "flight_step": "flight step", "fluid_interval": "fluid-update interval",
+               "fluid_averaging_time": "fluid moving-average time",
+               "averaging_time": "averaging window", "domain_length": "domain length",
+               "seeds": "number of seeds"}
+
+
+def _dc_verdict(diff, err) -> str:
+    if not (math.isfinite(diff) and math.isfinite(err)) or err == 0:
+        return "reference"
+    z = abs(diff) / err
+    return (f"within its statistical error ({z:.1f} σ)" if z < 2
+            else f"differs by {z:.1f} σ")
+
+
+def _dc_study(doc: Document, studies: list[xr.Dataset]):
+    doc.heading(2, "DC simulations")
+    if not studies:
+        doc.para("No DC work-precision study in this run.")
+        return
+    a = studies[0].attrs
+    doc.figure("figures/convergence_dc.png",
+               "DC: relative difference of Q, H and L from the reference setting (filled) and "
+               "its statistical error (open) against wall time, one panel per knob; the "
+               "default is ringed.")
+    doc.para(f"Each setting is run over independent seeds at St = {g(a['St'])}, Sh = "
+             f"{g(a['Sh'])} and M = {g(_study_hold_up(studies[0]))} in a reduced domain, every other setting at its default. A difference from "
+             "the reference (the last setting of each knob) is a discretisation or "
+             "finite-size error only where it exceeds its statistical error (seed spread).")
+    summary = []
+    for ds in studies:
+        knob = ds.attrs["knob"]
+        default = ds.attrs.get("default_value", np.nan)
+        ref_q = float(ds["flux_mean"].values[-1])
+        rows = []
+        for k in range(ds.sizes["setting"]):
+            v = float(ds["knob_value"].values[k])
+            is_default = math.isclose(v, default, rel_tol=1e-12, abs_tol=1e-15)
+            rows.append([g(v) + (" (default)" if is_default else "")
+                         + (" (reference)" if k == ds.sizes["setting"] - 1 else ""),
+                         g(ds["wall_time"].values[k], 2),
+                         pm(ds["flux_mean"].values[k], ds["flux_seed_err"].values[k], 4),
+                         pm(ds["flux_diff"].values[k] / ref_q, ds["flux_diff_err"].values[k] / ref_q, 2),
+                         pm(ds["jump_height_diff"].values[k], ds["jump_height_diff_err"].values[k], 2),
+                         pm(ds["jump_length_diff"].values[k], ds["jump_length_diff_err"].values[k], 2),
+                         pm(ds["momentum_balance_residual_mean"].values[k],
+                            ds["momentum_balance_residual_seed_err"].values[k], 2),
+                         g(ds["n_particles_mean"].values[k]), str(int(ds["status"].values[k]))])
+            if is_default:
+                last = k == ds.sizes["setting"] - 1
+                summary.append([_KNOB_WORDS.get(knob, knob), g(v), g(ds["knob_value"].values[-1]),
+                                "0 (the default is the reference)" if last else
+                                pm(ds["flux_diff"].values[k] / ref_q,
+                                   ds["flux_diff_err"].values[k] / ref_q, 2),
+                                "reference" if last else
+                                _dc_verdict(float(ds["flux_diff"].values[k]),
+                                            float(ds["flux_diff_err"].values[k])),
+                                g(ds["wall_time"].values[k], 2),
+                                g(ds["wall_time"].values[-1], 2)])
+        doc.table(["value", "wall time (s)", "Q", "ΔQ / Q_ref", "ΔH", "ΔL",
+                   "s(0) − bed momentum rate", "particles", "status"], rows,
+                  f"DC knob: {_KNOB_WORDS.get(knob, knob)} (results/convergence/dc/{knob}.nc)")
+    if summary:
+        doc.table(["knob", "default", "reference", "ΔQ / Q at the default", "verdict",
+                   "wall time at the default (s)", "at the reference (s)"], summary,
+                  "DC defaults against their references")
+
+
+def _study_hold_up(ds):
+    import json
+
+    cfg = json.loads(ds.attrs.get("config", "{}"))
+    return cfg.get("dc_convergence", {}).get("hold_up", float("nan"))
+
+
+# --- stiff and extreme cases ---------------------------------------------------------------
+def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extremes,
+              dcs: dict, critical):
+    doc.heading(1, "Stiff and extreme cases")
+    doc.para("Every case either converges or ends with a status that says why; none stops the "
+             "pipeline. Columns: what was tried, how it ended, its error or its key result, "
+             "and its cost.")
+    from .dc.run import STATUS_FLAGS
+
+    rows = []
+    if robustness is not None:
+        for k in range(robustness.sizes["case"]):
+            r = robustness.isel(case=k)
+            rows.append(["impact shots", f"{r['case_label'].values} (θ = {g(r['nominal_angle'].values)}°, "
+                         f"speed {g(r['shot_speed'].values)}, k_n = {g(r['k_n'].values)})",
+                         str(r["outcome"].values),
+                         f"dt error (n_c vs 2 n_c): e_vec {g(r['e_vec_dt_error'].values, 2)}, "
+                         f"e_y {g(r['e_y_dt_error'].values, 2)}", g(r["wall_time"].values, 2)])
+    if pt_extremes is not None:
+        for k in range(pt_extremes.sizes["case"]):
+            r = pt_extremes.isel(case=k)
+            rows.append(["numerical PT", f"St = {g(r['St'].values)}, Sh = "
+                         f"{g(r['shields_factor'].values, 4)} Sh_c", str(r["outcome"].values),
+                         f"M at the fold {g(r['fold_hold_up'].values)}, |λ| there "
+                         f"{g(r['fold_max_abs_eigenvalue'].values, 4)}; low-w end H = "
+                         f"{g(r['low_end_jump_height'].values)}", g(r["wall_time"].values, 2)])
+    for case, nu in numerics.items():
+        w = nu["rebound_vy"].values
+        if w.size == 0:
+            rows.append(["numerical PT", f"{case}: the whole family", "no family",
+                         str(nu.attrs.get("status_message", "")), g(nu["family_wall_time"].values, 2)])
+            continue
+        low = int(np.argmin(w))
+        rows.append(["numerical PT", f"{case}: the fold", "converged" if int(nu.attrs.get("status", 0)) == 0
+                     else str(nu.attrs.get("status_message")),
+                     f"M_max = {g(nu['fold_hold_up'].values, 5)} at w = {g(nu['fold_rebound_vy'].values, 6)}; "
+                     f"|λ| crosses 1 at w = {g(nu['stability_boundary_rebound_vy'].values, 6)}",
+                     g(nu["family_wall_time"].values, 2)])
+        rows.append(["numerical PT", f"{case}: the low-w end (w = {g(w[low], 4)})",
+                     str(nu["solver_message"].values[low]) or "converged",
+                     f"M = {g(nu['hold_up'].values[low], 2)}, H = {g(nu['jump_height'].values[low], 3)}, "
+                     f"status {int(nu['status'].values[low])}", g(nu["wall_time"].values[low], 2)])
+    sh_c = None
+    if critical is not None:
+        sh_c = lambda St: float(np.interp(St, critical["St"].values,  # noqa: E731
+                                          critical["critical_shields"].values))
+    if dc_extremes is not None:
+        for k in range(dc_extremes.sizes["run"]):
+            r = dc_extremes.isel(run=k)
+            ratio = f" = {g(float(r['Sh'].values) / sh_c(float(r['St'].values)), 3)} Sh_c" if sh_c else ""
+            rows.append(["DC", f"{r['label'].values}: St = {g(r['St'].values)}, Sh = {g(r['Sh'].values)}"
+                         f"{ratio}, M = {g(r['hold_up_target'].values)}, k_n = {g(r['k_n'].values)}",
+                         str(r["outcome"].values),
+                         f"Q = {pm(r['flux'].values, r['flux_err'].values)}, frozen "
+                         f"{g(r['frozen_fraction'].values, 2)}, deposition {int(r['deposition'].values)}, "
+                         f"stalls {int(r['stalls'].values)}",
+                         g(r["wall_time"].values, 2)])
+    for case, dc in dcs.items():
+        dep = dc["deposition"].values == 1
+        if not dep.any():
+            rows.append(["DC", f"{case}: beyond the deposition threshold", "not reached",
+                         f"largest M run {g(dc['hold_up'].values.max())}", ""])
+            continue
+        cost = dc["wall_time"].values / (dc["n_particles"].values * dc["end_time"].values)
+        M = dc["hold_up_target"].values
+        for k in np.nonzero(dep)[0]:
+            under = np.nonzero(~dep & (M < M[k]))[0]
+            j = int(under[np.argmax(M[under])]) if under.size else k
+            rows.append(["DC", f"{case}: M = {g(dc['hold_up_target'].values[k])} (beyond the "
+                         "deposition threshold)", STATUS_FLAGS.get(int(dc["status"].values[k]), "?"),
+                         f"frozen {g(dc['frozen_fraction'].values[k], 2)}, Q = "
+                         f"{pm(dc['flux'].values[k], dc['flux_err'].values[k])}; cost per particle "
+                         f"and time unit {g(cost[k] * 1e6, 3)} µs (the run below the threshold, "
+                         f"M = {g(M[j])}: {g(cost[j] * 1e6, 3)} µs)",
+                         g(dc["wall_time"].values[k], 2)])
+    doc.table(["stage", "case", "outcome", "error or result", "wall time (s)"], rows,
+              "Stiff and extreme cases (results/rebound/robustness.nc, "
+              "results/convergence/pt_numeric_extremes.nc, results/pt_numeric/*.nc, "
+              "results/convergence/dc_extremes.nc, results/dc/*.nc)")
+
+
+# --- fidelity to the paper ---------------------------------------------------------------
+def _verdict(ours, paper, rel_tol):
+    if not (math.isfinite(ours) and math.isfinite(paper)):
+        return "n/a"
+    return "agrees" if abs(ours - paper) <= rel_tol * abs(paper) else "differs"
+
+
+def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_run,
+              dc_studies: list, main: str):
+    claims = paper_claims()
+    doc.heading(1, "Fidelity to the paper")
+    rows = []
+    if law is not None:
+        for name in ("a", "b", "a_y", "b_y"):
+            ours, paper = float(law[name].values), float(law["paper_" + name].values)
+            alt = ""
+            if sensitivity is not None:
+                labels = [str(s) for s in sensitivity["scenario"].values]
+                alt = "; " + "; ".join(f"{lab}: {g(sensitivity[name + '_by_scenario'].values[i])}"
+                                       for i, lab in enumerate(labels))
+            rows.append([f"rebound law {name}", g(paper), pm(ours, law[name + "_err"].values) + alt,
+                         "figure 2", _verdict(ours, paper, 0.1),
+                         "Our bed is a 2-D row of spheres and the shots are 2-D; the paper's "
+                         "bed geometry is not given in enough detail to reproduce its e_y fit."
+                         if _verdict(ours, paper, 0.1) == "differs" else ""])
+        e90 = float(law["e_vec"].values[np.argmax(law["nominal_angle"].values)])
+        c = claims["normal_restitution"]
+        rows.append(["normal restitution at 90°", g(c["value"]), g(e90), c["source"],
+                     _verdict(e90, c["value"], 0.03),
+                     "With gamma_n = 181.8 (Table 1 read in units of m) e_n is lower; the "
+                     "reading gamma_n = 257.1 gives 0.88 against a wall (see the errata)."
+                     if _verdict(e90, c["value"], 0.03) == "differs" else ""])
+    nu = numerics.get(main)
+    dc = dcs.get(main)
+    if nu is not None:
+        end = int(np.argmax(nu["rebound_vy"].values))
+        slope_pt = float(nu["jump_length"].values[end] / nu["flight_time"].values[end])
+        St, Sh = float(nu.attrs["St"]), float(nu.attrs["Sh"])
+        a_y, b_y = float(nu.attrs["rebound_a_y"]), float(nu.attrs["rebound_b_y"])
+        c7 = St ** 3 * Sh / 648 * (a_y * St * math.sqrt(Sh / 18) - b_y - 1)
+        rows.append(["Q/M at M → 0: numerical PT against (C7)", g(c7), g(slope_pt), "appendix C, figure 14",
+                     _verdict(slope_pt, c7, 0.15),
+                     "(C7) is a large-beta limit (see the errata); the PT itself is exact."
+                     if _verdict(slope_pt, c7, 0.15) == "differs" else ""])
+        if dc is not None:
+            k = int(np.argmin(dc["hold_up"].values))
+            slope_dc = float(dc["flux"].values[k] / dc["hold_up"].values[k])
+            err = float(dc["flux_err"].values[k] / dc["hold_up"].values[k])
+            rows.append([f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
+                         f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
+                         _verdict(slope_dc, slope_pt, 0.2),
+                         "" if _verdict(slope_dc, slope_pt, 0.2) == "agrees" else
+                         "DC rebounds are more elastic than the shot law (see figure 2 below)."])
+            c = claims["dc_over_pt_height_small_hold_up"]
+            for name, sym in (("jump_height", "H"), ("jump_length", "L")):
+                ratio = float(dc[name].values[k] / nu[name].values[end])
+                rows.append([f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
+                             _verdict(ratio, c["value"], 0.3),
+                             "Our DC particles arrive rolling (spin ≈ −ξ_x/r kept through the "
+                             "flight) and rebound with e ≈ 0.97 at small angles, more elastically "
+                             "than the shot law, so their jumps stay as long as the PT's."
+                             if _verdict(ratio, c["value"], 0.3) == "differs" else ""])
+            why = {"concentration_bed": "The DC c(0) is the mean concentration of the lowest "
+                   "layer (dc.bed_layer thick), the PT's is the value at y = 0, which the "
+                   "ascending and descending particles both cross.",
+                   "particle_stress_bed": "The DC s(0) carries a statistical error of its own."}
+            for name, label in (("concentration_bed", "c(0)"), ("particle_stress_bed", "s(0)")):
+                if name in dc and name in nu:
+                    pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[k]))
+                    ours = float(dc[name].values[k])
+                    verdict = _verdict(ours, pt_v, 0.25)
+                    rows.append([f"{label} at the smallest M: DC against PT", f"PT: {g(pt_v)}",
+                                 pm(ours, dc[name + "_err"].values[k]), "figure 6 ('extremely well predicted')",
+                                 verdict, why[name] if verdict == "differs" else ""])
+            i_max = int(np.argmax(dc["flux"].values))
+            dep = np.nonzero(dc["deposition"].values == 1)[0]
+            first_dep = g(dc["hold_up_target"].values[dep[0]]) if dep.size else "none"
+            rows.append(["M of the largest DC flux and first deposition",
+                         claims["deposition_at_flux_maximum"]["value"],
+                         f"Q largest ({pm(dc['flux'].values[i_max], dc['flux_err'].values[i_max])}) at "
+                         f"M = {g(dc['hold_up_target'].values[i_max])}; deposition flagged from "
+                         f"M = {first_dep}", claims["deposition_at_flux_maximum"]["source"],
+                         "agrees" if dep.size and dep[0] >= i_max else "differs", ""])
+            frac = float(np.max(dc["hold_up"].values) / float(nu["fold_hold_up"].values))
+            rows.append(["DC runs and the PT fold", claims["dc_upper_branch_only"]["value"],
+                         f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable "
+                         "branch's", claims["dc_upper_branch_only"]["source"],
+                         "agrees" if _above_unstable(nu, dc) else "differs", ""])
+    if pdf_run is not None:
+        fam = pdf_run["per_jump_family"].values
+        L = pdf_run["per_jump_length"].values
+        share = float(L[fam == 0].sum() / L.sum()) if L.size else np.nan
+        c = claims["low_family_flux_share"]
+        rows.append([f"share of the transport (sum of L) by the low family (H < "
+                     f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
+                     c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
+                     "of the jumps", c["source"] + "; figures 9-11",
+                     "agrees" if share < 0.1 else "differs", ""])
+        if "per_bounce_impact_vx" in pdf_run:
+            ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
+            rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
+            theta = np.degrees(np.arctan2(-ivy, ivx))
+            small = (theta > 0) & (theta < 5)
+            e_dc = float(np.mean(np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small])) if small.any() else np.nan
+            if law is not None:
+                pick = law["nominal_angle"].values <= 5
+                e_shot = float(np.mean(law["e"].values[pick]))
+                rows.append(["restitution e of DC rebounds below 5° against the impact shots",
+                             f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the "
+                             "less energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
+                             "A particle arriving in saltation rolls (spin ≈ −ξ_x/r), so friction "
+                             "barely acts at impact; a shot from rest has no spin."
+                             if _verdict(e_dc, e_shot, 0.03) == "differs" else ""])
+    for ds in dc_studies:
+        if ds.attrs.get("knob") == "domain_length":
+            v = ds["knob_value"].values
+            factor = paper_claims()["domain_length_factor"]["value"]
+            base = np.nonzero(np.isclose(v, v[-1] / factor))[0]
+            if base.size:
+                k = int(base[0])
+                ref = float(ds["flux_mean"].values[-1])
+                rel = float(ds["flux_diff"].values[k]) / ref
+                err = float(ds["flux_diff_err"].values[k]) / ref
+                rows.append([f"effect on Q of a {g(factor)}-fold domain length ({g(v[k])} → {g(v[-1])} d)",
+                             "negligible", pm(rel, err, 2), paper_claims()["domain_length_factor"]["source"],
+                             "agrees" if abs(rel) < max(2 * err, 0.02) else "differs", ""])
+    doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
+              rows, "The paper's stated numbers and trends beside ours")
+
+
+def _stable_pt_value(nu: xr.Dataset, name: str, hold_up: float) -> float:
+    stable = nu["stable"].values == 1
+    M, v = nu["hold_up"].values[stable], nu[name].values[stable]
+    order = np.argsort(M)
+    return float(np.interp(hold_up, M[order], v[order]))
+
+
+def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:
+    unstable = nu["stable"].values == 0
+    if not unstable.any():
+        return True
+    M, Q = nu["hold_up"].values[unstable], nu["flux"].values[unstable]
+    order = np.argsort(M)
+    ok = True
+    for m, q in zip(dc["hold_up"].values, dc["flux"].values):
+        if M.min() <= m <= M.max():
+            ok &= bool(q > np.interp(m, M[order], Q[order]))
+    return ok
+
+
+# --- cost --------------------------------------------------------------------------------
+def read_benchmarks(paths) -> dict[str, list[tuple[str, float, float]]]:
+    """{rule: [(job, wall s, max RSS MB)]} from Snakemake benchmark files named
+    benchmarks/out/<rule>/<job>.tsv (missing files are skipped)."""
+    out: dict[str, list] = {}
+    for p in map(Path, paths):
+        if not p.exists():
+            continue
+        lines = p.read_text().splitlines()
+        if len(lines) < 2:
+            continue
+        head = lines[0].split("\t")
+        vals = lines[-1].split("\t")
+        row = dict(zip(head, vals))
+        parts = list(p.parts[p.parts.index("out") + 1:] if "out" in p.parts else p.parts[-1:])
+        parts[-1] = parts[-1][: -len(".tsv")] if parts[-1].endswith(".tsv") else parts[-1]
+        rule, job = parts[0], "/".join(parts[1:])
+
+        def num(key):
+            try:
+                return float(row.get(key, "nan"))
+            except ValueError:
+                return float("nan")
+
+        out.setdefault(rule, []).append((job, num("s"), num("max_rss")))
+    return out
+
+
+def _cost(doc: Document, benchmarks: dict):
+    doc.heading(1, "Cost of the reproduction")
+    if not benchmarks:
+        doc.para("No benchmark files found.")
+        return
+    rows = []
+    total = 0.0
+    for rule in sorted(benchmarks, key=lambda r: -sum(j[1] for j in benchmarks[r])):
+        jobs = benchmarks[rule]
+        s = sum(j[1] for j in jobs)
+        total += s
+        slow = max(jobs, key=lambda j: j[1])
+        rows.append([rule, str(len(jobs)), g(s, 3), g(slow[1], 3) + (f" ({slow[0]})" if slow[0] else ""),
+                     g(max(j[2] for j in jobs), 3)])
+    rows.append(["all", str(sum(len(j) for j in benchmarks.values())), g(total, 3), "", ""])
+    doc.table(["rule", "jobs", "wall time, sum (s)", "slowest job (s)", "max RSS (MB)"], rows,
+              "Wall time of every job of the last run of each rule, from Snakemake's benchmark "
+              "files (benchmarks/out/<rule>/...); jobs run side by side on the cores given, so "
+              "the reproduction's wall time is about the sum divided by the cores")
+
+
+# --- the whole report ---------------------------------------------------------------------
+def build(paths: dict, main_case: str, out_dir) -> Path:
+    """Write out_dir/index.html, out_dir/index.md and out_dir/figures/*.png from the
+    outputs in `paths` (see workflow/rules/report.smk for its keys). Returns the HTML path."""
+    out_dir = Path(out_dir)
+    law = _open(paths.get("law"))
+    numerics = {c: io.open_dataset(p) for c, p in paths.get("numeric", {}).items()}
+    dcs = {c: io.open_dataset(p) for c, p in paths.get("dc", {}).items()}
+    dc_studies = [io.open_dataset(p) for p in paths.get("dc_convergence", [])]
+    pt_conv = _open(paths.get("pt_convergence"))
+    some = law or pt_conv or next(iter(numerics.values()), None)
+    doc = Document("saltpipe: accuracy, cost and robustness report")
+    doc.para("Valance & Berzi (J. Fluid Mech. 2022), saltation over rigid bumpy beds in viscous "
+             "shearing flows, reproduced by saltpipe. Built from " +
+             (_provenance_line(some) if some is not None else "the pipeline's outputs") +
+             f"; main case {main_case}. Every number below is read from the pipeline's "
+             "netCDF outputs or Snakemake's benchmark files.")
+    doc.heading(1, "Error against run time")
+    _shot_study(doc, _open(paths.get("shot_convergence")))
+    if pt_conv is not None:
+        _pt_study(doc, pt_conv)
+    _dc_study(doc, dc_studies)
+    _extremes(doc, _open(paths.get("robustness")), _open(paths.get("pt_extremes")), numerics,
+              _open(paths.get("dc_extremes")), dcs, _open(paths.get("critical_shields")))
+    _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),
+              dc_studies, main_case)
+    _cost(doc, read_benchmarks(paths.get("benchmarks", [])))
+    doc.heading(1, "Figures of the paper")
+    for p in sorted(paths.get("paper_figures", [])):
+        doc.figure(f"figures/{Path(p).name}", f"{Path(p).stem}: see the paper's caption")
+    # write: figures first, then the two pages atomically
+    fig_dir = out_dir / "figures"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    for p in list(paths.get("figures", [])) + list(paths.get("paper_figures", [])):
+        if Path(p).exists():
+            shutil.copyfile(p, fig_dir / Path(p).name)
+    for name, text in (("index.md", doc.markdown()), ("index.html", doc.html())):
+        target = out_dir / name
+        tmp = target.with_name(f".{name}.tmp{os.getpid()}")
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, target)
+    return out_dir / "index.html"

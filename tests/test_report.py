@@ -1,0 +1,84 @@
+"""The report: its numbers come from the datasets and benchmark files it is given (change
+a dataset and the report changes), both renderings hold the same content, and the DC
+work-precision study separates statistical from discretisation error."""
+import math
+
+import numpy as np
+import pytest
+
+from saltpipe import io, report
+from saltpipe.dc import convergence
+
+
+def _study(knob="flight_step", values=(0.5, 0.2, 0.1), flux=(2.30, 2.25, 2.2345)):
+    n = len(values)
+    study = {"value": np.array(values, float), "wall_time": np.linspace(1.0, 3.0, n),
+             "status": np.zeros(n, int), "n_particles": np.full(n, 23.0),
+             "contact_steps": np.full(n, 1e5), "flight_steps": np.full(n, 1e4)}
+    for q, base in (("flux", flux), ("jump_height", (90.0, 91.0, 92.0)),
+                    ("jump_length", (5000.0, 5100.0, 5200.0)),
+                    ("momentum_balance_residual", (1e-4, 1e-4, 1e-4))):
+        m = np.array(base[:n], float)
+        study[q + "_mean"] = m
+        study[q + "_err"] = np.full(n, 0.01 * abs(m[-1]))
+        study[q + "_diff"] = m - m[-1]
+        study[q + "_diff_err"] = np.hypot(study[q + "_err"], study[q + "_err"][-1])
+    section = {"dc_convergence": {"hold_up": 0.012}}
+    return io.dc_convergence_dataset(study, knob, 0.5, 100.0, 0.05, section)
+
+
+def test_dc_study_numbers_come_from_the_dataset():
+    ds = _study()
+    doc = report.Document("t")
+    report._dc_study(doc, [ds])
+    text = doc.markdown()
+    assert report.pm(2.2345, 0.022345, 4) in text
+    # the default (0.5) differs from the reference by (2.30 - 2.2345) / 2.2345 = +2.9 %,
+    # with an error of sqrt(2) * 1 % = 1.4 %: 2.07 sigma -> "differs"
+    z = (2.30 - 2.2345) / math.hypot(0.022345, 0.022345)
+    assert f"differs by {z:.1f} σ" in text
+    ds2 = _study(flux=(2.24, 2.25, 2.2345))
+    doc2 = report.Document("t")
+    report._dc_study(doc2, [ds2])
+    assert "within its statistical error" in doc2.markdown()
+
+
+def test_markdown_and_html_hold_the_same_table():
+    doc = report.Document("Title <x>")
+    doc.heading(1, "A & B")
+    doc.table(["a", "b"], [["1 < 2", "x|y"]], "caption")
+    md, page = doc.markdown(), doc.html()
+    assert "| 1 < 2 | x\\|y |" in md
+    assert "<td>1 &lt; 2</td><td>x|y</td>" in page
+    assert "<h2>A &amp; B</h2>" in page and "## A & B" in md
+
+
+def test_cost_table_sums_the_benchmark_files(tmp_path):
+    header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    files = {"dc_run/St100_Sh0.05/M0.012.tsv": 2.5, "dc_run/St100_Sh0.05/M0.031.tsv": 6.25,
+             "impact_shots.tsv": 3.0}
+    paths = []
+    for rel, s in files.items():
+        p = tmp_path / "benchmarks" / "out" / rel
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(header + f"{s}\t0:00:0{int(s)}\t100.5\t1\t1\t1\t0\t0\t50\t{s}\n")
+        paths.append(p)
+    paths.append(tmp_path / "benchmarks" / "out" / "missing.tsv")   # skipped
+    bench = report.read_benchmarks(paths)
+    assert sorted(bench) == ["dc_run", "impact_shots"]
+    assert [j for j, _, _ in bench["dc_run"]] == ["St100_Sh0.05/M0.012", "St100_Sh0.05/M0.031"]
+    doc = report.Document("t")
+    report._cost(doc, bench)
+    rows = doc.blocks[-1][1].rows
+    assert rows[0][:3] == ["dc_run", "2", report.g(8.75, 3)]
+    assert rows[-1][:3] == ["all", "3", report.g(11.75, 3)]
+
+
+def test_knob_options_keeps_the_transient_allowance():
+    from saltpipe.dc.run import DCOptions
+
+    base = DCOptions(averaging_time=1000.0, max_time=3000.0)
+    assert convergence.knob_options(base, "averaging_time", 250).max_time == 2250.0
+    assert convergence.knob_options(base, "steps_per_contact", 25.0).steps_per_contact == 25
+    with pytest.raises(ValueError, match="knob 'mesh'"):
+        convergence.knob_study(100, 0.05, 0.01, base, None, None, "mesh", [1, 2], 2, 0)
