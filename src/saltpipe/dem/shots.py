@@ -114,11 +114,12 @@ def restitution_statistics(impact, rebound, status) -> dict:
 
 
 def campaign(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float, angles,
-             count: int, seed: int, progress=None) -> list[ShotSet]:
-    """Shots at each angle, each angle with its own seeded stream (seed, index)."""
+             count: int, seed: int, progress=None, stream=()) -> list[ShotSet]:
+    """Shots at each angle, each angle with its own seeded stream (seed, *stream, index);
+    a non-empty `stream` (e.g. (count, repeat)) gives a campaign independent of the others."""
     sets = []
     for i, angle in enumerate(angles):
-        rng = np.random.default_rng([seed, i])
+        rng = np.random.default_rng([seed, *stream, i])
         sets.append(run_shots(bed, contact, options, speed, float(angle), count, rng))
         if progress is not None:
             progress(i + 1, len(angles), sets[-1])
@@ -130,6 +131,17 @@ def _per_angle(sets: list[ShotSet]) -> dict:
     return {k: np.array([st[k] for st in stats]) for k in stats[0]}
 
 
+def fit_per_angle(per_angle: dict, fit_to: str) -> dict:
+    """The constrained fit of the rebound laws to per-angle statistics (as _per_angle
+    returns them), e being the definition fit_to ("e_vec" or "e"), weighted by the
+    standard errors: see saltpipe.rebound.fit_rebound_law."""
+    from ..rebound import fit_rebound_law
+
+    sin_theta = np.sin(np.radians(per_angle["impact_angle"]))
+    return fit_rebound_law(sin_theta, per_angle[fit_to], per_angle[fit_to + "_err"],
+                           per_angle["e_y"], per_angle["e_y_err"])
+
+
 def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
     """Per-angle statistics and the constrained fit of the rebound laws to them, for both
     readings of e (fit to e_vec and to the per-shot mean e), with bootstrap errors:
@@ -139,10 +151,7 @@ def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
 
     per_angle = _per_angle(sets)
     sin_theta = np.sin(np.radians(per_angle["impact_angle"]))
-    fits = {}
-    for name in ("e_vec", "e"):
-        fits[name] = fit_rebound_law(sin_theta, per_angle[name], per_angle[name + "_err"],
-                                     per_angle["e_y"], per_angle["e_y_err"])
+    fits = {name: fit_per_angle(per_angle, name) for name in ("e_vec", "e")}
     rng = np.random.default_rng([seed, 7919])
     samples = {name: [] for name in fits}
     resampled = {"e_vec": [], "e": [], "e_y": []}
