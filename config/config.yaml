@@ -36,6 +36,14 @@ impact_shots_robustness:    # stiff and extreme cases, each at n_c and 2 n_c
   speed_angles: [5, 90]
   shots: 200
 
+shot_convergence:   # work-precision of the impact shots: n_c study and shots-per-angle study
+  steps_per_contact: [6, 12, 25, 50, 100, 200]
+  reference_steps_per_contact: 800
+  shots: 500
+  shots_per_angle: [100, 250, 500, 1000, 2000, 4000]
+  repeats: 8
+  angles: [3, 10, 30, 90]
+
 rebound:
   source: fitted    # the PT stages use the impact-shot fit; "paper" pins the coefficients below
   fit_to: e_vec

@@ -189,6 +189,51 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [5, 90]
       shots: {description: "shots per case [-]", type: integer, minimum: 2, maximum: 10000000, default: 200}
+  shot_convergence:
+    description: Work-precision study of the impact shots (results/convergence/impact_shots.nc), at impact_shots.speed on the configured bed; its fit uses rebound.fit_to.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      steps_per_contact:
+        description: n_c of the discretisation study, time steps per normal contact time t_c (dt = t_c / n_c); the same shots at each [-]
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 4, maximum: 100000}
+        default: [6, 12, 25, 50, 100, 200]
+      reference_steps_per_contact:
+        description: n_c of the reference the discretisation errors are measured against; above every steps_per_contact (4 x the largest keeps its own error near 6 % of that one's) [-]
+        type: integer
+        minimum: 8
+        maximum: 1000000
+        default: 800
+      shots:
+        description: shots per angle of the discretisation study [-]
+        type: integer
+        minimum: 2
+        maximum: 10000000
+        default: 500
+      shots_per_angle:
+        description: shots per angle N of the statistical study, each run at impact_shots.steps_per_contact [-]
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 10000000}
+        default: [100, 250, 500, 1000, 2000, 4000]
+      repeats:
+        description: independent campaigns (seeds) at each N whose spread is the statistical error [-]
+        type: integer
+        minimum: 3
+        maximum: 10000
+        default: 8
+      angles:
+        description: impact angles theta of both studies [degree], in (0, 90]; at least two, so that the rebound law can be fitted
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [3, 10, 30, 90]
   pt_analytic:
     description: Defaults of the analytical PT family, for every case (a case may override them).
     type: object

@@ -108,6 +108,8 @@ def _describe(error: jsonschema.ValidationError) -> str:
         what = f"must be {_BOUND_WORDS[kind]} {limit:g}"
     elif kind == "minItems":
         what = f"needs at least {limit} entries"
+    elif kind == "uniqueItems":
+        what = "a value appears twice"
     else:
         what = error.message
     description = error.schema.get("description")
@@ -130,6 +132,11 @@ def _cross_checks(config: dict) -> list[str]:
     if not cs["curves_rebound_vy_min"] < cs["curves_rebound_vy_max"]:
         problems.append(f"critical_shields.curves_rebound_vy_min = {cs['curves_rebound_vy_min']!r}: "
                         f"must be below curves_rebound_vy_max = {cs['curves_rebound_vy_max']!r}")
+    conv = config["shot_convergence"]
+    if conv["reference_steps_per_contact"] <= max(conv["steps_per_contact"]):
+        problems.append(f"shot_convergence.reference_steps_per_contact = "
+                        f"{conv['reference_steps_per_contact']!r}: must be above every "
+                        f"shot_convergence.steps_per_contact (largest {max(conv['steps_per_contact'])})")
     figures = config["figures"]
     figures.setdefault("main_case", {k: config["cases"][0][k] for k in ("St", "Sh")})
     figures.setdefault("fig14_cases", [{k: c[k] for k in ("St", "Sh")} for c in config["cases"]])
