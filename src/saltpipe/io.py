@@ -532,6 +532,69 @@ def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Datas
                         {f"default_{k}": v for k, v in defaults.items()})
 
 
+_SHOT_CONVERGENCE = ("e", "e_vec", "e_y", "a", "b", "a_y", "b_y")
+VARIABLES.update({
+    "shots_per_angle": ("1", "shots per angle N of a campaign of the statistical study"),
+    "repeat": ("1", "index of an independent campaign (seed) of the statistical study"),
+    "quantity": ("1", "which statistic: per-angle e, e_vec, e_y or fitted coefficient a, b, a_y, b_y"),
+    "time_step": (TIME, "contact time step dt = t_c / n_c"),
+    "discretisation_error": ("1", "|X(n_c) - X(reference n_c)| over the same shots; for e, e_vec, "
+                             "e_y the largest over the angles"),
+    "discretisation_order": ("1", "measured order p of the discretisation error ~ n_c^-p "
+                             "(least squares in log-log over the finer half of n_c; 2 expected)"),
+    "discretisation_wall_time": ("s", "solver wall time of the discretisation study's shots at n_c"),
+    "discretisation_shots_ok": ("1", "shots of the discretisation study that ended with a rebound, at n_c"),
+    "reference_wall_time": ("s", "solver wall time of the discretisation study's shots at the reference n_c"),
+    "reference_shots_ok": ("1", "shots at the reference n_c that ended with a rebound"),
+    "statistical_error": ("1", "standard deviation of X over independent campaigns of N shots per "
+                          "angle; for e, e_vec, e_y the largest over the angles"),
+    "statistical_exponent": ("1", "measured exponent q of the statistical error ~ N^q "
+                             "(least squares in log-log; -1/2 expected)"),
+    "statistical_exponent_err": ("1", "standard error of statistical_exponent, from the relative "
+                                 "uncertainty 1/sqrt(2 (repeats - 1)) of each spread"),
+    "statistical_wall_time": ("s", "mean solver wall time of one campaign of N shots per angle"),
+})
+for _name in _SHOT_CONVERGENCE:
+    _units, _meaning = VARIABLES[_name]
+    VARIABLES[f"{_name}_by_steps"] = (_units, f"{_meaning}, at each n_c (discretisation study)")
+    VARIABLES[f"{_name}_reference"] = (_units, f"{_meaning}, at the reference n_c (discretisation study)")
+    VARIABLES[f"{_name}_by_shots"] = (_units, f"{_meaning}, at each N and repeat (statistical study)")
+
+
+def shot_convergence_dataset(discretisation: dict, statistics: dict, steps, time_steps,
+                             shots_per_angle, angles, config_section, attrs) -> xr.Dataset:
+    """Work-precision study of the impact shots (results/convergence/impact_shots.nc):
+    the dicts of saltpipe.dem.convergence's discretisation_study and statistical_study."""
+    from .dem.convergence import PER_ANGLE, QUANTITIES
+
+    data = {}
+    for q in QUANTITIES:
+        per_angle = q in PER_ANGLE
+        data[f"{q}_by_steps"] = (("steps_per_contact", "nominal_angle") if per_angle
+                                 else "steps_per_contact", discretisation[f"{q}_by_steps"])
+        data[f"{q}_reference"] = ("nominal_angle" if per_angle else (), discretisation[f"{q}_reference"])
+        data[f"{q}_by_shots"] = (("shots_per_angle", "repeat", "nominal_angle") if per_angle
+                                 else ("shots_per_angle", "repeat"), statistics[f"{q}_by_shots"])
+    data["discretisation_error"] = (("quantity", "steps_per_contact"),
+                                    discretisation["discretisation_error"])
+    data["statistical_error"] = (("quantity", "shots_per_angle"), statistics["statistical_error"])
+    data["discretisation_order"] = ("quantity", discretisation["discretisation_order"])
+    for name in ("statistical_exponent", "statistical_exponent_err"):
+        data[name] = ("quantity", statistics[name])
+    for name in ("discretisation_wall_time", "discretisation_shots_ok"):
+        data[name] = ("steps_per_contact", discretisation[name])
+    for name in ("reference_wall_time", "reference_shots_ok"):
+        data[name] = ((), discretisation[name])
+    data["statistical_wall_time"] = ("shots_per_angle", statistics["statistical_wall_time"])
+    data["time_step"] = ("steps_per_contact", np.asarray(time_steps, float))
+    repeats = statistics["a_by_shots"].shape[1]
+    coords = {"steps_per_contact": np.asarray(steps, int), "nominal_angle": np.asarray(angles, float),
+              "shots_per_angle": np.asarray(shots_per_angle, int), "repeat": np.arange(repeats),
+              "quantity": np.array(QUANTITIES, dtype=object)}
+    return make_dataset(data, coords, "Impact shots: discretisation and statistical error against "
+                        "wall time", config_section, attrs)
+
+
 VARIABLES.update({
     "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
     "members_failed": ("1", "members that did not converge"),

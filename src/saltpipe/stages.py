@@ -172,6 +172,65 @@ def shot_robustness(section: dict, output) -> None:
     io.write_netcdf(io.robustness_dataset(rows, opts.steps_per_contact, count, section), output)
 
 
+def shot_convergence(section: dict, output) -> None:
+    """Work-precision study of the impact shots: the discretisation error against n_c and
+    the statistical error against shots per angle, each with its wall time. section =
+    {"contact", "bed", "impact_shots", "shot_convergence", "rebound": {"fit_to"}}."""
+    from .config import bed, contact_law, shot_options
+    from .dem.convergence import (QUANTITIES, at_steps, discretisation_study,
+                                  spread_relative_error, statistical_study)
+    from .dem.shots import time_step
+
+    conv, shots = section["shot_convergence"], section["impact_shots"]
+    law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
+    speed, seed, fit_to = float(shots["speed"]), int(shots["seed"]), section["rebound"]["fit_to"]
+    angles, steps = [float(a) for a in conv["angles"]], [int(n) for n in conv["steps_per_contact"]]
+    reference, counts = int(conv["reference_steps_per_contact"]), [int(n) for n in conv["shots_per_angle"]]
+
+    def step_progress(done, total, n_c, row):
+        log.info("shot convergence: n_c = %d done (%d/%d), %.3f s", n_c, done, total, row["wall_time"])
+
+    def count_progress(done, total, count, rows):
+        log.info("shot convergence: N = %d done (%d/%d), %.3f s per campaign", count, done, total,
+                 np.mean([r["wall_time"] for r in rows]))
+
+    disc = discretisation_study(the_bed, law, opts, speed, angles, int(conv["shots"]), seed,
+                                steps, reference, fit_to, step_progress)
+    stat = statistical_study(the_bed, law, opts, speed, angles, counts, int(conv["repeats"]), seed,
+                             fit_to, count_progress)
+    expected = {"discretisation_order": 2.0, "statistical_exponent": -0.5}
+    # the order is deterministic (same shots): 25 % off is a finding; the exponent is
+    # itself a statistical estimate: three of its standard errors off is a finding
+    tolerance = {"discretisation_order": np.full(len(QUANTITIES), 0.5),
+                 "statistical_exponent": 3 * stat["statistical_exponent_err"]}
+    for name, value in expected.items():
+        measured = (disc | stat)[name]
+        log.info("shot convergence: %s %s (expected %g)", name,
+                 ", ".join(f"{q} {v:.2f}" for q, v in zip(QUANTITIES, measured)), value)
+        off = [q for q, v, tol in zip(QUANTITIES, measured, tolerance[name])
+               if not abs(v - value) <= tol]
+        if off:
+            log.warning("shot convergence: %s of %s is more than %.2g from %g", name,
+                        ", ".join(off), float(np.max(tolerance[name])), value)
+    lost = int(np.sum(disc["reference_shots_ok"] - disc["discretisation_shots_ok"]))
+    if np.any(disc["discretisation_shots_ok"] != disc["reference_shots_ok"]):
+        log.warning("shot convergence: the successful shots differ between n_c settings "
+                    "(%d fewer in all than at the reference)", lost)
+    time_steps = [time_step(law, at_steps(opts, n)) for n in steps]
+    attrs = {"default_steps_per_contact": opts.steps_per_contact,
+             "default_shots_per_angle": int(shots["shots_per_angle"]),
+             "reference_steps_per_contact": reference,
+             "discretisation_shots_per_angle": int(conv["shots"]),
+             "statistical_steps_per_contact": opts.steps_per_contact,
+             "repeats": int(conv["repeats"]), "fit_to": fit_to, "shot_speed": speed,
+             "statistical_error_relative_uncertainty": spread_relative_error(int(conv["repeats"])),
+             "expected_discretisation_order": expected["discretisation_order"],
+             "expected_statistical_exponent": expected["statistical_exponent"],
+             "bed_variant": the_bed.variant, "bed_period": the_bed.period}
+    io.write_netcdf(io.shot_convergence_dataset(disc, stat, steps, time_steps, counts, angles,
+                                                section, attrs), output)
+
+
 def pt_numeric(section: dict, output, law_path=None) -> int:
     """The numerical PT family of one case, its stability, the 1/(1 - c) cap sensitivity
     and the profiles at the configured hold-ups: section = {"case": entry, "rebound"}."""

@@ -53,3 +53,18 @@ rule shot_robustness:
         "benchmarks/out/rebound/shot_robustness.tsv"
     script:
         "../scripts/shot_robustness.py"
+
+
+rule shot_convergence:
+    output:
+        "results/convergence/impact_shots.nc",
+    params:
+        # the fit's definition of e only: rebound.source and the bootstrap do not matter here
+        config={**section("contact", "bed", "impact_shots", "shot_convergence"),
+                "rebound": {"fit_to": config["rebound"]["fit_to"]}},
+    log:
+        "logs/convergence/impact_shots.log",
+    benchmark:
+        "benchmarks/out/convergence/impact_shots.tsv"
+    script:
+        "../scripts/shot_convergence.py"
