@@ -19,6 +19,8 @@ rule all:
         expand("results/stability/{case}.nc", case=CASES),
         "results/convergence/pt_numeric_extremes.nc",
         expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
+        "results/convergence/impact_shots.nc",
+        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",

@@ -130,3 +130,16 @@ rule fig_pt_convergence:
         "logs/figures/convergence_pt_numeric.log",
     script:
         "../scripts/fig_pt_convergence.py"
+
+
+rule fig_shot_convergence:
+    input:
+        rules.shot_convergence.output[0],
+    output:
+        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/convergence_impact_shots.log",
+    script:
+        "../scripts/fig_shot_convergence.py"
