@@ -157,8 +157,8 @@ def shot_work_precision(study: xr.Dataset):
     uncertainty) against the wall time of one campaign of N shots per angle, with N beside
     the points and N^-1/2 for comparison. For e, e_y the error is the largest over the
     angles; e is the definition the law is fitted to (attribute fit_to). The legend gives
-    the measured order p (error ~ n_c^-p) and exponent q (error ~ N^q); the defaults of
-    impact_shots are marked by dotted lines."""
+    the measured order p (error ~ n_c^-p) and exponent q (error ~ N^q, with its standard
+    error); the defaults of impact_shots are marked by dotted lines."""
     fit_to = study.attrs.get("fit_to", "e_vec")
     quantity = [str(q) for q in study["quantity"].values]
 
@@ -185,8 +185,9 @@ def shot_work_precision(study: xr.Dataset):
                       textcoords="offset points", ha="right", va="bottom", fontsize=7)
         ax_b.set_ylabel(f"statistical error, std over {repeats} seeds")
         order, exponent = rows("discretisation_order"), rows("statistical_exponent")
+        spread = rows("statistical_exponent_err")
         handles, _ = ax_a.get_legend_handles_labels()
-        labels = [f"{label}: $p = {order[name]:.2f}$, $q = {exponent[name]:.2f}$"
+        labels = [f"{label}: $p = {order[name]:.2f}$, $q = {exponent[name]:.2f} \\pm {spread[name]:.2f}$"
                   for name, (label, _) in _WORK_PRECISION_SERIES.items()]
         fig.legend(handles, labels, loc="outside upper center", ncols=3, fontsize=7,
                    handlelength=1.8, columnspacing=1.5)
