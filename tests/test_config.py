@@ -95,6 +95,14 @@ def _error(config) -> str:
     (lambda c: c.update(dc={"block_time": 0.3}), ["dc.block_time", "fluid_interval"]),
     (lambda c: c.update(dc={"mode": "fast"}), ["dc.mode", "'fast'", "multirate, uniform"]),
     (lambda c: c.update(dc={"averaging_time": 7000}), ["max_time", "averaging_time"]),
+    (lambda c: c.update(shot_convergence={"steps_per_contact": [2, 12]}),
+     ["shot_convergence.steps_per_contact[0]", "2", ">= 4"]),
+    (lambda c: c.update(shot_convergence={"steps_per_contact": [12, 12]}),
+     ["shot_convergence.steps_per_contact", "twice"]),
+    (lambda c: c.update(shot_convergence={"steps_per_contact": [50, 1000]}),
+     ["shot_convergence.reference_steps_per_contact", "800", "1000"]),
+    (lambda c: c.update(shot_convergence={"repeats": 1}), ["shot_convergence.repeats", "1", ">= 3"]),
+    (lambda c: c.update(shot_convergence={"angles": [0, 90]}), ["shot_convergence.angles[0]", "> 0"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     config = copy.deepcopy(minimal())

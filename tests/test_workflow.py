@@ -19,6 +19,7 @@ FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
 DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
+SHOT_CONVERGENCE_RULES = {"shot_convergence", "fig_shot_convergence"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -106,6 +107,12 @@ def test_figure_14_needs_the_pt_and_dc_of_its_cases(tmp_path, ci_config):
         "pt_analytic": n, "pt_numeric": n, "fig14": 1}
 
 
+def test_shot_convergence_figure_needs_only_its_own_shots(tmp_path, ci_config):
+    """The work-precision study runs its own shots: no campaign, no fit, no PT, no DC."""
+    assert scheduled(tmp_path, "results/figures/convergence_impact_shots.pdf",
+                     config=ci_config) == dict.fromkeys(SHOT_CONVERGENCE_RULES, 1)
+
+
 def test_one_case_needs_only_its_family(tmp_path, ci_config):
     assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", *PAPER_LAW,
                      config=ci_config) == {"pt_analytic": 1}
@@ -117,7 +124,8 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
     assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
-        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES
+        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES | \
+        SHOT_CONVERGENCE_RULES
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
     assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3
 
