@@ -36,8 +36,8 @@ impact_shots_robustness:    # stiff and extreme cases, each at n_c and 2 n_c
   shots: 20
 
 shot_convergence:   # work-precision of the impact shots, tiny
-  steps_per_contact: [6, 12, 25, 50]
-  reference_steps_per_contact: 200
+  steps_per_contact: [6, 12, 25, 50, 100]
+  reference_steps_per_contact: 400
   shots: 50
   shots_per_angle: [25, 50, 100, 200]
   repeats: 3

@@ -30,7 +30,8 @@ def test_power_law_exponent_and_finer_half_on_exact_data():
     assert power_law_exponent(n, np.r_[0.0, np.nan, 3.0 * n[2:] ** -0.5]) == pytest.approx(-0.5)
     assert math.isnan(power_law_exponent(n, np.r_[1.0, np.zeros(5)]))
     assert finer_half(n).tolist() == [False, False, False, True, True, True]
-    assert finer_half([6, 12, 25]).tolist() == [False, True, True]
+    assert finer_half([6, 12, 25, 50]).tolist() == [False, True, True, True]
+    assert finer_half([12, 6]).tolist() == [True, True]
     # sample standard deviation of normal data: var(s)/sigma^2 -> 1/(2 (n - 1))
     assert spread_relative_error(9) == pytest.approx(0.25)
 

@@ -64,11 +64,12 @@ def power_law_exponent(x, error) -> float:
 
 
 def finer_half(steps) -> np.ndarray:
-    """Mask of the finer half of the n_c values (at least two): the asymptotic range in
-    which the order is measured; coarser settings may be pre-asymptotic (errors of
-    different angles cancelling in a fitted coefficient)."""
+    """Mask of the finer half of the n_c values (at least three, or all if fewer): the
+    asymptotic range in which the order is measured. Coarser settings may be
+    pre-asymptotic (errors of different angles cancelling in a fitted coefficient), and a
+    slope through two points only follows such cancellations (small configs: 1.1-3.8)."""
     steps = np.asarray(steps)
-    keep = max(2, math.ceil(steps.size / 2))
+    keep = min(steps.size, max(3, math.ceil(steps.size / 2)))
     return steps >= np.sort(steps)[-keep]
 
 
