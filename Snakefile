@@ -23,6 +23,8 @@ rule all:
                name=["pt_numeric", "dc"]),
         "results/convergence/dc_extremes.nc",
         "results/report/index.html",
+        "results/convergence/impact_shots.nc",
+        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
         "results/pt_analytic/critical_shields.nc",
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",

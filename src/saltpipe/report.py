@@ -148,24 +148,46 @@ def _shot_study(doc: Document, ds: xr.Dataset | None):
         doc.para("No impact-shot convergence study in this run.")
         return
     doc.figure("figures/convergence_impact_shots.png",
-               "Impact shots: error of e, e_y and of the fitted coefficients against wall "
-               "time, for the contact step n_c (discretisation) and the shots per angle "
-               "(statistics).")
-    rows = []
-    for name in [v for v in ds.data_vars if v.endswith("_dt_error") or v.endswith("_stat_error")]:
-        da = ds[name]
-        if da.ndim != 1:
-            continue
-        dim = da.dims[0]
-        for k in range(da.size):
-            rows.append([name, f"{dim} = {g(ds[dim].values[k])}", g(da.values[k])])
-    if rows:
-        doc.table(["quantity", "setting", "value"], rows,
-                  "Errors of the impact-shot study (results/convergence/impact_shots.nc)")
-    notes = [f"{k} = {g(v)}" for k, v in ds.attrs.items()
-             if k.startswith(("default_", "measured_", "expected_"))]
-    if notes:
-        doc.para("Settings and measured orders: " + "; ".join(notes) + ".")
+               "Impact shots: discretisation error (contact step n_c, against the reference "
+               "n_c over the same shots) and statistical error (spread over independent "
+               "campaigns of N shots per angle) of e, e_y and the fitted coefficients, against "
+               "wall time; the defaults are dotted.")
+    q = [str(x) for x in ds["quantity"].values]
+    n_c = ds["steps_per_contact"].values
+    rows = [[str(int(n)) + (" (default)" if n == ds.attrs["default_steps_per_contact"] else ""),
+             g(ds["discretisation_wall_time"].values[k], 2)]
+            + [g(ds["discretisation_error"].values[i, k], 2) for i in range(len(q))]
+            for k, n in enumerate(n_c)]
+    rows.append(["order p (expected " + g(ds.attrs["expected_discretisation_order"]) + ")", ""]
+                + [g(ds["discretisation_order"].values[i], 3) for i in range(len(q))])
+    doc.table(["n_c", "wall time (s)"] + q, rows,
+              f"Discretisation error against n_c = {int(ds.attrs['reference_steps_per_contact'])} "
+              f"({int(ds.attrs['discretisation_shots_per_angle'])} shots per angle; e, e_vec, e_y: "
+              "largest over the angles)")
+    N = ds["shots_per_angle"].values
+    rows = [[str(int(n)) + (" (default)" if n == ds.attrs["default_shots_per_angle"] else ""),
+             g(ds["statistical_wall_time"].values[k], 2)]
+            + [g(ds["statistical_error"].values[i, k], 2) for i in range(len(q))]
+            for k, n in enumerate(N)]
+    rows.append(["exponent q (expected " + g(ds.attrs["expected_statistical_exponent"]) + ")", ""]
+                + [pm(ds["statistical_exponent"].values[i], ds["statistical_exponent_err"].values[i], 2)
+                   for i in range(len(q))])
+    doc.table(["shots per angle", "wall time (s)"] + q, rows,
+              f"Statistical error: standard deviation over {int(ds.attrs['repeats'])} independent "
+              "campaigns")
+    d = list(n_c).index(ds.attrs["default_steps_per_contact"]) if ds.attrs[
+        "default_steps_per_contact"] in n_c else None
+    k = list(N).index(ds.attrs["default_shots_per_angle"]) if ds.attrs[
+        "default_shots_per_angle"] in N else None
+    if d is not None and k is not None:
+        ratio = ds["discretisation_error"].values[:, d] / ds["statistical_error"].values[:, k]
+        doc.para(f"At the defaults (n_c = {int(n_c[d])}, {int(N[k])} shots per angle) the "
+                 "discretisation error is " + ", ".join(f"{g(r, 2)} ({name})" for name, r in zip(q, ratio))
+                 + " times the statistical error"
+                 + (": the accuracy of the law is set by the number of shots. " if np.all(ratio < 1)
+                    else ". ")
+                 + f"The smallest n_c studied costs {g(100 * ds['discretisation_wall_time'].values.min() / ds['discretisation_wall_time'].values[d], 2)} % "
+                 "of the default's wall time.")
 
 
 def _pt_study(doc: Document, ds: xr.Dataset):

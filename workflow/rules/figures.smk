@@ -159,3 +159,18 @@ rule fig_dc_convergence:
         bench("fig_dc_convergence")
     script:
         "../scripts/fig_dc_convergence.py"
+
+
+rule fig_shot_convergence:
+    input:
+        rules.shot_convergence.output[0],
+    output:
+        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/convergence_impact_shots.log",
+    benchmark:
+        bench("fig_shot_convergence")
+    script:
+        "../scripts/fig_shot_convergence.py"

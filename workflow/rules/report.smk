@@ -7,8 +7,8 @@ PAPER_FIGURES = ["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"] + (
 REPORT_BENCHMARKS = (
     [bench(r) for r in ("impact_shots", "rebound_law", "shot_sensitivity", "shot_robustness",
                         "critical_shields", "pt_trajectory", "pt_convergence", "pt_extremes",
-                        "dc_extremes", "fig02", "fig12", "fig13", "fig14",
-                        "fig_pt_convergence", "fig_dc_convergence")]
+                        "dc_extremes", "shot_convergence", "fig02", "fig12", "fig13", "fig14",
+                        "fig_pt_convergence", "fig_dc_convergence", "fig_shot_convergence")]
     + [bench(r, c) for r in ("pt_analytic", "pt_numeric", "stability") for c in CASES]
     + [bench("dc_run", f"{c}/M{v}") for c in DC_CASES for v in DC_GRID[c]]
     + [bench("dc_case", c) for c in DC_CASES]
@@ -31,7 +31,9 @@ def _report_inputs(wildcards):
         "stability": expand("results/stability/{case}.nc", case=CASES),
         "dc": expand("results/dc/{case}.nc", case=DC_CASES),
         "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
-        "figures": expand("results/figures/convergence_{name}.png", name=["pt_numeric", "dc"]),
+        "shot_convergence": "results/convergence/impact_shots.nc",
+        "figures": expand("results/figures/convergence_{name}.png",
+                          name=["impact_shots", "pt_numeric", "dc"]),
         "paper_figures": expand("results/figures/fig{nn}.png", nn=PAPER_FIGURES),
     }
     if WITH_DC:
