@@ -47,68 +47,100 @@ def scheduled(workdir, *targets, config=None):
     return jobs
 
 
-@pytest.fixture(scope="module")
-def ci_config():
-    return (ROOT / "config" / "ci.yaml").read_text()
-
-
-def test_figure_13_needs_only_the_critical_shields_table(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig13.pdf", *PAPER_LAW, config=ci_config) == {
-        "critical_shields": 1, "fig13": 1}
-
-
-def test_figure_13_with_the_fitted_law_needs_the_impact_shots_too(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig13.pdf", config=ci_config) == {
-        **FITTED_LAW_RULES, "critical_shields": 1, "fig13": 1}
-
-
-def test_figure_12_needs_only_its_trajectory(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig12.png", *PAPER_LAW, config=ci_config) == {
-        "pt_trajectory": 1, "fig12": 1}
+def figure_needs(workdir, *args, config=None):
+    """Figure number -> rule -> job count of the jobs each figure target in args needs (itself
+    included), from one forced DAG of all of them: a job's inputs do not depend on what else
+    is asked for, so one DAG answers for every figure (instead of one dry run each)."""
+    run = snakemake(workdir, "--forceall", "--dag", "dot", *args, config=config)
+    assert run.returncode == 0, run.stderr + run.stdout
+    labels = dict(re.findall(r'^\s*(\d+)\[label = "([^"]*)"', run.stdout, re.M))
+    parents = {}
+    for parent, child in re.findall(r"^\s*(\d+) -> (\d+)", run.stdout, re.M):
+        parents.setdefault(child, set()).add(parent)
+    figures = {}
+    for node, label in labels.items():
+        lines = label.split("\\n")
+        number = re.fullmatch(r"fig(\d\d)", lines[0]) or re.fullmatch(r"nn: (\d\d)", lines[-1])
+        if not number:
+            continue
+        needed, todo = set(), [node]
+        while todo:
+            job = todo.pop()
+            if job not in needed:
+                needed.add(job)
+                todo.extend(parents.get(job, ()))
+        jobs = {}
+        for job in needed:
+            rule = labels[job].split("\\n")[0]
+            jobs[rule] = jobs.get(rule, 0) + 1
+        figures[number.group(1)] = jobs
+    return figures
 
 
 def _dc_grid(ci_config, case=0):
     return len(yaml.safe_load(ci_config)["cases"][case].get("dc", {}).get("hold_ups", []))
 
 
-def test_figure_2_needs_the_shots_the_fit_and_one_dc_run(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig02.pdf", config=ci_config) == {
-        **FITTED_LAW_RULES, "fig02": 1, "dc_run": 1}
+CI = (ROOT / "config" / "ci.yaml").read_text()
+MAIN_DC = {"dc_run": _dc_grid(CI, 0), "dc_case": 1}   # the main case St100_Sh0.05
+FIG14_CASES = len(yaml.safe_load(CI)["figures"]["fig14_cases"])
+#: figure -> (the jobs it needs whatever figures.with_dc says, the jobs it adds when
+#: with_dc is on), on config/ci.yaml with rebound.source = paper
+FIGURE_JOBS = {
+    "02": ({**FITTED_LAW_RULES, "fig02": 1}, {"dc_run": 1}),   # the law always, one run's impacts
+    **{nn: ({"pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC)
+       for nn in ("03", "04", "05", "06")},
+    **{nn: ({"pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC) for nn in ("07", "08")},  # profiles
+    **{nn: ({"pt_numeric": 1, "dc_run": 1, "fig_dc_pdf": 1}, {}) for nn in ("09", "10", "11")},
+    "12": ({"pt_trajectory": 1, "fig12": 1}, {}),
+    "13": ({"critical_shields": 1, "fig13": 1}, {}),
+    "14": ({"pt_analytic": FIG14_CASES, "pt_numeric": FIG14_CASES, "fig14": 1},
+           {"dc_run": _dc_grid(CI, 0) + _dc_grid(CI, 1), "dc_case": 2}),
+}
+FIGURE_TARGETS = [f"results/figures/fig{nn}.pdf" for nn in FIGURE_JOBS]
 
 
-def test_figure_2_without_dc_needs_only_the_shots_and_the_fit(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig02.pdf", "--config", "figures={with_dc: false}",
-                     config=ci_config) == {**FITTED_LAW_RULES, "fig02": 1}
+@pytest.fixture(scope="module")
+def figure_jobs(tmp_path_factory):
+    """Way of running -> figure_needs() of every figure on config/ci.yaml."""
+    ways = {"paper": PAPER_LAW, "no_dc": NO_DC, "fitted": ()}
+    return {way: figure_needs(tmp_path_factory.mktemp(way), *FIGURE_TARGETS, *args, config=CI)
+            for way, args in ways.items()}
 
 
-def test_figure_7_needs_the_main_cases_pt_and_dc(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig07.pdf", *PAPER_LAW, config=ci_config) == {
-        "pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1, "dc_run": _dc_grid(ci_config),
-        "dc_case": 1}
+def test_the_dag_of_all_figures_agrees_with_a_dry_run_of_one(tmp_path, figure_jobs):
+    assert set(figure_jobs["paper"]) == set(FIGURE_JOBS)
+    for nn in ("07", "14"):
+        assert figure_jobs["paper"][nn] == scheduled(
+            tmp_path, f"results/figures/fig{nn}.png", *PAPER_LAW, config=CI)
 
 
-def test_figure_7_without_dc_needs_only_the_main_cases_pt(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig07.pdf", *NO_DC, config=ci_config) == {
-        "pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}
+@pytest.mark.parametrize("nn", FIGURE_JOBS)
+def test_a_figure_schedules_exactly_the_rules_it_draws_from(figure_jobs, nn):
+    always, with_dc = FIGURE_JOBS[nn]
+    assert figure_jobs["paper"][nn] == {**always, **with_dc}
 
 
-def test_figure_9_needs_one_dc_run_and_the_numerical_pt(tmp_path, ci_config):
-    assert scheduled(tmp_path, "results/figures/fig09.pdf", *PAPER_LAW, config=ci_config) == {
-        "pt_numeric": 1, "dc_run": 1, "fig_dc_pdf": 1}
+@pytest.mark.parametrize("nn", FIGURE_JOBS)
+def test_without_dc_a_figure_runs_no_dc_unless_it_is_a_dc_figure(figure_jobs, nn):
+    assert figure_jobs["no_dc"][nn] == FIGURE_JOBS[nn][0]
 
 
-def test_figure_14_needs_the_pt_and_dc_of_its_cases(tmp_path, ci_config):
-    n = len(yaml.safe_load(ci_config)["figures"]["fig14_cases"])
-    runs = _dc_grid(ci_config, 0) + _dc_grid(ci_config, 1)
-    assert scheduled(tmp_path, "results/figures/fig14.png", *PAPER_LAW, config=ci_config) == {
-        "pt_analytic": n, "pt_numeric": n, "fig14": 1, "dc_run": runs, "dc_case": 2}
-    assert scheduled(tmp_path, "results/figures/fig14.png", *NO_DC, config=ci_config) == {
-        "pt_analytic": n, "pt_numeric": n, "fig14": 1}
+@pytest.mark.parametrize("nn", FIGURE_JOBS)
+def test_with_the_fitted_law_a_figure_needs_the_impact_shots_too(figure_jobs, nn):
+    always, with_dc = FIGURE_JOBS[nn]
+    assert figure_jobs["fitted"][nn] == {**always, **with_dc, **FITTED_LAW_RULES}
 
 
-def test_one_case_needs_only_its_family(tmp_path, ci_config):
+def test_figures_12_and_13_never_need_the_numerical_pt_or_dc(figure_jobs):
+    for way in figure_jobs.values():
+        for nn in ("12", "13"):
+            assert not set(way[nn]) & (NUMERIC_RULES | DC_RULES | {"dc_case"}), way[nn]
+
+
+def test_one_case_needs_only_its_family(tmp_path):
     assert scheduled(tmp_path, "results/pt_analytic/St60_Sh0.05.nc", *PAPER_LAW,
-                     config=ci_config) == {"pt_analytic": 1}
+                     config=CI) == {"pt_analytic": 1}
 
 
 def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):

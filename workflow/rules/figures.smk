@@ -55,10 +55,16 @@ rule fig13:
         "../scripts/fig13.py"
 
 
+def _fig_pt_analytic(wildcards):
+    """Input function: the main case's analytical PT, for figures 3-6 only (figures 7 and 8
+    draw the numerical PT's profiles)."""
+    return {} if wildcards.nn in ("07", "08") else {"analytic": f"results/pt_analytic/{MAIN_CASE}.nc"}
+
+
 rule fig_pt_main:
     input:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
-        analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
+        unpack(_fig_pt_analytic),
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
         expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
