@@ -550,6 +550,33 @@ def extremes_dataset(rows, config_section) -> xr.Dataset:
                         "Numerical PT in stiff and extreme cases", config_section)
 
 
+def _markdown_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def variables_markdown() -> str:
+    """The text of docs/variables.md: every name of VARIABLES with its units and long_name,
+    in alphabetical order (docs/make_variables.py writes it; a test keeps it in step)."""
+    lines = [
+        "# Output variables",
+        "",
+        "Generated from `saltpipe.io.VARIABLES` by `python docs/make_variables.py`; do not edit.",
+        "Every variable and coordinate of every netCDF file under `results/` is one of these",
+        "names and carries the `units` and `long_name` below. Units follow the paper's scaling",
+        "(§2): d the particle diameter, rho_p its density, g' the reduced gravity; `1` means",
+        "dimensionless. DC datasets give their means under the PT's names, with `_err` for the",
+        "statistical error. A status variable explains its codes in `flag_values` and",
+        "`flag_meanings`.",
+        "",
+        "| name | units | meaning |",
+        "| --- | --- | --- |",
+    ]
+    for name in sorted(VARIABLES):
+        units, long_name = VARIABLES[name]
+        lines.append(f"| `{name}` | {_markdown_cell(units)} | {_markdown_cell(long_name)} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
     so that a failed write never leaves a half-written file behind."""
