@@ -36,7 +36,11 @@ def scheduled(workdir, *targets, config=None):
     """Rule -> job count of a forced dry run of targets (independent of existing files)."""
     run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
     assert run.returncode == 0, run.stderr + run.stdout
-    text = run.stdout + run.stderr
+    return job_stats(run.stdout + run.stderr)
+
+
+def job_stats(text):
+    """Rule -> job count of the job stats table in the output of a dry run."""
     table = text[text.index("Job stats:"):].splitlines()
     jobs = {}
     for line in table[3:]:
@@ -170,6 +174,38 @@ def test_a_bad_config_stops_the_run_with_one_message(tmp_path, config, expected)
     assert expected in run.stderr
     assert "Traceback" not in run.stderr + run.stdout
     assert not (tmp_path / "results").exists()
+
+
+EXAMPLE = ROOT / "config" / "examples" / "new-grid.yaml"
+
+
+def test_the_new_grid_example_schedules_the_new_case(tmp_path):
+    example = yaml.safe_load(EXAMPLE.read_text())
+    new_case = example["cases"][0]
+    name = f"St{new_case['St']:g}_Sh{new_case['Sh']:g}"
+    run = snakemake(tmp_path, "-n", config=EXAMPLE.read_text())
+    assert run.returncode == 0, run.stderr + run.stdout
+    for path in [f"results/pt_analytic/{name}.nc", f"results/pt_numeric/{name}.nc",
+                 f"results/stability/{name}.nc", f"results/dc/{name}.nc",
+                 *[f"results/dc/{name}/M{m:g}.nc" for m in new_case["dc"]["hold_ups"]]]:
+        assert f"output: {path}" in run.stdout, path
+    jobs = job_stats(run.stdout + run.stderr)
+    assert jobs["dc_run"] == len(new_case["dc"]["hold_ups"]) and jobs["dc_case"] == 1
+    assert jobs["pt_analytic"] == jobs["pt_numeric"] == len(example["cases"])
+
+
+@pytest.mark.parametrize("mistake, expected", [
+    (("St: 200 ", "St: -200 "), "cases[0].St = -200: must be > 0"),
+    (("  hold_ups:", "  hold_up:"), "cases[0].dc.hold_up: unknown key"),
+    (("pdf_hold_up: 1.2e-2", "pdf_hold_up: 2.0e-2"), "figures.pdf_hold_up = 0.02"),
+])
+def test_a_copy_of_the_example_with_a_mistake_stops_naming_the_key(tmp_path, mistake, expected):
+    text = EXAMPLE.read_text()
+    assert text.count(mistake[0]) == 1
+    run = snakemake(tmp_path, "-n", config=text.replace(*mistake))
+    assert run.returncode != 0
+    assert expected in run.stderr, run.stderr
+    assert "Traceback" not in run.stderr + run.stdout
 
 
 def test_a_config_override_on_the_command_line_is_validated(tmp_path):
