@@ -11,3 +11,26 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_docs_variables_md_is_what_the_generator_writes():
     committed = (ROOT / "docs" / "variables.md").read_text()
     assert committed == variables_markdown(), "regenerate it: python docs/make_variables.py"
+
+
+def test_the_q_against_m_example_plots_a_dc_case_beside_its_numerical_pt(tmp_path):
+    import numpy as np
+
+    from saltpipe import io
+
+    attrs = {"St": 100.0, "Sh": 0.05}
+    w = np.linspace(1, 10, 7)
+    pt = io.make_dataset({"hold_up": ("rebound_vy", w * 1e-3), "flux": ("rebound_vy", w * 1e-2),
+                          "stable": ("rebound_vy", (w > 4).astype(np.int8))},
+                         {"rebound_vy": w}, "numerical PT", {}, attrs)
+    m = np.array([1e-3, 4e-3])
+    dc = io.make_dataset({"hold_up": ("hold_up_target", m), "flux": ("hold_up_target", 10 * m),
+                          "flux_err": ("hold_up_target", m)},
+                         {"hold_up_target": m}, "DC", {}, attrs)
+    io.write_netcdf(pt, tmp_path / "pt.nc")
+    io.write_netcdf(dc, tmp_path / "dc.nc")
+    run = subprocess.run([sys.executable, str(ROOT / "docs" / "examples" / "q_against_m.py"),
+                          str(tmp_path / "dc.nc"), str(tmp_path / "pt.nc"), str(tmp_path / "q.png")],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "q.png").stat().st_size > 0
