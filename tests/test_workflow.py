@@ -229,3 +229,16 @@ def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
     from saltpipe import io
     empty = io.open_dataset(tmp_path / "results/pt_analytic/St20_Sh0.1.nc")
     assert empty.attrs["status"] == 1 and empty.sizes["rebound_vy"] == 0
+
+
+def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
+    rules = set()
+    for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:
+        rules |= set(re.findall(r"^rule (\w+):", path.read_text(), re.M))
+    profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    assert set(profile["set-resources"]) == rules - {"all"}   # all runs no job
+    for rule, resources in profile["set-resources"].items():
+        assert resources["cpus_per_task"] == 1 and resources["mem_mb"] > 0, rule
+        assert 0 < resources["runtime"] <= 24 * 60, rule   # minutes
+    assert set(profile["groups"]) <= rules
+    assert set(profile["group-components"]) == set(profile["groups"].values())
