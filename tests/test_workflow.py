@@ -231,6 +231,20 @@ def test_reduced_run_builds_the_target_and_nothing_else(tmp_path):
     assert empty.attrs["status"] == 1 and empty.sizes["rebound_vy"] == 0
 
 
+def test_switching_the_rebound_source_leaves_the_fit_and_the_shots_be(tmp_path):
+    config = {"cases": [{"St": 100, "Sh": 0.05}], "rebound": {"bootstrap": 2},
+              "impact_shots": {"angles": [10, 90], "shots_per_angle": 2},
+              "impact_shots_sensitivity": {"speeds": [5, 20], "angles": [10, 90], "shots_per_angle": 2}}
+    targets = ("results/rebound/law.nc", "results/rebound/sensitivity.nc")
+    run = snakemake(tmp_path, *targets, config=config)
+    assert run.returncode == 0, run.stderr
+    again = snakemake(tmp_path, "-n", *targets, *PAPER_LAW, config=config)
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+    changed = snakemake(tmp_path, "-n", *targets, "--config", "rebound={fit_to: e}",
+                        config=config)   # a change the fit does see
+    assert "rule rebound_law" in changed.stdout and "rule shot_sensitivity" in changed.stdout
+
+
 def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
     rules = set()
     for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:

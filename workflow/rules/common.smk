@@ -44,3 +44,9 @@ def rebound_law_input(wildcards=None):
     """The fitted law when the PT stages take it from the impact shots, else nothing:
     with rebound.source = paper, no DEM runs for them."""
     return {"law": "results/rebound/law.nc"} if config["rebound"]["source"] == "fitted" else {}
+
+
+def rebound_fit_section():
+    """The rebound section without `source`, for the rules that fit the law: the fit does
+    not depend on which law the PT stages take, so switching rebound.source leaves it be."""
+    return {"rebound": {k: v for k, v in config["rebound"].items() if k != "source"}}

@@ -20,7 +20,7 @@ rule rebound_law:
     output:
         "results/rebound/law.nc",
     params:
-        config=section("rebound"),
+        config=rebound_fit_section(),
     log:
         "logs/rebound/rebound_law.log",
     benchmark:
@@ -33,7 +33,8 @@ rule shot_sensitivity:
     output:
         "results/rebound/sensitivity.nc",
     params:
-        config=section("contact", "bed", "impact_shots", "impact_shots_sensitivity", "rebound"),
+        config={**section("contact", "bed", "impact_shots", "impact_shots_sensitivity"),
+                **rebound_fit_section()},
     log:
         "logs/rebound/shot_sensitivity.log",
     benchmark:
