@@ -4,8 +4,9 @@
 #   snakemake --executor slurm --profile profiles/slurm                # the full reproduction
 #   snakemake --executor slurm --profile profiles/slurm --configfile config/ci.yaml
 #
-# Every rule is single-threaded (NUMBA_NUM_THREADS=1); the resources below are measured on the
-# full reproduction with room to spare (benchmarks/out/ has each job's time and max_rss).
+# Every rule uses one core. The sizes below leave ample room over what the jobs need on one
+# core (a DC run of config/examples/new-grid.yaml: 2-48 s, under 400 MB peak memory);
+# benchmarks/out/ has each job's measured time and max_rss to size them on your cluster.
 # Add the account and partition of your cluster under default-resources, or pass them:
 #   --default-resources slurm_account=<account> slurm_partition=<partition>
 
