@@ -101,7 +101,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
     **{f"alt_{c}_err": ("1", f"bootstrap standard error of alt_{c}") for c in ("a", "b", "a_y", "b_y")},
     **{f"paper_{c}": ("1", f"the paper's {c} (§3)") for c in ("a", "b", "a_y", "b_y")},
     # figure 12 trajectory
-    "time": (TIME, "time since take-off"),
+    "time": (TIME, "time: since take-off (a trajectory), or simulated time (a DC run)"),
     "x": (LENGTH, "horizontal position from the take-off point"),
     "y": (LENGTH, "height above the bed"),
     # critical Shields table and figure 13 curves
@@ -116,7 +116,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "target_x": (LENGTH, "abscissa of the aim point on the bed"),
     "rebound_spin": (RATE, "angular velocity after the rebound (positive counter-clockwise)"),
     "contacts": ("1", "number of bed contacts during the impact"),
-    "contact_steps": ("1", "time steps spent in contact during the impact"),
+    "contact_steps": ("1", "contact-phase time steps (of an impact shot, or of a DC run)"),
     "shot_status": ("1", "status of the shot"),
     "wall_time": ("s", "wall-clock time"),
     "shot_speed": (VELOCITY, "speed of the shot"),
@@ -157,6 +157,16 @@ ANALYTIC_MEMBERS = (
     "vertical_mass_flux", "concentration_bed", "concentration_bed_ascending", "flux",
     "hold_up", "max_abs_eigenvalue", "stable", "jacobian_fd_discrepancy",
 )
+
+
+def _register(entries: dict) -> None:
+    """Add names to VARIABLES. A name keeps one meaning across every file: registering it
+    again with other units or another long name is an error at import."""
+    for name, value in entries.items():
+        if name in VARIABLES and VARIABLES[name] != value:
+            raise ValueError(f"saltpipe.io.VARIABLES: {name!r} registered twice, as "
+                             f"{VARIABLES[name]} and as {value}")
+        VARIABLES[name] = value
 
 
 def git_commit() -> str:
@@ -510,7 +520,7 @@ def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_se
                         {"St": analytic_ds.attrs.get("St"), "Sh": analytic_ds.attrs.get("Sh")})
 
 
-VARIABLES.update({
+_register({
     "setting": ("1", "index of a solver setting of the convergence study"),
     "member": ("1", "which member: on the stable branch or at the fold"),
     "method": ("1", "collocation (solve_bvp) or shooting (DOP853 + Newton)"),
@@ -533,7 +543,7 @@ def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Datas
 
 
 _SHOT_CONVERGENCE = ("e", "e_vec", "e_y", "a", "b", "a_y", "b_y")
-VARIABLES.update({
+_register({
     "shots_per_angle": ("1", "shots per angle N of a campaign of the statistical study"),
     "repeat": ("1", "index of an independent campaign (seed) of the statistical study"),
     "quantity": ("1", "which statistic: per-angle e, e_vec, e_y or fitted coefficient a, b, a_y, b_y"),
@@ -595,7 +605,7 @@ def shot_convergence_dataset(discretisation: dict, statistics: dict, steps, time
                         "wall time", config_section, attrs)
 
 
-VARIABLES.update({
+_register({
     "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
     "members_failed": ("1", "members that did not converge"),
     "low_end_jump_height": (LENGTH, "jump height H of the low-w end member"),
@@ -669,7 +679,7 @@ _PER = {  # per-jump / per-bounce records: name -> (units, meaning)
     "rebound_vy": (VELOCITY, "vertical rebound velocity xi_y+(0) at the last separation"),
     "rebound_spin": (RATE, "angular velocity at the last separation"),
 }
-VARIABLES.update({
+_register({
     "hold_up_target": ("rho_p d", "hold-up M asked for in the config (hold_up: the one simulated)"),
     "n_particles": ("1", "number of particles of the run"),
     "moving_hold_up": ("rho_p d", "time-averaged hold-up of the particles not frozen at rest"),
@@ -681,9 +691,7 @@ VARIABLES.update({
     "momentum_balance_residual": (STRESS, "s(0) from the fluid solve minus bed_momentum_rate"),
     "jump_count": ("1", "number of jumps completed in the averaging window"),
     "high_family_fraction": ("1", "fraction of the jumps higher than family_split_height"),
-    "wall_time": ("s", "wall-clock time of the run"),
     "seed": ("1", "seed of the particle diameters"),
-    "contact_steps": ("1", "contact-phase time steps"),
     "flight_steps": ("1", "closed-form flight steps (multirate mode)"),
     "fine_steps": ("1", "fine steps of the uniform mode"),
     "touches": ("1", "first touches of bed spheres"),
@@ -698,7 +706,6 @@ VARIABLES.update({
     "end_time": (TIME, "simulated time at the end of the run"),
     "averaging_time": (TIME, "length of the averaging window"),
     "contact_time_step": (TIME, "contact time step t_c / n_c"),
-    "time": (TIME, "simulated time"),
     "flux_series": ("rho_p d sqrt(g' d)", "instantaneous flux Q(t) at each fluid update"),
     "moving_hold_up_series": ("rho_p d", "hold-up of the particles not frozen, at each fluid update"),
     "particle_stress_bed_series": (STRESS, "s(0)(t) from the fluid solve at each fluid update"),
@@ -751,7 +758,7 @@ _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stre
 
 # --- DC work-precision study (results/convergence/dc/<knob>.nc) ---------------------------
 _DC_STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
-VARIABLES.update({
+_register({
     "knob_value": ("1", "value of the knob varied (units of the DC setting of that name)"),
     "n_particles_mean": ("1", "number of particles of a run"),
     "contact_steps_mean": ("1", "contact steps of a run"),
@@ -788,7 +795,7 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
     return ds
 
 
-VARIABLES.update({
+_register({
     "run": ("1", "index of a run of the study"),
     "label": ("1", "what the case tests"),
 })
@@ -891,7 +898,7 @@ def dc_stability_variables(stability: xr.Dataset, dc: xr.Dataset) -> xr.Dataset:
     return annotate(out)
 
 
-VARIABLES.update({
+_register({
     "dc_run": ("1", "index of a DC run of the case (increasing hold-up)"),
     "dc_hold_up": ("rho_p d", "hold-up of a DC run"),
     "dc_flux": ("rho_p d sqrt(g' d)", "flux Q of a DC run"),

@@ -258,7 +258,7 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
         for k in range(ds.sizes["setting"]):
             v = float(ds["knob_value"].values[k])
             is_default = math.isclose(v, default, rel_tol=1e-12, abs_tol=1e-15)
-            rows.append([g(v) + (" (default)" if is_default else "")
+            rows.append([g(v, 6) + (" (default)" if is_default else "")
                          + (" (reference)" if k == ds.sizes["setting"] - 1 else ""),
                          g(ds["wall_time"].values[k], 2),
                          pm(ds["flux_mean"].values[k], ds["flux_seed_err"].values[k], 4),
@@ -270,13 +270,19 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
                          g(ds["n_particles_mean"].values[k]), str(int(ds["status"].values[k]))])
             if is_default:
                 last = k == ds.sizes["setting"] - 1
-                summary.append([_KNOB_WORDS.get(knob, knob), g(v), g(ds["knob_value"].values[-1]),
+                if knob == "seeds":     # statistics, not discretisation
+                    verdict = (f"statistical error of Q from {g(v)} seed(s): "
+                               f"{g(100 * ds['flux_seed_err'].values[k] / ref_q, 2)} %")
+                elif last:
+                    verdict = "reference"
+                else:
+                    verdict = _dc_verdict(float(ds["flux_diff"].values[k]),
+                                          float(ds["flux_diff_err"].values[k]))
+                summary.append([_KNOB_WORDS.get(knob, knob), g(v, 6), g(ds["knob_value"].values[-1], 6),
                                 "0 (the default is the reference)" if last else
                                 pm(ds["flux_diff"].values[k] / ref_q,
                                    ds["flux_diff_err"].values[k] / ref_q, 2),
-                                "reference" if last else
-                                _dc_verdict(float(ds["flux_diff"].values[k]),
-                                            float(ds["flux_diff_err"].values[k])),
+                                verdict,
                                 g(ds["wall_time"].values[k], 2),
                                 g(ds["wall_time"].values[-1], 2)])
         doc.table(["value", "wall time (s)", "Q", "ΔQ / Q_ref", "ΔH", "ΔL",
@@ -378,9 +384,16 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
 
 # --- fidelity to the paper ---------------------------------------------------------------
 def _verdict(ours, paper, rel_tol):
+    """'agrees (within x %)' or 'differs (by y %)': relative to the paper's value."""
     if not (math.isfinite(ours) and math.isfinite(paper)):
         return "n/a"
-    return "agrees" if abs(ours - paper) <= rel_tol * abs(paper) else "differs"
+    rel = abs(ours - paper) / abs(paper)
+    return (f"agrees (within {100 * rel_tol:.0f} %)" if rel <= rel_tol
+            else f"differs (by {100 * rel:.0f} %)")
+
+
+def _differs(verdict: str) -> bool:
+    return verdict.startswith("differs")
 
 
 def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_run,
@@ -400,14 +413,21 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                          "figure 2", _verdict(ours, paper, 0.1),
                          "Our bed is a 2-D row of spheres and the shots are 2-D; the paper's "
                          "bed geometry is not given in enough detail to reproduce its e_y fit."
-                         if _verdict(ours, paper, 0.1) == "differs" else ""])
+                         if _verdict(ours, paper, 0.1).startswith("differs") else ""])
         e90 = float(law["e_vec"].values[np.argmax(law["nominal_angle"].values)])
         c = claims["normal_restitution"]
-        rows.append(["normal restitution at 90°", g(c["value"]), g(e90), c["source"],
+        other = ""
+        if sensitivity is not None:
+            k90 = int(np.argmax(sensitivity["nominal_angle"].values))
+            other = "; ".join(f"{s}: {g(sensitivity['e_vec_by_scenario'].values[i, k90])}"
+                              for i, s in enumerate(sensitivity["scenario"].values))
+        rows.append(["normal restitution at 90° (e_vec)", g(c["value"]),
+                     g(e90) + (f" ({other})" if other else ""), c["source"],
                      _verdict(e90, c["value"], 0.03),
-                     "With gamma_n = 181.8 (Table 1 read in units of m) e_n is lower; the "
-                     "reading gamma_n = 257.1 gives 0.88 against a wall (see the errata)."
-                     if _verdict(e90, c["value"], 0.03) == "differs" else ""])
+                     "Table 1's e_n is against a flat wall; at 90° on the bumpy bed a sphere "
+                     "touches two bed spheres and loses more; the errata give the two "
+                     "readings of gamma_n compared here."
+                     if _verdict(e90, c["value"], 0.03).startswith("differs") else ""])
     nu = numerics.get(main)
     dc = dcs.get(main)
     if nu is not None:
@@ -419,7 +439,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
         rows.append(["Q/M at M → 0: numerical PT against (C7)", g(c7), g(slope_pt), "appendix C, figure 14",
                      _verdict(slope_pt, c7, 0.15),
                      "(C7) is a large-beta limit (see the errata); the PT itself is exact."
-                     if _verdict(slope_pt, c7, 0.15) == "differs" else ""])
+                     if _verdict(slope_pt, c7, 0.15).startswith("differs") else ""])
         if dc is not None:
             k = int(np.argmin(dc["hold_up"].values))
             slope_dc = float(dc["flux"].values[k] / dc["hold_up"].values[k])
@@ -427,7 +447,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             rows.append([f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
                          f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
                          _verdict(slope_dc, slope_pt, 0.2),
-                         "" if _verdict(slope_dc, slope_pt, 0.2) == "agrees" else
+                         "" if _verdict(slope_dc, slope_pt, 0.2).startswith("agrees") else
                          "DC rebounds are more elastic than the shot law (see figure 2 below)."])
             c = claims["dc_over_pt_height_small_hold_up"]
             for name, sym in (("jump_height", "H"), ("jump_length", "L")):
@@ -435,9 +455,9 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 rows.append([f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
                              _verdict(ratio, c["value"], 0.3),
                              "Our DC particles arrive rolling (spin ≈ −ξ_x/r kept through the "
-                             "flight) and rebound with e ≈ 0.97 at small angles, more elastically "
-                             "than the shot law, so their jumps stay as long as the PT's."
-                             if _verdict(ratio, c["value"], 0.3) == "differs" else ""])
+                             "flight) and rebound more elastically than the shot law at small angles "
+                             "(see the restitution row below), so their jumps stay as long as the PT's."
+                             if _verdict(ratio, c["value"], 0.3).startswith("differs") else ""])
             why = {"concentration_bed": "The DC c(0) is the mean concentration of the lowest "
                    "layer (dc.bed_layer thick), the PT's is the value at y = 0, which the "
                    "ascending and descending particles both cross.",
@@ -449,7 +469,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                     verdict = _verdict(ours, pt_v, 0.25)
                     rows.append([f"{label} at the smallest M: DC against PT", f"PT: {g(pt_v)}",
                                  pm(ours, dc[name + "_err"].values[k]), "figure 6 ('extremely well predicted')",
-                                 verdict, why[name] if verdict == "differs" else ""])
+                                 verdict, why[name] if verdict.startswith("differs") else ""])
             i_max = int(np.argmax(dc["flux"].values))
             dep = np.nonzero(dc["deposition"].values == 1)[0]
             first_dep = g(dc["hold_up_target"].values[dep[0]]) if dep.size else "none"
@@ -473,7 +493,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                      f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
                      c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
                      "of the jumps", c["source"] + "; figures 9-11",
-                     "agrees" if share < 0.1 else "differs", ""])
+                     "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", ""])
         if "per_bounce_impact_vx" in pdf_run:
             ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
             rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
@@ -488,7 +508,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                              "less energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
                              "A particle arriving in saltation rolls (spin ≈ −ξ_x/r), so friction "
                              "barely acts at impact; a shot from rest has no spin."
-                             if _verdict(e_dc, e_shot, 0.03) == "differs" else ""])
+                             if _verdict(e_dc, e_shot, 0.03).startswith("differs") else ""])
     for ds in dc_studies:
         if ds.attrs.get("knob") == "domain_length":
             v = ds["knob_value"].values
@@ -501,7 +521,8 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 err = float(ds["flux_diff_err"].values[k]) / ref
                 rows.append([f"effect on Q of a {g(factor)}-fold domain length ({g(v[k])} → {g(v[-1])} d)",
                              "negligible", pm(rel, err, 2), paper_claims()["domain_length_factor"]["source"],
-                             "agrees" if abs(rel) < max(2 * err, 0.02) else "differs", ""])
+                             "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
+                             else "differs (beyond 2 σ and 2 %)", ""])
     doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
               rows, "The paper's stated numbers and trends beside ours")
 

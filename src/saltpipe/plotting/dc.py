@@ -13,6 +13,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
+from matplotlib.ticker import NullFormatter
+
 from . import figure_style, panel_label
 
 HIGH_COLOR, LOW_COLOR, PT_COLOR = "C0", "C4", "red"
@@ -171,17 +173,28 @@ def work_precision(studies: list[xr.Dataset]):
                             xytext=(3, 3), fontsize=6)
             ax.set(xscale="log", yscale="log", xlabel="wall time per estimate (s)",
                    ylabel="relative difference" if k % ncol == 0 else None)
-            ax.text(0.5, 1.02, _KNOB_LABELS.get(knob, knob), transform=ax.transAxes,
-                    ha="center", va="bottom", fontsize=7.5)
-            panel_label(ax, "abcdefghijkl"[k])
+            lo, hi = np.nanmin(wall[show]), np.nanmax(wall[show])
+            if hi < 4 * lo:     # a decade at least, so that the log axis has labelled ticks
+                mid = np.sqrt(lo * hi)
+                ax.set_xlim(mid / 3.2, mid * 3.2)
+            ax.xaxis.set_minor_formatter(NullFormatter())
+            ax.set_title(f"({'abcdefghijkl'[k]}) {_KNOB_LABELS.get(knob, knob)}", loc="left",
+                         fontsize=7.5)
         handles = [plt.Line2D([], [], marker=m, color=c, ls="none", ms=4, label=lab)
                    for _, lab, c, m in _STUDY_QUANTITIES]
         handles += [plt.Line2D([], [], marker="o", color="0.4", mfc="none", ls=":", ms=4,
                                label="statistical error"),
                     plt.Line2D([], [], marker="o", mfc="none", mec="k", ls="none", ms=8,
                                label="default")]
-        fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7,
-                   frameon=False)
-        fig.tight_layout(rect=(0, 0.06, 1, 1))
+        spare = list(axes.flat[len(studies):])
+        if spare:   # the legend in the first empty panel
+            spare[0].set_visible(True)
+            spare[0].axis("off")
+            spare[0].legend(handles=handles, loc="center", fontsize=7, frameon=False)
+            fig.tight_layout()
+        else:
+            fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7,
+                       frameon=False)
+            fig.tight_layout(rect=(0, 0.08, 1, 1))
         fig.tight_layout()
     return fig
