@@ -16,38 +16,43 @@ retries: 1                # resubmit a failed job once (a DC run resumes from it
 
 default-resources:
   cpus_per_task: 1
-  mem_mb: 2000
-  runtime: 30             # minutes
+  mem_mb: 1000
+  runtime: 10             # minutes
   # slurm_account: <account>
   # slurm_partition: <partition>
 
-set-resources:            # runtime in minutes, mem_mb in MB
-  impact_shots:       {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  rebound_law:        {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  shot_sensitivity:   {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  shot_robustness:    {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  pt_analytic:        {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  critical_shields:   {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  pt_trajectory:      {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  pt_numeric:         {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  stability:          {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  pt_extremes:        {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  pt_convergence:     {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  dc_run:             {cpus_per_task: 1, mem_mb: 1000, runtime: 60}
-  dc_case:            {cpus_per_task: 1, mem_mb: 2000, runtime: 15}
-  fig02:              {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig_pt_main:        {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig_dc_pdf:         {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig12:              {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig13:              {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig14:              {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig_pt_convergence: {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  shot_convergence:   {cpus_per_task: 1, mem_mb: 2000, runtime: 30}
-  dc_convergence:     {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  dc_extremes:        {cpus_per_task: 1, mem_mb: 2000, runtime: 60}
-  fig_dc_convergence: {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  fig_shot_convergence: {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
-  report:             {cpus_per_task: 1, mem_mb: 2000, runtime: 10}
+# Sized from the benchmark files of the full reproduction (config/config.yaml, one core
+# per job; the report's last table): every job's peak memory was 110-310 MB, so 1000 MB
+# each; runtime about 20 times the slowest job measured, at least 5 minutes. A bigger
+# grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
+# benchmarks/out/ of a run of your own config.
+set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
+  impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 262 MB)
+  rebound_law:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 205 MB)
+  shot_sensitivity:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 244 MB)
+  shot_robustness:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 243 MB)
+  shot_convergence:     {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (23 s, 302 MB)
+  pt_analytic:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 143 MB)
+  critical_shields:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 140 MB)
+  pt_trajectory:        {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (1 s, 114 MB)
+  pt_numeric:           {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (21 s, 191 MB)
+  stability:            {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 144 MB)
+  pt_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (48 s, 183 MB)
+  pt_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (36 s, 174 MB)
+  dc_run:               {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (36 s, 259 MB)
+  dc_case:              {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 227 MB)
+  dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (25 s, 246 MB)
+  dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (14 s, 248 MB)
+  fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
+  fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
+  fig_dc_pdf:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig12:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig13:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig14:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig_pt_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig_dc_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig_shot_convergence: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  report:               {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
 # 8 per submission (8 cores, 8 x mem_mb, run side by side), and every figure in one

@@ -383,13 +383,17 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
 
 
 # --- fidelity to the paper ---------------------------------------------------------------
-def _verdict(ours, paper, rel_tol):
-    """'agrees (within x %)' or 'differs (by y %)': relative to the paper's value."""
+def _verdict(ours, paper, rel_tol, err=0.0):
+    """'agrees (within x %)' or 'differs (by y %)', relative to the paper's value; a
+    difference within twice our statistical error err also agrees."""
     if not (math.isfinite(ours) and math.isfinite(paper)):
         return "n/a"
     rel = abs(ours - paper) / abs(paper)
-    return (f"agrees (within {100 * rel_tol:.0f} %)" if rel <= rel_tol
-            else f"differs (by {100 * rel:.0f} %)")
+    if rel <= rel_tol:
+        return f"agrees (within {100 * rel_tol:.0f} %)"
+    if err and abs(ours - paper) <= 2 * err:
+        return "agrees (within 2 σ)"
+    return f"differs (by {100 * rel:.0f} %)"
 
 
 def _differs(verdict: str) -> bool:
@@ -446,8 +450,8 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             err = float(dc["flux_err"].values[k] / dc["hold_up"].values[k])
             rows.append([f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
                          f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
-                         _verdict(slope_dc, slope_pt, 0.2),
-                         "" if _verdict(slope_dc, slope_pt, 0.2).startswith("agrees") else
+                         _verdict(slope_dc, slope_pt, 0.2, err),
+                         "" if _verdict(slope_dc, slope_pt, 0.2, err).startswith("agrees") else
                          "DC rebounds are more elastic than the shot law (see figure 2 below)."])
             c = claims["dc_over_pt_height_small_hold_up"]
             for name, sym in (("jump_height", "H"), ("jump_length", "L")):
@@ -461,14 +465,21 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             why = {"concentration_bed": "The DC c(0) is the mean concentration of the lowest "
                    "layer (dc.bed_layer thick), the PT's is the value at y = 0, which the "
                    "ascending and descending particles both cross.",
-                   "particle_stress_bed": "The DC s(0) carries a statistical error of its own."}
+                   "particle_stress_bed": "The DC particles rebound more elastically than the "
+                   "PT's law, so they lose less momentum per impact."}
             for name, label in (("concentration_bed", "c(0)"), ("particle_stress_bed", "s(0)")):
                 if name in dc and name in nu:
-                    pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[k]))
-                    ours = float(dc[name].values[k])
-                    verdict = _verdict(ours, pt_v, 0.25)
-                    rows.append([f"{label} at the smallest M: DC against PT", f"PT: {g(pt_v)}",
-                                 pm(ours, dc[name + "_err"].values[k]), "figure 6 ('extremely well predicted')",
+                    # the smallest M whose value is known to 10 %
+                    rel = dc[name + "_err"].values / np.abs(dc[name].values)
+                    order = np.argsort(dc["hold_up"].values)
+                    sharp = [j for j in order if rel[j] < 0.1]
+                    j = int(sharp[0]) if sharp else k
+                    pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
+                    ours, err = float(dc[name].values[j]), float(dc[name + "_err"].values[j])
+                    verdict = _verdict(ours, pt_v, 0.25, err)
+                    rows.append([f"{label} at M = {g(dc['hold_up'].values[j], 2)} (the smallest M "
+                                 "known to 10 %): DC against PT", f"PT: {g(pt_v)}", pm(ours, err),
+                                 "figure 6 ('extremely well predicted')",
                                  verdict, why[name] if verdict.startswith("differs") else ""])
             i_max = int(np.argmax(dc["flux"].values))
             dep = np.nonzero(dc["deposition"].values == 1)[0]
