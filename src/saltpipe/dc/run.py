@@ -408,8 +408,9 @@ def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, ar
     scalars["jump_count"] = int(jumps["time"].size)
     high = jumps["family"] == 1
     scalars["high_family_fraction"] = float(high.mean()) if high.size else float("nan")
-    # (clipped: with nothing frozen the difference is round-off, +-1e-14)
-    frozen_fraction = max(0.0, 1.0 - scalars["moving_hold_up"] / scalars["hold_up"])
+    # (with nothing frozen the difference is round-off of the time sums, ~1e-14: zero)
+    frozen_fraction = 1.0 - scalars["moving_hold_up"] / scalars["hold_up"]
+    frozen_fraction = 0.0 if frozen_fraction < 1e-9 else frozen_fraction
     scalars["frozen_fraction"] = frozen_fraction
     scalars["deposition"] = int(frozen_fraction > opts.deposition_fraction)
     # profiles on the bins, trimmed above the highest occupied bin
