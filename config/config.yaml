@@ -101,7 +101,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   fluid_origin: top
   bin_height: 0.5
   grid_height: 2000
-  fluid_interval: 0.5
+  fluid_interval: 0.25     # (0.5: the momentum balance off by 2-4 % at the largest M)
   fluid_averaging_time: 0       # no moving average (see the schema)
   flight_step: 0.5
   steps_per_contact: 50
@@ -127,7 +127,7 @@ dc_convergence:     # DC error against cost (report): main case, one hold-up, re
   knobs:            # the last value of each list is its reference
     steps_per_contact: [12, 25, 50, 100]
     flight_step: [0.5, 0.2, 0.1, 0.05]
-    fluid_interval: [2, 1, 0.5, 0.25]
+    fluid_interval: [2, 1, 0.5, 0.25, 0.125]
     fluid_averaging_time: [2, 1, 0.5, 0]
     averaging_time: [250, 500, 1000, 2000]
     domain_length: [256, 512, 1024, 2048, 5120]

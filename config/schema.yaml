@@ -361,7 +361,7 @@ properties:
             type: array
             minItems: 2
             items: {type: number, exclusiveMinimum: 0}
-            default: [2, 1, 0.5, 0.25]
+            default: [2, 1, 0.5, 0.25, 0.125]
           fluid_averaging_time:
             description: times of the moving average of the moments fed to the fluid; the last, normally 0 (none), is the reference [sqrt(d/g')]
             type: array
@@ -483,7 +483,7 @@ properties:
       fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}
       bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
       grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 2000}
-      fluid_interval: {description: "interval between fluid updates; the profile is frozen in between [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.5}
+      fluid_interval: {description: "interval between fluid updates; the profile is frozen in between. The momentum balance's error is first order in it (at M = 5e-2: s(0) exceeds the bed's share by 2.4 % at 0.5, 0.7 % at 0.25) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.25}
       fluid_averaging_time: {description: "time of an exponential moving average of the particle moments fed to the fluid; 0 (the default, the paper's choice): none, each update takes the ensemble average (2.14) over the particles in each slice at that instant. A moving average over few particles biases the drag the fluid loses against the drag the particles feel (a covariance of order 1/N): see the DC work-precision study [sqrt(d/g')]", type: number, minimum: 0, default: 0}
       flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
       steps_per_contact: {description: "contact time / contact time step n_c [-]", type: integer, minimum: 5, maximum: 10000, default: 50}

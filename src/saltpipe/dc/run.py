@@ -57,7 +57,7 @@ class DCOptions:
     fluid_origin: str = "top"          # "top" of the bed spheres or their "centres"
     bin_height: float = 0.5
     grid_height: float = 2000.0
-    fluid_interval: float = 0.5
+    fluid_interval: float = 0.25
     fluid_averaging_time: float = 0.0    # 0: no time averaging
     flight_step: float = 0.5
     steps_per_contact: int = 50
