@@ -22,12 +22,12 @@ default-resources:
   # slurm_partition: <partition>
 
 # Sized from the benchmark files of the full reproduction (config/config.yaml, one core
-# per job; the report's last table): every job's peak memory was 110-310 MB, so 1000 MB
+# per job; the report's last table): every job's peak memory was 110-320 MB, so 1000 MB
 # each; runtime about 20 times the slowest job measured, at least 5 minutes. A bigger
 # grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
 # benchmarks/out/ of a run of your own config.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
-  impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 262 MB)
+  impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (22 s with compiling, 317 MB)
   rebound_law:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 205 MB)
   shot_sensitivity:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 244 MB)
   shot_robustness:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 243 MB)
@@ -38,11 +38,11 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   pt_numeric:           {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (21 s, 191 MB)
   stability:            {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 144 MB)
   pt_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (48 s, 183 MB)
-  pt_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (36 s, 174 MB)
-  dc_run:               {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (36 s, 259 MB)
+  pt_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 175 MB)
+  dc_run:               {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (43 s, 313 MB)
   dc_case:              {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 227 MB)
-  dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (25 s, 246 MB)
-  dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (14 s, 248 MB)
+  dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
+  dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
   fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
   fig_dc_pdf:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
