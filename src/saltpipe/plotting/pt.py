@@ -10,19 +10,38 @@ import xarray as xr
 from . import figure_style, panel_label
 
 
-def _series(ds: xr.Dataset, name: str):
+#: the M axis starts this far below the fold's M (the paper's figures span about three
+#: decades); the family's members closer to the M = 0 end are not drawn
+M_DECADES = 3.0
+
+
+def _series(ds: xr.Dataset, name: str, m_min: float = 0.0):
     x, y = ds["hold_up"].values, ds[name].values
     stable = ds["stable"].values.astype(bool) if "stable" in ds else np.ones(x.size, bool)
-    keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
+    keep = np.isfinite(x) & np.isfinite(y) & (x > max(m_min, 0.0))
     return x[keep], y[keep], stable[keep]
 
 
+def _hold_up_floor(numeric: xr.Dataset, dc: xr.Dataset | None = None) -> float:
+    """Smallest M drawn: M_DECADES below the largest M of the family, or below the
+    smallest DC run if that is lower."""
+    m = numeric["hold_up"].values
+    m = m[np.isfinite(m) & (m > 0)]
+    floor = float(m.max()) * 10 ** -M_DECADES if m.size else 0.0
+    if dc is not None:
+        d = dc["hold_up"].values
+        d = d[np.isfinite(d) & (d > 0)]
+        if d.size:
+            floor = min(floor, 0.5 * float(d.min()))
+    return floor
+
+
 def _against_hold_up(ax, analytic: xr.Dataset, numeric: xr.Dataset, name: str, label: str,
-                     every: int = 3):
-    x, y, stable = _series(analytic, name)
+                     every: int = 3, m_min: float = 0.0):
+    x, y, stable = _series(analytic, name, m_min)
     for mask, style, lab in ((stable, "k-", "analytical, stable"), (~stable, "k--", "analytical, unstable")):
         ax.plot(np.where(mask, x, np.nan), np.where(mask, y, np.nan), style, lw=1.0, label=lab)
-    x, y, stable = _series(numeric, name)
+    x, y, stable = _series(numeric, name, m_min)
     pick = np.zeros(x.size, bool)
     pick[::every] = True
     ax.plot(x[pick & stable], y[pick & stable], "o", color="C0", ms=3.5, label="numerical, stable")
@@ -43,13 +62,14 @@ def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,
     x, y = dc["hold_up"].values.astype(float), dc[name].values.astype(float)
     err = dc[name + "_err"].values.astype(float) if name + "_err" in dc else np.zeros(x.size)
     err = np.where(np.isfinite(err), err, 0.0)
+    lower = np.minimum(err, 0.9 * np.abs(y))    # (a log axis cannot draw a bar below 0)
     deposit = (dc["deposition"].values == 1) if "deposition" in dc else np.zeros(x.size, bool)
     keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
     for mask, style, lab in ((keep & ~deposit, {}, label),
                              (keep & deposit, deposition or {"mfc": "none"},
                               label and label + ", deposition")):
         if mask.any():
-            ax.errorbar(x[mask], y[mask], yerr=err[mask], fmt="s", color=color, ms=3.5,
+            ax.errorbar(x[mask], y[mask], yerr=(lower[mask], err[mask]), fmt="s", color=color, ms=3.5,
                         elinewidth=0.6, capsize=1.5, label=lab, zorder=3, **style)
 
 
@@ -57,7 +77,8 @@ def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
     with figure_style():
         fig, axes = plt.subplots(1, 2)
         for ax, name, label, log, letter in zip(axes, names, labels, logy, "ab"):
-            _against_hold_up(ax, analytic, numeric, name, label)
+            _against_hold_up(ax, analytic, numeric, name, label,
+                             m_min=_hold_up_floor(numeric, dc))
             if dc is not None:
                 _dc_against_hold_up(ax, dc, name)
             if log:
@@ -72,7 +93,7 @@ def fig03(analytic: xr.Dataset, numeric: xr.Dataset, dc: xr.Dataset | None = Non
     dc, its means as squares against the simulated hold-up."""
     with figure_style():
         fig, ax = plt.subplots(figsize=(3.4, 2.8))
-        _against_hold_up(ax, analytic, numeric, "flux", "$Q$")
+        _against_hold_up(ax, analytic, numeric, "flux", "$Q$", m_min=_hold_up_floor(numeric, dc))
         if dc is not None:
             _dc_against_hold_up(ax, dc, "flux")
         ax.set_yscale("log")
@@ -202,8 +223,8 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
             if nu.sizes.get("rebound_vy", 0) == 0:
                 continue
             x, y, stable = _series(nu, "flux")
-            # the members crowd towards M = 0 at the end: show three decades below M_max
-            stable &= x > 1e-3 * x.max()
+            # the members crowd towards M = 0 at the end: M_DECADES below M_max
+            stable &= x > 10 ** -M_DECADES * x.max()
             label = f"St = {nu.attrs['St']:g}, Sh = {nu.attrs['Sh']:g}"
             ax.plot(x[stable][::2], y[stable][::2], markers[k % 5], mfc="none", color=f"C{k}",
                     ms=3.5, label=label)
