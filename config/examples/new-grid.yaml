@@ -52,6 +52,34 @@ pt_numeric:
   profile_heights: 21
   profile_hold_ups: [1.0e-3, 1.2e-2]   # figures 7 and 8 (stable-branch members)
 
+shot_convergence:    # the report's studies, at small sizes
+  steps_per_contact: [6, 12, 25, 50, 100]
+  reference_steps_per_contact: 400
+  shots: 50
+  shots_per_angle: [25, 50, 100, 200]
+  repeats: 3
+  angles: [3, 30, 90]
+
+dc_convergence:
+  domain_length: 256
+  averaging_time: 200
+  max_time: 600
+  seeds: 2
+  knobs:
+    steps_per_contact: [25, 50]
+    flight_step: [0.5, 0.25]
+    fluid_interval: [0.5, 0.25]
+    fluid_averaging_time: [1, 0]
+    averaging_time: [100, 200]
+    domain_length: [128, 256]
+    seeds: [1, 2]
+
+dc_extremes:
+  domain_length: 128
+  averaging_time: 100
+  max_time: 300
+  runs: []             # none: the stiff and extreme DC cases of the paper's grid are in config.yaml
+
 pt_convergence:
   tolerances: [1.0e-4, 1.0e-6]
   initial_nodes: [41]

@@ -802,7 +802,11 @@ _register({
 
 
 def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
-    """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc)."""
+    """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc); with no
+    rows (dc_extremes.runs empty), a dataset with an empty run dimension."""
+    if not rows:
+        return make_dataset({}, {"run": np.arange(0)}, "DC runs in stiff and extreme cases (none)",
+                            config_section)
     data = {k: ("run", np.array([r[k] for r in rows], dtype=object if k in ("label", "outcome")
                                  else None)) for k in rows[0]}
     ds = make_dataset(data, {"run": np.arange(len(rows))}, "DC runs in stiff and extreme cases",
