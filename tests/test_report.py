@@ -23,8 +23,7 @@ def _study(knob="flight_step", values=(0.5, 0.2, 0.1), flux=(2.30, 2.25, 2.2345)
         study[q + "_err"] = np.full(n, 0.01 * abs(m[-1]))
         study[q + "_diff"] = m - m[-1]
         study[q + "_diff_err"] = np.hypot(study[q + "_err"], study[q + "_err"][-1])
-    section = {"dc_convergence": {"hold_up": 0.012}}
-    return io.dc_convergence_dataset(study, knob, 0.5, 100.0, 0.05, section)
+    return io.dc_convergence_dataset(study, knob, 0.5, 100.0, 0.05, 0.012, {})
 
 
 def test_dc_study_numbers_come_from_the_dataset():

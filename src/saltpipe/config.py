@@ -151,8 +151,7 @@ def _cross_checks(config: dict) -> list[str]:
         if len(set(grid)) != len(grid):
             problems.append(f"cases[{i}].dc.hold_ups = {entry['dc']['hold_ups']!r}: a hold-up appears twice")
     if figures["with_dc"]:
-        main = next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) ==
-                     case_name(figures["main_case"]["St"], figures["main_case"]["Sh"])), None)
+        main = main_case_entry(config)
         grid = [number_name(m) for m in (main or {}).get("dc", {}).get("hold_ups", [])]
         if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
             problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
@@ -169,7 +168,7 @@ def _cross_checks(config: dict) -> list[str]:
                 dc_options(dc_settings(config, entry)).check()
             except DCError as err:
                 problems.append(f"cases[{i}].dc: {err}")
-    problems += _dc_study_checks(config, names)
+    problems += _dc_study_checks(config)
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
@@ -296,10 +295,10 @@ def dc_settings(config: dict, entry: dict) -> dict:
     return {**config["dc"], **own}
 
 
-def main_case_entry(config: dict) -> dict:
-    """The cases entry of figures.main_case."""
+def main_case_entry(config: dict) -> dict | None:
+    """The cases entry of figures.main_case (None if it is not one of the cases)."""
     main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
-    return next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main)
+    return next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main), None)
 
 
 def dc_study_settings(config: dict) -> dict:
@@ -310,12 +309,11 @@ def dc_study_settings(config: dict) -> dict:
             **{k: study[k] for k in ("domain_length", "averaging_time", "max_time")}}
 
 
-def _dc_study_checks(config: dict, names: dict) -> list[str]:
+def _dc_study_checks(config: dict) -> list[str]:
     from .dc.convergence import knob_options
     from .dc.run import DCError
 
-    main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
-    if main not in names:
+    if main_case_entry(config) is None:
         return []     # (reported above)
     base = dc_options(dc_study_settings(config))
     problems = []

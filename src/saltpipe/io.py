@@ -776,7 +776,7 @@ _register({
 
 
 def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh: float,
-                           config_section) -> xr.Dataset:
+                           hold_up: float, config_section) -> xr.Dataset:
     """Error against cost of one DC knob (see saltpipe.dc.convergence)."""
     rename = {"value": "knob_value", "n_particles": "n_particles_mean",
               "contact_steps": "contact_steps_mean", "flight_steps": "flight_steps_mean",
@@ -786,6 +786,7 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
     ds = make_dataset(data, {"setting": np.arange(len(study["value"]))},
                       f"DC: error against wall time, knob {knob}", config_section,
                       {"knob": knob, "default_value": default, "St": St, "Sh": Sh,
+                       "hold_up_target": hold_up,
                        "reference": "the last setting"})
     from .dc.run import STATUS_FLAGS
 

@@ -153,11 +153,14 @@ def _shot_study(doc: Document, ds: xr.Dataset | None):
                "campaigns of N shots per angle) of e, e_y and the fitted coefficients, against "
                "wall time; the defaults are dotted.")
     q = [str(x) for x in ds["quantity"].values]
+
+    def error_rows(values, default, wall, error):
+        return [[str(int(n)) + (" (default)" if n == default else ""), g(wall[k], 2)]
+                + [g(error[i, k], 2) for i in range(len(q))] for k, n in enumerate(values)]
+
     n_c = ds["steps_per_contact"].values
-    rows = [[str(int(n)) + (" (default)" if n == ds.attrs["default_steps_per_contact"] else ""),
-             g(ds["discretisation_wall_time"].values[k], 2)]
-            + [g(ds["discretisation_error"].values[i, k], 2) for i in range(len(q))]
-            for k, n in enumerate(n_c)]
+    rows = error_rows(n_c, ds.attrs["default_steps_per_contact"],
+                      ds["discretisation_wall_time"].values, ds["discretisation_error"].values)
     rows.append(["order p (expected " + g(ds.attrs["expected_discretisation_order"]) + ")", ""]
                 + [g(ds["discretisation_order"].values[i], 3) for i in range(len(q))])
     doc.table(["n_c", "wall time (s)"] + q, rows,
@@ -165,10 +168,8 @@ def _shot_study(doc: Document, ds: xr.Dataset | None):
               f"({int(ds.attrs['discretisation_shots_per_angle'])} shots per angle; e, e_vec, e_y: "
               "largest over the angles)")
     N = ds["shots_per_angle"].values
-    rows = [[str(int(n)) + (" (default)" if n == ds.attrs["default_shots_per_angle"] else ""),
-             g(ds["statistical_wall_time"].values[k], 2)]
-            + [g(ds["statistical_error"].values[i, k], 2) for i in range(len(q))]
-            for k, n in enumerate(N)]
+    rows = error_rows(N, ds.attrs["default_shots_per_angle"], ds["statistical_wall_time"].values,
+                      ds["statistical_error"].values)
     rows.append(["exponent q (expected " + g(ds.attrs["expected_statistical_exponent"]) + ")", ""]
                 + [pm(ds["statistical_exponent"].values[i], ds["statistical_exponent_err"].values[i], 2)
                    for i in range(len(q))])
@@ -246,8 +247,8 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
                "its statistical error (open) against wall time, one panel per knob; the "
                "default is ringed.")
     doc.para(f"Each setting is run over independent seeds at St = {g(a['St'])}, Sh = "
-             f"{g(a['Sh'])} and M = {g(_study_hold_up(studies[0]))} in a reduced domain, every other setting at its default. A difference from "
-             "the reference (the last setting of each knob) is a discretisation or "
+             f"{g(a['Sh'])} and M = {g(a['hold_up_target'])} in a reduced domain, every other "
+             "setting at its default. A difference from the reference (the last setting of each knob) is a discretisation or "
              "finite-size error only where it exceeds its statistical error (seed spread).")
     summary = []
     for ds in studies:
@@ -292,13 +293,6 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
         doc.table(["knob", "default", "reference", "ΔQ / Q at the default", "verdict",
                    "wall time at the default (s)", "at the reference (s)"], summary,
                   "DC defaults against their references")
-
-
-def _study_hold_up(ds):
-    import json
-
-    cfg = json.loads(ds.attrs.get("config", "{}"))
-    return cfg.get("dc_convergence", {}).get("hold_up", float("nan"))
 
 
 # --- stiff and extreme cases ---------------------------------------------------------------
@@ -400,6 +394,11 @@ def _differs(verdict: str) -> bool:
     return verdict.startswith("differs")
 
 
+def _row(rows: list, what: str, paper: str, ours: str, where: str, verdict: str, why: str = ""):
+    """A row of the fidelity table; the explanation is kept only where the verdict differs."""
+    rows.append([what, paper, ours, where, verdict, why if verdict.startswith("differs") else ""])
+
+
 def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_run,
               dc_studies: list, main: str):
     claims = paper_claims()
@@ -413,11 +412,10 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 labels = [str(s) for s in sensitivity["scenario"].values]
                 alt = "; " + "; ".join(f"{lab}: {g(sensitivity[name + '_by_scenario'].values[i])}"
                                        for i, lab in enumerate(labels))
-            rows.append([f"rebound law {name}", g(paper), pm(ours, law[name + "_err"].values) + alt,
-                         "figure 2", _verdict(ours, paper, 0.1),
-                         "Our bed is a 2-D row of spheres and the shots are 2-D; the paper's "
-                         "bed geometry is not given in enough detail to reproduce its e_y fit."
-                         if _verdict(ours, paper, 0.1).startswith("differs") else ""])
+            _row(rows, f"rebound law {name}", g(paper), pm(ours, law[name + "_err"].values) + alt,
+                 "figure 2", _verdict(ours, paper, 0.1),
+                 "Our bed is a 2-D row of spheres and the shots are 2-D; the paper's bed "
+                 "geometry is not given in enough detail to reproduce its e_y fit.")
         e90 = float(law["e_vec"].values[np.argmax(law["nominal_angle"].values)])
         c = claims["normal_restitution"]
         other = ""
@@ -425,13 +423,10 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             k90 = int(np.argmax(sensitivity["nominal_angle"].values))
             other = "; ".join(f"{s}: {g(sensitivity['e_vec_by_scenario'].values[i, k90])}"
                               for i, s in enumerate(sensitivity["scenario"].values))
-        rows.append(["normal restitution at 90° (e_vec)", g(c["value"]),
-                     g(e90) + (f" ({other})" if other else ""), c["source"],
-                     _verdict(e90, c["value"], 0.03),
-                     "Table 1's e_n is against a flat wall; at 90° on the bumpy bed a sphere "
-                     "touches two bed spheres and loses more; the errata give the two "
-                     "readings of gamma_n compared here."
-                     if _verdict(e90, c["value"], 0.03).startswith("differs") else ""])
+        _row(rows, "normal restitution at 90° (e_vec)", g(c["value"]),
+             g(e90) + (f" ({other})" if other else ""), c["source"], _verdict(e90, c["value"], 0.03),
+             "Table 1's e_n is against a flat wall; at 90° on the bumpy bed a sphere touches two "
+             "bed spheres and loses more; the errata give the two readings of gamma_n compared here.")
     nu = numerics.get(main)
     dc = dcs.get(main)
     if nu is not None:
@@ -440,28 +435,25 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
         St, Sh = float(nu.attrs["St"]), float(nu.attrs["Sh"])
         a_y, b_y = float(nu.attrs["rebound_a_y"]), float(nu.attrs["rebound_b_y"])
         c7 = St ** 3 * Sh / 648 * (a_y * St * math.sqrt(Sh / 18) - b_y - 1)
-        rows.append(["Q/M at M → 0: numerical PT against (C7)", g(c7), g(slope_pt), "appendix C, figure 14",
-                     _verdict(slope_pt, c7, 0.15),
-                     "(C7) is a large-beta limit (see the errata); the PT itself is exact."
-                     if _verdict(slope_pt, c7, 0.15).startswith("differs") else ""])
+        _row(rows, "Q/M at M → 0: numerical PT against (C7)", g(c7), g(slope_pt),
+             "appendix C, figure 14", _verdict(slope_pt, c7, 0.15),
+             "(C7) is a large-beta limit (see the errata); the PT itself is exact.")
         if dc is not None:
             k = int(np.argmin(dc["hold_up"].values))
             slope_dc = float(dc["flux"].values[k] / dc["hold_up"].values[k])
             err = float(dc["flux_err"].values[k] / dc["hold_up"].values[k])
-            rows.append([f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
-                         f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
-                         _verdict(slope_dc, slope_pt, 0.2, err),
-                         "" if _verdict(slope_dc, slope_pt, 0.2, err).startswith("agrees") else
-                         "DC rebounds are more elastic than the shot law (see figure 2 below)."])
+            _row(rows, f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
+                 f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
+                 _verdict(slope_dc, slope_pt, 0.2, err),
+                 "DC rebounds are more elastic than the shot law (see the restitution row below).")
             c = claims["dc_over_pt_height_small_hold_up"]
             for name, sym in (("jump_height", "H"), ("jump_length", "L")):
                 ratio = float(dc[name].values[k] / nu[name].values[end])
-                rows.append([f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
-                             _verdict(ratio, c["value"], 0.3),
-                             "Our DC particles arrive rolling (spin ≈ −ξ_x/r kept through the "
-                             "flight) and rebound more elastically than the shot law at small angles "
-                             "(see the restitution row below), so their jumps stay as long as the PT's."
-                             if _verdict(ratio, c["value"], 0.3).startswith("differs") else ""])
+                _row(rows, f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
+                     _verdict(ratio, c["value"], 0.3),
+                     "Our DC particles arrive rolling (spin ≈ −ξ_x/r kept through the flight) "
+                     "and rebound more elastically than the shot law at small angles (see the "
+                     "restitution row below), so their jumps stay as long as the PT's.")
             why = {"concentration_bed": "The DC c(0) is the mean concentration of the lowest "
                    "layer (dc.bed_layer thick), the PT's is the value at y = 0, which the "
                    "ascending and descending particles both cross.",
@@ -476,64 +468,60 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                     j = int(sharp[0]) if sharp else k
                     pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
                     ours, err = float(dc[name].values[j]), float(dc[name + "_err"].values[j])
-                    verdict = _verdict(ours, pt_v, 0.25, err)
-                    rows.append([f"{label} at M = {g(dc['hold_up'].values[j], 2)} (the smallest M "
-                                 "known to 10 %): DC against PT", f"PT: {g(pt_v)}", pm(ours, err),
-                                 "figure 6 ('extremely well predicted')",
-                                 verdict, why[name] if verdict.startswith("differs") else ""])
+                    _row(rows, f"{label} at M = {g(dc['hold_up'].values[j], 2)} (the smallest M "
+                         "known to 10 %): DC against PT", f"PT: {g(pt_v)}", pm(ours, err),
+                         "figure 6 ('extremely well predicted')", _verdict(ours, pt_v, 0.25, err),
+                         why[name])
             i_max = int(np.argmax(dc["flux"].values))
             dep = np.nonzero(dc["deposition"].values == 1)[0]
             first_dep = g(dc["hold_up_target"].values[dep[0]]) if dep.size else "none"
-            rows.append(["M of the largest DC flux and first deposition",
-                         claims["deposition_at_flux_maximum"]["value"],
-                         f"Q largest ({pm(dc['flux'].values[i_max], dc['flux_err'].values[i_max])}) at "
-                         f"M = {g(dc['hold_up_target'].values[i_max])}; deposition flagged from "
-                         f"M = {first_dep}", claims["deposition_at_flux_maximum"]["source"],
-                         "agrees" if dep.size and dep[0] >= i_max else "differs", ""])
+            c = claims["deposition_at_flux_maximum"]
+            _row(rows, "M of the largest DC flux and first deposition", c["value"],
+                 f"Q largest ({pm(dc['flux'].values[i_max], dc['flux_err'].values[i_max])}) at "
+                 f"M = {g(dc['hold_up_target'].values[i_max])}; deposition flagged from "
+                 f"M = {first_dep}", c["source"],
+                 "agrees" if dep.size and dep[0] >= i_max else "differs")
             frac = float(np.max(dc["hold_up"].values) / float(nu["fold_hold_up"].values))
-            rows.append(["DC runs and the PT fold", claims["dc_upper_branch_only"]["value"],
-                         f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable "
-                         "branch's", claims["dc_upper_branch_only"]["source"],
-                         "agrees" if _above_unstable(nu, dc) else "differs", ""])
+            c = claims["dc_upper_branch_only"]
+            _row(rows, "DC runs and the PT fold", c["value"],
+                 f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable branch's",
+                 c["source"], "agrees" if _above_unstable(nu, dc) else "differs")
     if pdf_run is not None:
         fam = pdf_run["per_jump_family"].values
         L = pdf_run["per_jump_length"].values
         share = float(L[fam == 0].sum() / L.sum()) if L.size else np.nan
         c = claims["low_family_flux_share"]
-        rows.append([f"share of the transport (sum of L) by the low family (H < "
-                     f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
-                     c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
-                     "of the jumps", c["source"] + "; figures 9-11",
-                     "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", ""])
-        if "per_bounce_impact_vx" in pdf_run:
+        _row(rows, f"share of the transport (sum of L) by the low family (H < "
+             f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
+             c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
+             "of the jumps", c["source"] + "; figures 9-11",
+             "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)")
+        if "per_bounce_impact_vx" in pdf_run and law is not None:
             ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
             rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
             theta = np.degrees(np.arctan2(-ivy, ivx))
             small = (theta > 0) & (theta < 5)
             e_dc = float(np.mean(np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small])) if small.any() else np.nan
-            if law is not None:
-                pick = law["nominal_angle"].values <= 5
-                e_shot = float(np.mean(law["e"].values[pick]))
-                rows.append(["restitution e of DC rebounds below 5° against the impact shots",
-                             f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the "
-                             "less energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
-                             "A particle arriving in saltation rolls (spin ≈ −ξ_x/r), so friction "
-                             "barely acts at impact; a shot from rest has no spin."
-                             if _verdict(e_dc, e_shot, 0.03).startswith("differs") else ""])
+            e_shot = float(np.mean(law["e"].values[law["nominal_angle"].values <= 5]))
+            _row(rows, "restitution e of DC rebounds below 5° against the impact shots",
+                 f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the less "
+                 "energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
+                 "A particle arriving in saltation rolls (spin ≈ −ξ_x/r), so friction barely acts "
+                 "at impact; a shot from rest has no spin.")
     for ds in dc_studies:
         if ds.attrs.get("knob") == "domain_length":
             v = ds["knob_value"].values
-            factor = paper_claims()["domain_length_factor"]["value"]
-            base = np.nonzero(np.isclose(v, v[-1] / factor))[0]
+            c = claims["domain_length_factor"]
+            base = np.nonzero(np.isclose(v, v[-1] / c["value"]))[0]
             if base.size:
                 k = int(base[0])
                 ref = float(ds["flux_mean"].values[-1])
                 rel = float(ds["flux_diff"].values[k]) / ref
                 err = float(ds["flux_diff_err"].values[k]) / ref
-                rows.append([f"effect on Q of a {g(factor)}-fold domain length ({g(v[k])} → {g(v[-1])} d)",
-                             "negligible", pm(rel, err, 2), paper_claims()["domain_length_factor"]["source"],
-                             "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
-                             else "differs (beyond 2 σ and 2 %)", ""])
+                _row(rows, f"effect on Q of a {g(c['value'])}-fold domain length ({g(v[k])} → "
+                     f"{g(v[-1])} d)", "negligible", pm(rel, err, 2), c["source"],
+                     "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
+                     else "differs (beyond 2 σ and 2 %)")
     doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
               rows, "The paper's stated numbers and trends beside ours")
 

@@ -388,7 +388,8 @@ def dc_convergence(section: dict, knob: str, output) -> None:
                                     int(study["seeds"]), int(study["seed"]), progress)
     default = (1.0 if knob == "seeds"   # (each run of a case's M grid is one seed)
                else float(section["defaults"].get(knob, float("nan"))))
-    io.write_netcdf(io.dc_convergence_dataset(result, knob, default, St, Sh, section), output)
+    io.write_netcdf(io.dc_convergence_dataset(result, knob, default, St, Sh,
+                                              float(study["hold_up"]), section), output)
 
 
 def dc_extremes(section: dict, output) -> None:
@@ -421,13 +422,13 @@ def dc_extremes(section: dict, output) -> None:
 
 def report(inputs: dict, main_case: str, benchmarks, output_html) -> None:
     """The report (results/report/): inputs maps the keys of saltpipe.report.build to paths;
-    per-case lists (numeric, stability, dc) are keyed by their file's case name."""
+    per-case lists (numeric, dc) are keyed by their file's case name."""
     from pathlib import Path
 
     from . import report as rep
 
     paths = dict(inputs)
-    for key in ("numeric", "stability", "dc"):
+    for key in ("numeric", "dc"):
         paths[key] = {Path(p).stem: p for p in inputs.get(key, [])}
     paths["benchmarks"] = list(benchmarks)
     out = rep.build(paths, main_case, Path(output_html).parent)

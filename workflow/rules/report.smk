@@ -28,7 +28,6 @@ def _report_inputs(wildcards):
         "dc_extremes": "results/convergence/dc_extremes.nc",
         "critical_shields": "results/pt_analytic/critical_shields.nc",
         "numeric": expand("results/pt_numeric/{case}.nc", case=CASES),
-        "stability": expand("results/stability/{case}.nc", case=CASES),
         "dc": expand("results/dc/{case}.nc", case=DC_CASES),
         "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
         "shot_convergence": "results/convergence/impact_shots.nc",

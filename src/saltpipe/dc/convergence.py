@@ -43,6 +43,20 @@ def _runs(St, Sh, M, opts, bed, contact, seeds, seed0, progress, label):
     return rows
 
 
+def _summary(rows: list, spread_rows: list, wall_time: float) -> dict:
+    """Means over rows, their statistical error (the standard deviation over spread_rows
+    divided by sqrt(len(rows))), the largest status and the given cost."""
+    entry = {"wall_time": wall_time, "status": max(r["status"] for r in rows)}
+    for q in QUANTITIES:
+        spread = np.array([r[q] for r in spread_rows])
+        entry[q + "_mean"] = float(np.mean([r[q] for r in rows]))
+        entry[q + "_err"] = (float(spread.std(ddof=1) / np.sqrt(len(rows))) if spread.size > 1
+                             else np.nan)
+    for name in ("n_particles", "contact_steps", "flight_steps"):
+        entry[name] = float(np.mean([r[name] for r in rows]))
+    return entry
+
+
 def knob_options(base: DCOptions, knob: str, value: float) -> DCOptions:
     """base with knob = value (an averaging window keeps the transient allowance
     max_time - averaging_time of base)."""
@@ -64,34 +78,16 @@ def knob_study(St: float, Sh: float, M: float, base: DCOptions, bed: Bed, contac
     if knob == "seeds":
         rows = _runs(St, Sh, M, base, bed, contact, int(max(values)), seed0, progress,
                      "seeds")
-        table = []
-        all_q = {q: np.array([r[q] for r in rows]) for q in QUANTITIES}
-        for n in values:
-            k = int(n)
-            sub = rows[:k]
-            entry = {"wall_time": k * float(np.mean([r["wall_time"] for r in rows])),
-                     "status": max(r["status"] for r in sub)}
-            for q in QUANTITIES:
-                entry[q + "_mean"] = float(np.mean(all_q[q][:k]))
-                entry[q + "_err"] = float(np.std(all_q[q], ddof=1) / np.sqrt(k))
-            for name in ("n_particles", "contact_steps", "flight_steps"):
-                entry[name] = float(np.mean([r[name] for r in sub]))
-            table.append(entry)
+        wall = float(np.mean([r["wall_time"] for r in rows]))
+        # the first k seeds; the spread from all of them; the cost of k runs
+        table = [_summary(rows[:int(n)], rows, int(n) * wall) for n in values]
     else:
         table = []
         for v in values:
             opts = knob_options(base, knob, v)
             opts.check()
             rows = _runs(St, Sh, M, opts, bed, contact, seeds, seed0, progress, f"{knob} = {v:g}")
-            entry = {"wall_time": float(np.mean([r["wall_time"] for r in rows])),
-                     "status": max(r["status"] for r in rows)}
-            for q in QUANTITIES:
-                x = np.array([r[q] for r in rows])
-                entry[q + "_mean"] = float(x.mean())
-                entry[q + "_err"] = float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 else np.nan
-            for name in ("n_particles", "contact_steps", "flight_steps"):
-                entry[name] = float(np.mean([r[name] for r in rows]))
-            table.append(entry)
+            table.append(_summary(rows, rows, float(np.mean([r["wall_time"] for r in rows]))))
     out = {"value": np.array(values)}
     for key in table[0]:
         out[key] = np.array([e[key] for e in table])

@@ -154,7 +154,9 @@ def work_precision(studies: list[xr.Dataset]):
             wall = ds["wall_time"].values
             values = ds["knob_value"].values
             show = np.arange(values.size) < values.size - 1
-            for name, label, color, marker in _STUDY_QUANTITIES:
+            q_rel = np.maximum(np.abs(ds["flux_diff"].values) / abs(ds["flux_mean"].values[-1]),
+                               1e-6)
+            for name, _, color, marker in _STUDY_QUANTITIES:
                 ref = abs(ds[name + "_mean"].values[-1])
                 diff = np.abs(ds[name + "_diff"].values) / ref
                 err = ds[name + "_diff_err"].values / ref
@@ -164,13 +166,10 @@ def work_precision(studies: list[xr.Dataset]):
                         lw=0.8)
             default = np.isclose(values, ds.attrs.get("default_value", np.nan)) & show
             if default.any():
-                q = np.abs(ds["flux_diff"].values) / abs(ds["flux_mean"].values[-1])
-                ax.plot(wall[default], np.maximum(q[default], 1e-6), "o", mfc="none", mec="k",
-                        ms=9)
-            for x, v, q in zip(wall[show], values[show],
-                               np.abs(ds["flux_diff"].values[show]) / abs(ds["flux_mean"].values[-1])):
-                ax.annotate(f"{v:g}", (x, max(q, 1e-6)), textcoords="offset points",
-                            xytext=(3, 3), fontsize=6)
+                ax.plot(wall[default], q_rel[default], "o", mfc="none", mec="k", ms=9)
+            for x, v, q in zip(wall[show], values[show], q_rel[show]):
+                ax.annotate(f"{v:g}", (x, q), textcoords="offset points", xytext=(3, 3),
+                            fontsize=6)
             ax.set(xscale="log", yscale="log", xlabel="wall time per estimate (s)",
                    ylabel="relative difference" if k % ncol == 0 else None)
             lo, hi = np.nanmin(wall[show]), np.nanmax(wall[show])
