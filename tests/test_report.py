@@ -15,9 +15,9 @@ def _study(knob="flight_step", values=(0.5, 0.2, 0.1), flux=(2.30, 2.25, 2.2345)
     study = {"value": np.array(values, float), "wall_time": np.linspace(1.0, 3.0, n),
              "status": np.zeros(n, int), "n_particles": np.full(n, 23.0),
              "contact_steps": np.full(n, 1e5), "flight_steps": np.full(n, 1e4)}
-    for q, base in (("flux", flux), ("jump_height", (90.0, 91.0, 92.0)),
-                    ("jump_length", (5000.0, 5100.0, 5200.0)),
-                    ("momentum_balance_residual", (1e-4, 1e-4, 1e-4))):
+    for q, base in (("flux", flux), ("jump_height", (90.0, 91.0, 92.0, 93.0)),
+                    ("jump_length", (5000.0, 5100.0, 5200.0, 5300.0)),
+                    ("momentum_balance_residual", (1e-4,) * 4)):
         m = np.array(base[:n], float)
         study[q + "_mean"] = m
         study[q + "_err"] = np.full(n, 0.01 * abs(m[-1]))
@@ -40,6 +40,17 @@ def test_dc_study_numbers_come_from_the_dataset():
     doc2 = report.Document("t")
     report._dc_study(doc2, [ds2])
     assert "within its statistical error" in doc2.markdown()
+
+
+def test_the_domain_claim_compares_the_longest_domain_at_least_fourfold_shorter():
+    # domains 256, 1024, 2048 against 5120 (the paper: a fourfold longer domain changes
+    # nothing): 1024 is the longest at most 5120 / 4; its Q differs by (2.30 - 2.27) / 2.27
+    study = _study("domain_length", (256.0, 1024.0, 2048.0, 5120.0), (2.2, 2.30, 2.25, 2.27))
+    doc = report.Document("t")
+    report._fidelity(doc, None, None, {}, {}, None, [study], "none")
+    row = doc.blocks[-1][1].rows[0]
+    assert "(1024 → 5120 d)" in row[0]
+    assert row[2] == report.pm((2.30 - 2.27) / 2.27, math.hypot(0.0227, 0.0227) / 2.27, 2)
 
 
 def test_markdown_and_html_hold_the_same_table():

@@ -512,14 +512,15 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
         if ds.attrs.get("knob") == "domain_length":
             v = ds["knob_value"].values
             c = claims["domain_length_factor"]
-            base = np.nonzero(np.isclose(v, v[-1] / c["value"]))[0]
+            # the longest domain at least the paper's factor shorter than the reference
+            base = np.nonzero(v <= v[-1] / c["value"] * (1 + 1e-12))[0]
             if base.size:
-                k = int(base[0])
+                k = int(base[np.argmax(v[base])])
                 ref = float(ds["flux_mean"].values[-1])
                 rel = float(ds["flux_diff"].values[k]) / ref
                 err = float(ds["flux_diff_err"].values[k]) / ref
-                _row(rows, f"effect on Q of a {g(c['value'])}-fold domain length ({g(v[k])} → "
-                     f"{g(v[-1])} d)", "negligible", pm(rel, err, 2), c["source"],
+                _row(rows, f"effect on Q of an at least {g(c['value'])}-fold longer domain "
+                     f"({g(v[k], 6)} → {g(v[-1], 6)} d)", "negligible", pm(rel, err, 2), c["source"],
                      "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
                      else "differs (beyond 2 σ and 2 %)")
     doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
