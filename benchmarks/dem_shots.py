@@ -40,8 +40,7 @@ def main(repeats: int) -> None:
         y = float(surface_height(the_bed, x, 0.5)) + 1e-9
         steps = 1_000_000
         run = lambda: shoot(x, y, 0.0, -1e-4, 0.0, 0.5, the_bed.x, the_bed.y,  # noqa: E731
-                            the_bed.radius, the_bed.period, law.k_n, law.gamma_n,
-                            law.gamma_t, law.mu, dt, steps)
+                            the_bed.radius, the_bed.period, law.kernel_array(), dt, steps)
         run()  # compile
         out, wall = median_time(run, repeats)
         print(f"kernel, {label}: {out[4]} contact steps in {wall:.3f} s: "

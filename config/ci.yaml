@@ -6,6 +6,7 @@ contact:
   gamma_n: 181.8
   gamma_t: 181.8
   mu: 0.5
+  friction_bound: positive   # or absolute: mu |f_n| (LAMMPS)
 
 bed:
   variant: regular
@@ -17,6 +18,7 @@ impact_shots:
   speed: 20
   angles: [2, 5, 10, 20, 40, 90]
   shots_per_angle: 200
+  incoming_spin: 0        # omega r / v_x of the incoming sphere (rolling forward: -1)
   seed: 2022
   steps_per_contact: 50
   max_contact_steps: 100000

@@ -7,6 +7,7 @@ contact:            # Table 1, in units of the particle mass m (see ERRATA)
   gamma_n: 181.8
   gamma_t: 181.8
   mu: 0.5
+  friction_bound: positive   # or absolute: mu |f_n| (LAMMPS)
 
 bed:
   variant: regular
@@ -18,6 +19,7 @@ impact_shots:       # figure 2: DEM shots on the bed, no fluid
   speed: 20
   angles: [2, 3, 4, 5, 7.5, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90]
   shots_per_angle: 2000
+  incoming_spin: 0        # omega r / v_x of the incoming sphere (rolling forward: -1)
   seed: 2022
   steps_per_contact: 50
   max_contact_steps: 100000

@@ -35,6 +35,10 @@ properties:
         type: number
         minimum: 0
         default: 0.5
+      friction_bound:
+        description: bound of the tangential force, positive = mu max(f_n, 0) (no friction while the dashpot pulls; the default) or absolute = mu |f_n| (LAMMPS's gran/hooke, for the cross-check) [-]
+        enum: [positive, absolute]
+        default: positive
   bed:
     description: The rigid bumpy bed, a periodic row of immobile spheres in close contact.
     type: object
@@ -115,13 +119,19 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [2, 3, 4, 5, 7.5, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90]
       shots_per_angle:
-        description: shots at each angle, aimed at points drawn uniformly along the bed [-]
+        description: shots at each angle, under a uniform incoming flux (the incoming line crosses a level above the bed's reach at an abscissa drawn uniformly) [-]
         type: integer
         minimum: 2
         maximum: 10000000
         default: 2000
+      incoming_spin:
+        description: spin of the incoming sphere as omega r / v_x, counter-clockwise positive (rolling forward is -1); 0 is a shot without spin [1]
+        type: number
+        minimum: -10
+        maximum: 10
+        default: 0
       seed:
-        description: seed of the aim points [-]
+        description: seed of the intercepts and lead times [-]
         type: integer
         minimum: 0
         default: 2022
@@ -138,7 +148,7 @@ properties:
         maximum: 1000000000
         default: 100000
       clearance:
-        description: height above the bed's reach at which a shot starts [d]
+        description: height above the bed's reach of the level whose crossings are drawn uniformly [d]
         type: number
         exclusiveMinimum: 0
         default: 0.01

@@ -43,14 +43,13 @@ def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, 
     if mode == kernel.MULTIRATE:
         kernel._advance_multirate(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                   p["active"], p["n_active"], p["book"], p["flags"], *args, bed.top,
-                                  CONTACT.k_n, CONTACT.gamma_n, CONTACT.gamma_t, CONTACT.mu, dt,
+                                  CONTACT.kernel_array(), dt,
                                   10**8, flight_step, C_D, U, dz, ST, SH, z0, 0.0, p["jumps"],
                                   p["n_jumps"], p["bounces"], p["n_bounces"], p["counters"], True,
                                   p["acc"])
     else:
         kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
-                                p["book"], p["flags"], *args, CONTACT.k_n, CONTACT.gamma_n,
-                                CONTACT.gamma_t, CONTACT.mu, dt, C_D, U, dz, ST, SH, z0,
+                                p["book"], p["flags"], *args, CONTACT.kernel_array(), dt, C_D, U, dz, ST, SH, z0,
                                 p["jumps"], p["n_jumps"], p["bounces"], p["n_bounces"],
                                 p["counters"], True, p["acc"])
     return p
@@ -338,8 +337,7 @@ def test_a_resting_particle_is_frozen_and_costs_nothing(bed):
     for t in np.arange(0.0, 20.0, 0.5):
         kernel._advance_multirate(0, t, t + 0.5, p["pos"], p["vel"], p["spin"], p["radius"],
                                   p["phase"], p["active"], p["n_active"], p["book"], p["flags"],
-                                  bed.x, bed.y, bed.radius, bed.period, bed.top, CONTACT.k_n,
-                                  CONTACT.gamma_n, CONTACT.gamma_t, CONTACT.mu, dt, 10**8, 0.5,
+                                  bed.x, bed.y, bed.radius, bed.period, bed.top, CONTACT.kernel_array(), dt, 10**8, 0.5,
                                   C_D, U, 0.5, ST, SH, bed.top, 0.01, p["jumps"], p["n_jumps"],
                                   p["bounces"], p["n_bounces"], p["counters"], True, p["acc"])
         if p["phase"][0] == kernel.FROZEN:

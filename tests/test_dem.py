@@ -8,7 +8,7 @@ import pytest
 from saltpipe.dem.bed import make_bed, surface_height
 from saltpipe.dem.bounce import STATUS_OK, STATUS_STEP_LIMIT, shoot
 from saltpipe.dem.contact import (
-    contact_time, damping_for_restitution, normal_restitution, pair_force)
+    contact_time, damping_for_restitution, law_array, normal_restitution, pair_force)
 from saltpipe.dem.shots import restitution_statistics, run_shots
 from saltpipe.params import ContactLaw, ShotOptions
 from saltpipe.rebound import fit_rebound_law
@@ -24,7 +24,7 @@ def bed():
 def _shoot(bed, x, y, vx, vy, k_n=K_N, gamma_n=GAMMA_N, gamma_t=GAMMA_T, mu=MU, n_c=50):
     dt = contact_time(k_n, gamma_n, 1.0) / n_c
     return shoot(x, y, vx, vy, 0.0, 0.5, bed.x, bed.y, bed.radius, bed.period,
-                 k_n, gamma_n, gamma_t, mu, dt, 100_000)
+                 law_array(k_n, gamma_n, gamma_t, mu), dt, 100_000)
 
 
 def test_analytic_restitution_of_table_1():
@@ -54,7 +54,7 @@ def test_the_same_kernel_between_two_free_spheres_gives_0_880():
     v = np.array([1.0, -1.0])      # approaching at relative speed 2
     def accel(x, v):
         delta, v_n = 1.0 - (x[1] - x[0]), v[1] - v[0]   # n from sphere 0 to sphere 1
-        f_n, _ = pair_force(delta, v_n, 0.0, K_N, GAMMA_N, GAMMA_T, MU)
+        f_n, _ = pair_force(delta, v_n, 0.0, law_array(K_N, GAMMA_N, GAMMA_T, MU))
         f = f_n if delta > 0 else 0.0
         return np.array([-f, f])
     a = accel(x, v)

@@ -343,7 +343,8 @@ def dc_options(settings: dict):
 def contact_law(config: dict, **changes) -> ContactLaw:
     c = {**config["contact"], **changes}
     return ContactLaw(k_n=float(c["k_n"]), gamma_n=float(c["gamma_n"]),
-                      gamma_t=float(c["gamma_t"]), mu=float(c["mu"]))
+                      gamma_t=float(c["gamma_t"]), mu=float(c["mu"]),
+                      friction_bound=str(c.get("friction_bound", "positive")))
 
 
 def shot_options(config: dict, **changes) -> ShotOptions:

@@ -113,7 +113,10 @@ VARIABLES: dict[str, tuple[str, str]] = {
     # impact shots (DEM) and the rebound law
     "nominal_angle": ("degree", "impact angle the shots were aimed at"),
     "shot": ("1", "index of the shot"),
-    "target_x": (LENGTH, "abscissa of the aim point on the bed"),
+    "intercept_x": (LENGTH, "abscissa at which the incoming line crosses the intercept level "
+                    "(drawn uniformly: a uniform incoming flux)"),
+    "impact_x": (LENGTH, "horizontal position of the centre at the first touch (unwrapped)"),
+    "impact_y": (LENGTH, "height of the centre at the first touch"),
     "rebound_spin": (RATE, "angular velocity after the rebound (positive counter-clockwise)"),
     "contacts": ("1", "number of bed contacts during the impact"),
     "contact_steps": ("1", "contact-phase time steps (of an impact shot, or of a DC run)"),
@@ -299,7 +302,9 @@ def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
     count = min(s.status.size for s in sets)
     stack = lambda f: np.array([f(s)[:count] for s in sets])  # noqa: E731
     ds = make_dataset(
-        {"target_x": (dims, stack(lambda s: s.target_x)),
+        {"intercept_x": (dims, stack(lambda s: s.intercept_x)),
+         "impact_x": (dims, stack(lambda s: s.impact_position[:, 0])),
+         "impact_y": (dims, stack(lambda s: s.impact_position[:, 1])),
          "shot_status": (dims, stack(lambda s: s.status)),
          "impact_vx": (dims, stack(lambda s: s.impact[:, 0])),
          "impact_vy": (dims, stack(lambda s: s.impact[:, 1])),
@@ -324,12 +329,14 @@ def shot_sets_from_dataset(ds: xr.Dataset):
         row = ds.isel(nominal_angle=i)
         sets.append(ShotSet(
             angle=float(angle), speed=float(ds.attrs["shot_speed"]),
-            target_x=row["target_x"].values, status=row["shot_status"].values,
+            intercept_x=row["intercept_x"].values, status=row["shot_status"].values,
             impact=np.stack([row["impact_vx"].values, row["impact_vy"].values], -1),
             rebound=np.stack([row["rebound_vx"].values, row["rebound_vy"].values,
                               row["rebound_spin"].values], -1),
             contacts=row["contacts"].values, steps=row["contact_steps"].values,
-            wall_time=float(row["wall_time"])))
+            wall_time=float(row["wall_time"]),
+            impact_position=np.stack([row["impact_x"].values, row["impact_y"].values], -1),
+            incoming_spin=float(ds.attrs.get("incoming_spin", 0.0))))
     return sets
 
 

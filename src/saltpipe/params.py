@@ -97,12 +97,15 @@ class ContactLaw:
     """Contact model of Table 1, in units of m (mass of a unit-diameter sphere), d and g'.
 
     k_n: normal stiffness; gamma_n, gamma_t: normal and tangential damping; mu: friction.
+    friction_bound: "positive" bounds the friction by mu max(f_n, 0) (the default: no
+    friction while the dashpot pulls), "absolute" by mu |f_n| (LAMMPS's gran/hooke).
     """
 
     k_n: float = 1e7
     gamma_n: float = 181.8
     gamma_t: float = 181.8
     mu: float = 0.5
+    friction_bound: str = "positive"
 
     def __post_init__(self):
         if not self.k_n > 0:
@@ -110,6 +113,15 @@ class ContactLaw:
         for name in ("gamma_n", "gamma_t", "mu"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"ContactLaw.{name} = {getattr(self, name)!r}: must be >= 0")
+        if self.friction_bound not in ("positive", "absolute"):
+            raise ValueError(f"ContactLaw.friction_bound = {self.friction_bound!r}: allowed "
+                             f"are 'positive', 'absolute'")
+
+    def kernel_array(self):
+        """The law as the numba kernels take it (dem.contact.law_array)."""
+        from .dem.contact import law_array
+
+        return law_array(self.k_n, self.gamma_n, self.gamma_t, self.mu, self.friction_bound)
 
 
 @dataclass(frozen=True)

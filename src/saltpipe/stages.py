@@ -77,7 +77,7 @@ def configure_logging(logfile=None) -> None:
 def impact_shots(section: dict, output) -> None:
     """The impact-shot campaign of figure 2: section = {"contact", "bed", "impact_shots"}."""
     from .config import bed, contact_law, shot_options
-    from .dem.shots import campaign, time_step
+    from .dem.shots import campaign, intercept_level, time_step
 
     shots = section["impact_shots"]
     law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
@@ -86,13 +86,17 @@ def impact_shots(section: dict, output) -> None:
         log.info("impact shots: angle %g deg done (%d/%d), %d shots in %.2f s",
                  shot_set.angle, done, total, shot_set.status.size, shot_set.wall_time)
 
+    spin = float(shots.get("incoming_spin", 0.0))
     sets = campaign(the_bed, law, opts, float(shots["speed"]), shots["angles"],
-                    int(shots["shots_per_angle"]), int(shots["seed"]), progress)
+                    int(shots["shots_per_angle"]), int(shots["seed"]), progress,
+                    incoming_spin=spin)
     failed = sum(int(np.count_nonzero(s.status)) for s in sets)
     if failed:
         log.warning("impact shots: %d shots ended without a rebound (see shot_status)", failed)
     attrs = {"shot_speed": float(shots["speed"]), "time_step": time_step(law, opts),
-             "bed_variant": the_bed.variant, "bed_period": the_bed.period}
+             "bed_variant": the_bed.variant, "bed_period": the_bed.period,
+             "incoming_spin": spin, "intercept_level": intercept_level(the_bed, opts.clearance),
+             "aiming": "uniform incoming flux"}
     io.write_netcdf(io.shots_dataset(sets, section, attrs), output)
 
 

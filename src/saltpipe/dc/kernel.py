@@ -321,21 +321,20 @@ def _contact_search(x, y, r, bx, by, br, period, active):
 
 
 @njit(cache=True)
-def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, k_n, gamma_n,
-                   gamma_t, mu, c_d, U, dz, St, Sh, z0, active):
+def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh, z0, active):
     """Accelerations of the uniform mode: gravity, drag in the frozen profile, and every
     overlapping bed sphere (the contact phase's force law); also the contact-only x
     acceleration and the pair count."""
     n = _contact_search(x, y, r, bx, by, br, period, active)
     u_f, _ = fluid.velocity(y - z0, U, dz, St, Sh)
     ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
-                                  period, k_n, gamma_n, gamma_t, mu, c_d, u_f, 0.0, y)
+                                  period, law, c_d, u_f, 0.0, y)
     return ax, ay, alpha, ax - c_d * (u_f - vx), n
 
 
 @njit(cache=True)
 def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                     bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, c_d, U, dz, St, Sh,
+                     bx, by, br, period, law, dt, c_d, U, dz, St, Sh,
                      z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
     """Velocity Verlet with the fine step dt from t to t_end (the reference mode)."""
     r = radius[p]
@@ -344,15 +343,14 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
     x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
     active = np.empty(_MAX_ACTIVE, dtype=np.int64)
     ax, ay, al, cxa, n_on = _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br,
-                                           period, k_n, gamma_n, gamma_t, mu, c_d, U, dz,
+                                           period, law, c_d, U, dz,
                                            St, Sh, z0, active)
     while t < t_end - 1e-12:
         h = min(dt, t_end - t)
         hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * al
         x1, y1 = x + h * hx, y + h * hy
         ax1, ay1, al1, cxa1, n1 = _uniform_force(x1, y1, vx + h * ax, vy + h * ay, w + h * al,
-                                                 r, mass, inertia, bx, by, br, period, k_n,
-                                                 gamma_n, gamma_t, mu, c_d, U, dz, St, Sh,
+                                                 r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh,
                                                  z0, active)
         vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * al1
         acc_p[0] += 0.5 * h * (cxa + cxa1)   # contact impulse per unit mass
@@ -374,7 +372,7 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
 
 @njit(cache=True)
 def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_active, book,
-                       flags, bx, by, br, period, y_reach_bed, k_n, gamma_n, gamma_t, mu, dt,
+                       flags, bx, by, br, period, y_reach_bed, law, dt,
                        max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
                        jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
     """Advance particle p from t to t_end: closed-form flights, event-located touches and
@@ -402,7 +400,7 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
             vx0 = vx
             status, x, y, vx, vy, w, steps, touches, n_act, elapsed, drag_x = contact_phase(
                 x, y, vx, vy, w, r, mass, inertia, act, n_active[p], bx, by, br, period,
-                k_n, gamma_n, gamma_t, mu, dt, max_steps, c_d, u_c, g_c, y, t_end - t)
+                law, dt, max_steps, c_d, u_c, g_c, y, t_end - t)
             n_active[p] = n_act
             t += elapsed
             counters[C_CONTACT_STEPS] += steps
@@ -489,7 +487,7 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
 @njit(cache=True)
 def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, volume,
             phase, active, n_active, book, flags, bx, by, br, period, y_reach_bed,
-            k_n, gamma_n, gamma_t, mu, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
+            law, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
             profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
@@ -565,13 +563,13 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             acc_p[0] = 0.0
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                                 bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, c_d, U,
+                                 bx, by, br, period, law, dt, c_d, U,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
                                  recording, acc_p)
             else:
                 _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
                                    n_active, book, flags, bx, by, br, period, y_reach_bed,
-                                   k_n, gamma_n, gamma_t, mu, dt, max_steps, flight_step, c_d,
+                                   law, dt, max_steps, flight_step, c_d,
                                    U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
                                    n_bounces, counters, recording, acc_p)
             if recording:

@@ -156,6 +156,48 @@ def fly_to_contact(x, y, vx, vy, r, bx, by, br, period, t_limit):
 
 
 @njit(cache=True)
+def line_touch(x0, y0, dx, dy, r, bx, by, br, period):
+    """First touch of a bed sphere by a centre moving along the straight line
+    (x0, y0) + s (dx, dy), s >= 0 (unit direction, dx >= 0, dy < 0): the smallest s at
+    which the centre enters the reach r + r_j of a bed sphere, and that sphere's unwrapped
+    index; (inf, -1) if the line starts inside a reach. Spheres are visited in x order
+    from the start; the walk stops when a sphere's reach begins beyond the best touch."""
+    r_max = np.max(br) + r
+    u = _left_index(x0 - r_max, bx, period) - 1
+    best_s, best_u = math.inf, -1
+    for _ in range(100 * bx.shape[0] + 100):
+        cx, cy, j = _centre(u, bx, by, period)
+        reach = r + br[j]
+        if best_u >= 0 and cx - r_max > x0 + best_s * dx:
+            break
+        if dx == 0.0 and cx - r_max > x0:
+            break
+        rel_x, rel_y = x0 - cx, y0 - cy
+        b = rel_x * dx + rel_y * dy
+        c = rel_x * rel_x + rel_y * rel_y - reach * reach
+        if c < 0.0:
+            return math.inf, -1
+        disc = b * b - c
+        if b < 0.0 and disc >= 0.0:
+            s = c / (-b + math.sqrt(disc))     # the entering root, free of cancellation
+            if s < best_s:
+                best_s, best_u = s, u
+        u += 1
+    return best_s, best_u
+
+
+@njit(cache=True)
+def line_touches(x0, y0, dx, dy, r, bx, by, br, period):
+    """line_touch for each start abscissa x0 (n,) at the common height y0: s (n,), u (n,)."""
+    n = x0.shape[0]
+    s = np.empty(n)
+    u = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        s[i], u[i] = line_touch(x0[i], y0, dx, dy, r, bx, by, br, period)
+    return s, u
+
+
+@njit(cache=True)
 def _overlap(u, x, y, r, bx, by, br, period):
     cx, cy, j = _centre(u, bx, by, period)
     return r + br[j] - math.hypot(x - cx, y - cy)
@@ -170,7 +212,7 @@ def _overlap_rate(u, x, y, vx, vy, bx, by, period):
 
 @njit(cache=True)
 def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c):
+                  bx, by, br, period, law, c_d, u_c, g_c, y_c):
     """Accelerations (x, y, spin): gravity, contacts, and the linear drag
     c_d (U - v) in the fluid velocity U(y) = u_c + g_c (y - y_c) (c_d = 0: no fluid)."""
     fx, fy, torque = 0.0, -mass, 0.0
@@ -182,7 +224,7 @@ def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         tx, ty = -ny, nx
         v_n = vx * nx + vy * ny
         v_t = vx * tx + vy * ty - r * w
-        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, k_n, gamma_n, gamma_t, mu)
+        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, law)
         fx += f_n * nx + f_t * tx
         fy += f_n * ny + f_t * ty
         torque -= r * f_t
@@ -213,7 +255,7 @@ def _event_time(d0, rate0, d1, h):
 
 @njit(cache=True)
 def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps,
+                  bx, by, br, period, law, dt, max_steps,
                   c_d=0.0, u_c=0.0, g_c=0.0, y_c=0.0, t_limit=np.inf):
     """Integrate from a first touch until no pair is in contact, or until t_limit.
 
@@ -224,7 +266,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     status is STATUS_TIME_LIMIT if pairs still touch at t_limit.
     """
     ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                  bx, by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
+                                  bx, by, br, period, law, c_d, u_c, g_c, y_c)
     steps, touches = 0, 0
     elapsed, drag_x = 0.0, 0.0
     k = _left_index(x, bx, period)
@@ -246,7 +288,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             x1, y1 = x + h * hx, y + h * hy
             ax1, ay1, alpha1 = _acceleration(x1, y1, vx + h * ax, vy + h * ay, w + h * alpha,
                                              r, mass, inertia, active, n_active, bx, by, br,
-                                             period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
+                                             period, law, c_d, u_c, g_c, y_c)
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
@@ -293,7 +335,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             start_toggles += 1
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
             ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
+                                          by, br, period, law, c_d, u_c, g_c, y_c)
             continue
         skip_u = -(2**62)
         start_toggles = 0
@@ -307,7 +349,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         if event_u >= 0:
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
             ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, k_n, gamma_n, gamma_t, mu, c_d, u_c, g_c, y_c)
+                                          by, br, period, law, c_d, u_c, g_c, y_c)
     return STATUS_OK, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
 
 
@@ -327,7 +369,7 @@ def _toggle(active, n_active, u, switch_on, touches):
 
 
 @njit(cache=True)
-def shoot(x, y, vx, vy, w, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
+def shoot(x, y, vx, vy, w, r, bx, by, br, period, law, dt, max_steps):
     """One impact of a sphere of radius r (mass (2r)^3, inertia m (2r)^2 / 10).
 
     The impact is everything from the last free-flight state before the first contact to
@@ -353,7 +395,7 @@ def shoot(x, y, vx, vy, w, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt,
         contacts += 1
         status, x, y, vx, vy, w, n, touches, _, _, _ = contact_phase(
             x, y, vx, vy, w, r, mass, inertia, active, 1, bx, by, br, period,
-            k_n, gamma_n, gamma_t, mu, dt, max_steps - steps)
+            law, dt, max_steps - steps)
         steps += n
         contacts += touches
         rebound[0], rebound[1], rebound[2], rebound[3], rebound[4] = x, y, vx, vy, w
@@ -368,11 +410,12 @@ def shoot(x, y, vx, vy, w, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt,
 
 
 @njit(cache=True)
-def shoot_many(x0, y0, vx0, vy0, r, bx, by, br, period, k_n, gamma_n, gamma_t, mu, dt, max_steps):
-    """shoot() for each initial state (arrays of shape (n,)), spin-free at the start.
+def shoot_many(x0, y0, vx0, vy0, w0, r, bx, by, br, period, law, dt, max_steps):
+    """shoot() for each initial state (arrays of shape (n,)), w0 the spin at the start.
 
     Returns status (n,), impact velocity (n, 2), rebound (n, 3) = (vx, vy, w),
-    contacts (n,), steps (n,).
+    contacts (n,), steps (n,), impact position (n, 2) and rebound position (n, 2): the
+    centre at the first touch and after the last contact.
     """
     n = x0.shape[0]
     status = np.empty(n, dtype=np.int8)
@@ -380,11 +423,15 @@ def shoot_many(x0, y0, vx0, vy0, r, bx, by, br, period, k_n, gamma_n, gamma_t, m
     rebound = np.empty((n, 3))
     contacts = np.empty(n, dtype=np.int32)
     steps = np.empty(n, dtype=np.int64)
+    impact_pos = np.empty((n, 2))
+    rebound_pos = np.empty((n, 2))
     for i in range(n):
-        s, imp, reb, c, k = shoot(x0[i], y0[i], vx0[i], vy0[i], 0.0, r, bx, by, br,
-                                  period, k_n, gamma_n, gamma_t, mu, dt, max_steps)
+        s, imp, reb, c, k = shoot(x0[i], y0[i], vx0[i], vy0[i], w0[i], r, bx, by, br,
+                                  period, law, dt, max_steps)
         status[i] = s
         impact[i, 0], impact[i, 1] = imp[2], imp[3]
         rebound[i, 0], rebound[i, 1], rebound[i, 2] = reb[2], reb[3], reb[4]
         contacts[i], steps[i] = c, k
-    return status, impact, rebound, contacts, steps
+        impact_pos[i, 0], impact_pos[i, 1] = imp[0], imp[1]
+        rebound_pos[i, 0], rebound_pos[i, 1] = reb[0], reb[1]
+    return status, impact, rebound, contacts, steps, impact_pos, rebound_pos

@@ -9,7 +9,12 @@ slip velocity v_t at the contact point:
     f_t = -min(mu max(f_n, 0), gamma_t |v_t|) sign(v_t)
 
 The contact lasts while delta > 0, so the dashpot may pull (f_n < 0) briefly at its end;
-friction is bounded by mu max(f_n, 0) so that it never acts then (ERRATA).
+friction is bounded by mu max(f_n, 0) so that it never acts then (docs/numerics.md). The
+alternative bound mu |f_n| (LAMMPS's gran/hooke, which lets friction act in the attractive
+phase too) is the option FRICTION_BOUND_ABSOLUTE, used to compare with that code.
+
+The kernels take the law as one float64 array (law_array): a change of the law touches
+this module and ContactLaw, not the kernels' signatures.
 For that law, a contact of reduced mass m_eff lasts t_c = pi / omega_d with
 omega_d = sqrt(k_n/m_eff - (gamma_n / 2 m_eff)^2), and the normal restitution is
 e_n = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = gamma_n / (2 sqrt(k_n m_eff)).
@@ -18,15 +23,37 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
+#: positions in the array that carries the law into the kernels
+LAW_K_N, LAW_GAMMA_N, LAW_GAMMA_T, LAW_MU, LAW_FRICTION_BOUND = range(5)
+LAW_SIZE = 5
+#: the Coulomb bound of the tangential force: mu max(f_n, 0) (default), or mu |f_n| (LAMMPS)
+FRICTION_BOUND_POSITIVE, FRICTION_BOUND_ABSOLUTE = 0, 1
+FRICTION_BOUNDS = {"positive": FRICTION_BOUND_POSITIVE, "absolute": FRICTION_BOUND_ABSOLUTE}
+
+
+def law_array(k_n: float, gamma_n: float, gamma_t: float, mu: float,
+              friction_bound: str = "positive") -> np.ndarray:
+    """The law as the kernels take it: float64 array of shape (LAW_SIZE,)."""
+    law = np.empty(LAW_SIZE)
+    law[LAW_K_N], law[LAW_GAMMA_N], law[LAW_GAMMA_T], law[LAW_MU] = k_n, gamma_n, gamma_t, mu
+    law[LAW_FRICTION_BOUND] = FRICTION_BOUNDS[friction_bound]
+    return law
+
+
 @njit(cache=True)
-def pair_force(delta, v_n, v_t, k_n, gamma_n, gamma_t, mu):
-    """Normal and tangential force magnitudes (f_n along n, f_t along t) of one contact."""
-    f_n = k_n * delta - gamma_n * v_n
-    bound = mu * max(f_n, 0.0)
-    viscous = gamma_t * abs(v_t)
+def pair_force(delta, v_n, v_t, law):
+    """Normal and tangential force magnitudes (f_n along n, f_t along t) of one contact;
+    law as law_array gives it."""
+    f_n = law[LAW_K_N] * delta - law[LAW_GAMMA_N] * v_n
+    if law[LAW_FRICTION_BOUND] == FRICTION_BOUND_POSITIVE:
+        bound = law[LAW_MU] * max(f_n, 0.0)
+    else:
+        bound = law[LAW_MU] * abs(f_n)
+    viscous = law[LAW_GAMMA_T] * abs(v_t)
     f_t = min(bound, viscous)
     if v_t > 0.0:
         f_t = -f_t

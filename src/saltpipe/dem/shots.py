@@ -1,11 +1,20 @@
 """The impact-shot experiment (paper §3, first paragraphs; Oger et al. 2005).
 
 A sphere of diameter 1 is shot at the rigid bumpy bed with speed v at impact angle theta
-(between the incident velocity and the horizontal), aimed at a point drawn uniformly along
-the bed. It starts just above the bed's reach on the ballistic path that arrives at the aim
-point with exactly that velocity (or, where gravity makes that impossible at low speed,
-with that velocity at the start, aimed straight at the point). The measured impact velocity
-is the one at the first touch. Per angle:
+(between the incident velocity and the horizontal), as saltating particles arrive: under a
+uniform incoming flux. The straight incoming line of angle theta crosses a fixed level
+above the bed's reach (`ShotOptions.clearance` above it) at an abscissa drawn uniformly
+over the bed period (`intercept_x`); its first touch of a bed sphere is found exactly
+(bounce.line_touch), so that shadowed parts of the bed are never touched and the touches
+are distributed as a uniform flux distributes them, with density proportional to
+(dy_s/dx + tan theta) on the visible surface. The shot starts a short lead time before
+that touch, (LEAD_DISTANCE / v)(1 + U[0, 0.5)) (the random part spreads contact onsets
+within a time step), on the exact gravity parabola that reaches the touch point with the
+nominal velocity v (cos theta, -sin theta): the impact angle is exactly theta, and over so
+short a lead the parabola leaves the straight line by at most (lead time)^2 / 2, far below
+the bed's curvature. An incoming spin omega = s v_x / r (`incoming_spin` s, counter-clockwise
+positive: a sphere rolling forward has s = -1) is held through that lead (no torque in
+flight). The measured impact velocity is the one at the first touch. Per angle:
 
     e     = < |v_out| / |v_in| >                  per-shot mean
     e_vec = | < v_out > | / < |v_in| >            mean-vector ratio (the PT model's law)
@@ -22,11 +31,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..params import ContactLaw, ShotOptions
-from .bed import Bed, surface_height
-from .bounce import STATUS_OK, shoot_many
+from .bed import Bed
+from .bounce import STATUS_OK, line_touches, shoot_many
 from .contact import contact_time
 
 SHOT_RADIUS = 0.5
+#: distance travelled before the touch at which a shot starts [d] (times 1 + U[0, 0.5))
+LEAD_DISTANCE = 0.05
 
 
 def time_step(contact: ContactLaw, options: ShotOptions) -> float:
@@ -34,23 +45,52 @@ def time_step(contact: ContactLaw, options: ShotOptions) -> float:
     return contact_time(contact.k_n, contact.gamma_n, 1.0) / options.steps_per_contact
 
 
+def intercept_level(bed: Bed, clearance: float) -> float:
+    """The height of the level (above the bed's reach) whose crossings are drawn uniformly."""
+    return bed.top + SHOT_RADIUS + clearance
+
+
+@dataclass
+class ShotStarts:
+    """Start states of n shots (arrays of shape (n,)): position x, y, velocity vx, vy and
+    spin w at the start; intercept_x, the drawn crossing of the level by the incoming line
+    (in [0, period)); touch_x, touch_y, the planned first touch (centre position, x
+    unwrapped); lead_time, the time from the start to that touch."""
+
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    w: np.ndarray
+    intercept_x: np.ndarray
+    touch_x: np.ndarray
+    touch_y: np.ndarray
+    lead_time: np.ndarray
+
+
 def initial_states(bed: Bed, speed: float, angle_deg: float, count: int, rng,
-                   clearance: float = 0.01):
-    """Start positions and velocities of `count` shots, and their aim points (n,)."""
+                   clearance: float = 0.01, incoming_spin: float = 0.0) -> ShotStarts:
+    """Start states of `count` shots under a uniform incoming flux (module docstring).
+    The intercepts are the first draw of rng (so at 90 deg the touch points are the aim
+    points of a uniform draw along the bed), the lead times the second."""
     theta = math.radians(angle_deg)
-    target_x = rng.uniform(0.0, bed.period, count)
-    target_y = surface_height(bed, target_x, SHOT_RADIUS)
-    start_y = bed.top + SHOT_RADIUS + clearance
-    vx, vy = speed * math.cos(theta), -speed * math.sin(theta)
-    drop = start_y - target_y
-    disc = vy * vy - 2.0 * drop
-    feasible = disc >= 0.0
-    # ballistic: y(T) = target with velocity (vx, vy) at T  =>  T = -vy - sqrt(vy^2 - 2 drop)
-    flight = np.where(feasible, -vy - np.sqrt(np.where(feasible, disc, 0.0)), 0.0)
-    straight = drop / max(-vy, 1e-300)  # fallback: the velocity holds at the start
-    x0 = np.where(feasible, target_x - vx * flight, target_x - vx * straight)
-    vy0 = np.where(feasible, vy + flight, vy)
-    return x0, np.full(count, start_y), np.full(count, vx), vy0, target_x
+    cos_t, sin_t = math.cos(theta), math.sin(theta)
+    if angle_deg == 90.0:
+        cos_t = 0.0   # (cos(pi/2) is 6e-17, not 0: a vertical shot moves in y only)
+    level = intercept_level(bed, clearance)
+    intercept_x = rng.uniform(0.0, bed.period, count)
+    lead_time = (LEAD_DISTANCE / speed) * (1.0 + rng.uniform(0.0, 0.5, count))
+    s, _ = line_touches(intercept_x, level, cos_t, -sin_t, SHOT_RADIUS, bed.x, bed.y,
+                        bed.radius, bed.period)
+    touch_x, touch_y = intercept_x + s * cos_t, level - s * sin_t
+    vx, vy = speed * cos_t, -speed * sin_t
+    # back along the parabola: y(t) = y0 + vy0 t - t^2/2 reaches (touch, (vx, vy)) at t = lead
+    x0 = touch_x - vx * lead_time
+    y0 = touch_y - vy * lead_time - 0.5 * lead_time**2
+    w0 = np.full(count, incoming_spin * vx / SHOT_RADIUS)
+    return ShotStarts(x=x0, y=y0, vx=np.full(count, vx), vy=vy + lead_time, w=w0,
+                      intercept_x=intercept_x, touch_x=touch_x, touch_y=touch_y,
+                      lead_time=lead_time)
 
 
 @dataclass
@@ -59,27 +99,28 @@ class ShotSet:
 
     angle: float
     speed: float
-    target_x: np.ndarray
+    intercept_x: np.ndarray  # the drawn crossing of the intercept level
     status: np.ndarray
     impact: np.ndarray       # (n, 2): vx, vy at the first touch
     rebound: np.ndarray      # (n, 3): vx, vy, spin after the last contact
     contacts: np.ndarray
     steps: np.ndarray
     wall_time: float
+    impact_position: np.ndarray | None = None   # (n, 2): centre at the first touch
+    rebound_position: np.ndarray | None = None  # (n, 2): centre after the last contact
+    incoming_spin: float = 0.0
 
 
 def run_shots(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
-              angle_deg: float, count: int, rng) -> ShotSet:
-    """Shoot `count` spheres at one angle and speed."""
-    x0, y0, vx0, vy0, target_x = initial_states(bed, speed, angle_deg, count, rng,
-                                                options.clearance)
+              angle_deg: float, count: int, rng, incoming_spin: float = 0.0) -> ShotSet:
+    """Shoot `count` spheres at one angle and speed (incoming_spin: omega r / v_x)."""
+    st = initial_states(bed, speed, angle_deg, count, rng, options.clearance, incoming_spin)
     start = time.perf_counter()
-    status, impact, rebound, contacts, steps = shoot_many(
-        x0, y0, vx0, vy0, SHOT_RADIUS, bed.x, bed.y, bed.radius, bed.period,
-        contact.k_n, contact.gamma_n, contact.gamma_t, contact.mu,
-        time_step(contact, options), options.max_contact_steps)
-    return ShotSet(angle_deg, speed, target_x, status, impact, rebound, contacts, steps,
-                   time.perf_counter() - start)
+    status, impact, rebound, contacts, steps, impact_pos, rebound_pos = shoot_many(
+        st.x, st.y, st.vx, st.vy, st.w, SHOT_RADIUS, bed.x, bed.y, bed.radius, bed.period,
+        contact.kernel_array(), time_step(contact, options), options.max_contact_steps)
+    return ShotSet(angle_deg, speed, st.intercept_x, status, impact, rebound, contacts, steps,
+                   time.perf_counter() - start, impact_pos, rebound_pos, incoming_spin)
 
 
 def restitution_statistics(impact, rebound, status) -> dict:
@@ -114,13 +155,15 @@ def restitution_statistics(impact, rebound, status) -> dict:
 
 
 def campaign(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float, angles,
-             count: int, seed: int, progress=None, stream=()) -> list[ShotSet]:
+             count: int, seed: int, progress=None, stream=(),
+             incoming_spin: float = 0.0) -> list[ShotSet]:
     """Shots at each angle, each angle with its own seeded stream (seed, *stream, index);
     a non-empty `stream` (e.g. (count, repeat)) gives a campaign independent of the others."""
     sets = []
     for i, angle in enumerate(angles):
         rng = np.random.default_rng([seed, *stream, i])
-        sets.append(run_shots(bed, contact, options, speed, float(angle), count, rng))
+        sets.append(run_shots(bed, contact, options, speed, float(angle), count, rng,
+                              incoming_spin))
         if progress is not None:
             progress(i + 1, len(angles), sets[-1])
     return sets
@@ -192,7 +235,8 @@ def stiffness_scaled(contact: ContactLaw, k_n: float) -> ContactLaw:
     sqrt(k_n / k_n,0) (zeta and so e_n unchanged)."""
     scale = math.sqrt(k_n / contact.k_n)
     return ContactLaw(k_n=k_n, gamma_n=contact.gamma_n * scale,
-                      gamma_t=contact.gamma_t * scale, mu=contact.mu)
+                      gamma_t=contact.gamma_t * scale, mu=contact.mu,
+                      friction_bound=contact.friction_bound)
 
 
 def robustness_case(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
