@@ -29,6 +29,7 @@ rule all:
         "results/rebound/law.nc",
         "results/rebound/sensitivity.nc",
         "results/rebound/robustness.nc",
+        *(["results/rebound/spin_shots.nc"] if WITH_DC else []),
         expand("results/dc/{case}.nc", case=DC_CASES),
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
                nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]

@@ -30,6 +30,11 @@ impact_shots_sensitivity:   # speed, bed variant and gamma_n reading
   shots_per_angle: 50
   alternative_gamma_n: 257.1
 
+spin_shots:         # shots arriving with the DC particles' spin (figure 2)
+  angles: [2, 3, 5, 10, 20, 40, 90]
+  shots_per_angle: 200
+  arrival_angle_max: 5
+
 impact_shots_robustness:    # stiff and extreme cases, each at n_c and 2 n_c
   stiffness: [1.0e+5, 1.0e+6, 1.0e+7, 1.0e+8, 1.0e+9]
   angles: [0.5, 90]

@@ -172,6 +172,25 @@ properties:
         default: [3, 5, 10, 20, 40, 90]
       shots_per_angle: {description: "shots at each (speed or scenario, angle) [-]", type: integer, minimum: 2, maximum: 10000000, default: 500}
       alternative_gamma_n: {description: "the other reading of gamma_n (ERRATA: 257.1 gives e_n = 0.88 against the bed) [m sqrt(g'/d)]", type: number, minimum: 0, default: 257.1}
+  spin_shots:
+    description: Impact shots that arrive with the spin of the DC particles, taken from the DC run at figures.pdf_hold_up (results/rebound/spin_shots.nc, figure 2).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      angles:
+        description: impact angles of the spin shots [degree]
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [2, 3, 5, 10, 20, 40, 90]
+      shots_per_angle: {description: "shots at each angle [-]", type: integer, minimum: 2, maximum: 10000000, default: 1000}
+      arrival_angle_max:
+        description: the spin is the median omega r / xi_x of the DC run's bed impacts with impact angle up to this [degree]
+        type: number
+        exclusiveMinimum: 0
+        maximum: 90
+        default: 5
   impact_shots_robustness:
     description: Stiff and extreme impact shots, each run at n_c and 2 n_c (results/rebound/robustness.nc).
     type: object

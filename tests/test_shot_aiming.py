@@ -124,3 +124,52 @@ def test_incoming_spin_is_omega_r_over_vx():
     np.testing.assert_allclose(starts.w * SHOT_RADIUS, -starts.vx)
     none = initial_states(BED, SPEED, 10.0, 5, np.random.default_rng(0))
     assert np.all(none.w == 0.0)
+
+
+def test_incoming_rolling_makes_grazing_rebounds_nearly_elastic():
+    """A sphere arriving rolling (omega r = -v_x) has almost no slip at its contact point,
+    so friction barely acts: e at 3 deg is close to 1, against about 0.89 from rest (the
+    value of the no-spin campaign measured in the same test)."""
+    rest = run_shots(BED, ContactLaw(), ShotOptions(), SPEED, 3.0, 300, np.random.default_rng(8))
+    rolling = run_shots(BED, ContactLaw(), ShotOptions(), SPEED, 3.0, 300,
+                        np.random.default_rng(8), incoming_spin=-1.0)
+    e_rest = restitution_statistics(rest.impact, rest.rebound, rest.status)["e"]
+    e_roll = restitution_statistics(rolling.impact, rolling.rebound, rolling.status)["e"]
+    assert e_rest < 0.92 and e_roll > 0.97 and e_roll > e_rest + 0.05
+
+
+def test_head_on_shot_gives_the_closed_form_restitution_against_an_immobile_sphere():
+    from saltpipe.dem.contact import normal_restitution
+    from saltpipe.dem.shots import head_on_restitution
+
+    law = ContactLaw()
+    closed = normal_restitution(law.k_n, law.gamma_n, 1.0)
+    assert abs(closed - 0.914) < 5e-4   # the errata's value for Table 1's gamma_n
+    # (gravity acts during the contact: an error of order t_c / v, plus dt^2)
+    assert abs(head_on_restitution(BED, law, ShotOptions(), SPEED, 3) - closed) < 1e-3
+
+
+def test_normal_impacts_split_by_the_spheres_they_touch():
+    from saltpipe.dem.shots import normal_impact_split
+
+    shots = run_shots(BED, ContactLaw(), ShotOptions(), SPEED, 90.0, 400, np.random.default_rng(3))
+    split = normal_impact_split(shots)
+    ok = shots.status == STATUS_OK
+    assert split["fraction"].sum() == pytest.approx(1.0)
+    assert split["fraction"][0] == pytest.approx(np.mean(shots.contacts[ok] == 1))
+    one = ok & (shots.contacts == 1)
+    speed_in = np.hypot(*shots.impact[one].T)
+    assert split["e"][0] == pytest.approx(np.mean(np.hypot(*shots.rebound[one, :2].T) / speed_in))
+
+
+def test_arrival_spin_ratio_is_the_median_over_small_angles():
+    from saltpipe.dc.run import arrival_spin_ratio
+
+    vx = np.array([100.0, 100.0, 100.0, 100.0, 10.0])
+    vy = -vx * np.tan(np.radians([1.0, 2.0, 4.0, 30.0, 3.0]))
+    diameter = np.array([1.0, 1.0, 1.1, 1.0, 0.9])
+    spin = np.array([-200.0, -180.0, -150.0, 0.0, -40.0])
+    ratio, n = arrival_spin_ratio(vx, vy, spin, diameter, 5.0)
+    expected = np.median([-200 * 0.5 / 100, -180 * 0.5 / 100, -150 * 0.55 / 100, -40 * 0.45 / 10])
+    assert n == 4 and ratio == pytest.approx(expected)
+    assert arrival_spin_ratio(vx[3:4], vy[3:4], spin[3:4], diameter[3:4], 5.0)[1] == 0

@@ -93,7 +93,8 @@ FIG14_CASES = len(yaml.safe_load(CI)["figures"]["fig14_cases"])
 #: figure -> (the jobs it needs whatever figures.with_dc says, the jobs it adds when
 #: with_dc is on), on config/ci.yaml with rebound.source = paper
 FIGURE_JOBS = {
-    "02": ({**FITTED_LAW_RULES, "fig02": 1}, {"dc_run": 1}),   # the law always, one run's impacts
+    # the law always; with DC, one run's impacts and the shots arriving with its spin
+    "02": ({**FITTED_LAW_RULES, "fig02": 1}, {"dc_run": 1, "spin_shots": 1}),
     **{nn: ({"pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC)
        for nn in ("03", "04", "05", "06")},
     **{nn: ({"pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC) for nn in ("07", "08")},  # profiles
@@ -161,7 +162,8 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
     assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
-        "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES | \
+        "shot_sensitivity", "shot_robustness", "spin_shots", "fig02", "fig12", "fig13",
+        "all"} | DC_RULES | \
         SHOT_CONVERGENCE_RULES | REPORT_RULES
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
     assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3

@@ -39,6 +39,9 @@ impact_shots_sensitivity:
 impact_shots_robustness:
   shots: 20
 
+spin_shots:
+  shots_per_angle: 200
+
 bed:
   count: 64
 

@@ -390,9 +390,42 @@ for _group, _dims in (("speed", "shot_speed"), ("scenario", "scenario")):
         VARIABLES[f"{_c}_by_scenario"] = (VARIABLES[_c][0], f"{VARIABLES[_c][1]}, by scenario")
 
 
-def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, config_section):
-    """e, e_vec, e_y against shot speed and DEM scenario (results/rebound/sensitivity.nc)."""
+_register({
+    **{f"{c}_by_speed": (VARIABLES[c][0], f"{VARIABLES[c][1]}, fitted at each shot speed")
+       for c in ("a", "b", "a_y", "b_y")},
+    "fit_chi2_per_dof_by_speed": ("1", "chi^2 per degree of freedom of the fit at each shot speed"),
+    "normal_class": ("1", "class of normal (90 deg) impacts: the bed spheres touched"),
+    "normal_fraction": ("1", "fraction of the normal shots in the class"),
+    "normal_e": ("1", "per-shot mean restitution e of the normal shots in the class"),
+    "normal_e_err": ("1", "standard error of normal_e"),
+    "normal_e_vec": ("1", "mean-vector restitution e_vec of the normal shots in the class"),
+    "normal_e_vec_err": ("1", "standard error of normal_e_vec"),
+    "head_on_restitution": ("1", "-v_y,out/v_y,in of a vertical shot on top of one bed sphere"),
+    "immobile_normal_restitution": ("1", "closed-form normal restitution of the contact law "
+                                         "against an immobile sphere (effective mass m)"),
+    "binary_normal_restitution": ("1", "closed-form normal restitution of the contact law for "
+                                       "two equal free spheres (effective mass m/2)"),
+})
+
+
+def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, config_section,
+                        normal=None, head_on=None):
+    """e, e_vec, e_y against shot speed and DEM scenario, the law fitted at each, and the
+    split of normal impacts (results/rebound/sensitivity.nc)."""
+    from .dem.shots import NORMAL_CLASSES
+
     data = {f"{k}_by_speed": (("shot_speed", "nominal_angle"), by_speed[k]) for k in _SENSITIVITY}
+    for c in ("a", "b", "a_y", "b_y", "chi2_per_dof"):
+        name = f"{c}_by_speed" if c != "chi2_per_dof" else "fit_chi2_per_dof_by_speed"
+        if "fit_" + c in by_speed:
+            data[name] = ("shot_speed", by_speed["fit_" + c])
+    coords_extra = {}
+    if normal is not None:
+        for k in ("fraction", "e", "e_err", "e_vec", "e_vec_err"):
+            data["normal_" + k] = ("normal_class", normal[k])
+        coords_extra["normal_class"] = np.array(NORMAL_CLASSES, dtype=object)
+    for k, v in (head_on or {}).items():
+        data[k] = ((), v)
     for k in _SENSITIVITY:
         data[f"{k}_by_scenario"] = (("scenario", "nominal_angle"), np.array([r[k] for r in by_scenario]))
     for c in ("a", "b", "a_y", "b_y"):
@@ -400,7 +433,7 @@ def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, 
     data["fit_chi2_per_dof_by_scenario"] = ("scenario", np.array([f["chi2_per_dof"] for f in fits]))
     return make_dataset(data, {"shot_speed": np.asarray(speeds, float),
                                "nominal_angle": np.asarray(angles, float),
-                               "scenario": np.array(scenarios, dtype=object)},
+                               "scenario": np.array(scenarios, dtype=object), **coords_extra},
                         "Sensitivity of the restitution to shot speed, bed variant and damping",
                         config_section)
 

@@ -123,15 +123,19 @@ def rebound_law_fit(section: dict, shots_path, output) -> None:
 
 def shot_sensitivity(section: dict, output) -> None:
     """How e, e_vec and e_y depend on the shot speed, the bed variant and the reading of
-    gamma_n: section = {"contact", "bed", "impact_shots", "impact_shots_sensitivity"}."""
+    gamma_n, and how normal impacts split over impact positions: section = {"contact",
+    "bed", "impact_shots", "impact_shots_sensitivity", "rebound"}."""
     from .config import bed, contact_law, shot_options
-    from .dem.shots import _per_angle, campaign, fit_law, speed_sweep
+    from .dem.contact import normal_restitution
+    from .dem.shots import (_per_angle, campaign, fit_law, head_on_restitution,
+                            normal_impact_split, speed_sweep)
 
     sens, shots = section["impact_shots_sensitivity"], section["impact_shots"]
     law, opts, regular = contact_law(section), shot_options(section), bed(section)
     angles, count, seed = sens["angles"], int(sens["shots_per_angle"]), int(shots["seed"])
+    fit_to, speed = section["rebound"]["fit_to"], float(shots["speed"])
     start = time.perf_counter()
-    by_speed = speed_sweep(regular, law, opts, sens["speeds"], angles, count, seed)
+    by_speed = speed_sweep(regular, law, opts, sens["speeds"], angles, count, seed, fit_to)
     log.info("shot sensitivity: speed sweep done (%.1f s)", time.perf_counter() - start)
     scenarios = {
         f"{regular.variant} bed, gamma_n = {law.gamma_n:g}": (regular, law),
@@ -140,14 +144,61 @@ def shot_sensitivity(section: dict, output) -> None:
         f"{regular.variant} bed, gamma_n = {float(sens['alternative_gamma_n']):g}":
             (regular, contact_law(section, gamma_n=float(sens["alternative_gamma_n"]))),
     }
-    by_scenario, fits = [], []
+    by_scenario, fits, normal = [], [], None
     for name, (the_bed, the_law) in scenarios.items():
-        sets = campaign(the_bed, the_law, opts, float(shots["speed"]), angles, count, seed)
+        sets = campaign(the_bed, the_law, opts, speed, angles, count, seed)
         by_scenario.append(_per_angle(sets))
-        fits.append(fit_law(sets, 20, seed)[section["rebound"]["fit_to"]])
+        fits.append(fit_law(sets, 20, seed)[fit_to])
+        if normal is None and 90.0 in [float(a) for a in angles]:
+            normal = normal_impact_split(sets[[float(a) for a in angles].index(90.0)])
         log.info("shot sensitivity: %s done", name)
+    head_on = {"head_on_restitution": head_on_restitution(regular, law, opts, speed),
+               "immobile_normal_restitution": normal_restitution(law.k_n, law.gamma_n, 1.0),
+               "binary_normal_restitution": normal_restitution(law.k_n, law.gamma_n, 0.5)}
+    log.info("shot sensitivity: head-on e_n = %.5f (closed form %.5f)",
+             head_on["head_on_restitution"], head_on["immobile_normal_restitution"])
     ds = io.sensitivity_dataset(by_speed, by_scenario, fits, list(scenarios), sens["speeds"],
-                                angles, section)
+                                angles, section, normal, head_on)
+    io.write_netcdf(ds, output)
+
+
+def spin_shots(section: dict, dc_run_path, output) -> None:
+    """Impact shots that arrive with the spin of the DC particles (results/rebound/
+    spin_shots.nc): the median omega r / xi_x of the bed impacts below
+    spin_shots.arrival_angle_max in the DC run at dc_run_path, then a campaign at that
+    spin and the fitted law. section = {"contact", "bed", "impact_shots", "spin_shots",
+    "rebound"}."""
+    from .config import bed, contact_law, paper_rebound_law, shot_options
+    from .dc.run import arrival_spin_ratio
+    from .dem.shots import campaign, fit_law
+
+    spin_cfg, shots = section["spin_shots"], section["impact_shots"]
+    run = io.open_dataset(dc_run_path)
+    ratio, impacts = arrival_spin_ratio(
+        run["per_bounce_impact_vx"].values, run["per_bounce_impact_vy"].values,
+        run["per_bounce_impact_spin"].values, run["per_bounce_diameter"].values,
+        float(spin_cfg["arrival_angle_max"]))
+    if impacts == 0:
+        raise ValueError(f"spin_shots: the DC run {dc_run_path} has no bed impact below "
+                         f"{spin_cfg['arrival_angle_max']} deg to take the spin from")
+    log.info("spin shots: median omega r / xi_x = %.4f over %d DC impacts below %g deg",
+             ratio, impacts, spin_cfg["arrival_angle_max"])
+    law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
+    sets = campaign(the_bed, law, opts, float(shots["speed"]), spin_cfg["angles"],
+                    int(spin_cfg["shots_per_angle"]), int(shots["seed"]), incoming_spin=ratio)
+    reb = section["rebound"]
+    result = fit_law(sets, int(reb["bootstrap"]), int(reb["bootstrap_seed"]))
+    contacts = [float(np.mean(s.contacts[s.status == 0])) if np.any(s.status == 0) else np.nan
+                for s in sets]
+    chosen = result[reb["fit_to"]]
+    log.info("spin shots: a = %.4f, b = %.4f, a_y = %.4f, b_y = %.4f", chosen["a"], chosen["b"],
+             chosen["a_y"], chosen["b_y"])
+    ds = io.law_dataset(result, reb["fit_to"], paper_rebound_law(section), [s.angle for s in sets],
+                        contacts, section, {"shot_speed": float(shots["speed"]),
+                                            "incoming_spin": ratio, "arrival_impacts": impacts,
+                                            "arrival_angle_max": float(spin_cfg["arrival_angle_max"]),
+                                            "dc_hold_up": float(run["hold_up"])})
+    ds.attrs["title"] = "Impact shots arriving with the DC particles' spin, and the fitted law"
     io.write_netcdf(ds, output)
 
 

@@ -69,3 +69,20 @@ rule shot_convergence:
         bench("shot_convergence")
     script:
         "../scripts/shot_convergence.py"
+
+
+rule spin_shots:
+    # shots that arrive with the spin of the DC particles (figure 2; the fidelity rows)
+    input:
+        run=lambda wildcards: PDF_RUN,
+    output:
+        "results/rebound/spin_shots.nc",
+    params:
+        config={**section("contact", "bed", "impact_shots", "spin_shots"),
+                **rebound_fit_section()},
+    log:
+        "logs/rebound/spin_shots.log",
+    benchmark:
+        bench("spin_shots")
+    script:
+        "../scripts/spin_shots.py"

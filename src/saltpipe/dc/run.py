@@ -362,6 +362,20 @@ def bounce_table(state: _State) -> dict:
             "diameter": 2 * b[:, K.K_R]}
 
 
+def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: float = 5.0):
+    """Median spin at arrival omega r / xi_x over the bed impacts (arrays of shape (n,),
+    per-bounce records) whose impact angle atan(-xi_y / xi_x) lies in (0, max_angle]
+    degrees, and the number of those impacts. Counter-clockwise positive, so a sphere
+    rolling forward has -1. (nan, 0) when there is none."""
+    vx, vy = np.asarray(impact_vx, float), np.asarray(impact_vy, float)
+    theta = np.degrees(np.arctan2(-vy, vx))
+    pick = np.isfinite(theta) & (theta > 0.0) & (theta <= max_angle) & (vx > 0.0)
+    if not pick.any():
+        return float("nan"), 0
+    ratio = np.asarray(impact_spin, float)[pick] * 0.5 * np.asarray(diameter, float)[pick] / vx[pick]
+    return float(np.median(ratio)), int(pick.sum())
+
+
 _JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
                "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
                "flight_time")

@@ -223,11 +223,47 @@ def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
 
 
 def speed_sweep(bed: Bed, contact: ContactLaw, options: ShotOptions, speeds, angles,
-                count: int, seed: int) -> dict:
-    """Per-angle statistics at each shot speed: {name: (speed, angle) array}."""
+                count: int, seed: int, fit_to: str = "e_vec") -> dict:
+    """Per-angle statistics at each shot speed, {name: (speed, angle) array}, and the fit
+    of the law at each speed, {coefficient: (speed,) array} (a, b, a_y, b_y, chi2_per_dof)."""
     rows = [_per_angle(campaign(bed, contact, options, float(v), angles, count, seed))
             for v in speeds]
-    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    out = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    fits = [fit_per_angle(r, fit_to) for r in rows]
+    out.update({f"fit_{c}": np.array([f[c] for f in fits])
+                for c in ("a", "b", "a_y", "b_y", "chi2_per_dof")})
+    return out
+
+
+def head_on_restitution(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
+                        sphere: int = 0) -> float:
+    """-v_y,out / v_y,in of a vertical shot on top of one bed sphere (its centre's
+    abscissa): the normal restitution against an immobile sphere, which the contact law
+    gives in closed form (contact.normal_restitution with m_eff = m)."""
+    x = np.array([bed.x[sphere]])
+    y0 = np.array([bed.y[sphere] + bed.radius[sphere] + SHOT_RADIUS + 0.01])
+    status, impact, rebound, *_ = shoot_many(
+        x, y0, np.zeros(1), np.array([-speed]), np.zeros(1), SHOT_RADIUS, bed.x, bed.y,
+        bed.radius, bed.period, contact.kernel_array(), time_step(contact, options),
+        options.max_contact_steps)
+    return float(-rebound[0, 1] / impact[0, 1]) if status[0] == STATUS_OK else float("nan")
+
+
+#: how normal impacts split: those that touch one bed sphere only, and the others
+NORMAL_CLASSES = ("one sphere", "two or more spheres")
+
+
+def normal_impact_split(shots: ShotSet) -> dict:
+    """Normal shots (one ShotSet at 90 deg) split by the bed spheres they touch (a shot on
+    the top of a sphere touches one; one into the groove between two touches both): per
+    class (NORMAL_CLASSES) the fraction of the shots, e and e_vec with standard errors."""
+    ok = shots.status == STATUS_OK
+    classes = [ok & (shots.contacts == 1), ok & (shots.contacts >= 2)]
+    rows = [restitution_statistics(shots.impact[c], shots.rebound[c], shots.status[c])
+            for c in classes]
+    out = {k: np.array([r[k] for r in rows]) for k in ("e", "e_err", "e_vec", "e_vec_err")}
+    out["fraction"] = np.array([c.sum() / max(ok.sum(), 1) for c in classes])
+    return out
 
 
 def stiffness_scaled(contact: ContactLaw, k_n: float) -> ContactLaw:

@@ -62,11 +62,12 @@ def dc_restitution(run: xr.Dataset, edges=None, bins: int = 12, min_count: int =
     return {k: np.array(v, float) for k, v in out.items()}
 
 
-def fig02(law: xr.Dataset, dc_run: xr.Dataset | None = None):
+def fig02(law: xr.Dataset, dc_run: xr.Dataset | None = None, spin: xr.Dataset | None = None):
     """Figure 2: (a) e and (b) e_y against the impact angle: measured means with standard
     errors, the fitted laws (solid) and the paper's (dashed). With a DC run dataset dc_run,
     the restitution of its bed impacts (:func:`dc_restitution`: e_vec and e_y per impact-angle
-    bin of at least 10 bounces, delta-method standard errors) as squares."""
+    bin of at least 10 bounces, delta-method standard errors) as squares; with spin (a
+    spin_shots.nc dataset), the shots that arrive with that run's spin as triangles."""
     fit_to = law.attrs.get("fit_to", "e_vec")
     theta = law["impact_angle"].values
     dc = dc_restitution(dc_run) if dc_run is not None else None
@@ -89,10 +90,16 @@ def fig02(law: xr.Dataset, dc_run: xr.Dataset | None = None):
             dc_label = f"DC, $M = {float(dc_run['hold_up']):.2g}$"
             ax_a.errorbar(dc["impact_angle"], dc["e_vec"], yerr=dc["e_vec_err"], fmt="s", ms=3,
                           color="C2", label=label["e_vec"] + f" ({dc_label})")
+        spin_label = None
+        if spin is not None:
+            spin_label = rf"shots, $\omega r/\xi_x = {float(spin.attrs['incoming_spin']):.2f}$"
+            ax_a.errorbar(spin["impact_angle"], spin[fit_to], yerr=spin[fit_to + "_err"], fmt="^",
+                          ms=3.5, color="C3", label=label[fit_to] + f" ({spin_label})")
         ax_a.plot(curve, restitution(fitted, s), "k-", label="fit")
         ax_a.plot(curve, restitution(paper, s), "k--", label="paper")
         ax_a.set(xlabel=r"$\theta$ (deg)", ylabel="$e$", xlim=(0, 90))
-        ax_a.legend(loc="lower left")
+        # legends below the panels, never over the data
+        ax_a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize="small")
         ax_b.errorbar(theta, law["e_y"], yerr=law["e_y_err"], fmt="o", ms=3.5, color="C0",
                       label="DEM")
         ax_b.plot(curve, vertical_restitution(fitted, s), "k-", label="fit")
@@ -100,8 +107,11 @@ def fig02(law: xr.Dataset, dc_run: xr.Dataset | None = None):
         if dc_label is not None:
             ax_b.errorbar(dc["impact_angle"], dc["e_y"], yerr=dc["e_y_err"], fmt="s", ms=3,
                           color="C2", label=dc_label)
+        if spin_label is not None:
+            ax_b.errorbar(spin["impact_angle"], spin["e_y"], yerr=spin["e_y_err"], fmt="^",
+                          ms=3.5, color="C3", label=spin_label)
         ax_b.set(xlabel=r"$\theta$ (deg)", ylabel="$e_y$", xlim=(0, 90), ylim=(0, None))
-        ax_b.legend(loc="upper right")
+        ax_b.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize="small")
         panel_label(ax_a, "a")
         panel_label(ax_b, "b")
     return fig
