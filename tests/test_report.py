@@ -92,3 +92,21 @@ def test_knob_options_keeps_the_transient_allowance():
     assert convergence.knob_options(base, "steps_per_contact", 25.0).steps_per_contact == 25
     with pytest.raises(ValueError, match="knob 'mesh'"):
         convergence.knob_study(100, 0.05, 0.01, base, None, None, "mesh", [1, 2], 2, 0)
+
+
+def test_a_difference_gets_a_measured_cause_or_is_unexplained():
+    """The share of the gap a cause closes is 1 - (new gap) / (old gap): our 1.2 against a
+    paper's 1.0 moved to 1.05 closes 75 % and, within 10 %, is a measured cause; a cause
+    that moves the other way widens the gap (a negative share); with no cause within the
+    tolerance the row says unexplained and still lists what was tried."""
+    text = report._causes(1.2, 1.0, [("thing A", "a.nc x", 1.05, None),
+                                     ("thing B", "b.nc y", 1.3, None)], 0.1)
+    assert text.startswith("Measured cause: thing A.")
+    assert "thing A (a.nc x): 1.05, 75 % of the gap closed" in text
+    assert "thing B (b.nc y): 1.3, -50 % of the gap closed" in text
+    # a cause may move the reference instead (e.g. shots made more like the DC impacts)
+    moved = report._causes(1.2, 1.0, [("shots with spin", "s.nc e", None, 1.15)], 0.1)
+    assert "1.15, 75 % of the gap closed" in moved and moved.startswith("Measured cause")
+    none = report._causes(1.2, 1.0, [("thing B", "b.nc y", 1.3, None),
+                                     ("thing C", "c.nc z", float("nan"), None)], 0.1)
+    assert none.startswith("Unexplained. Tried: thing B") and "thing C (c.nc z): not available" in none

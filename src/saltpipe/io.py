@@ -400,6 +400,8 @@ _register({
     "normal_e_err": ("1", "standard error of normal_e"),
     "normal_e_vec": ("1", "mean-vector restitution e_vec of the normal shots in the class"),
     "normal_e_vec_err": ("1", "standard error of normal_e_vec"),
+    **{f"no_spin_{k}": ("1", f"{k} of the same shots without incoming spin")
+       for k in ("e", "e_vec", "e_y", "a", "b", "a_y", "b_y")},
     "head_on_restitution": ("1", "-v_y,out/v_y,in of a vertical shot on top of one bed sphere"),
     "immobile_normal_restitution": ("1", "closed-form normal restitution of the contact law "
                                          "against an immobile sphere (effective mass m)"),

@@ -399,66 +399,142 @@ def _row(rows: list, what: str, paper: str, ours: str, where: str, verdict: str,
     rows.append([what, paper, ours, where, verdict, why if verdict.startswith("differs") else ""])
 
 
+def _causes(ours: float, reference: float, tried: list, rel_tol: float) -> str:
+    """The "why they differ" of a fidelity row, from measurements only.
+
+    tried: (label, variable, ours with the cause, reference with the cause) for every
+    cause tried (None: that side unchanged). Each is reported with the dataset variable
+    behind it and the share of the gap |ours - reference| it closes (negative: it widens
+    it); a cause that brings the two within rel_tol of the reference is a measured cause,
+    and with none the row says "unexplained" and lists what was tried."""
+    gap = ours - reference
+    parts, closing = [], []
+    for label, variable, new_ours, new_ref in tried:
+        new_ours = ours if new_ours is None else float(new_ours)
+        new_ref = reference if new_ref is None else float(new_ref)
+        if not (math.isfinite(new_ours) and math.isfinite(new_ref)):
+            parts.append(f"{label} ({variable}): not available")
+            continue
+        shown = new_ours if new_ours != ours else new_ref
+        closed = 1.0 - (new_ours - new_ref) / gap if gap else float("nan")
+        share = f"{100 * closed:.0f}".replace("-0", "0") if abs(closed) >= 0.005 else "0"
+        parts.append(f"{label} ({variable}): {g(shown)}, {share} % of the gap closed")
+        if abs(new_ours - new_ref) <= rel_tol * abs(new_ref):
+            closing.append(label)
+    tried_text = "; ".join(parts) if parts else "nothing"
+    if closing:
+        return f"Measured cause: {' and '.join(closing)}. Tried: {tried_text}."
+    return f"Unexplained. Tried: {tried_text}."
+
+
+def _scenario(sensitivity, name: str, which: str) -> float:
+    """Change of a fitted coefficient in the scenario comparison: the scenario whose label
+    starts with `which` minus the study's own baseline (its first scenario)."""
+    labels = [str(v) for v in sensitivity["scenario"].values]
+    k = next((i for i, lab in enumerate(labels) if lab.startswith(which)), None)
+    values = sensitivity[name + "_by_scenario"].values
+    return float(values[k] - values[0]) if k is not None else float("nan")
+
+
+def _law_causes(law, sensitivity, spin, name: str) -> list:
+    """The causes tried for a difference of a fitted coefficient from the paper's, each as
+    the change it makes to our value (applied to law.nc's coefficient)."""
+    ours, paper = float(law[name].values), float(law["paper_" + name].values)
+    tried = []
+    if sensitivity is not None:
+        other = "random" if not str(sensitivity["scenario"].values[0]).startswith("random") \
+            else "regular"
+        tried.append((f"{other} bed", f"sensitivity.nc {name}_by_scenario",
+                      ours + _scenario(sensitivity, name, f"{other} bed"), None))
+        labels = [str(v) for v in sensitivity["scenario"].values]
+        alt = next((lab for lab in labels[1:] if "gamma_n" in lab and not lab.startswith(other)), None)
+        if alt is not None:
+            tried.append((alt.split(", ")[-1], f"sensitivity.nc {name}_by_scenario",
+                          ours + _scenario(sensitivity, name, alt), None))
+        if name + "_by_speed" in sensitivity:
+            speeds = sensitivity["shot_speed"].values
+            by_speed = sensitivity[name + "_by_speed"].values
+            base = float(np.interp(float(law.attrs.get("shot_speed", speeds[0])), speeds, by_speed))
+            k = int(np.argmin(np.abs(ours + by_speed - base - paper)))
+            tried.append((f"shot speed {g(speeds[k])} (the sweep's closest to the paper)",
+                          f"sensitivity.nc {name}_by_speed", ours + by_speed[k] - base, None))
+    if spin is not None and "no_spin_" + name in spin:
+        tried.append((f"incoming spin ω r/ξ_x = {g(spin.attrs['incoming_spin'])} (the DC "
+                      "particles' at arrival)", f"spin_shots.nc {name} − no_spin_{name}",
+                      ours + float(spin[name].values) - float(spin["no_spin_" + name].values), None))
+    return tried
+
+
+def _study_value(study, name: str, hold_up: float, arm: str = "stokes") -> float:
+    """A quantity of the fluid-torque study at the hold-up nearest `hold_up`, in one arm."""
+    if study is None or name not in study:
+        return float("nan")
+    da = study[name].sel(fluid_torque=arm)
+    k = int(np.argmin(np.abs(da["hold_up_target"].values - hold_up)))
+    return float(da.values[k])
+
+
 def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_run,
-              dc_studies: list, main: str):
+              dc_studies: list, main: str, spin=None, torque=None, analytic=None):
     claims = paper_claims()
     doc.heading(1, "Fidelity to the paper")
     rows = []
     if law is not None:
         for name in ("a", "b", "a_y", "b_y"):
             ours, paper = float(law[name].values), float(law["paper_" + name].values)
-            alt = ""
-            if sensitivity is not None:
-                labels = [str(s) for s in sensitivity["scenario"].values]
-                alt = "; " + "; ".join(f"{lab}: {g(sensitivity[name + '_by_scenario'].values[i])}"
-                                       for i, lab in enumerate(labels))
-            _row(rows, f"rebound law {name}", g(paper), pm(ours, law[name + "_err"].values) + alt,
+            _row(rows, f"rebound law {name}", g(paper), pm(ours, law[name + "_err"].values),
                  "figure 2", _verdict(ours, paper, 0.1),
-                 "Our bed is a 2-D row of spheres and the shots are 2-D; the paper's bed "
-                 "geometry is not given in enough detail to reproduce its e_y fit.")
-        e90 = float(law["e_vec"].values[np.argmax(law["nominal_angle"].values)])
+                 _causes(ours, paper, _law_causes(law, sensitivity, spin, name), 0.1))
+        k90 = int(np.argmax(law["nominal_angle"].values))
+        e90 = float(law["e_vec"].values[k90])
         c = claims["normal_restitution"]
-        other = ""
-        if sensitivity is not None:
-            k90 = int(np.argmax(sensitivity["nominal_angle"].values))
-            other = "; ".join(f"{s}: {g(sensitivity['e_vec_by_scenario'].values[i, k90])}"
-                              for i, s in enumerate(sensitivity["scenario"].values))
-        _row(rows, "normal restitution at 90° (e_vec)", g(c["value"]),
-             g(e90) + (f" ({other})" if other else ""), c["source"], _verdict(e90, c["value"], 0.03),
-             "Table 1's e_n is against a flat wall; at 90° on the bumpy bed a sphere touches two "
-             "bed spheres and loses more; the errata give the two readings of gamma_n compared here.")
+        tried = [("per-shot e at 90° instead of e_vec", "law.nc e", float(law["e"].values[k90]), None)]
+        if sensitivity is not None and "head_on_restitution" in sensitivity:
+            one = float(sensitivity["normal_fraction"].values[0])
+            tried += [
+                ("a head-on shot on top of one bed sphere", "sensitivity.nc head_on_restitution",
+                 float(sensitivity["head_on_restitution"].values), None),
+                (f"normal shots touching one sphere only ({g(100 * one, 2)} % of them)",
+                 "sensitivity.nc normal_e_vec", float(sensitivity["normal_e_vec"].values[0]), None),
+                ("the law's e_n for two free spheres (Table 1's reading)",
+                 "sensitivity.nc binary_normal_restitution",
+                 float(sensitivity["binary_normal_restitution"].values), None)]
+            k = int(np.argmax(sensitivity["nominal_angle"].values))
+            labels = [str(v) for v in sensitivity["scenario"].values]
+            for i, lab in enumerate(labels[1:], 1):
+                tried.append((lab, "sensitivity.nc e_vec_by_scenario",
+                              e90 + float(sensitivity["e_vec_by_scenario"].values[i, k]
+                                          - sensitivity["e_vec_by_scenario"].values[0, k]), None))
+        _row(rows, "normal restitution at 90° (e_vec)", g(c["value"]), g(e90), c["source"],
+             _verdict(e90, c["value"], 0.03), _causes(e90, c["value"], tried, 0.03))
     nu = numerics.get(main)
     dc = dcs.get(main)
     if nu is not None:
         end = int(np.argmax(nu["rebound_vy"].values))
         slope_pt = float(nu["jump_length"].values[end] / nu["flight_time"].values[end])
-        St, Sh = float(nu.attrs["St"]), float(nu.attrs["Sh"])
-        a_y, b_y = float(nu.attrs["rebound_a_y"]), float(nu.attrs["rebound_b_y"])
-        c7 = St ** 3 * Sh / 648 * (a_y * St * math.sqrt(Sh / 18) - b_y - 1)
+        c7 = float(analytic["flux_per_hold_up_c7"].values) if analytic is not None else float("nan")
         _row(rows, "Q/M at M → 0: numerical PT against (C7)", g(c7), g(slope_pt),
-             "appendix C, figure 14", _verdict(slope_pt, c7, 0.15),
-             "(C7) is a large-beta limit (see the errata); the PT itself is exact.")
+             "appendix C, figure 14", _verdict(slope_pt, c7, 0.15), _causes(slope_pt, c7, [], 0.15))
         if dc is not None:
             k = int(np.argmin(dc["hold_up"].values))
+            M_k = float(dc["hold_up_target"].values[k])
             slope_dc = float(dc["flux"].values[k] / dc["hold_up"].values[k])
             err = float(dc["flux_err"].values[k] / dc["hold_up"].values[k])
+            torque_slope = _study_value(torque, "flux", M_k) / float(dc["hold_up"].values[k])
             _row(rows, f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
                  f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
                  _verdict(slope_dc, slope_pt, 0.2, err),
-                 "DC rebounds are more elastic than the shot law (see the restitution row below).")
+                 _causes(slope_dc, slope_pt, [("fluid torque on the particles' spin",
+                                               "studies/fluid_torque flux", torque_slope, None)], 0.2))
             c = claims["dc_over_pt_height_small_hold_up"]
             for name, sym in (("jump_height", "H"), ("jump_length", "L")):
                 ratio = float(dc[name].values[k] / nu[name].values[end])
+                with_torque = _study_value(torque, name, M_k) / float(nu[name].values[end])
                 _row(rows, f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
                      _verdict(ratio, c["value"], 0.3),
-                     "Our DC particles arrive rolling (spin ≈ −ξ_x/r kept through the flight) "
-                     "and rebound more elastically than the shot law at small angles (see the "
-                     "restitution row below), so their jumps stay as long as the PT's.")
-            why = {"concentration_bed": "The DC c(0) is the mean concentration of the lowest "
-                   "layer (dc.bed_layer thick), the PT's is the value at y = 0, which the "
-                   "ascending and descending particles both cross.",
-                   "particle_stress_bed": "The DC particles rebound more elastically than the "
-                   "PT's law, so they lose less momentum per impact."}
+                     _causes(ratio, c["value"], [("fluid torque on the particles' spin",
+                                                  f"studies/fluid_torque {name}", with_torque, None)],
+                             0.3))
             for name, label in (("concentration_bed", "c(0)"), ("particle_stress_bed", "s(0)")):
                 if name in dc and name in nu:
                     # the smallest M whose value is known to 10 %
@@ -468,10 +544,12 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                     j = int(sharp[0]) if sharp else k
                     pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
                     ours, err = float(dc[name].values[j]), float(dc[name + "_err"].values[j])
+                    tried = [("fluid torque on the particles' spin", f"studies/fluid_torque {name}",
+                              _study_value(torque, name, float(dc["hold_up_target"].values[j])), None)]
                     _row(rows, f"{label} at M = {g(dc['hold_up'].values[j], 2)} (the smallest M "
                          "known to 10 %): DC against PT", f"PT: {g(pt_v)}", pm(ours, err),
                          "figure 6 ('extremely well predicted')", _verdict(ours, pt_v, 0.25, err),
-                         why[name])
+                         _causes(ours, pt_v, tried, 0.25))
             i_max = int(np.argmax(dc["flux"].values))
             dep = np.nonzero(dc["deposition"].values == 1)[0]
             first_dep = g(dc["hold_up_target"].values[dep[0]]) if dep.size else "none"
@@ -480,12 +558,12 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                  f"Q largest ({pm(dc['flux'].values[i_max], dc['flux_err'].values[i_max])}) at "
                  f"M = {g(dc['hold_up_target'].values[i_max])}; deposition flagged from "
                  f"M = {first_dep}", c["source"],
-                 "agrees" if dep.size and dep[0] >= i_max else "differs")
+                 "agrees" if dep.size and dep[0] >= i_max else "differs", _causes(0, 1, [], 0))
             frac = float(np.max(dc["hold_up"].values) / float(nu["fold_hold_up"].values))
             c = claims["dc_upper_branch_only"]
             _row(rows, "DC runs and the PT fold", c["value"],
                  f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable branch's",
-                 c["source"], "agrees" if _above_unstable(nu, dc) else "differs")
+                 c["source"], "agrees" if _above_unstable(nu, dc) else "differs", _causes(0, 1, [], 0))
     if pdf_run is not None:
         fam = pdf_run["per_jump_family"].values
         L = pdf_run["per_jump_length"].values
@@ -495,7 +573,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
              f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
              c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
              "of the jumps", c["source"] + "; figures 9-11",
-             "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)")
+             "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", _causes(0, 1, [], 0))
         if "per_bounce_impact_vx" in pdf_run and law is not None:
             ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
             rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
@@ -503,11 +581,21 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             small = (theta > 0) & (theta < 5)
             e_dc = float(np.mean(np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small])) if small.any() else np.nan
             e_shot = float(np.mean(law["e"].values[law["nominal_angle"].values <= 5]))
+            tried = []
+            if spin is not None:
+                pick = spin["nominal_angle"].values <= 5
+                tried.append((f"shots arriving with the DC particles' spin (ω r/ξ_x = "
+                              f"{g(spin.attrs['incoming_spin'])})", "spin_shots.nc e",
+                              None, e_shot + float(np.mean(spin["e"].values[pick])
+                                                   - np.mean(spin["no_spin_e"].values[pick]))))
+            tried.append(("fluid torque on the particles' spin",
+                          "studies/fluid_torque impact_restitution_small_angle",
+                          _study_value(torque, "impact_restitution_small_angle",
+                                       float(pdf_run["hold_up_target"].values)), None))
             _row(rows, "restitution e of DC rebounds below 5° against the impact shots",
                  f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the less "
                  "energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
-                 "A particle arriving in saltation rolls (spin ≈ −ξ_x/r), so friction barely acts "
-                 "at impact; a shot from rest has no spin.")
+                 _causes(e_dc, e_shot, tried, 0.03))
     for ds in dc_studies:
         if ds.attrs.get("knob") == "domain_length":
             v = ds["knob_value"].values
@@ -522,9 +610,11 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 _row(rows, f"effect on Q of an at least {g(c['value'])}-fold longer domain "
                      f"({g(v[k], 6)} → {g(v[-1], 6)} d)", "negligible", pm(rel, err, 2), c["source"],
                      "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
-                     else "differs (beyond 2 σ and 2 %)")
+                     else "differs (beyond 2 σ and 2 %)", _causes(0, 1, [], 0))
     doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
-              rows, "The paper's stated numbers and trends beside ours")
+              rows, "The paper's stated numbers and trends beside ours. \"Why they differ\" "
+              "lists every cause tried, with the dataset variable that measured it and the "
+              "share of the gap it closes; a row that none closes says \"unexplained\".")
 
 
 def _stable_pt_value(nu: xr.Dataset, name: str, hold_up: float) -> float:
@@ -621,7 +711,8 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     _extremes(doc, _open(paths.get("robustness")), _open(paths.get("pt_extremes")), numerics,
               _open(paths.get("dc_extremes")), dcs, _open(paths.get("critical_shields")))
     _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),
-              dc_studies, main_case)
+              dc_studies, main_case, _open(paths.get("spin_shots")), _open(paths.get("fluid_torque")),
+              _open(paths.get("analytic")))
     _cost(doc, read_benchmarks(paths.get("benchmarks", [])))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):

@@ -170,7 +170,7 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
     "rebound"}."""
     from .config import bed, contact_law, paper_rebound_law, shot_options
     from .dc.run import arrival_spin_ratio
-    from .dem.shots import campaign, fit_law
+    from .dem.shots import _per_angle, campaign, fit_law, fit_per_angle
 
     spin_cfg, shots = section["spin_shots"], section["impact_shots"]
     run = io.open_dataset(dc_run_path)
@@ -184,10 +184,14 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
     log.info("spin shots: median omega r / xi_x = %.4f over %d DC impacts below %g deg",
              ratio, impacts, spin_cfg["arrival_angle_max"])
     law, opts, the_bed = contact_law(section), shot_options(section), bed(section)
-    sets = campaign(the_bed, law, opts, float(shots["speed"]), spin_cfg["angles"],
-                    int(spin_cfg["shots_per_angle"]), int(shots["seed"]), incoming_spin=ratio)
     reb = section["rebound"]
+    # the same shots with and without the spin: the law's change is the spin's alone
+    sets, no_spin = (campaign(the_bed, law, opts, float(shots["speed"]), spin_cfg["angles"],
+                              int(spin_cfg["shots_per_angle"]), int(shots["seed"]),
+                              incoming_spin=w) for w in (ratio, 0.0))
     result = fit_law(sets, int(reb["bootstrap"]), int(reb["bootstrap_seed"]))
+    baseline = {"angles": _per_angle(no_spin)}
+    baseline[reb["fit_to"]] = fit_per_angle(baseline["angles"], reb["fit_to"])
     contacts = [float(np.mean(s.contacts[s.status == 0])) if np.any(s.status == 0) else np.nan
                 for s in sets]
     chosen = result[reb["fit_to"]]
@@ -199,6 +203,11 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
                                             "arrival_angle_max": float(spin_cfg["arrival_angle_max"]),
                                             "dc_hold_up": float(run["hold_up"])})
     ds.attrs["title"] = "Impact shots arriving with the DC particles' spin, and the fitted law"
+    for k in ("e", "e_vec", "e_y"):
+        ds["no_spin_" + k] = ("impact_angle", baseline["angles"][k])
+    for c in ("a", "b", "a_y", "b_y"):
+        ds["no_spin_" + c] = ((), baseline[reb["fit_to"]][c])
+    io.annotate(ds)
     io.write_netcdf(ds, output)
 
 

@@ -6,6 +6,7 @@ PAPER_FIGURES = ["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"] + (
 # every job's benchmark file, as the rules name them (see bench() in common.smk)
 REPORT_BENCHMARKS = (
     [bench(r) for r in ("impact_shots", "rebound_law", "shot_sensitivity", "shot_robustness",
+                        *(["spin_shots"] if WITH_DC else []),
                         "critical_shields", "pt_trajectory", "pt_convergence", "pt_extremes",
                         "dc_extremes", "shot_convergence", "fig02", "fig12", "fig13", "fig14",
                         "fig_pt_convergence", "fig_dc_convergence", "fig_shot_convergence")]
@@ -28,6 +29,7 @@ def _report_inputs(wildcards):
         "dc_extremes": "results/convergence/dc_extremes.nc",
         "critical_shields": "results/pt_analytic/critical_shields.nc",
         "numeric": expand("results/pt_numeric/{case}.nc", case=CASES),
+        "analytic": f"results/pt_analytic/{MAIN_CASE}.nc",
         "dc": expand("results/dc/{case}.nc", case=DC_CASES),
         "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
         "shot_convergence": "results/convergence/impact_shots.nc",
@@ -37,6 +39,7 @@ def _report_inputs(wildcards):
     }
     if WITH_DC:
         inputs["pdf_run"] = PDF_RUN
+        inputs["spin_shots"] = "results/rebound/spin_shots.nc"
     return inputs
 
 
