@@ -31,6 +31,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   rebound_law:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 205 MB)
   shot_sensitivity:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 244 MB)
   shot_robustness:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 243 MB)
+  spin_shots:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 247 MB)
   shot_convergence:     {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (23 s, 302 MB)
   pt_analytic:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 143 MB)
   critical_shields:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 140 MB)
