@@ -2,7 +2,7 @@
 # Every key is described, with its units and default, in config/schema.yaml.
 # Units: lengths in d, velocities in sqrt(g' d), times in sqrt(d/g'), masses in m.
 
-contact:            # Table 1, in units of the particle mass m (see ERRATA)
+contact:            # Table 1, in units of the particle mass m (docs/numerics.md)
   k_n: 1.0e+7
   gamma_n: 181.8
   gamma_t: 181.8

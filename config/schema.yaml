@@ -21,7 +21,7 @@ properties:
         exclusiveMinimum: 0
         default: 1.0e+7
       gamma_n:
-        description: normal damping coefficient gamma_n [m sqrt(g'/d)]; 181.8 is Table 1, 257.1 gives e_n = 0.88 against the bed (ERRATA)
+        description: normal damping coefficient gamma_n [m sqrt(g'/d)]; 181.8 is Table 1, 257.1 gives e_n = 0.88 against the bed (docs/numerics.md)
         type: number
         minimum: 0
         default: 181.8
@@ -171,7 +171,7 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [3, 5, 10, 20, 40, 90]
       shots_per_angle: {description: "shots at each (speed or scenario, angle) [-]", type: integer, minimum: 2, maximum: 10000000, default: 500}
-      alternative_gamma_n: {description: "the other reading of gamma_n (ERRATA: 257.1 gives e_n = 0.88 against the bed) [m sqrt(g'/d)]", type: number, minimum: 0, default: 257.1}
+      alternative_gamma_n: {description: "the other reading of gamma_n (docs/numerics.md: 257.1 gives e_n = 0.88 against the bed) [m sqrt(g'/d)]", type: number, minimum: 0, default: 257.1}
   spin_shots:
     description: Impact shots that arrive with the spin of the DC particles, taken from the DC run at figures.pdf_hold_up (results/rebound/spin_shots.nc, figure 2).
     type: object

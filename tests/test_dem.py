@@ -29,7 +29,7 @@ def _shoot(bed, x, y, vx, vy, k_n=K_N, gamma_n=GAMMA_N, gamma_t=GAMMA_T, mu=MU, 
 
 def test_analytic_restitution_of_table_1():
     """e_n = exp(-pi zeta/sqrt(1 - zeta^2)), zeta = gamma_n / (2 sqrt(k_n m_eff)): 0.914
-    against the bed (m_eff = m), 0.880 between two free spheres (m_eff = m/2) (ERRATA)."""
+    against the bed (m_eff = m), 0.880 between two free spheres (m_eff = m/2) (docs/numerics.md)."""
     assert normal_restitution(K_N, GAMMA_N, 1.0) == pytest.approx(0.914, abs=5e-4)
     assert normal_restitution(K_N, GAMMA_N, 0.5) == pytest.approx(0.880, abs=5e-4)
     assert damping_for_restitution(0.88, K_N, 1.0) == pytest.approx(257.1, abs=0.1)

@@ -34,3 +34,15 @@ def test_the_q_against_m_example_plots_a_dc_case_beside_its_numerical_pt(tmp_pat
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "q.png").stat().st_size > 0
+
+
+def test_the_repository_stands_alone():
+    """README, docs, docstrings and configs point to docs/, never to files outside the
+    repository (the paper's errata and the output contract live in docs/)."""
+    outside = ("../shared", "ERRATA", "OUTPUTS.md", "NUMERICS.md")
+    files = [ROOT / "README.md", *(ROOT / "docs").rglob("*.md"), *(ROOT / "src").rglob("*.py"),
+             *(ROOT / "workflow").rglob("*.py"), *(ROOT / "workflow").rglob("*.smk"),
+             *(ROOT / "config").rglob("*.yaml")]
+    found = [f"{p.relative_to(ROOT)}: {word}" for p in files for word in outside
+             if word in p.read_text(encoding="utf-8")]
+    assert not found, found

@@ -31,7 +31,7 @@ def load_schema() -> dict:
 
 
 def number_name(x) -> str:
-    """Canonical spelling of a number in paths: format(float(x), 'g') (OUTPUTS.md)."""
+    """Canonical spelling of a number in paths: format(float(x), 'g') (docs/outputs.md)."""
     return format(float(x), "g")
 
 

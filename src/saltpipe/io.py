@@ -25,7 +25,7 @@ TIME = "sqrt(d/g')"
 STRESS = "rho_p g' d"
 RATE = "sqrt(g'/d)"
 
-#: name -> (units, long_name). Add freely; keep what is here stable (OUTPUTS.md).
+#: name -> (units, long_name). Add freely; keep what is here stable (docs/outputs.md).
 VARIABLES: dict[str, tuple[str, str]] = {
     # periodic trajectory (PT)
     "rebound_vy": (VELOCITY, "vertical rebound velocity xi_y+(0), the PT family coordinate w"),

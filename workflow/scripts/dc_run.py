@@ -1,7 +1,7 @@
 """Snakemake adapter of saltpipe.stages.dc_run (resumes from its checkpoint)."""
 import os
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # one process per core (NUMERICS.md)
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # one process per core (docs/numerics.md)
 
 from saltpipe import stages  # noqa: E402
 

@@ -12,7 +12,7 @@ Given w (and St through C_D = 18/St), with beta = C_D w, tau = C_D t_f, E = exp(
     e_y = w / (t_f - w)            (A8)
     sin(theta) = (a_y/(e_y + b_y))^2, xi_x-(0) = -xi_y-(0)/sin(theta)   (A9)-(A10)
     |xi+(0)| = (a - b sin theta)|xi-(0)|, xi_x+(0) = sqrt(|xi+|^2 - w^2)  (A11)-(A14)
-    G = (xi_x-(0) - xi_x+(0) E) / P(t_f)      (A18, corrected: ERRATA)
+    G = (xi_x-(0) - xi_x+(0) E) / P(t_f)      (A18, corrected: docs/numerics.md)
     L = x(t_f)                                (A20)
     S(0) = G / St                             (A21)
 

@@ -22,7 +22,7 @@ from scipy.special import lambertw
 def scaled_flight_time(beta):
     """tau = C_D t_f, the non-zero root of tau = (1 + beta)(1 - exp(-tau)) (A6).
 
-    Closed form tau = k + W0(-k exp(-k)), k = 1 + beta (ERRATA), polished by two Newton
+    Closed form tau = k + W0(-k exp(-k)), k = 1 + beta (docs/numerics.md), polished by two Newton
     steps on the residual written with expm1: near beta -> 0 the Lambert-W argument
     approaches the branch point -1/e, where W0 alone loses digits.
     """

@@ -1,4 +1,4 @@
-"""Numerical solution of the PT model (paper §2.1, eqs 2.1-2.11; ERRATA).
+"""Numerical solution of the PT model (paper §2.1, eqs 2.1-2.11; docs/numerics.md).
 
 For a vertical rebound velocity w = xi_y+(0) the vertical motion is exact (flight.py), and
 with the exact impact angle the rebound laws fix both boundary velocities:

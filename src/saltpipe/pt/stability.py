@@ -15,7 +15,7 @@ eigenvalue of J = dF/dz at z* has modulus below 1. In the analytical model (B1)-
 
 The last two are linear in G and are solved exactly:
 G = St (Sh + Phi xi_x+(0) (1 - E)) / (1 + St Phi P). J = A B with A from (B5)-(B8),
-B11 and B22 from (B9) and (B11); B12, misprinted in the paper (ERRATA), is derived here by
+B11 and B22 from (B9) and (B11); B12, misprinted in the paper (docs/numerics.md), is derived here by
 differentiating xi_x-(0) with respect to w at fixed xi_x+(0) and M.
 """
 from __future__ import annotations
