@@ -46,6 +46,12 @@ shot_convergence:   # work-precision of the impact shots: n_c study and shots-pe
   repeats: 8
   angles: [3, 10, 30, 90]
 
+verification:       # optional: the impact shots checked against LAMMPS (needs lmp on PATH)
+  lammps: false     # true: rule lammps_verification -> results/verification/lammps.nc, in the report
+  shots_per_angle: 500
+  angles: [3, 10, 30, 90]
+  saltpipe_steps_per_contact: 400   # saltpipe's compared run (converged); n_c above beside
+
 rebound:
   source: fitted    # the PT stages use the impact-shot fit; "paper" pins the coefficients below
   fit_to: e_vec

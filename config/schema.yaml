@@ -244,6 +244,35 @@ properties:
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [3, 10, 30, 90]
+  verification:
+    description: The optional cross-check of the impact shots against LAMMPS (results/verification/lammps.nc), at impact_shots.speed on the configured bed and contact law, with the seed impact_shots.seed; needs LAMMPS with its GRANULAR package (lmp on PATH).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      lammps:
+        description: run the cross-check (rule lammps_verification) as part of the workflow and show it in the report [-]
+        type: boolean
+        default: false
+      shots_per_angle:
+        description: shots at each angle, the same start states in both codes [-]
+        type: integer
+        minimum: 2
+        maximum: 1000000
+        default: 500
+      angles:
+        description: impact angles theta of the cross-check [degree], in (0, 90]
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+        default: [3, 10, 30, 90]
+      saltpipe_steps_per_contact:
+        description: n_c of saltpipe's compared run (dt = t_c / n_c); 400 keeps saltpipe's own time-step error below 1e-5, so that the difference measures the codes; the run at impact_shots.steps_per_contact is reported beside [-]
+        type: integer
+        minimum: 4
+        maximum: 100000
+        default: 400
   pt_analytic:
     description: Defaults of the analytical PT family, for every case (a case may override them).
     type: object

@@ -28,6 +28,8 @@ rebound:
   source: fitted     # or paper: no impact shots at all for the PT stages
   bootstrap: 20
 
+# verification: {lammps: true}   # the impact shots checked against LAMMPS (needs lmp on PATH)
+
 impact_shots:
   angles: [2, 5, 10, 20, 40, 90]
   shots_per_angle: 200

@@ -196,6 +196,12 @@ def validate(config: dict) -> dict:
     return checked
 
 
+def section_defaults() -> dict:
+    """Every section of the schema with its defaults (no cases): the settings of a stage
+    run outside a config, e.g. the LAMMPS cross-check's command line."""
+    return _fill_defaults({}, load_schema())
+
+
 def load_config(path) -> dict:
     """Read a YAML config file and validate it."""
     path = Path(path)
@@ -361,7 +367,7 @@ def bed(config: dict, **changes):
     return make_bed(b["variant"], int(b["count"]), float(b["polydispersity"]), int(b["seed"]))
 
 
-__all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
+__all__ = ["ConfigError", "validate", "load_config", "section_defaults", "cases", "case", "case_name",
            "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
            "shot_options", "bed", "section_hash", "dc_settings", "dc_options",
            "dc_study_settings", "main_case_entry"]
