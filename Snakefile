@@ -2,6 +2,7 @@
 #
 #   snakemake --cores 2                              # the paper's reproduction (config/config.yaml)
 #   snakemake --cores 2 --configfile config/ci.yaml  # the reduced config, complete on its own
+#   snakemake --cores 2 --config 'verification={lammps: true}'   # + the LAMMPS cross-check
 #
 # The config is validated with config/schema.yaml before any job is scheduled.
 
@@ -10,6 +11,7 @@ include: "workflow/rules/rebound.smk"
 include: "workflow/rules/dc.smk"
 include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/verification.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -33,3 +35,4 @@ rule all:
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
                nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]
                + (["09", "10", "11"] if WITH_DC else [])),
+        VERIFICATION_TARGETS,   # results/verification/lammps.nc when verification.lammps is on

@@ -179,3 +179,66 @@ def test_a_tiny_cross_check_and_the_head_on_restitution_pass():
     assert L.passed(result), L.format_table(result)
     assert "every row passes" in L.format_table(result)
     assert time.perf_counter() - start < 10.0
+
+
+def _fake_result(fail_row=None):
+    """A result dict shaped as cross_check returns it (no LAMMPS needed)."""
+    rng = np.random.default_rng(5)
+    na, nq, nn = 2, 3, 2
+    r = {k: rng.uniform(0.5, 1.0, (na, nq)) for k in (
+        "saltpipe", "difference_err", "lammps_dt_error", "saltpipe_configured",
+        "configured_difference_err", "saltpipe_positive_bound", "friction_bound_effect",
+        "friction_bound_effect_err")}
+    r["difference"] = 0.1 * r["difference_err"]
+    r["configured_difference"] = 5.0 * r["configured_difference_err"] + r["lammps_dt_error"]
+    if fail_row is not None:
+        r["difference"][fail_row] = 10.0
+    r["allowed"] = 3 * r["difference_err"] + r["lammps_dt_error"]
+    r["passed"] = (np.abs(r["difference"]) <= r["allowed"]).astype(np.int8)
+    r["configured_allowed"] = 3 * r["configured_difference_err"] + r["lammps_dt_error"]
+    r["configured_passed"] = np.zeros((na, nq), np.int8)
+    r["lammps"] = rng.uniform(0.5, 1.0, (na, nq, nn))
+    r.update(shots_paired=np.array([500, 499]), shots_uncrossed_saltpipe=np.array([0, 1]),
+             shots_uncrossed_lammps=np.zeros((na, nn), int), saltpipe_wall_time=np.array([0.01, 0.02]),
+             saltpipe_check_wall_time=np.array([0.03, 0.04]), lammps_wall_time=np.ones((na, nn)),
+             lammps_steps=np.full((na, nn), 1000), angles=np.array([3.0, 90.0]),
+             quantities=L.QUANTITIES, steps_per_contact=np.array([100, 200]),
+             time_steps=np.array([1e-5, 5e-6]), saltpipe_steps_per_contact=400,
+             configured_steps_per_contact=50, level=1.52, speed=20.0, shots_per_angle=500,
+             seed=2022, max_time=0.5, lammps_version="test",
+             head_on={"closed_form": 0.9136, "free_pair": 0.88, "saltpipe": 0.9136,
+                      "lammps": {100: 0.9135, 200: 0.91355}, "allowed": 1e-4, "passed": True})
+    return r
+
+
+def test_the_output_dataset_names_every_variable_with_units(tmp_path):
+    from saltpipe import io
+
+    result = _fake_result()
+    ds = io.lammps_verification_dataset(result, {"verification": {"shots_per_angle": 500}})
+    for name in ds.variables:
+        assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
+    assert ds["crosscheck_lammps"].dims == ("nominal_angle", "quantity", "lammps_steps_per_contact")
+    assert ds.attrs["all_pass"] == 1 and int(ds["crosscheck_pass"].sum()) == 6
+    io.write_netcdf(ds, tmp_path / "lammps.nc")
+    back = io.open_dataset(tmp_path / "lammps.nc")
+    assert np.array_equal(back["crosscheck_difference"].values, result["difference"])
+    assert io.lammps_verification_dataset(_fake_result(fail_row=(1, 2)), {}).attrs["all_pass"] == 0
+
+
+def test_the_report_shows_the_cross_check_table():
+    from saltpipe import io, report
+
+    ds = io.lammps_verification_dataset(_fake_result(fail_row=(1, 2)), {})
+    doc = report.Document("t")
+    report._lammps_section(doc, ds)
+    table = next(b[1] for b in doc.blocks if b[0] == "table")
+    assert len(table.rows) == 6 and [r[7] for r in table.rows].count("FAIL") == 1
+    assert table.rows[5][:2] == ["90", "e_y"] and table.rows[5][7] == "FAIL"
+    assert "5 of 6 rows pass" in doc.markdown()
+
+
+def test_the_text_table_says_which_rows_fail():
+    text = L.format_table(_fake_result(fail_row=(0, 1)))
+    assert "1 row(s) fail" in text and text.count("FAIL") == 1
+    assert "every row passes" in L.format_table(_fake_result())

@@ -274,3 +274,18 @@ def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
         assert 0 < resources["runtime"] <= 24 * 60, rule   # minutes
     assert set(profile["groups"]) <= rules
     assert set(profile["group-components"]) == set(profile["groups"].values())
+
+
+LAMMPS_ON = ("--config", "verification={lammps: true}")
+
+
+def test_the_lammps_cross_check_runs_only_when_switched_on(tmp_path):
+    """verification.lammps (off by default): off, nothing schedules the cross-check; on,
+    the default target and the report ask for it, and it needs no other job."""
+    assert "lammps_verification" not in scheduled(tmp_path, config=CI)
+    on = scheduled(tmp_path, *LAMMPS_ON, config=CI)
+    assert on["lammps_verification"] == 1
+    assert scheduled(tmp_path, "results/report/index.html", *LAMMPS_ON,
+                     config=CI)["lammps_verification"] == 1
+    assert scheduled(tmp_path, "results/verification/lammps.nc",
+                     config=CI) == {"lammps_verification": 1}

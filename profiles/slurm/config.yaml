@@ -53,6 +53,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   fig_dc_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_shot_convergence: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   report:               {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
 # 8 per submission (8 cores, 8 x mem_mb, run side by side), and every figure in one

@@ -612,6 +612,98 @@ def shot_convergence_dataset(discretisation: dict, statistics: dict, steps, time
                         "wall time", config_section, attrs)
 
 
+# --- the LAMMPS cross-check of the impact shots (saltpipe.verification.lammps) ---------------
+_register({
+    "lammps_steps_per_contact": ("1", "LAMMPS time steps per normal contact time, t_c / dt"),
+    "lammps_time_step": (TIME, "LAMMPS time step dt = t_c / lammps_steps_per_contact"),
+    "crosscheck_saltpipe": ("1", "saltpipe's e, e_vec or e_y at verification.saltpipe_steps_per_contact, "
+                            "friction bound mu |f_n| as LAMMPS, paired shots"),
+    "crosscheck_lammps": ("1", "LAMMPS's e, e_vec or e_y, paired shots"),
+    "crosscheck_difference": ("1", "paired difference saltpipe - LAMMPS at its finest time step"),
+    "crosscheck_difference_err": ("1", "standard error of crosscheck_difference (per-shot differences; "
+                                  "delta method for e_vec and e_y)"),
+    "crosscheck_lammps_dt_error": ("1", "|LAMMPS(coarse dt) - LAMMPS(fine dt)|: LAMMPS's time-step error "
+                                   "at its finest step (first order)"),
+    "crosscheck_allowed": ("1", "allowed |difference|: 3 crosscheck_difference_err + crosscheck_lammps_dt_error"),
+    "crosscheck_pass": ("1", "1 if |crosscheck_difference| <= crosscheck_allowed, else 0"),
+    "crosscheck_saltpipe_configured": ("1", "saltpipe's e, e_vec or e_y at impact_shots.steps_per_contact "
+                                       "(friction bound mu |f_n|)"),
+    "crosscheck_configured_difference": ("1", "paired difference saltpipe at impact_shots.steps_per_contact "
+                                         "- LAMMPS at its finest time step"),
+    "crosscheck_configured_difference_err": ("1", "standard error of crosscheck_configured_difference"),
+    "crosscheck_configured_allowed": ("1", "3 crosscheck_configured_difference_err + crosscheck_lammps_dt_error"),
+    "crosscheck_configured_pass": ("1", "1 if |crosscheck_configured_difference| <= "
+                                   "crosscheck_configured_allowed, else 0 (for information)"),
+    "crosscheck_saltpipe_positive_bound": ("1", "saltpipe's e, e_vec or e_y with its default friction "
+                                           "bound mu max(f_n, 0)"),
+    "friction_bound_effect": ("1", "saltpipe with mu max(f_n, 0) - saltpipe with mu |f_n|, paired shots"),
+    "friction_bound_effect_err": ("1", "standard error of friction_bound_effect"),
+    "shots_paired": ("1", "shots that rise through the measurement level in every run compared"),
+    "shots_uncrossed_saltpipe": ("1", "shots whose rebound in saltpipe does not rise through the level"),
+    "shots_uncrossed_lammps": ("1", "shots that had not risen through the level when LAMMPS stopped"),
+    "saltpipe_wall_time": ("s", "wall time of saltpipe's shots at impact_shots.steps_per_contact"),
+    "saltpipe_check_wall_time": ("s", "wall time of saltpipe's shots at verification.saltpipe_steps_per_contact"),
+    "lammps_wall_time": ("s", "wall time of the LAMMPS process running the same shots (start-up included)"),
+    "lammps_steps": ("1", "time steps of the LAMMPS run"),
+    "head_on_e_n_closed_form": ("1", "normal restitution of the linear spring-dashpot against an immobile "
+                                "sphere (effective mass m), closed form"),
+    "head_on_e_n_free_pair": ("1", "normal restitution with a free pair's effective mass m/2 (the other "
+                              "mapping of LAMMPS's damping)"),
+    "head_on_e_n_saltpipe": ("1", "normal restitution of saltpipe's vertical shot on top of a bed sphere"),
+    "head_on_e_n_lammps": ("1", "normal restitution of LAMMPS's vertical shot on top of a bed sphere"),
+    "head_on_allowed": ("1", "allowed |LAMMPS - closed form| of the head-on shot: 2 |LAMMPS(coarse) - "
+                        "LAMMPS(fine)|"),
+    "head_on_pass": ("1", "1 if the head-on shot's LAMMPS e_n is within head_on_allowed of the closed form"),
+})
+
+_CROSSCHECK = {"saltpipe": "crosscheck_saltpipe", "difference": "crosscheck_difference",
+               "difference_err": "crosscheck_difference_err",
+               "lammps_dt_error": "crosscheck_lammps_dt_error", "allowed": "crosscheck_allowed",
+               "passed": "crosscheck_pass", "saltpipe_configured": "crosscheck_saltpipe_configured",
+               "configured_difference": "crosscheck_configured_difference",
+               "configured_difference_err": "crosscheck_configured_difference_err",
+               "configured_allowed": "crosscheck_configured_allowed",
+               "configured_passed": "crosscheck_configured_pass",
+               "saltpipe_positive_bound": "crosscheck_saltpipe_positive_bound",
+               "friction_bound_effect": "friction_bound_effect",
+               "friction_bound_effect_err": "friction_bound_effect_err"}
+
+
+def lammps_verification_dataset(result: dict, config_section) -> xr.Dataset:
+    """The LAMMPS cross-check of the impact shots (results/verification/lammps.nc), from
+    the dict of saltpipe.verification.lammps.cross_check."""
+    angle, quantity, steps = "nominal_angle", "quantity", "lammps_steps_per_contact"
+    data = {name: ((angle, quantity), np.asarray(result[key]))
+            for key, name in _CROSSCHECK.items()}
+    data["crosscheck_lammps"] = ((angle, quantity, steps), np.asarray(result["lammps"]))
+    for name in ("shots_paired", "shots_uncrossed_saltpipe", "saltpipe_wall_time",
+                 "saltpipe_check_wall_time"):
+        data[name] = (angle, np.asarray(result[name]))
+    for name in ("shots_uncrossed_lammps", "lammps_wall_time", "lammps_steps"):
+        data[name] = ((angle, steps), np.asarray(result[name]))
+    data["lammps_time_step"] = (steps, np.asarray(result["time_steps"], float))
+    h = result["head_on"]
+    data["head_on_e_n_closed_form"] = ((), float(h["closed_form"]))
+    data["head_on_e_n_free_pair"] = ((), float(h["free_pair"]))
+    data["head_on_e_n_saltpipe"] = ((), float(h["saltpipe"]))
+    data["head_on_e_n_lammps"] = (steps, np.array([h["lammps"][int(n)]
+                                                   for n in result["steps_per_contact"]]))
+    data["head_on_allowed"] = ((), float(h["allowed"]))
+    data["head_on_pass"] = ((), np.int8(h["passed"]))
+    coords = {angle: np.asarray(result["angles"], float),
+              quantity: np.array(result["quantities"], dtype=object),
+              steps: np.asarray(result["steps_per_contact"], int)}
+    all_pass = bool(np.all(np.asarray(result["passed"]) == 1) and h["passed"])
+    attrs = {"lammps_version": result["lammps_version"], "measurement_level": result["level"],
+             "shot_speed": result["speed"], "shots_per_angle": result["shots_per_angle"],
+             "seed": result["seed"], "max_time": result["max_time"],
+             "saltpipe_steps_per_contact": result["saltpipe_steps_per_contact"],
+             "configured_steps_per_contact": result["configured_steps_per_contact"],
+             "all_pass": int(all_pass)}
+    return make_dataset(data, coords, "Impact shots: saltpipe against LAMMPS on the same shots",
+                        config_section, attrs)
+
+
 _register({
     "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
     "members_failed": ("1", "members that did not converge"),

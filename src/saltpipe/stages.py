@@ -235,6 +235,26 @@ def shot_convergence(section: dict, output) -> None:
                                                 section, attrs), output)
 
 
+
+def lammps_verification(section: dict, output) -> bool:
+    """The impact shots cross-checked by LAMMPS on the same shots (optional rule, needs
+    `lmp`): section = {"contact", "bed", "impact_shots", "verification"}. Writes every
+    row's verdict; returns whether all pass (a failing row is logged, not raised: the
+    file is the record, the report shows it)."""
+    from .verification import lammps
+
+    def progress(done, total, angle):
+        log.info("LAMMPS cross-check: angle %g deg done (%d/%d)", angle, done, total)
+
+    result = lammps.run_from_settings(section, progress=progress)
+    for line in lammps.format_table(result).splitlines():
+        log.info("%s", line)
+    ok = lammps.passed(result)
+    if not ok:
+        log.warning("LAMMPS cross-check: some rows fail (see crosscheck_pass in %s)", output)
+    io.write_netcdf(io.lammps_verification_dataset(result, section), output)
+    return ok
+
 def pt_numeric(section: dict, output, law_path=None) -> int:
     """The numerical PT family of one case, its stability, the 1/(1 - c) cap sensitivity
     and the profiles at the configured hold-ups: section = {"case": entry, "rebound"}."""

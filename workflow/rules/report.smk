@@ -15,6 +15,7 @@ REPORT_BENCHMARKS = (
     + [bench("dc_convergence", k) for k in DC_KNOBS]
     + [bench("fig_pt_main", f"fig{nn}") for nn in ("03", "04", "05", "06", "07", "08")]
     + [bench("fig_dc_pdf", f"fig{nn}") for nn in (("09", "10", "11") if WITH_DC else ())]
+    + ([bench("lammps_verification")] if WITH_LAMMPS else [])
 )
 
 
@@ -37,6 +38,8 @@ def _report_inputs(wildcards):
     }
     if WITH_DC:
         inputs["pdf_run"] = PDF_RUN
+    if config["verification"]["lammps"]:
+        inputs["lammps"] = "results/verification/lammps.nc"
     return inputs
 
 
