@@ -108,6 +108,7 @@ dc:                 # a short sweep: small domain, short windows
   steps_per_contact: 50
   mode: multirate
   coupling: two_way
+  fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 100

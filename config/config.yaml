@@ -109,6 +109,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   steps_per_contact: 50
   mode: multirate
   coupling: two_way
+  fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 200

@@ -499,6 +499,7 @@ properties:
       steps_per_contact: {description: "contact time / contact time step n_c [-]", type: integer, minimum: 5, maximum: 10000, default: 50}
       mode: {description: "multirate (closed-form flight, event-located contacts) or uniform (fine step everywhere: the reference) [-]", enum: [multirate, uniform], default: multirate}
       coupling: {description: "two_way (the fluid responds to the particles) or one_way (undisturbed profile U = St Sh y) [-]", enum: [two_way, one_way], default: two_way}
+      fluid_torque: {description: "fluid torque on the particles' spin: none (eq. 2.13, the paper's model: a particle keeps its spin through its flight) or stokes (the Stokes torque relaxes the spin towards half the fluid vorticity, dw/dt = -(10/3) C_D (w + U'/2), at the rate 60/St [sqrt(g'/d)]; its reaction on the fluid is neglected) [-]", enum: [none, stokes], default: none}
       freeze_speed: {description: "a particle in a pocket slower than this, held by the pocket against the drag, is frozen; 0: never [sqrt(g'd)]", type: number, minimum: 0, default: 0.01}
       deposition_fraction: {description: "time-averaged frozen fraction of the hold-up above which a run is flagged as deposition [1]", type: number, minimum: 0, maximum: 1, default: 0.01}
       family_split_height: {description: "jump height separating the low and the high (energetic) family [d]", type: number, exclusiveMinimum: 0, default: 15}

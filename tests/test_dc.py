@@ -9,6 +9,7 @@ from scipy.integrate import solve_ivp
 
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
+from saltpipe.dem.bounce import FLUID_TORQUES
 from saltpipe.dem.contact import contact_time
 from saltpipe.params import ContactLaw
 from saltpipe.pt import flight as pt_flight
@@ -35,23 +36,26 @@ def _particle(x, y, vx, vy, w=0.0, r=0.5):
                 counters=np.zeros(kernel.N_COUNTERS, np.int64), acc=np.zeros(1))
 
 
-def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, n_c=50):
-    """Advance the one particle p from t0 to t1 in the frozen profile U (node values)."""
+def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, n_c=50,
+             fluid_torque=None):
+    """Advance the one particle p from t0 to t1 in the frozen profile U (node values);
+    fluid_torque None leaves the argument out (the kernels' default, none)."""
     dt = contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / n_c
     z0 = bed.top
     args = (bed.x, bed.y, bed.radius, bed.period)
+    torque = () if fluid_torque is None else (FLUID_TORQUES[fluid_torque],)
     if mode == kernel.MULTIRATE:
         kernel._advance_multirate(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                   p["active"], p["n_active"], p["book"], p["flags"], *args, bed.top,
                                   CONTACT.kernel_array(), dt,
                                   10**8, flight_step, C_D, U, dz, ST, SH, z0, 0.0, p["jumps"],
                                   p["n_jumps"], p["bounces"], p["n_bounces"], p["counters"], True,
-                                  p["acc"])
+                                  p["acc"], *torque)
     else:
         kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                 p["book"], p["flags"], *args, CONTACT.kernel_array(), dt, C_D, U, dz, ST, SH, z0,
                                 p["jumps"], p["n_jumps"], p["bounces"], p["n_bounces"],
-                                p["counters"], True, p["acc"])
+                                p["counters"], True, p["acc"], *torque)
     return p
 
 
@@ -210,23 +214,25 @@ def test_fluid_solve_satisfies_its_equations_with_implicit_drag():
     np.testing.assert_allclose(U[1:], np.linalg.solve(A, rhs), rtol=1e-10, atol=1e-10)
 
 
-def _first_bounce(bed, mode, n_c):
+def _first_bounce(bed, mode, n_c, fluid_torque=None, w=0.0):
     U = _undisturbed()
-    p = _particle(bed.x[10] + 0.23, bed.top + 3.0, 6.0, -4.0)
+    p = _particle(bed.x[10] + 0.23, bed.top + 3.0, 6.0, -4.0, w=w)
     t = 0.0
     while p["n_bounces"][0] == 0 and t < 20.0:
-        _advance(p, bed, t, t + 0.5, U, mode=mode, n_c=n_c)
+        _advance(p, bed, t, t + 0.5, U, mode=mode, n_c=n_c, fluid_torque=fluid_torque)
         t += 0.5
     b = p["bounces"][0]
     return b, p
 
 
-def test_multirate_and_uniform_agree_on_a_single_impact(bed):
+@pytest.mark.parametrize("fluid_torque, w", [(None, 0.0), ("stokes", -30.0)])
+def test_multirate_and_uniform_agree_on_a_single_impact(bed, fluid_torque, w):
     """The same impact in the same frozen profile: multi-rate (closed-form flight,
     event-located touch) and uniform fine stepping give the same impact and rebound to
-    the fine step's accuracy (uniform: first order in dt from its unlocated touch)."""
-    b_m, pm = _first_bounce(bed, kernel.MULTIRATE, 50)
-    b_u, pu = _first_bounce(bed, kernel.UNIFORM, 400)
+    the fine step's accuracy (uniform: first order in dt from its unlocated touch); with
+    the fluid torque too (its spin at the touch has relaxed from w towards -U'/2)."""
+    b_m, pm = _first_bounce(bed, kernel.MULTIRATE, 50, fluid_torque, w)
+    b_u, pu = _first_bounce(bed, kernel.UNIFORM, 400, fluid_torque, w)
     K = kernel
     impact_m = np.array([b_m[K.K_IVX], b_m[K.K_IVY]])
     impact_u = np.array([b_u[K.K_IVX], b_u[K.K_IVY]])
@@ -234,9 +240,12 @@ def test_multirate_and_uniform_agree_on_a_single_impact(bed):
     rebound_u = np.array([b_u[K.K_RVX], b_u[K.K_RVY], b_u[K.K_RW] * 0.5])
     np.testing.assert_allclose(impact_m, impact_u, atol=2e-3 * np.abs(impact_m).max())
     np.testing.assert_allclose(rebound_m, rebound_u, atol=1e-2 * np.abs(rebound_m).max())
+    if fluid_torque:   # the spin at the touch: relaxed in flight, the same in both modes
+        assert abs(b_m[K.K_IW]) < 0.9 * abs(w)
+        assert b_u[K.K_IW] == pytest.approx(b_m[K.K_IW], rel=2e-3)
     assert pm["counters"][kernel.C_FINE_STEPS] == 0 and pu["counters"][kernel.C_FINE_STEPS] > 10**5
     # the uniform mode converges to the multirate result as its step falls
-    b_u2, _ = _first_bounce(bed, kernel.UNIFORM, 100)
+    b_u2, _ = _first_bounce(bed, kernel.UNIFORM, 100, fluid_torque, w)
     err = [np.abs(np.array([b[K.K_RVX], b[K.K_RVY]]) - rebound_m[:2]).max() for b in (b_u2, b_u)]
     assert err[1] < err[0]
 
@@ -358,3 +367,114 @@ def test_bad_dc_settings_fail_clearly(bed):
                      CONTACT, seed=1)
     with pytest.raises(run.DCError, match="do not fit"):
         run.simulate(ST, SH, 0.5, _short_options(domain_length=64.0), bed, CONTACT, seed=1)
+
+
+# --- fluid torque (dc.fluid_torque) --------------------------------------------------------
+SPIN_RATE = 10.0 / 3.0 * C_D        # (10/3) C_D = 60/St
+
+
+def _high_flight(w, U, mode, n_c=50, fluid_torque="stokes", t1=12.0):
+    """A particle flying high above the bed (no contact) from t = 0 to t1 in the frozen U."""
+    p = _particle(10.0, 60.0, 30.0, 12.0, w=w)
+    _advance(p, _BED, 0.0, t1, U, mode=mode, n_c=n_c, fluid_torque=fluid_torque)
+    assert p["counters"][kernel.C_TOUCHES] == 0
+    return p
+
+
+_BED = make_bed("regular", 64)
+
+
+@pytest.mark.parametrize("mode", [kernel.MULTIRATE, kernel.UNIFORM])
+def test_fluid_torque_decays_the_spin_in_still_fluid(mode):
+    """U = 0: w(t) = w0 exp(-(10/3) C_D t), exactly in the multi-rate flight, to the fine
+    step's second-order error in the uniform mode."""
+    U = np.zeros(801)                   # still fluid up to z = 400
+    p = _high_flight(-40.0, U, mode)
+    exact = -40.0 * math.exp(-SPIN_RATE * 12.0)
+    tol = 1e-13 if mode == kernel.MULTIRATE else 1e-9
+    assert p["spin"][0] == pytest.approx(exact, rel=tol)
+
+
+def test_uniform_mode_spin_error_falls_as_dt_squared():
+    """The uniform mode's velocity Verlet (force at the predicted velocity) is second order
+    in dt for the spin's linear decay: halving dt divides the error by 4."""
+    U = np.zeros(801)
+    exact = -40.0 * math.exp(-SPIN_RATE * 4.0)
+    errors = [abs(_high_flight(-40.0, U, kernel.UNIFORM, n_c=n_c, t1=4.0)["spin"][0] - exact)
+              for n_c in (1, 2, 4)]    # dt = t_c / n_c, t_c ~ 1e-3
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    np.testing.assert_allclose(orders, 2.0, atol=0.05), (errors, orders)
+
+
+@pytest.mark.parametrize("mode", [kernel.MULTIRATE, kernel.UNIFORM])
+def test_fluid_torque_relaxes_the_spin_to_half_the_vorticity_in_uniform_shear(mode):
+    """The undisturbed profile U = St Sh y: the spin relaxes from w0 to -U'/2 = -St Sh / 2,
+    w(t) = -G/2 + (w0 + G/2) exp(-(10/3) C_D t) (exact in the flight's linear profile)."""
+    G = ST * SH
+    p = _high_flight(10.0, _undisturbed(), mode)
+    exact = -G / 2 + (10.0 + G / 2) * math.exp(-SPIN_RATE * 12.0)
+    tol = 1e-12 if mode == kernel.MULTIRATE else 1e-8
+    assert p["spin"][0] == pytest.approx(exact, rel=tol)
+    assert p["spin"][0] == pytest.approx(-G / 2, rel=1e-2)
+
+
+@pytest.mark.parametrize("mode", [kernel.MULTIRATE, kernel.UNIFORM])
+def test_fluid_torque_does_not_change_the_flight(mode):
+    """The torque acts on the spin only: a flight with it is the flight without it, to the
+    bit; and without it (none, or the argument left out) the spin is exactly kept."""
+    U = _undisturbed()
+    on = _high_flight(-40.0, U, mode, n_c=10)
+    off = _high_flight(-40.0, U, mode, n_c=10, fluid_torque="none")
+    default = _high_flight(-40.0, U, mode, n_c=10, fluid_torque=None)
+    for p in (off, default):
+        np.testing.assert_array_equal(on["pos"], p["pos"])
+        np.testing.assert_array_equal(on["vel"], p["vel"])
+        assert p["spin"][0] == -40.0
+    assert on["spin"][0] != -40.0
+
+
+def _none_is_the_kernel_without_the_argument(monkeypatch, bed, opts, hold_up, seed):
+    """A DC run with fluid_torque = none, and the same run with the kernel called without
+    the fluid_torque argument (numba then compiles the branch away: the code of eq. 2.13
+    alone): every output bit-identical."""
+    runs = [run.simulate(ST, SH, hold_up, opts, bed, CONTACT, seed=seed)]
+    original = kernel.advance
+
+    def without_torque(*args):
+        assert args[-1] == FLUID_TORQUES["none"]
+        return original(*args[:-1])
+
+    monkeypatch.setattr(kernel, "advance", without_torque)
+    runs.append(run.simulate(ST, SH, hold_up, opts, bed, CONTACT, seed=seed))
+    monkeypatch.undo()
+    a, b = runs
+    for part in ("scalars", "profiles", "jumps", "bounces"):
+        for name, value in a[part].items():
+            np.testing.assert_array_equal(np.asarray(value), np.asarray(b[part][name]),
+                                          err_msg=f"{part}.{name}")
+    np.testing.assert_array_equal(a["series"], b["series"])
+    assert {k: v for k, v in a["meta"].items() if k != "wall_time"} == \
+        {k: v for k, v in b["meta"].items() if k != "wall_time"}
+    return a
+
+
+def test_fluid_torque_none_is_bit_identical_to_the_kernel_without_it(monkeypatch, bed):
+    opts = _short_options(averaging_time=100.0, max_time=300.0, fluid_torque="none")
+    a = _none_is_the_kernel_without_the_argument(monkeypatch, bed, opts, 4e-3, 9)
+    assert a["bounces"]["time"].size > 5
+    # the uniform mode too (a tiny run)
+    opts = _short_options(domain_length=128.0, averaging_time=25.0, max_time=75.0,
+                          transient_min=0.0, steady_window=25.0, mode="uniform",
+                          steps_per_contact=10, fluid_torque="none")
+    _none_is_the_kernel_without_the_argument(monkeypatch, bed, opts, 1.2e-2, 5)
+
+
+def test_fluid_torque_changes_the_run_and_is_checked(bed):
+    opts = _short_options(averaging_time=100.0, max_time=300.0)
+    with pytest.raises(run.DCError, match="fluid_torque"):
+        run.simulate(ST, SH, 4e-3, _short_options(fluid_torque="magnus"), bed, CONTACT, seed=1)
+    none = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9)
+    stokes = run.simulate(ST, SH, 4e-3, _short_options(averaging_time=100.0, max_time=300.0,
+                                                       fluid_torque="stokes"), bed, CONTACT, seed=9)
+    assert stokes["scalars"]["flux"] != none["scalars"]["flux"]
+    assert stokes["options"]["fluid_torque"] == "stokes"

@@ -105,3 +105,4 @@ dc:                  # short runs on a small domain
   max_time: 900
   block_time: 50
   checkpoint_interval: 200
+  fluid_torque: none   # the paper's model; stokes: the Stokes torque on the spin

@@ -858,7 +858,8 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
     ds = make_dataset(data, coords, "DC simulation: one run", config_section,
                       {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
                        "mode": opts["mode"], "coupling": opts["coupling"],
-                       "fluid_origin": opts["fluid_origin"]})
+                       "fluid_origin": opts["fluid_origin"],
+                       "fluid_torque": opts.get("fluid_torque", "none")})
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
     return ds
 
@@ -880,6 +881,8 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
         data["dc_profile_" + name] = (("hold_up_target", "height"), table)
     attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
                                                  "coupling", "fluid_origin")} if runs else {}
+    if runs:    # (a run file made before the switch existed had no fluid torque)
+        attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
     ds = make_dataset(data, {"hold_up_target": targets, "height": height},
                       "DC simulations of one case over the hold-up grid", config_section, attrs)
     from .dc.run import STATUS_FLAGS

@@ -14,6 +14,11 @@ the exact solution of the linear ODE with forcing C_D (u_a + g (y(t) - y_a)):
 with u0 = U(y0); x(t) is its integral. Steps never straddle the apex (the apex time
 ln(1 + C xi_y0)/C ends a step), so y is monotone within a step and the secant is the
 chord of U over the heights visited. The error is second order in h where U curves.
+
+Spin (only with the fluid torque switched on, dc.fluid_torque = stokes): in the same linear
+U the fluid vorticity is -g, and the Stokes torque gives dw/dt = -k (w + g/2),
+k = (10/3) C (dem/bounce.py), so that w(t) = -g/2 + (w0 + g/2) exp(-k t), exactly. The spin
+does not act back on the translation (no lift in the model).
 """
 from __future__ import annotations
 
@@ -36,6 +41,13 @@ def state(t, x, y, vx, vy, c, u0, g):
     x_t = (x + vx * om / c + q * rest / c - g * p * (om - c * t * E) / (c * c)
            - g * (0.5 * t * t / c - rest / (c * c)))
     return x_t, y_t, vx_t, vy_t
+
+
+@njit(cache=True)
+def spin(t, w, k, g):
+    """Spin after time t from w under dw/dt = -k (w + g/2) (the Stokes torque in the
+    linear flow of slope g): -g/2 + (w + g/2) exp(-k t), exact."""
+    return w + (w + 0.5 * g) * math.expm1(-k * t)
 
 
 @njit(cache=True)

@@ -17,6 +17,14 @@ the profile is then frozen while every particle is advanced to the end of the in
 Particles do not collide with each other (the paper's choice): nothing searches for
 particle pairs. Bed spheres come from dem/bed.py, addressed by unwrapped index.
 
+Fluid torque (fluid_torque = FLUID_TORQUE_STOKES, config dc.fluid_torque = stokes; the
+paper's eq. 2.13 has none, the default): the spin relaxes towards half the fluid vorticity,
+dw/dt = -(10/3) C_D (w + U'/2) (dem/bounce.py). In the multi-rate flight it is exact in the
+step's linear profile (flight.spin, slope g of the step); in contact phases and in the
+uniform mode it is one more term of the angular acceleration, with the slope of the frozen
+profile at the phase's start (multi-rate) or at the particle (uniform). Its reaction on the
+fluid is neglected. With FLUID_TORQUE_NONE no torque term is evaluated (a branch).
+
 Jump bookkeeping (both modes, one set of event handlers): a bounce runs from the first
 touch after an apex to the first apex after a separation (contacts in between belong to
 it); its rebound is the state at its last separation. A jump runs from a bounce's rebound
@@ -37,8 +45,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..dem.bounce import (_MAX_ACTIVE, STATUS_OK, STATUS_STEP_LIMIT, _acceleration, _centre,
-                          _left_index, contact_phase)
+from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, STATUS_OK,
+                          STATUS_STEP_LIMIT, _acceleration, _centre, _left_index, contact_phase)
 from . import fluid, flight
 
 FLIGHT, CONTACT, FROZEN, STALLED = 0, 1, 2, 3
@@ -321,21 +329,28 @@ def _contact_search(x, y, r, bx, by, br, period, active):
 
 
 @njit(cache=True)
-def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh, z0, active):
-    """Accelerations of the uniform mode: gravity, drag in the frozen profile, and every
-    overlapping bed sphere (the contact phase's force law); also the contact-only x
-    acceleration and the pair count."""
+def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh, z0, active,
+                   fluid_torque=FLUID_TORQUE_NONE):
+    """Accelerations of the uniform mode: gravity, drag in the frozen profile, every
+    overlapping bed sphere (the contact phase's force law) and, if switched on, the fluid
+    torque with the profile's slope at the particle; also the contact-only x acceleration
+    and the pair count."""
     n = _contact_search(x, y, r, bx, by, br, period, active)
-    u_f, _ = fluid.velocity(y - z0, U, dz, St, Sh)
-    ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
-                                  period, law, c_d, u_f, 0.0, y)
+    u_f, g_f = fluid.velocity(y - z0, U, dz, St, Sh)
+    if fluid_torque == FLUID_TORQUE_NONE:
+        ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
+                                      period, law, c_d, u_f, 0.0, y)
+    else:   # (the drag's slope term g_f (y - y) vanishes: the drag is unchanged)
+        ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
+                                      period, law, c_d, u_f, g_f, y, fluid_torque)
     return ax, ay, alpha, ax - c_d * (u_f - vx), n
 
 
 @njit(cache=True)
 def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                      bx, by, br, period, law, dt, c_d, U, dz, St, Sh,
-                     z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
+                     z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
+                     fluid_torque=FLUID_TORQUE_NONE):
     """Velocity Verlet with the fine step dt from t to t_end (the reference mode)."""
     r = radius[p]
     mass = (2.0 * r) ** 3
@@ -344,14 +359,14 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
     active = np.empty(_MAX_ACTIVE, dtype=np.int64)
     ax, ay, al, cxa, n_on = _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br,
                                            period, law, c_d, U, dz,
-                                           St, Sh, z0, active)
+                                           St, Sh, z0, active, fluid_torque)
     while t < t_end - 1e-12:
         h = min(dt, t_end - t)
         hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * al
         x1, y1 = x + h * hx, y + h * hy
         ax1, ay1, al1, cxa1, n1 = _uniform_force(x1, y1, vx + h * ax, vy + h * ay, w + h * al,
                                                  r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh,
-                                                 z0, active)
+                                                 z0, active, fluid_torque)
         vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * al1
         acc_p[0] += 0.5 * h * (cxa + cxa1)   # contact impulse per unit mass
         t += h
@@ -374,7 +389,8 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
 def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_active, book,
                        flags, bx, by, br, period, y_reach_bed, law, dt,
                        max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
-                       jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p):
+                       jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
+                       fluid_torque=FLUID_TORQUE_NONE):
     """Advance particle p from t to t_end: closed-form flights, event-located touches and
     the DEM contact phase. acc_p[0] accumulates the contact impulse per unit mass (x)."""
     r = radius[p]
@@ -400,7 +416,7 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
             vx0 = vx
             status, x, y, vx, vy, w, steps, touches, n_act, elapsed, drag_x = contact_phase(
                 x, y, vx, vy, w, r, mass, inertia, act, n_active[p], bx, by, br, period,
-                law, dt, max_steps, c_d, u_c, g_c, y, t_end - t)
+                law, dt, max_steps, c_d, u_c, g_c, y, t_end - t, fluid_torque)
             n_active[p] = n_act
             t += elapsed
             counters[C_CONTACT_STEPS] += steps
@@ -460,6 +476,8 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
             break
         if u_hit >= 0:
             x, y, vx, vy = flight.state(t_hit, x, y, vx, vy, c_d, u_a, g)
+            if fluid_torque != FLUID_TORQUE_NONE:
+                w = flight.spin(t_hit, w, SPIN_RATE_PER_DRAG * c_d, g)
             t += t_hit
             _on_touch(p, t, x, y, vx, vy, w, r, book, flags, jumps, n_jumps, counters,
                       recording)
@@ -469,6 +487,8 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
             phase[p] = CONTACT
             continue
         x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+        if fluid_torque != FLUID_TORQUE_NONE:
+            w = flight.spin(h, w, SPIN_RATE_PER_DRAG * c_d, g)
         t += h
         if at_apex:
             vy = 0.0
@@ -489,7 +509,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             phase, active, n_active, book, flags, bx, by, br, period, y_reach_bed,
             law, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
-            profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer):
+            profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer,
+            fluid_torque=FLUID_TORQUE_NONE):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
     every time is an integer multiple of dt_fluid, so chunking does not change a result).
 
@@ -498,7 +519,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     particles released where the drag now rolls them out. series[i] receives
     (t, flux, moving hold-up, s(0), c(0)) at the start of interval i (c(0): the
     concentration of the layer z < bed_layer); when recording, the
-    averaging window's sums (profiles, momentum balance) accumulate.
+    averaging window's sums (profiles, momentum balance) accumulate. fluid_torque:
+    FLUID_TORQUE_NONE (eq. 2.13, the default) or FLUID_TORQUE_STOKES (module docstring).
     Returns the time reached.
     """
     n_p = pos.shape[0]
@@ -565,13 +587,13 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                                  bx, by, br, period, law, dt, c_d, U,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
-                                 recording, acc_p)
+                                 recording, acc_p, fluid_torque)
             else:
                 _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
                                    n_active, book, flags, bx, by, br, period, y_reach_bed,
                                    law, dt, max_steps, flight_step, c_d,
                                    U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
-                                   n_bounces, counters, recording, acc_p)
+                                   n_bounces, counters, recording, acc_p, fluid_torque)
             if recording:
                 acc[A_CONTACT] += volume[p] * acc_p[0]
                 acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])

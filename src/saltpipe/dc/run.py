@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dem.bed import Bed
+from ..dem.bounce import FLUID_TORQUES
 from ..dem.contact import contact_time
 from ..params import ContactLaw
 from . import kernel
@@ -63,6 +64,7 @@ class DCOptions:
     steps_per_contact: int = 50
     mode: str = "multirate"            # or "uniform" (the fine-step reference)
     coupling: str = "two_way"          # or "one_way": the undisturbed profile, no solve
+    fluid_torque: str = "none"         # or "stokes": spin relaxes to half the vorticity
     freeze_speed: float = 0.01
     deposition_fraction: float = 0.01
     family_split_height: float = 15.0
@@ -80,6 +82,9 @@ class DCOptions:
     max_contact_steps: int = 10_000_000
 
     def check(self) -> None:
+        if self.fluid_torque not in FLUID_TORQUES:
+            raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
+                          + ", ".join(FLUID_TORQUES))
         ratio = self.block_time / self.fluid_interval
         if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
             raise DCError(f"dc.block_time = {self.block_time:g}: must be a whole multiple of "
@@ -259,7 +264,7 @@ def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: D
         _moving_average_weight(opts),
         float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
         state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
-        state.n_bounces, state.counters, float(opts.bed_layer))
+        state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque])
     state.wall_time += time.perf_counter() - start
     state.series = np.concatenate([state.series, series])
     if state.recording:

@@ -17,6 +17,12 @@ Numerics, chosen so that the error of a bounce falls as dt^2:
   start rate and trial end value). The force is smooth within every step.
 Bed spheres are addressed by an unwrapped index u: sphere u mod n, shifted by
 (u div n) periods.
+
+Fluid torque (the DC stage's switch dc.fluid_torque; the paper's eq. 2.13 has none): with
+FLUID_TORQUE_STOKES the spin also relaxes towards half the fluid vorticity,
+dw/dt = -(10/3) c_d (w + g / 2), g = dU/dy (the Stokes torque 8 pi mu a^3 (Omega - w) on
+I = m d^2 / 10, with c_d = 6 pi mu a / m the drag per unit mass); its reaction on the
+fluid is neglected. With FLUID_TORQUE_NONE no torque term is evaluated at all.
 """
 from __future__ import annotations
 
@@ -37,6 +43,12 @@ STATUS_FLAGS = {STATUS_OK: "ok", STATUS_STEP_LIMIT: "contact_step_limit",
                 STATUS_TIME_LIMIT: "time_limit"}
 
 _MAX_ACTIVE = 8
+#: fluid torque on the spin (dc.fluid_torque): none (eq. 2.13) or the Stokes torque
+FLUID_TORQUE_NONE, FLUID_TORQUE_STOKES = 0, 1
+FLUID_TORQUES = {"none": FLUID_TORQUE_NONE, "stokes": FLUID_TORQUE_STOKES}
+#: the Stokes spin relaxation rate over the drag coefficient: 8 pi mu a^3 / I with
+#: I = (2/5) m a^2, over c_d = 6 pi mu a / m, is 10/3 (rate 60/St with c_d = 18/St)
+SPIN_RATE_PER_DRAG = 10.0 / 3.0
 #: Bed spheres k - 1 .. k + 2 around the sphere k left of a moving sphere's centre can touch
 #: it: neighbouring centres are >= 0.9 apart (diameters >= 0.9) and a contact reaches at
 #: most r + r_b <= 1.1, so spheres k - 2 and k + 3 are out of reach.
@@ -212,9 +224,11 @@ def _overlap_rate(u, x, y, vx, vy, bx, by, period):
 
 @njit(cache=True)
 def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                  bx, by, br, period, law, c_d, u_c, g_c, y_c):
+                  bx, by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque=FLUID_TORQUE_NONE):
     """Accelerations (x, y, spin): gravity, contacts, and the linear drag
-    c_d (U - v) in the fluid velocity U(y) = u_c + g_c (y - y_c) (c_d = 0: no fluid)."""
+    c_d (U - v) in the fluid velocity U(y) = u_c + g_c (y - y_c) (c_d = 0: no fluid); with
+    fluid_torque = FLUID_TORQUE_STOKES the spin also feels the Stokes torque of that flow,
+    -SPIN_RATE_PER_DRAG c_d (w + g_c / 2)."""
     fx, fy, torque = 0.0, -mass, 0.0
     for i in range(n_active):
         cx, cy, j = _centre(active[i], bx, by, period)
@@ -228,8 +242,10 @@ def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         fx += f_n * nx + f_t * tx
         fy += f_n * ny + f_t * ty
         torque -= r * f_t
-    return (fx / mass + c_d * (u_c + g_c * (y - y_c) - vx), fy / mass - c_d * vy,
-            torque / inertia)
+    alpha = torque / inertia
+    if fluid_torque == FLUID_TORQUE_STOKES:
+        alpha -= SPIN_RATE_PER_DRAG * c_d * (w + 0.5 * g_c)
+    return fx / mass + c_d * (u_c + g_c * (y - y_c) - vx), fy / mass - c_d * vy, alpha
 
 
 @njit(cache=True)
@@ -256,17 +272,19 @@ def _event_time(d0, rate0, d1, h):
 @njit(cache=True)
 def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                   bx, by, br, period, law, dt, max_steps,
-                  c_d=0.0, u_c=0.0, g_c=0.0, y_c=0.0, t_limit=np.inf):
+                  c_d=0.0, u_c=0.0, g_c=0.0, y_c=0.0, t_limit=np.inf,
+                  fluid_torque=FLUID_TORQUE_NONE):
     """Integrate from a first touch until no pair is in contact, or until t_limit.
 
     active[:n_active] holds the touching pairs on entry (updated in place). The drag
-    c_d (u_c + g_c (y - y_c) - v) acts if c_d > 0 (the DC stage; impact shots: none).
+    c_d (u_c + g_c (y - y_c) - v) acts if c_d > 0 (the DC stage; impact shots: none), and
+    with fluid_torque = FLUID_TORQUE_STOKES the Stokes torque of that flow (_acceleration).
     Returns (status, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x): touches
     counts the new contacts made, drag_x the drag impulse per unit mass along x;
     status is STATUS_TIME_LIMIT if pairs still touch at t_limit.
     """
     ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                  bx, by, br, period, law, c_d, u_c, g_c, y_c)
+                                  bx, by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
     steps, touches = 0, 0
     elapsed, drag_x = 0.0, 0.0
     k = _left_index(x, bx, period)
@@ -288,7 +306,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             x1, y1 = x + h * hx, y + h * hy
             ax1, ay1, alpha1 = _acceleration(x1, y1, vx + h * ax, vy + h * ay, w + h * alpha,
                                              r, mass, inertia, active, n_active, bx, by, br,
-                                             period, law, c_d, u_c, g_c, y_c)
+                                             period, law, c_d, u_c, g_c, y_c, fluid_torque)
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
@@ -335,7 +353,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             start_toggles += 1
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
             ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, law, c_d, u_c, g_c, y_c)
+                                          by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
             continue
         skip_u = -(2**62)
         start_toggles = 0
@@ -349,7 +367,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         if event_u >= 0:
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
             ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, law, c_d, u_c, g_c, y_c)
+                                          by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
     return STATUS_OK, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
 
 
