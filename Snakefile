@@ -33,3 +33,6 @@ rule all:
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
                nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]
                + (["09", "10", "11"] if WITH_DC else [])),
+        # the studies beyond the paper's model, each only when switched on
+        ([FLUID_TORQUE_STUDY] + expand("results/figures/study_fluid_torque.{ext}",
+                                       ext=FIGURE_FORMATS)) if FLUID_TORQUE_ON else [],

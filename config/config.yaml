@@ -148,6 +148,10 @@ dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
     - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
     - {label: soft contacts (k_n = 1e5), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+5}
 
+studies:            # beyond the paper's model (results/studies/); every key is in config/schema.yaml
+  fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
+  fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
+
 figures:
   dpi: 300
   main_case: {St: 100, Sh: 0.05}          # figures 3-8

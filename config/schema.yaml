@@ -436,6 +436,21 @@ properties:
             Sh: {description: "Shields number [1]", type: number, exclusiveMinimum: 0}
             hold_up: {description: "hold-up M [rho_p d]", type: number, exclusiveMinimum: 0}
             k_n: {description: "contact stiffness, replacing contact.k_n [m g'/d]", type: number, exclusiveMinimum: 0}
+  studies:
+    description: Physical studies beyond the paper's model, each off by default (results/studies/).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      fluid_torque:
+        description: "the first case's DC grid (cases[0].dc.hold_ups, with its seeds) re-run with dc.fluid_torque = stokes, beside its ordinary runs (fluid_torque none) and the stable numerical PT: results/studies/fluid_torque/<case>.nc, its figure results/figures/study_fluid_torque.{pdf,png} and a report section; needs dc.fluid_torque = none [-]"
+        type: boolean
+        default: false
+      fluid_torque_hold_ups:
+        description: "the hold-ups of the fluid-torque study, each one of cases[0].dc.hold_ups; empty (the default): the whole grid [rho_p d]"
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: []
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object

@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from saltpipe.params import PAPER_REBOUND_LAW, Flow
@@ -12,3 +13,40 @@ def law():
 def paper_flow():
     """The paper's main case (§3): St = 100, Sh = 0.05."""
     return Flow(St=100.0, Sh=0.05)
+
+
+@pytest.fixture
+def make_torque_study():
+    """A factory of fluid-torque study files (results/studies/fluid_torque/<case>.nc)."""
+    from saltpipe import io
+
+    def torque_study(h_ratio_stokes=0.5, e_stokes=0.90, s0_stokes=1.0):
+        """A fluid-torque study file: the stable PT has H = 100, L = 5000, s(0) = 1e-3 at every
+        M; the none arm H, L = the PT's, e = 1.0, s(0) = 1.5 PT; the stokes arm H, L =
+        h_ratio_stokes x the PT's, e = e_stokes, s(0) = s0_stokes x the PT's."""
+        M = np.array([2e-4, 1e-3, 1e-2])
+        dims = ("fluid_torque", "hold_up_target")
+        arms = {"none": (1.0, 1.0, 1.5), "stokes": (h_ratio_stokes, e_stokes, s0_stokes)}
+        pt = {"flux": 1.0, "jump_height": 100.0, "jump_length": 5000.0, "impact_angle": 3.0,
+              "impact_speed": 50.0, "particle_stress_bed": 1e-3, "e": 0.88}
+
+        def table(fn):
+            return (dims, np.array([[fn(*arms[a]) for _ in M] for a in arms]))
+
+        data = {"hold_up": (dims, np.array([M, M])),
+                "flux": table(lambda h, e, s: 1.0), "flux_err": table(lambda h, e, s: 0.01),
+                "jump_height": table(lambda h, e, s: 100.0 * h), "jump_height_err": table(lambda h, e, s: 1.0),
+                "jump_length": table(lambda h, e, s: 5000.0 * h), "jump_length_err": table(lambda h, e, s: 10.0),
+                "particle_stress_bed": table(lambda h, e, s: 1e-3 * s),
+                "particle_stress_bed_err": table(lambda h, e, s: 1e-5),
+                "small_angle_e": table(lambda h, e, s: e), "small_angle_e_err": table(lambda h, e, s: 0.001),
+                "small_angle_impact_spin": table(lambda h, e, s: -0.9 if e == 1.0 else -0.02),
+                "small_angle_bounces": table(lambda h, e, s: 50),
+                "wall_time": table(lambda h, e, s: 2.0 if e == 1.0 else 3.0),
+                **{f"pt_stable_{k}": ("hold_up_target", np.full(M.size, v)) for k, v in pt.items()}}
+        return io.make_dataset(data, {"fluid_torque": np.array(["none", "stokes"], dtype=object),
+                                      "hold_up_target": M}, "study", {},
+                               {"St": 100.0, "Sh": 0.05, "small_impact_angle": 5.0,
+                                "spin_relaxation_rate": 0.6})
+
+    return torque_study

@@ -103,6 +103,15 @@ def _error(config) -> str:
      ["shot_convergence.reference_steps_per_contact", "800", "1000"]),
     (lambda c: c.update(shot_convergence={"repeats": 1}), ["shot_convergence.repeats", "1", ">= 3"]),
     (lambda c: c.update(shot_convergence={"angles": [0, 90]}), ["shot_convergence.angles[0]", "> 0"]),
+    (lambda c: c.update(dc={"fluid_torque": "magnus"}), ["dc.fluid_torque", "'magnus'", "none, stokes"]),
+    (lambda c: c.update(studies={"fluid_torque": True}),
+     ["studies.fluid_torque = true", "cases[0] (St100_Sh0.05) has no dc.hold_ups"]),
+    (lambda c: (c.update(studies={"fluid_torque": True, "fluid_torque_hold_ups": [0.02]}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.fluid_torque_hold_ups", "0.02", "0.012"]),
+    (lambda c: (c.update(studies={"fluid_torque": True}, dc={"fluid_torque": "stokes"}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.fluid_torque = true", "dc.fluid_torque = none"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     config = copy.deepcopy(minimal())
@@ -135,3 +144,17 @@ def test_schema_entries_carry_descriptions_with_units():
         if "items" in schema:
             walk(schema["items"], path + "[].")
     walk(load_schema(), "")
+
+
+def test_the_fluid_torque_study_reruns_the_first_cases_grid_or_its_chosen_part():
+    from saltpipe.config import fluid_torque_study
+
+    config = copy.deepcopy(minimal())
+    config["cases"][0]["dc"] = {"hold_ups": [3e-2, 1.2e-2, 1.6e-3]}
+    config["studies"] = {"fluid_torque": True}
+    entry, hold_ups = fluid_torque_study(validate(config))
+    assert (entry["St"], entry["Sh"]) == (config["cases"][0]["St"], config["cases"][0]["Sh"])
+    assert hold_ups == [1.6e-3, 1.2e-2, 3e-2]        # the grid's order (its run indices)
+    config["studies"]["fluid_torque_hold_ups"] = ["3e-2", 1.6e-3]
+    assert fluid_torque_study(validate(config))[1] == [1.6e-3, 3e-2]
+    assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": []}

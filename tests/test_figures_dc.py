@@ -229,3 +229,17 @@ def test_pdf_with_an_empty_family_or_no_jumps(tmp_path):
             plt.close(fig)
     fig = fig02(fake_law(), fake_run(n_jumps=0, n_bounces=0))
     check(fig, 2, tmp_path, "fig02_empty", ("png",))
+
+
+def test_the_fluid_torque_figure_draws_both_arms_and_the_pt(make_torque_study):
+    from saltpipe.plotting.studies import fluid_torque_study
+
+    fig = fluid_torque_study(make_torque_study())
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(axes) == 6
+    for ax in axes[:5]:     # Q, H, L, s(0), e: both arms (error bars) and the PT (a line)
+        assert len(ax.containers) == 2 and len(ax.get_lines()) >= 1
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert {"DC, no fluid torque (eq. 2.13)", "DC, Stokes fluid torque",
+            "numerical PT, stable"} <= set(labels)
+    plt.close(fig)

@@ -118,3 +118,76 @@ def test_robustness_rows_say_what_happened(dem_files):
     rob = io.open_dataset(dem_files / "robustness.nc")
     assert rob.sizes["case"] == 3
     assert all(str(o).startswith(("converged", "failed")) for o in rob["outcome"].values)
+
+
+# --- the fluid-torque study's dataset ----------------------------------------------------
+def fake_dc_run(hold_up, torque, flux, theta_deg, e_out, spin_ratio, seed=11):
+    """A DC run file's variables as the study reads them: its bounces all at the impact
+    angles theta_deg with speed 10 and rebound speed e_out * 10, arriving with
+    omega r / xi_x = spin_ratio."""
+    theta = np.radians(np.asarray(theta_deg, float))
+    ivx, ivy = 10 * np.cos(theta), -10 * np.sin(theta)
+    d = np.full(theta.size, 1.0)
+    data = {"hold_up_target": ((), hold_up), "hold_up": ((), 1.01 * hold_up),
+            "status": ((), 0), "wall_time": ((), 2.0), "contact_steps": ((), 10),
+            "seed": ((), seed), "jump_count": ((), 100),
+            **{f"{q}{s}": ((), v) for q, base in (("flux", flux), ("jump_height", 50.0),
+                                                  ("jump_length", 3000.0), ("impact_angle", 5.0),
+                                                  ("impact_speed", 60.0),
+                                                  ("particle_stress_bed", 1e-3))
+               for s, v in (("", base), ("_err", 0.01 * base))},
+            "per_bounce_impact_vx": ("bounce", ivx), "per_bounce_impact_vy": ("bounce", ivy),
+            "per_bounce_rebound_vx": ("bounce", 10 * np.asarray(e_out) * np.cos(theta)),
+            "per_bounce_rebound_vy": ("bounce", 10 * np.asarray(e_out) * np.sin(theta)),
+            "per_bounce_impact_spin": ("bounce", spin_ratio * ivx / (0.5 * d)),
+            "per_bounce_diameter": ("bounce", d)}
+    return io.make_dataset(data, {"bounce": np.arange(theta.size)}, "DC run", {},
+                           {"St": 100.0, "Sh": 0.05, "fluid_torque": torque})
+
+
+def fake_pt(hold_ups=(1e-4, 1e-3, 1e-2, 6e-2), stable=(1, 1, 1, 0)):
+    m = np.asarray(hold_ups, float)
+    names = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+             "particle_stress_bed", "e")
+    data = {n: ("rebound_vy", 100.0 * m * (k + 1)) for k, n in enumerate(names)}
+    data.update(hold_up=("rebound_vy", m), stable=("rebound_vy", np.asarray(stable, np.int8)))
+    return xr.Dataset(data, coords={"rebound_vy": np.arange(m.size, dtype=float)[::-1]})
+
+
+def test_fluid_torque_study_dataset_holds_both_arms_and_the_pt():
+    M = [2e-3, 1e-3, 2e-2]
+    none = [fake_dc_run(m, "none", 1.0 + k, [2, 3, 4, 10], [1.0, 0.98, 0.96, 0.5], -0.9)
+            for k, m in enumerate(M)]
+    stokes = [fake_dc_run(m, "stokes", 0.9 + k, [2, 3, 6], [0.9, 0.88, 0.2], -0.05)
+              for k, m in enumerate(M)]
+    ds = io.fluid_torque_study_dataset(none, stokes, fake_pt(), {"case": "St100_Sh0.05"})
+    assert list(ds["fluid_torque"].values) == ["none", "stokes"]
+    np.testing.assert_array_equal(ds["hold_up_target"].values, sorted(M))
+    assert ds["flux"].dims == ("fluid_torque", "hold_up_target")
+    np.testing.assert_allclose(ds["flux"].sel(fluid_torque="stokes").values, [1.9, 0.9, 2.9])
+    # e of the bounces below 5 deg only, their count and the spin at arrival
+    none_e = ds["small_angle_e"].sel(fluid_torque="none").values
+    np.testing.assert_allclose(none_e, 0.98)
+    np.testing.assert_array_equal(ds["small_angle_bounces"].values, [[3, 3, 3], [2, 2, 2]])
+    np.testing.assert_allclose(ds["small_angle_e_err"].sel(fluid_torque="none").values,
+                               np.std([1.0, 0.98, 0.96], ddof=1) / np.sqrt(3))
+    np.testing.assert_allclose(ds["small_angle_impact_spin"].values[0], -0.9)
+    np.testing.assert_allclose(ds["small_angle_impact_spin"].values[1], -0.05)
+    # the stable PT at the runs' hold-ups: linear in log M; NaN beyond the stable branch
+    pt = ds["pt_stable_flux"].values
+    m = 1.01 * np.array([1e-3, 2e-3, 2e-2])
+    expect = np.interp(np.log(m), np.log([1e-4, 1e-3, 1e-2]), 100 * np.array([1e-4, 1e-3, 1e-2]))
+    np.testing.assert_allclose(pt[:2], expect[:2], rtol=1e-12)
+    assert np.isnan(pt[2])                       # beyond the last stable member
+    for name in ds.variables:
+        assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
+
+
+def test_fluid_torque_study_refuses_mismatched_arms():
+    none = [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], -1.0)]
+    with pytest.raises(ValueError, match="hold-ups"):
+        io.fluid_torque_study_dataset(none, [fake_dc_run(2e-3, "stokes", 1.0, [2], [1.0], 0.0)],
+                                      fake_pt(), {})
+    with pytest.raises(ValueError, match="stokes arm was made with fluid_torque = none"):
+        io.fluid_torque_study_dataset(none, [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)],
+                                      fake_pt(), {})

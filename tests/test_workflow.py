@@ -21,6 +21,7 @@ NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
 DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
 REPORT_RULES = {"report", "dc_extremes", "dc_convergence", "fig_dc_convergence"}
 SHOT_CONVERGENCE_RULES = {"shot_convergence", "fig_shot_convergence"}
+FLUID_TORQUE_RULES = {"fluid_torque_run", "fluid_torque_study", "fig_study_fluid_torque"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -162,9 +163,10 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
         "shot_sensitivity", "shot_robustness", "fig02", "fig12", "fig13", "all"} | DC_RULES | \
-        SHOT_CONVERGENCE_RULES | REPORT_RULES
+        SHOT_CONVERGENCE_RULES | REPORT_RULES | FLUID_TORQUE_RULES
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
     assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3
+    assert jobs["fluid_torque_run"] == grids[0]     # the study: the first case's whole grid
     knobs = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["dc_convergence"]["knobs"]
     assert jobs["dc_convergence"] == len(knobs) and jobs["report"] == 1
 
@@ -274,3 +276,23 @@ def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
         assert 0 < resources["runtime"] <= 24 * 60, rule   # minutes
     assert set(profile["groups"]) <= rules
     assert set(profile["group-components"]) == set(profile["groups"].values())
+
+
+@pytest.mark.parametrize("target", [()])
+def test_the_fluid_torque_study_is_scheduled_only_when_switched_on(tmp_path, target):
+    """studies.fluid_torque: false schedules none of the study's jobs, neither for `all` nor
+    for the report; true schedules one run per hold-up of the study, its dataset and its
+    figure, and no grid run beyond the grid's own."""
+    off = scheduled(tmp_path, *target, "--config", "studies={fluid_torque: false}", config=CI)
+    on = scheduled(tmp_path, *target, "--config", "studies={fluid_torque: true}", config=CI)
+    assert not set(off) & FLUID_TORQUE_RULES
+    study = yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"]
+    assert on["fluid_torque_run"] == len(study) and on["fluid_torque_study"] == 1
+    assert on["fig_study_fluid_torque"] == 1
+    assert on["dc_run"] == off["dc_run"] and on["pt_numeric"] == off["pt_numeric"]
+
+
+def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_path):
+    jobs = scheduled(tmp_path, "results/studies/fluid_torque/St100_Sh0.05.nc", *PAPER_LAW, config=CI)
+    n = len(yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"])
+    assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}

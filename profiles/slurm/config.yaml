@@ -43,6 +43,8 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   dc_case:              {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 227 MB)
   dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
+  fluid_torque_run:     {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
+  fluid_torque_study:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (collects the runs)
   fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
   fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
   fig_dc_pdf:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
@@ -52,6 +54,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   fig_pt_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_dc_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_shot_convergence: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
+  fig_study_fluid_torque: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   report:               {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
@@ -59,6 +62,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
 # submission once the datasets it draws exist.
 groups:
   dc_run: dc_runs
+  fluid_torque_run: dc_runs
   fig02: figures
   fig_pt_main: figures
   fig_dc_pdf: figures
@@ -68,6 +72,7 @@ groups:
   fig_pt_convergence: figures
   fig_dc_convergence: figures
   fig_shot_convergence: figures
+  fig_study_fluid_torque: figures
 group-components:
   dc_runs: 8
   figures: 20

@@ -169,6 +169,7 @@ def _cross_checks(config: dict) -> list[str]:
             except DCError as err:
                 problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
+    problems += _fluid_torque_study_checks(config)
     law = config["rebound"]["paper"]
     gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
     if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
@@ -332,6 +333,37 @@ def _dc_study_checks(config: dict) -> list[str]:
     return problems
 
 
+def fluid_torque_study(config: dict) -> tuple[dict, list[float]]:
+    """The fluid-torque study's runs: the cases entry whose DC grid it re-runs (cases[0])
+    and its hold-ups (studies.fluid_torque_hold_ups, or the whole grid), in the grid's
+    order. (studies.fluid_torque says whether the default build makes it.)"""
+    studies = config.get("studies", {})
+    entry = config["cases"][0]
+    grid = sorted(map(float, entry.get("dc", {}).get("hold_ups", [])))
+    chosen = {number_name(m) for m in studies.get("fluid_torque_hold_ups", [])}
+    return entry, [m for m in grid if not chosen or number_name(m) in chosen]
+
+
+def _fluid_torque_study_checks(config: dict) -> list[str]:
+    studies = config.get("studies", {})
+    if not studies.get("fluid_torque", False):
+        return []
+    problems = []
+    entry = config["cases"][0]
+    grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
+    name = case_name(entry["St"], entry["Sh"])
+    if not grid:
+        problems.append(f"studies.fluid_torque = true: cases[0] ({name}) has no dc.hold_ups to re-run")
+    for m in studies.get("fluid_torque_hold_ups", []):
+        if grid and number_name(m) not in grid:
+            problems.append(f"studies.fluid_torque_hold_ups: {m!r} is not one of cases[0].dc.hold_ups "
+                            f"({', '.join(grid)}); the study compares with the grid's own run")
+    if dc_settings(config, entry).get("fluid_torque", "none") != "none":
+        problems.append("studies.fluid_torque = true: needs dc.fluid_torque = none (the study's "
+                        "none arm is the DC grid's own runs)")
+    return problems
+
+
 def dc_options(settings: dict):
     """DCOptions from resolved DC settings (seed is not an option of one run)."""
     from .dc.run import DCOptions
@@ -364,4 +396,4 @@ def bed(config: dict, **changes):
 __all__ = ["ConfigError", "validate", "load_config", "cases", "case", "case_name",
            "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
            "shot_options", "bed", "section_hash", "dc_settings", "dc_options",
-           "dc_study_settings", "main_case_entry"]
+           "dc_study_settings", "main_case_entry", "fluid_torque_study"]

@@ -923,3 +923,133 @@ _register({
     "dc_beyond_fold": ("1", "the DC run's hold-up exceeds the numerical PT's M_max (1) or not (0)"),
     "dc_deposition": ("1", "the DC run is in the deposition regime (1) or not (0)"),
 })
+
+
+# --- the stable numerical PT at a hold-up, and DC bounces at small impact angles ---------
+def stable_pt_value(numeric: xr.Dataset, name: str, hold_up):
+    """The numerical PT's value of name at hold_up (a number or an array), interpolated
+    linearly in log M between the stable members of the family (results/pt_numeric/
+    <case>.nc); NaN outside the stable members' range of M (in particular beyond the fold),
+    or where there is no stable member."""
+    hold_up = np.asarray(hold_up, float)
+    out = np.full(hold_up.shape, np.nan)
+    if numeric is None or name not in numeric or "hold_up" not in numeric:
+        return out if out.ndim else float(out)
+    m = numeric["hold_up"].values.astype(float)
+    v = numeric[name].values.astype(float)
+    stable = numeric["stable"].values == 1 if "stable" in numeric else np.ones(m.size, bool)
+    keep = stable & np.isfinite(m) & np.isfinite(v) & (m > 0)
+    if keep.any():
+        order = np.argsort(m[keep])
+        m, v = m[keep][order], v[keep][order]
+        inside = np.isfinite(hold_up) & (hold_up >= m[0]) & (hold_up <= m[-1])
+        out[inside] = np.interp(np.log(hold_up[inside]), np.log(m), v)
+    return out if out.ndim else float(out)
+
+
+#: the DC bounces compared with the impact shots' law at grazing angles: impact angle below this
+SMALL_IMPACT_ANGLE = 5.0
+
+
+def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) -> dict:
+    """Restitution and arrival spin of the bounces of one DC run (per_bounce_*) whose impact
+    angle is in (0, max_angle) degrees: e = mean of |xi+|/|xi-| with its standard error
+    (bounces taken as independent), the median of omega r / xi_x at the first touch (-1:
+    rolling forward) and their count. NaN where there is no such bounce."""
+    ivx, ivy = (np.asarray(run[f"per_bounce_impact_{k}"].values, float) for k in ("vx", "vy"))
+    rvx, rvy = (np.asarray(run[f"per_bounce_rebound_{k}"].values, float) for k in ("vx", "vy"))
+    theta = np.degrees(np.arctan2(-ivy, ivx))
+    small = (theta > 0) & (theta < max_angle)
+    n = int(small.sum())
+    out = {"small_angle_e": np.nan, "small_angle_e_err": np.nan,
+           "small_angle_impact_spin": np.nan, "small_angle_bounces": n}
+    if n:
+        e = np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small]
+        out["small_angle_e"] = float(e.mean())
+        out["small_angle_e_err"] = float(e.std(ddof=1) / np.sqrt(n)) if n > 1 else np.nan
+        if "per_bounce_impact_spin" in run and "per_bounce_diameter" in run:
+            w = np.asarray(run["per_bounce_impact_spin"].values, float)[small]
+            r = 0.5 * np.asarray(run["per_bounce_diameter"].values, float)[small]
+            out["small_angle_impact_spin"] = float(np.median(w * r / ivx[small]))
+    return out
+
+
+# --- study: the fluid torque (results/studies/fluid_torque/<case>.nc) ---------------------
+FLUID_TORQUE_ARMS = ("none", "stokes")
+#: DC quantities of the study, each with its _err from the run files
+_TORQUE_STUDY_DC = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+                    "particle_stress_bed")
+#: quantities of the stable numerical PT beside them
+_TORQUE_STUDY_PT = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+                    "particle_stress_bed", "e")
+_register({
+    "fluid_torque": ("1", "fluid torque on the spin of the DC particles: none (eq. 2.13, the "
+                          "paper's model) or stokes (the spin relaxes towards half the fluid "
+                          "vorticity)"),
+    "small_angle_e": ("1", f"restitution e = mean |xi+(0)|/|xi-(0)| of the DC bounces with an "
+                           f"impact angle below {SMALL_IMPACT_ANGLE:g} deg"),
+    "small_angle_e_err": ("1", "standard error of small_angle_e (bounces taken as independent)"),
+    "small_angle_impact_spin": ("1", f"median of omega r / xi_x-(0) at the first touch of the DC "
+                                     f"bounces with an impact angle below {SMALL_IMPACT_ANGLE:g} "
+                                     "deg (-1: arriving rolling forward)"),
+    "small_angle_bounces": ("1", f"number of DC bounces with an impact angle below "
+                                 f"{SMALL_IMPACT_ANGLE:g} deg in the averaging window"),
+    **{f"pt_stable_{name}": (VARIABLES[name][0], f"stable numerical PT at the DC run's hold-up "
+                             f"(NaN outside its stable branch): {VARIABLES[name][1]}")
+       for name in _TORQUE_STUDY_PT},
+})
+
+
+def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr.Dataset],
+                               numeric: xr.Dataset | None, config_section) -> xr.Dataset:
+    """The fluid-torque study of one case: its DC runs without (the case's own grid runs) and
+    with the Stokes torque, on (fluid_torque, hold_up_target), and the stable numerical PT at
+    the same hold-ups. Each arm's runs must say they were made with that arm's torque."""
+    arms = {"none": sorted(none_runs, key=lambda r: float(r["hold_up_target"])),
+            "stokes": sorted(stokes_runs, key=lambda r: float(r["hold_up_target"]))}
+    targets = np.array([float(r["hold_up_target"]) for r in arms["none"]])
+    for arm, runs in arms.items():
+        got = np.array([float(r["hold_up_target"]) for r in runs])
+        if got.shape != targets.shape or not np.array_equal(got, targets):
+            raise ValueError(f"fluid-torque study: the {arm} runs have hold-ups {got.tolist()}, "
+                             f"the none runs {targets.tolist()}")
+        made = {r.attrs.get("fluid_torque", "none") for r in runs}
+        if made - {arm}:
+            raise ValueError(f"fluid-torque study: a run of the {arm} arm was made with "
+                             f"fluid_torque = {', '.join(sorted(made - {arm}))}")
+    dims = ("fluid_torque", "hold_up_target")
+
+    def table(fn):
+        return np.array([[fn(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS], dtype=float)
+
+    data = {}
+    for name in ("hold_up", *[n + s for n in _TORQUE_STUDY_DC for s in ("", "_err")],
+                 "jump_count", "status", "wall_time", "contact_steps", "seed"):
+        data[name] = (dims, table(lambda r, name=name: float(r[name])))
+    small = {a: [small_angle_bounces(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS}
+    for name in ("small_angle_e", "small_angle_e_err", "small_angle_impact_spin",
+                 "small_angle_bounces"):
+        data[name] = (dims, np.array([[row[name] for row in small[a]] for a in FLUID_TORQUE_ARMS],
+                                     dtype=float))
+    for name, kind in (("status", np.int8), ("small_angle_bounces", np.int64),
+                       ("jump_count", np.int64), ("seed", np.int64)):
+        data[name] = (dims, data[name][1].astype(kind))
+    at = data["hold_up"][1][0]     # (the same particles in both arms: the same seeds)
+    for name in _TORQUE_STUDY_PT:
+        data[f"pt_stable_{name}"] = ("hold_up_target", stable_pt_value(numeric, name, at))
+    from .dem.bounce import SPIN_RATE_PER_DRAG
+
+    first = arms["none"][0].attrs if arms["none"] else {}
+    St = float(first.get("St", np.nan))
+    ds = make_dataset(data, {"fluid_torque": np.array(FLUID_TORQUE_ARMS, dtype=object),
+                             "hold_up_target": targets},
+                      "DC runs without and with the Stokes fluid torque on the spin, beside the "
+                      "stable numerical PT", config_section,
+                      {"St": St, "Sh": float(first.get("Sh", np.nan)),
+                       "small_impact_angle": SMALL_IMPACT_ANGLE,
+                       "spin_relaxation_rate": SPIN_RATE_PER_DRAG * 18.0 / St,   # C_D = 18/St
+                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""})
+    from .dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds

@@ -466,7 +466,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                     order = np.argsort(dc["hold_up"].values)
                     sharp = [j for j in order if rel[j] < 0.1]
                     j = int(sharp[0]) if sharp else k
-                    pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
+                    pt_v = io.stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
                     ours, err = float(dc[name].values[j]), float(dc[name + "_err"].values[j])
                     _row(rows, f"{label} at M = {g(dc['hold_up'].values[j], 2)} (the smallest M "
                          "known to 10 %): DC against PT", f"PT: {g(pt_v)}", pm(ours, err),
@@ -497,12 +497,8 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
              "of the jumps", c["source"] + "; figures 9-11",
              "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)")
         if "per_bounce_impact_vx" in pdf_run and law is not None:
-            ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
-            rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
-            theta = np.degrees(np.arctan2(-ivy, ivx))
-            small = (theta > 0) & (theta < 5)
-            e_dc = float(np.mean(np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small])) if small.any() else np.nan
-            e_shot = float(np.mean(law["e"].values[law["nominal_angle"].values <= 5]))
+            e_dc = io.small_angle_bounces(pdf_run)["small_angle_e"]
+            e_shot = _shot_e_small_angles(law)
             _row(rows, "restitution e of DC rebounds below 5° against the impact shots",
                  f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the less "
                  "energetic particles, section 3.3)", _verdict(e_dc, e_shot, 0.03),
@@ -527,11 +523,10 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
               rows, "The paper's stated numbers and trends beside ours")
 
 
-def _stable_pt_value(nu: xr.Dataset, name: str, hold_up: float) -> float:
-    stable = nu["stable"].values == 1
-    M, v = nu["hold_up"].values[stable], nu[name].values[stable]
-    order = np.argsort(M)
-    return float(np.interp(hold_up, M[order], v[order]))
+def _shot_e_small_angles(law: xr.Dataset) -> float:
+    """e of the impact shots (law.nc) averaged over the nominal angles up to the DC
+    bounces' small-angle bound (io.SMALL_IMPACT_ANGLE)."""
+    return float(np.mean(law["e"].values[law["nominal_angle"].values <= io.SMALL_IMPACT_ANGLE]))
 
 
 def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:

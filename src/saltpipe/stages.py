@@ -372,6 +372,26 @@ def dc_collect(section: dict, run_paths, output) -> None:
     io.write_netcdf(io.dc_case_dataset(runs, section), output)
 
 
+def fluid_torque_study(section: dict, none_paths, stokes_paths, numeric_path, output) -> None:
+    """The fluid-torque study of one case (results/studies/fluid_torque/<case>.nc): its DC
+    runs without the torque (the grid's own, results/dc/<case>/M*.nc) and with it
+    (results/studies/fluid_torque/<case>/M*.nc, made by dc_run with dc.fluid_torque =
+    stokes), beside the stable numerical PT (results/pt_numeric/<case>.nc)."""
+    none_runs = [io.open_dataset(p) for p in none_paths]
+    stokes_runs = [io.open_dataset(p) for p in stokes_paths]
+    ds = io.fluid_torque_study_dataset(none_runs, stokes_runs, io.open_dataset(numeric_path),
+                                       section)
+    for k, m in enumerate(ds["hold_up_target"].values):
+        row = ds.isel(hold_up_target=k)
+        log.info("fluid torque, M = %g: Q %.4g -> %.4g (PT %.4g), H %.3g -> %.3g (PT %.3g), "
+                 "L %.4g -> %.4g (PT %.4g), e below 5 deg %.3f -> %.3f, spin at arrival "
+                 "%.2f -> %.2f", m, *row["flux"].values, float(row["pt_stable_flux"]),
+                 *row["jump_height"].values, float(row["pt_stable_jump_height"]),
+                 *row["jump_length"].values, float(row["pt_stable_jump_length"]),
+                 *row["small_angle_e"].values, *row["small_angle_impact_spin"].values)
+    io.write_netcdf(ds, output)
+
+
 def dc_convergence(section: dict, knob: str, output) -> None:
     """Work-precision runs of one DC knob (results/convergence/dc/<knob>.nc): section =
     {"case": {St, Sh}, "dc": resolved study settings, "defaults": the main case's own DC

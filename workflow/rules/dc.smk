@@ -97,3 +97,66 @@ rule dc_extremes:
     threads: 1
     script:
         "../scripts/dc_extremes.py"
+
+
+# Study: the fluid torque (studies.fluid_torque). The first case's grid (or the study's
+# subset of it) re-run with dc.fluid_torque = stokes, one job per hold-up with the grid's
+# seeds, then one dataset beside the grid's own runs (the none arm, not re-run) and the
+# stable numerical PT. The rules always exist; `all` and the report ask for the study only
+# when studies.fluid_torque is true.
+from saltpipe.config import fluid_torque_study
+
+_TORQUE_ENTRY, _TORQUE_HOLD_UPS = fluid_torque_study(config)
+FLUID_TORQUE_CASE = case_name(_TORQUE_ENTRY["St"], _TORQUE_ENTRY["Sh"])
+FLUID_TORQUE_VALUES = [number_name(m) for m in _TORQUE_HOLD_UPS]
+FLUID_TORQUE_ON = bool(config["studies"]["fluid_torque"]) and bool(FLUID_TORQUE_VALUES)
+FLUID_TORQUE_STUDY = f"results/studies/fluid_torque/{FLUID_TORQUE_CASE}.nc"
+
+
+def fluid_torque_runs(arm):
+    """The study's run files of one arm: none (the grid's own runs) or stokes."""
+    folder = "results/dc" if arm == "none" else "results/studies/fluid_torque"
+    return [f"{folder}/{FLUID_TORQUE_CASE}/M{v}.nc" for v in FLUID_TORQUE_VALUES]
+
+
+def _fluid_torque_run_config(wc):
+    if wc.value not in FLUID_TORQUE_VALUES:
+        raise ValueError(f"M = {wc.value} is not a hold-up of the fluid-torque study "
+                         f"({', '.join(FLUID_TORQUE_VALUES)})")
+    grid = _dc_run_config(wc)      # the grid run's section (seed, settings), torque on
+    return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
+
+
+rule fluid_torque_run:
+    output:
+        "results/studies/fluid_torque/{case}/M{value}.nc",
+    wildcard_constraints:
+        case=re.escape(FLUID_TORQUE_CASE),
+        value=r"[0-9.e+-]+",
+    params:
+        config=_fluid_torque_run_config,
+        checkpoint=lambda wc: f"results/studies/fluid_torque/{wc.case}/M{wc.value}.checkpoint.npz",
+    log:
+        "logs/studies/fluid_torque/{case}/M{value}.log",
+    benchmark:
+        bench("fluid_torque_run", "{case}/M{value}")
+    threads: 1
+    script:
+        "../scripts/dc_run.py"
+
+
+rule fluid_torque_study:
+    input:
+        none=fluid_torque_runs("none"),
+        stokes=fluid_torque_runs("stokes"),
+        numeric=f"results/pt_numeric/{FLUID_TORQUE_CASE}.nc",
+    output:
+        FLUID_TORQUE_STUDY,
+    params:
+        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
+    log:
+        f"logs/studies/fluid_torque/{FLUID_TORQUE_CASE}.log",
+    benchmark:
+        bench("fluid_torque_study")
+    script:
+        "../scripts/fluid_torque_study.py"

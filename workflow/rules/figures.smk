@@ -180,3 +180,18 @@ rule fig_shot_convergence:
         bench("fig_shot_convergence")
     script:
         "../scripts/fig_shot_convergence.py"
+
+
+rule fig_study_fluid_torque:
+    input:
+        study=FLUID_TORQUE_STUDY,
+    output:
+        expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+    log:
+        "logs/figures/study_fluid_torque.log",
+    benchmark:
+        bench("fig_study_fluid_torque")
+    script:
+        "../scripts/fig_study_fluid_torque.py"

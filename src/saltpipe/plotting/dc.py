@@ -15,29 +15,18 @@ import xarray as xr
 
 from matplotlib.ticker import NullFormatter
 
+from .. import io
 from . import figure_style, panel_label
 
 HIGH_COLOR, LOW_COLOR, PT_COLOR = "C0", "C4", "red"
 
 
 def stable_pt_value(numeric: xr.Dataset, name: str, hold_up: float):
-    """The numerical PT value of name at hold_up, interpolated linearly in log M between the
-    stable members of the family; None if hold_up is outside the stable members' range (in
-    particular beyond the fold) or there is no stable member."""
-    if numeric is None or name not in numeric or "hold_up" not in numeric:
-        return None
-    m = numeric["hold_up"].values.astype(float)
-    v = numeric[name].values.astype(float)
-    stable = numeric["stable"].values == 1 if "stable" in numeric else np.ones(m.size, bool)
-    keep = stable & np.isfinite(m) & np.isfinite(v) & (m > 0)
-    if not keep.any() or not np.isfinite(hold_up) or hold_up <= 0:
-        return None
-    m, v = m[keep], v[keep]
-    order = np.argsort(m)
-    m, v = m[order], v[order]
-    if hold_up < m[0] or hold_up > m[-1]:
-        return None
-    return float(np.interp(np.log(hold_up), np.log(m), v))
+    """The numerical PT value of name at hold_up (saltpipe.io.stable_pt_value: linear in
+    log M between the stable members); None if hold_up is outside the stable members' range
+    (in particular beyond the fold) or there is no stable member."""
+    value = io.stable_pt_value(numeric, name, hold_up)
+    return None if not np.isfinite(value) else value
 
 
 def _edges(values: np.ndarray, log_ok: bool, bins: int | None = None):

@@ -1,0 +1,89 @@
+"""Figures of the studies beyond the paper's model (results/studies/): one function per
+study, taking its datasets and returning a Figure."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+from matplotlib.ticker import NullFormatter
+
+from . import figure_style, panel_label
+
+#: arm of the fluid-torque study -> (label, colour, marker)
+TORQUE_ARMS = {"none": ("DC, no fluid torque (eq. 2.13)", "C1", "s"),
+               "stokes": ("DC, Stokes fluid torque", "C2", "D")}
+PT_COLOR = "C0"
+
+#: panels of the fluid-torque figure: (DC variable, PT variable, axis label, log y)
+_TORQUE_PANELS = (
+    ("flux", "pt_stable_flux", "$Q$", True),
+    ("jump_height", "pt_stable_jump_height", "$H$", False),
+    ("jump_length", "pt_stable_jump_length", "$L$", True),
+    ("particle_stress_bed", "pt_stable_particle_stress_bed", "$s(0)$", True),
+    ("small_angle_e", "pt_stable_e", None, False),
+    ("small_angle_impact_spin", None, None, False),
+)
+
+
+def fluid_torque_study(study: xr.Dataset):
+    """The fluid-torque study (results/studies/fluid_torque/<case>.nc) against M: Q, H, L,
+    s(0), the restitution e of the DC bounces at small impact angles and their median spin
+    at arrival omega r / xi_x, for both arms (with their statistical errors) and the stable
+    numerical PT at the same hold-ups (a line; for e, the PT's rebound law at its own
+    impact angle)."""
+    angle = float(study.attrs.get("small_impact_angle", 5.0))
+    labels = {"small_angle_e": rf"$e$, impacts below ${angle:g}^\circ$",
+              "small_angle_impact_spin": rf"$\omega r / \xi_x^-$ at arrival (${angle:g}^\circ$)"}
+    with figure_style():
+        fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.4))
+        for k, (ax, (name, pt_name, label, logy)) in enumerate(zip(axes.flat, _TORQUE_PANELS)):
+            for i, arm in enumerate(study["fluid_torque"].values):
+                arm = str(arm)
+                text, color, marker = TORQUE_ARMS.get(arm, (arm, f"C{i + 3}", "o"))
+                row = study.sel(fluid_torque=arm)
+                x = row["hold_up"].values.astype(float)
+                y = row[name].values.astype(float)
+                err = (row[name + "_err"].values.astype(float) if name + "_err" in row
+                       else np.zeros(y.size))
+                err = np.where(np.isfinite(err), err, 0.0)
+                keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
+                lower = np.minimum(err, 0.9 * np.abs(y)) if logy else err
+                # the arms side by side: a small shift in M so that the bars do not overlap
+                shift = 1.0 + 0.04 * (i - 0.5)
+                ax.errorbar(x[keep] * shift, y[keep], yerr=(lower[keep], err[keep]), fmt=marker,
+                            color=color, ms=3.5, elinewidth=0.6, capsize=1.5, label=text, zorder=3)
+            if pt_name is not None and pt_name in study:
+                x = study.sel(fluid_torque=str(study["fluid_torque"].values[0]))["hold_up"].values
+                y = study[pt_name].values.astype(float)
+                keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
+                ax.plot(x[keep], y[keep], "-", color=PT_COLOR, lw=1.0, label="numerical PT, stable")
+            if name == "small_angle_impact_spin":
+                ax.axhline(-1.0, color="0.5", ls=":", lw=0.8, label="rolling")
+                ax.axhline(0.0, color="0.5", ls="-", lw=0.5)
+            ax.set(xscale="log", xlabel="$M$", ylabel=label or labels[name])
+            _decade_at_least(ax, study["hold_up"].values)
+            ax.xaxis.set_minor_formatter(NullFormatter())
+            if logy:
+                ax.set_yscale("log")
+            panel_label(ax, "abcdef"[k])
+        handles, names = [], []
+        for ax in axes.flat:    # one legend for the figure, every artist once
+            for h, lab in zip(*ax.get_legend_handles_labels()):
+                if lab not in names:
+                    handles.append(h)
+                    names.append(lab)
+        fig.legend(handles, names, loc="outside lower center", ncol=3, fontsize=7)
+        St, Sh = study.attrs.get("St"), study.attrs.get("Sh")
+        if St is not None and Sh is not None:
+            fig.suptitle(f"Fluid torque on the spin: St = {float(St):g}, Sh = {float(Sh):g}",
+                         fontsize=9)
+    return fig
+
+
+def _decade_at_least(ax, hold_ups):
+    """An M axis spanning at least a decade around the runs (so that it has labelled ticks)."""
+    m = np.asarray(hold_ups, float).ravel()
+    m = m[np.isfinite(m) & (m > 0)]
+    if m.size and m.max() < 10 * m.min():
+        mid = np.sqrt(m.min() * m.max())
+        ax.set_xlim(mid / 4.0, mid * 4.0)
