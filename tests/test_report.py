@@ -92,3 +92,41 @@ def test_knob_options_keeps_the_transient_allowance():
     assert convergence.knob_options(base, "steps_per_contact", 25.0).steps_per_contact == 25
     with pytest.raises(ValueError, match="knob 'mesh'"):
         convergence.knob_study(100, 0.05, 0.01, base, None, None, "mesh", [1, 2], 2, 0)
+
+
+def _law(e_small=0.89):
+    angles = np.array([2.0, 5.0, 10.0, 90.0])
+    return io.make_dataset({"e": ("impact_angle", np.array([e_small, e_small, 0.8, 0.6])),
+                            "nominal_angle": ("impact_angle", angles)},
+                           {"impact_angle": angles}, "law", {})
+
+
+def _torque_answers(ds, law):
+    doc = report.Document("t")
+    report._fluid_torque_section(doc, ds, law)
+    tables = [b[1] for b in doc.blocks if b[0] == "table"]
+    return {row[0].split("?")[0]: row for row in tables[-1].rows}, doc
+
+
+def test_fluid_torque_answers_are_computed_from_the_study(make_torque_study):
+    answers, doc = _torque_answers(make_torque_study(), _law())
+    half, e, s0 = (answers[k] for k in answers)
+    assert half[1] == "yes" and "H 0.5, L 0.5 with the torque; H 1, L 1 without" in half[2]
+    assert e[1] == "yes" and "0.9 ± 0.00058 with the torque" in e[2] and "0.889" not in e[2]
+    assert s0[1] == "yes" and "at 3 of 3 hold-ups with the torque, 0 without" in s0[2]
+    assert "1.5 times" in doc.markdown()       # cost: 9 s against 6 s
+    answers, _ = _torque_answers(make_torque_study(h_ratio_stokes=0.9, e_stokes=0.99,
+                                               s0_stokes=1.5), _law())
+    assert [row[1] for row in answers.values()] == ["no", "no", "no"]
+    # already so without the torque: still a yes or no, saying so
+    answers, _ = _torque_answers(make_torque_study(), _law(e_small=1.0))
+    assert list(answers.values())[1][1] == "no (so it was without the torque too)"
+
+
+def test_the_report_has_the_fluid_torque_section_only_when_given_the_study(tmp_path, make_torque_study):
+    path = tmp_path / "study.nc"
+    io.write_netcdf(make_torque_study(), path)
+    with_it = report.build({"fluid_torque": str(path)}, "St100_Sh0.05", tmp_path / "a")
+    without = report.build({}, "St100_Sh0.05", tmp_path / "b")
+    assert "Study: the fluid torque on the spin" in with_it.read_text()
+    assert "fluid torque" not in without.read_text()

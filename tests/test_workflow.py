@@ -278,7 +278,7 @@ def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
     assert set(profile["group-components"]) == set(profile["groups"].values())
 
 
-@pytest.mark.parametrize("target", [()])
+@pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
 def test_the_fluid_torque_study_is_scheduled_only_when_switched_on(tmp_path, target):
     """studies.fluid_torque: false schedules none of the study's jobs, neither for `all` nor
     for the report; true schedules one run per hold-up of the study, its dataset and its

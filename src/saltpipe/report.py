@@ -542,6 +542,133 @@ def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:
     return ok
 
 
+# --- study: the fluid torque --------------------------------------------------------------
+#: "small M" for the paper's figure-5 claim: the study's runs within this factor of its smallest M
+SMALL_HOLD_UP_SPAN = 10.0
+
+
+def _pooled(values, errors, counts):
+    """Count-weighted mean of per-run means and its standard error."""
+    v, e, n = (np.asarray(a, float) for a in (values, errors, counts))
+    keep = np.isfinite(v) & (n > 0)
+    if not keep.any():
+        return np.nan, np.nan
+    w = n[keep] / n[keep].sum()
+    err = e[keep] if np.all(np.isfinite(e[keep])) else np.full(w.size, np.nan)
+    return float(np.sum(w * v[keep])), float(np.sqrt(np.sum((w * err) ** 2)))
+
+
+def _yes(with_torque: bool, without: bool) -> str:
+    """The answer: yes or no with the torque, and whether it was so without it too."""
+    return ("yes" if with_torque else "no") + (" (so it was without the torque too)" if without
+                                               else "")
+
+
+def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None = None):
+    """The fluid-torque study (results/studies/fluid_torque/<case>.nc): a table per M of
+    both arms and the stable numerical PT, and computed answers to three questions: does
+    the torque bring the DC H and L to the paper's "roughly half" of the PT's at small M,
+    the DC restitution at small impact angles onto the impact shots' (law.nc), and s(0)
+    onto the PT's?"""
+    doc.heading(1, "Study: the fluid torque on the spin")
+    angle = float(ds.attrs.get("small_impact_angle", io.SMALL_IMPACT_ANGLE))
+    M = ds["hold_up_target"].values
+    arms = [str(a) for a in ds["fluid_torque"].values]
+    arm = {a: ds.sel(fluid_torque=a) for a in arms}
+    none, stokes = arm["none"], arm["stokes"]
+    doc.figure("figures/study_fluid_torque.png",
+               "Fluid-torque study: Q, H, L, s(0), the restitution e of the DC bounces at "
+               f"impact angles below {g(angle)}° and their median spin at arrival ω r / ξ_x "
+               "against M, without the torque (eq. 2.13) and with the Stokes torque, beside the "
+               "stable numerical PT.")
+    doc.para(f"Eq. (2.13) has no fluid torque: a DC particle keeps the spin of its last rebound "
+             "through its flight. With dc.fluid_torque = stokes the spin relaxes towards half "
+             "the fluid vorticity, dω/dt = −(10/3) C_D (ω + U′/2), at the rate "
+             f"{g(ds.attrs.get('spin_relaxation_rate', np.nan))} per time unit. The case "
+             f"St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC grid's runs "
+             "(none) and the same runs, with the same seeds, with the torque (stokes); the PT is "
+             "the stable numerical branch at each run's hold-up.")
+    rows = []
+    for k, m in enumerate(M):
+        row = [g(m)]
+        for q in ("flux", "jump_height", "jump_length"):
+            row += [pm(arm[a][q].values[k], arm[a][q + "_err"].values[k]) for a in ("none", "stokes")]
+            row.append(g(ds["pt_stable_" + q].values[k]))
+        rows.append(row)
+    doc.table(["M"] + [f"{q} {a}" for q in ("Q", "H", "L") for a in ("none", "stokes", "PT")], rows,
+              "Flux and jump size without and with the fluid torque, and the stable PT "
+              "(results/studies/fluid_torque/*.nc)")
+    e_shot = _shot_e_small_angles(law) if law is not None else np.nan
+    rows = []
+    for k, m in enumerate(M):
+        rows.append([g(m)]
+                    + [pm(arm[a]["small_angle_e"].values[k], arm[a]["small_angle_e_err"].values[k])
+                       + f" ({int(arm[a]['small_angle_bounces'].values[k])})" for a in ("none", "stokes")]
+                    + [g(e_shot), g(ds["pt_stable_e"].values[k])]
+                    + [g(arm[a]["small_angle_impact_spin"].values[k]) for a in ("none", "stokes")]
+                    + [pm(arm[a]["particle_stress_bed"].values[k],
+                          arm[a]["particle_stress_bed_err"].values[k]) for a in ("none", "stokes")]
+                    + [g(ds["pt_stable_particle_stress_bed"].values[k])]
+                    + [g(arm[a]["wall_time"].values[k], 2) for a in ("none", "stokes")])
+    doc.table(["M", f"e (< {g(angle)}°) none (bounces)", "stokes (bounces)",
+               f"e of the shots (≤ {g(angle)}°)", "e of the PT's law", "ω r / ξ_x at arrival none",
+               "stokes", "s(0) none", "stokes", "PT", "wall time none (s)", "stokes (s)"], rows,
+              f"Rebounds at small impact angles, spin at arrival (median over the bounces below "
+              f"{g(angle)}°; −1: rolling), particle shear stress at the bed and cost")
+    # 1. H and L at small M against "roughly half" of the PT's (figure 5)
+    claim = paper_claims()["dc_over_pt_height_small_hold_up"]
+    small = (M <= SMALL_HOLD_UP_SPAN * M.min()) if M.size else np.zeros(0, bool)
+    ratio = {a: {q: float(np.nanmean(arm[a][q].values[small] / ds["pt_stable_" + q].values[small]))
+                 if small.any() else np.nan for q in ("jump_height", "jump_length")} for a in arms}
+    verdict = {a: {q: _verdict(ratio[a][q], claim["value"], 0.3) for q in ratio[a]} for a in arms}
+    half = all(v.startswith("agrees") for v in verdict["stokes"].values())
+    was = all(v.startswith("agrees") for v in verdict["none"].values())
+    answers = [["Does the torque bring the DC H and L to 'roughly half' of the PT's at small M "
+                "(the paper's claim, figure 5)?", _yes(half, was),
+                f"DC/PT at M ≤ {g(SMALL_HOLD_UP_SPAN * M.min() if M.size else np.nan)} "
+                f"({int(small.sum())} runs), mean of the ratios: H {g(ratio['stokes']['jump_height'])}, "
+                f"L {g(ratio['stokes']['jump_length'])} with the torque; H "
+                f"{g(ratio['none']['jump_height'])}, L {g(ratio['none']['jump_length'])} without; "
+                f"'roughly half' taken as {g(claim['value'])} within 30 %: with the torque H "
+                f"{verdict['stokes']['jump_height']}, L {verdict['stokes']['jump_length']}"]]
+    # 2. the restitution at small angles against the impact shots'
+    pooled = {a: _pooled(arm[a]["small_angle_e"].values, arm[a]["small_angle_e_err"].values,
+                         arm[a]["small_angle_bounces"].values) for a in arms}
+    v_e = {a: _verdict(pooled[a][0], e_shot, 0.03) for a in arms}
+    spins = {a: arm[a]["small_angle_impact_spin"].values for a in arms}
+    answers.append([f"Does it bring the DC rebounds below {g(angle)}° onto the shot law?",
+                    _yes(v_e["stokes"].startswith("agrees"), v_e["none"].startswith("agrees")),
+                    f"e of the DC bounces below {g(angle)}° (all M, weighted by their count): "
+                    f"{pm(*pooled['stokes'])} with the torque, {pm(*pooled['none'])} without, "
+                    f"against {g(e_shot)} for the shots at ≤ {g(angle)}° (within 3 %: "
+                    f"{v_e['stokes']} with the torque, {v_e['none']} without); median spin at "
+                    f"arrival ω r / ξ_x {g(np.nanmin(spins['stokes']), 2)} to "
+                    f"{g(np.nanmax(spins['stokes']), 2)} with the torque, "
+                    f"{g(np.nanmin(spins['none']), 2)} to {g(np.nanmax(spins['none']), 2)} without"])
+    # 3. s(0) against the PT's
+    pt_s = ds["pt_stable_particle_stress_bed"].values
+    known = np.isfinite(pt_s)
+    agree, dev = {}, {}
+    for a in arms:
+        v, e = arm[a]["particle_stress_bed"].values, arm[a]["particle_stress_bed_err"].values
+        agree[a] = [_verdict(float(v[k]), float(pt_s[k]), 0.25, float(e[k])).startswith("agrees")
+                    for k in np.nonzero(known)[0]]
+        dev[a] = float(np.mean(np.abs(v[known] / pt_s[known] - 1))) if known.any() else np.nan
+    onto = bool(known.any()) and all(agree["stokes"])
+    answers.append(["Does it bring s(0) onto the PT's?",
+                    _yes(onto, bool(known.any()) and all(agree["none"])),
+                    f"s(0) within 25 % or 2 σ of the stable PT at {sum(agree['stokes'])} of "
+                    f"{int(known.sum())} hold-ups with the torque, {sum(agree['none'])} without; "
+                    f"mean |s(0)/s_PT(0) − 1| {g(100 * dev['stokes'], 2)} % with it, "
+                    f"{g(100 * dev['none'], 2)} % without"])
+    doc.table(["question", "answer", "the numbers"], answers,
+              "The fluid torque's effect, computed from the study's file (and law.nc)")
+    cost = {a: float(np.nansum(arm[a]["wall_time"].values)) for a in arms}
+    doc.para(f"Cost: the runs with the torque took {g(cost['stokes'], 3)} s in all, the same runs "
+             f"without it {g(cost['none'], 3)} s ({g(cost['stokes'] / cost['none'], 3)} times), "
+             "wall time of the simulation on one core.")
+
+
 # --- cost --------------------------------------------------------------------------------
 def read_benchmarks(paths) -> dict[str, list[tuple[str, float, float]]]:
     """{rule: [(job, wall s, max RSS MB)]} from Snakemake benchmark files named
@@ -617,6 +744,8 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
               _open(paths.get("dc_extremes")), dcs, _open(paths.get("critical_shields")))
     _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),
               dc_studies, main_case)
+    if paths.get("fluid_torque"):
+        _fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
     _cost(doc, read_benchmarks(paths.get("benchmarks", [])))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):

@@ -15,6 +15,8 @@ REPORT_BENCHMARKS = (
     + [bench("dc_convergence", k) for k in DC_KNOBS]
     + [bench("fig_pt_main", f"fig{nn}") for nn in ("03", "04", "05", "06", "07", "08")]
     + [bench("fig_dc_pdf", f"fig{nn}") for nn in (("09", "10", "11") if WITH_DC else ())]
+    + ([bench("fluid_torque_run", f"{FLUID_TORQUE_CASE}/M{v}") for v in FLUID_TORQUE_VALUES]
+       + [bench("fluid_torque_study"), bench("fig_study_fluid_torque")] if FLUID_TORQUE_ON else [])
 )
 
 
@@ -37,6 +39,9 @@ def _report_inputs(wildcards):
     }
     if WITH_DC:
         inputs["pdf_run"] = PDF_RUN
+    if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
+        inputs["fluid_torque"] = FLUID_TORQUE_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
     return inputs
 
 
