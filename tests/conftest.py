@@ -43,6 +43,8 @@ def make_torque_study():
                 "small_angle_impact_spin": table(lambda h, e, s: -0.9 if e == 1.0 else -0.02),
                 "small_angle_bounces": table(lambda h, e, s: 50),
                 "wall_time": table(lambda h, e, s: 2.0 if e == 1.0 else 3.0),
+                "frozen_fraction": table(lambda h, e, s: 0.0),
+                "deposition": (dims, np.zeros((2, M.size), np.int8)),
                 **{f"pt_stable_{k}": ("hold_up_target", np.full(M.size, v)) for k, v in pt.items()}}
         return io.make_dataset(data, {"fluid_torque": np.array(["none", "stokes"], dtype=object),
                                       "hold_up_target": M}, "study", {},

@@ -130,6 +130,7 @@ def fake_dc_run(hold_up, torque, flux, theta_deg, e_out, spin_ratio, seed=11):
     d = np.full(theta.size, 1.0)
     data = {"hold_up_target": ((), hold_up), "hold_up": ((), 1.01 * hold_up),
             "status": ((), 0), "wall_time": ((), 2.0), "contact_steps": ((), 10),
+            "flight_steps": ((), 20), "deposition": ((), 0), "frozen_fraction": ((), 0.0),
             "seed": ((), seed), "jump_count": ((), 100),
             **{f"{q}{s}": ((), v) for q, base in (("flux", flux), ("jump_height", 50.0),
                                                   ("jump_length", 3000.0), ("impact_angle", 5.0),

@@ -1024,15 +1024,17 @@ def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr
 
     data = {}
     for name in ("hold_up", *[n + s for n in _TORQUE_STUDY_DC for s in ("", "_err")],
-                 "jump_count", "status", "wall_time", "contact_steps", "seed"):
+                 "jump_count", "status", "deposition", "frozen_fraction", "wall_time",
+                 "contact_steps", "flight_steps", "seed"):
         data[name] = (dims, table(lambda r, name=name: float(r[name])))
     small = {a: [small_angle_bounces(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS}
     for name in ("small_angle_e", "small_angle_e_err", "small_angle_impact_spin",
                  "small_angle_bounces"):
         data[name] = (dims, np.array([[row[name] for row in small[a]] for a in FLUID_TORQUE_ARMS],
                                      dtype=float))
-    for name, kind in (("status", np.int8), ("small_angle_bounces", np.int64),
-                       ("jump_count", np.int64), ("seed", np.int64)):
+    for name, kind in (("status", np.int8), ("deposition", np.int8),
+                       ("small_angle_bounces", np.int64), ("jump_count", np.int64),
+                       ("contact_steps", np.int64), ("flight_steps", np.int64), ("seed", np.int64)):
         data[name] = (dims, data[name][1].astype(kind))
     at = data["hold_up"][1][0]     # (the same particles in both arms: the same seeds)
     for name in _TORQUE_STUDY_PT:

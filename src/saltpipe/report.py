@@ -564,6 +564,13 @@ def _yes(with_torque: bool, without: bool) -> str:
                                                else "")
 
 
+def _frozen(arm: xr.Dataset, k: int) -> str:
+    if "frozen_fraction" not in arm:
+        return "n/a"
+    text = g(arm["frozen_fraction"].values[k], 2)
+    return text + (" (deposition)" if int(arm["deposition"].values[k]) == 1 else "")
+
+
 def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None = None):
     """The fluid-torque study (results/studies/fluid_torque/<case>.nc): a table per M of
     both arms and the stable numerical PT, and computed answers to three questions: does
@@ -602,19 +609,22 @@ def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None 
     rows = []
     for k, m in enumerate(M):
         rows.append([g(m)]
-                    + [pm(arm[a]["small_angle_e"].values[k], arm[a]["small_angle_e_err"].values[k])
+                    + [pm(arm[a]["small_angle_e"].values[k], arm[a]["small_angle_e_err"].values[k], 4)
                        + f" ({int(arm[a]['small_angle_bounces'].values[k])})" for a in ("none", "stokes")]
-                    + [g(e_shot), g(ds["pt_stable_e"].values[k])]
+                    + [g(e_shot, 4), g(ds["pt_stable_e"].values[k], 4)]
                     + [g(arm[a]["small_angle_impact_spin"].values[k]) for a in ("none", "stokes")]
                     + [pm(arm[a]["particle_stress_bed"].values[k],
                           arm[a]["particle_stress_bed_err"].values[k]) for a in ("none", "stokes")]
                     + [g(ds["pt_stable_particle_stress_bed"].values[k])]
+                    + [_frozen(arm[a], k) for a in ("none", "stokes")]
                     + [g(arm[a]["wall_time"].values[k], 2) for a in ("none", "stokes")])
     doc.table(["M", f"e (< {g(angle)}°) none (bounces)", "stokes (bounces)",
                f"e of the shots (≤ {g(angle)}°)", "e of the PT's law", "ω r / ξ_x at arrival none",
-               "stokes", "s(0) none", "stokes", "PT", "wall time none (s)", "stokes (s)"], rows,
+               "stokes", "s(0) none", "stokes", "PT", "frozen on the bed none", "stokes",
+               "wall time none (s)", "stokes (s)"], rows,
               f"Rebounds at small impact angles, spin at arrival (median over the bounces below "
-              f"{g(angle)}°; −1: rolling), particle shear stress at the bed and cost")
+              f"{g(angle)}°; −1: rolling), particle shear stress at the bed, the fraction of the "
+              "hold-up frozen at rest (deposition: flagged beyond dc.deposition_fraction) and cost")
     # 1. H and L at small M against "roughly half" of the PT's (figure 5)
     claim = paper_claims()["dc_over_pt_height_small_hold_up"]
     small = (M <= SMALL_HOLD_UP_SPAN * M.min()) if M.size else np.zeros(0, bool)
@@ -639,8 +649,8 @@ def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None 
     answers.append([f"Does it bring the DC rebounds below {g(angle)}° onto the shot law?",
                     _yes(v_e["stokes"].startswith("agrees"), v_e["none"].startswith("agrees")),
                     f"e of the DC bounces below {g(angle)}° (all M, weighted by their count): "
-                    f"{pm(*pooled['stokes'])} with the torque, {pm(*pooled['none'])} without, "
-                    f"against {g(e_shot)} for the shots at ≤ {g(angle)}° (within 3 %: "
+                    f"{pm(*pooled['stokes'], 4)} with the torque, {pm(*pooled['none'], 4)} without, "
+                    f"against {g(e_shot, 4)} for the shots at ≤ {g(angle)}° (within 3 %: "
                     f"{v_e['stokes']} with the torque, {v_e['none']} without); median spin at "
                     f"arrival ω r / ξ_x {g(np.nanmin(spins['stokes']), 2)} to "
                     f"{g(np.nanmax(spins['stokes']), 2)} with the torque, "
