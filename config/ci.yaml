@@ -119,6 +119,7 @@ dc:                 # a short sweep: small domain, short windows
   steps_per_contact: 50
   mode: multirate
   coupling: two_way
+  fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 100
@@ -153,6 +154,10 @@ dc_extremes:        # tiny
   runs:
     - {label: twice the PT fold (deposition), St: 100, Sh: 0.05, hold_up: 0.14}
     - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
+
+studies:            # tiny: two of the main case's hold-ups with the Stokes fluid torque
+  fluid_torque: true
+  fluid_torque_hold_ups: [1.6e-3, 1.2e-2]
 
 figures:
   dpi: 100

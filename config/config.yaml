@@ -120,6 +120,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   steps_per_contact: 50
   mode: multirate
   coupling: two_way
+  fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 200
@@ -157,6 +158,10 @@ dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
     - {label: Sh = 1.13 Sh_c (near the threshold), St: 100, Sh: 0.02, hold_up: 1.0e-3}
     - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
     - {label: soft contacts (k_n = 1e5), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+5}
+
+studies:            # beyond the paper's model (results/studies/); every key is in config/schema.yaml
+  fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
+  fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
 
 figures:
   dpi: 300

@@ -591,7 +591,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                     order = np.argsort(dc["hold_up"].values)
                     sharp = [j for j in order if rel[j] < 0.1]
                     j = int(sharp[0]) if sharp else k
-                    pt_v = _stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
+                    pt_v = io.stable_pt_value(nu, name, float(dc["hold_up"].values[j]))
                     ours, err = float(dc[name].values[j]), float(dc[name + "_err"].values[j])
                     tried = [("fluid torque on the particles' spin", f"studies/fluid_torque {name}",
                               _study_value(torque, name, float(dc["hold_up_target"].values[j])), None)]
@@ -624,12 +624,8 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
              "of the jumps", c["source"] + "; figures 9-11",
              "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", _causes(0, 1, [], 0))
         if "per_bounce_impact_vx" in pdf_run and law is not None:
-            ivx, ivy = pdf_run["per_bounce_impact_vx"].values, pdf_run["per_bounce_impact_vy"].values
-            rvx, rvy = pdf_run["per_bounce_rebound_vx"].values, pdf_run["per_bounce_rebound_vy"].values
-            theta = np.degrees(np.arctan2(-ivy, ivx))
-            small = (theta > 0) & (theta < 5)
-            e_dc = float(np.mean(np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small])) if small.any() else np.nan
-            e_shot = float(np.mean(law["e"].values[law["nominal_angle"].values <= 5]))
+            e_dc = io.small_angle_bounces(pdf_run)["small_angle_e"]
+            e_shot = _shot_e_small_angles(law)
             tried = []
             if spin is not None:
                 pick = spin["nominal_angle"].values <= 5
@@ -638,8 +634,8 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                               None, e_shot + float(np.mean(spin["e"].values[pick])
                                                    - np.mean(spin["no_spin_e"].values[pick]))))
             tried.append(("fluid torque on the particles' spin",
-                          "studies/fluid_torque impact_restitution_small_angle",
-                          _study_value(torque, "impact_restitution_small_angle",
+                          "studies/fluid_torque small_angle_e",
+                          _study_value(torque, "small_angle_e",
                                        float(pdf_run["hold_up_target"].values)), None))
             _row(rows, "restitution e of DC rebounds below 5° against the impact shots",
                  f"shots: {g(e_shot)}", g(e_dc), "figure 2 (the paper: e close to 1 for the less "
@@ -666,11 +662,10 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
               "share of the gap it closes; a row that none closes says \"unexplained\".")
 
 
-def _stable_pt_value(nu: xr.Dataset, name: str, hold_up: float) -> float:
-    stable = nu["stable"].values == 1
-    M, v = nu["hold_up"].values[stable], nu[name].values[stable]
-    order = np.argsort(M)
-    return float(np.interp(hold_up, M[order], v[order]))
+def _shot_e_small_angles(law: xr.Dataset) -> float:
+    """e of the impact shots (law.nc) averaged over the nominal angles up to the DC
+    bounces' small-angle bound (io.SMALL_IMPACT_ANGLE)."""
+    return float(np.mean(law["e"].values[law["nominal_angle"].values <= io.SMALL_IMPACT_ANGLE]))
 
 
 def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:
@@ -684,6 +679,143 @@ def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:
         if M.min() <= m <= M.max():
             ok &= bool(q > np.interp(m, M[order], Q[order]))
     return ok
+
+
+# --- study: the fluid torque --------------------------------------------------------------
+#: "small M" for the paper's figure-5 claim: the study's runs within this factor of its smallest M
+SMALL_HOLD_UP_SPAN = 10.0
+
+
+def _pooled(values, errors, counts):
+    """Count-weighted mean of per-run means and its standard error."""
+    v, e, n = (np.asarray(a, float) for a in (values, errors, counts))
+    keep = np.isfinite(v) & (n > 0)
+    if not keep.any():
+        return np.nan, np.nan
+    w = n[keep] / n[keep].sum()
+    err = e[keep] if np.all(np.isfinite(e[keep])) else np.full(w.size, np.nan)
+    return float(np.sum(w * v[keep])), float(np.sqrt(np.sum((w * err) ** 2)))
+
+
+def _yes(with_torque: bool, without: bool) -> str:
+    """The answer: yes or no with the torque, and whether it was so without it too."""
+    return ("yes" if with_torque else "no") + (" (so it was without the torque too)" if without
+                                               else "")
+
+
+def _frozen(arm: xr.Dataset, k: int) -> str:
+    if "frozen_fraction" not in arm:
+        return "n/a"
+    text = g(arm["frozen_fraction"].values[k], 2)
+    return text + (" (deposition)" if int(arm["deposition"].values[k]) == 1 else "")
+
+
+def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None = None):
+    """The fluid-torque study (results/studies/fluid_torque/<case>.nc): a table per M of
+    both arms and the stable numerical PT, and computed answers to three questions: does
+    the torque bring the DC H and L to the paper's "roughly half" of the PT's at small M,
+    the DC restitution at small impact angles onto the impact shots' (law.nc), and s(0)
+    onto the PT's?"""
+    doc.heading(1, "Study: the fluid torque on the spin")
+    angle = float(ds.attrs.get("small_impact_angle", io.SMALL_IMPACT_ANGLE))
+    M = ds["hold_up_target"].values
+    arms = [str(a) for a in ds["fluid_torque"].values]
+    arm = {a: ds.sel(fluid_torque=a) for a in arms}
+    none, stokes = arm["none"], arm["stokes"]
+    doc.figure("figures/study_fluid_torque.png",
+               "Fluid-torque study: Q, H, L, s(0), the restitution e of the DC bounces at "
+               f"impact angles below {g(angle)}° and their median spin at arrival ω r / ξ_x "
+               "against M, without the torque (eq. 2.13) and with the Stokes torque, beside the "
+               "stable numerical PT.")
+    doc.para(f"Eq. (2.13) has no fluid torque: a DC particle keeps the spin of its last rebound "
+             "through its flight. With dc.fluid_torque = stokes the spin relaxes towards half "
+             "the fluid vorticity, dω/dt = −(10/3) C_D (ω + U′/2), at the rate "
+             f"{g(ds.attrs.get('spin_relaxation_rate', np.nan))} per time unit. The case "
+             f"St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC grid's runs "
+             "(none) and the same runs, with the same seeds, with the torque (stokes); the PT is "
+             "the stable numerical branch at each run's hold-up.")
+    rows = []
+    for k, m in enumerate(M):
+        row = [g(m)]
+        for q in ("flux", "jump_height", "jump_length"):
+            row += [pm(arm[a][q].values[k], arm[a][q + "_err"].values[k]) for a in ("none", "stokes")]
+            row.append(g(ds["pt_stable_" + q].values[k]))
+        rows.append(row)
+    doc.table(["M"] + [f"{q} {a}" for q in ("Q", "H", "L") for a in ("none", "stokes", "PT")], rows,
+              "Flux and jump size without and with the fluid torque, and the stable PT "
+              "(results/studies/fluid_torque/*.nc)")
+    e_shot = _shot_e_small_angles(law) if law is not None else np.nan
+    rows = []
+    for k, m in enumerate(M):
+        rows.append([g(m)]
+                    + [pm(arm[a]["small_angle_e"].values[k], arm[a]["small_angle_e_err"].values[k], 4)
+                       + f" ({int(arm[a]['small_angle_bounces'].values[k])})" for a in ("none", "stokes")]
+                    + [g(e_shot, 4), g(ds["pt_stable_e"].values[k], 4)]
+                    + [g(arm[a]["small_angle_impact_spin"].values[k]) for a in ("none", "stokes")]
+                    + [pm(arm[a]["particle_stress_bed"].values[k],
+                          arm[a]["particle_stress_bed_err"].values[k]) for a in ("none", "stokes")]
+                    + [g(ds["pt_stable_particle_stress_bed"].values[k])]
+                    + [_frozen(arm[a], k) for a in ("none", "stokes")]
+                    + [g(arm[a]["wall_time"].values[k], 2) for a in ("none", "stokes")])
+    doc.table(["M", f"e (< {g(angle)}°) none (bounces)", "stokes (bounces)",
+               f"e of the shots (≤ {g(angle)}°)", "e of the PT's law", "ω r / ξ_x at arrival none",
+               "stokes", "s(0) none", "stokes", "PT", "frozen on the bed none", "stokes",
+               "wall time none (s)", "stokes (s)"], rows,
+              f"Rebounds at small impact angles, spin at arrival (median over the bounces below "
+              f"{g(angle)}°; −1: rolling), particle shear stress at the bed, the fraction of the "
+              "hold-up frozen at rest (deposition: flagged beyond dc.deposition_fraction) and cost")
+    # 1. H and L at small M against "roughly half" of the PT's (figure 5)
+    claim = paper_claims()["dc_over_pt_height_small_hold_up"]
+    small = (M <= SMALL_HOLD_UP_SPAN * M.min()) if M.size else np.zeros(0, bool)
+    ratio = {a: {q: float(np.nanmean(arm[a][q].values[small] / ds["pt_stable_" + q].values[small]))
+                 if small.any() else np.nan for q in ("jump_height", "jump_length")} for a in arms}
+    verdict = {a: {q: _verdict(ratio[a][q], claim["value"], 0.3) for q in ratio[a]} for a in arms}
+    half = all(v.startswith("agrees") for v in verdict["stokes"].values())
+    was = all(v.startswith("agrees") for v in verdict["none"].values())
+    answers = [["Does the torque bring the DC H and L to 'roughly half' of the PT's at small M "
+                "(the paper's claim, figure 5)?", _yes(half, was),
+                f"DC/PT at M ≤ {g(SMALL_HOLD_UP_SPAN * M.min() if M.size else np.nan)} "
+                f"({int(small.sum())} runs), mean of the ratios: H {g(ratio['stokes']['jump_height'])}, "
+                f"L {g(ratio['stokes']['jump_length'])} with the torque; H "
+                f"{g(ratio['none']['jump_height'])}, L {g(ratio['none']['jump_length'])} without; "
+                f"'roughly half' taken as {g(claim['value'])} within 30 %: with the torque H "
+                f"{verdict['stokes']['jump_height']}, L {verdict['stokes']['jump_length']}"]]
+    # 2. the restitution at small angles against the impact shots'
+    pooled = {a: _pooled(arm[a]["small_angle_e"].values, arm[a]["small_angle_e_err"].values,
+                         arm[a]["small_angle_bounces"].values) for a in arms}
+    v_e = {a: _verdict(pooled[a][0], e_shot, 0.03) for a in arms}
+    spins = {a: arm[a]["small_angle_impact_spin"].values for a in arms}
+    answers.append([f"Does it bring the DC rebounds below {g(angle)}° onto the shot law?",
+                    _yes(v_e["stokes"].startswith("agrees"), v_e["none"].startswith("agrees")),
+                    f"e of the DC bounces below {g(angle)}° (all M, weighted by their count): "
+                    f"{pm(*pooled['stokes'], 4)} with the torque, {pm(*pooled['none'], 4)} without, "
+                    f"against {g(e_shot, 4)} for the shots at ≤ {g(angle)}° (within 3 %: "
+                    f"{v_e['stokes']} with the torque, {v_e['none']} without); median spin at "
+                    f"arrival ω r / ξ_x {g(np.nanmin(spins['stokes']), 2)} to "
+                    f"{g(np.nanmax(spins['stokes']), 2)} with the torque, "
+                    f"{g(np.nanmin(spins['none']), 2)} to {g(np.nanmax(spins['none']), 2)} without"])
+    # 3. s(0) against the PT's
+    pt_s = ds["pt_stable_particle_stress_bed"].values
+    known = np.isfinite(pt_s)
+    agree, dev = {}, {}
+    for a in arms:
+        v, e = arm[a]["particle_stress_bed"].values, arm[a]["particle_stress_bed_err"].values
+        agree[a] = [_verdict(float(v[k]), float(pt_s[k]), 0.25, float(e[k])).startswith("agrees")
+                    for k in np.nonzero(known)[0]]
+        dev[a] = float(np.mean(np.abs(v[known] / pt_s[known] - 1))) if known.any() else np.nan
+    onto = bool(known.any()) and all(agree["stokes"])
+    answers.append(["Does it bring s(0) onto the PT's?",
+                    _yes(onto, bool(known.any()) and all(agree["none"])),
+                    f"s(0) within 25 % or 2 σ of the stable PT at {sum(agree['stokes'])} of "
+                    f"{int(known.sum())} hold-ups with the torque, {sum(agree['none'])} without; "
+                    f"mean |s(0)/s_PT(0) − 1| {g(100 * dev['stokes'], 2)} % with it, "
+                    f"{g(100 * dev['none'], 2)} % without"])
+    doc.table(["question", "answer", "the numbers"], answers,
+              "The fluid torque's effect, computed from the study's file (and law.nc)")
+    cost = {a: float(np.nansum(arm[a]["wall_time"].values)) for a in arms}
+    doc.para(f"Cost: the runs with the torque took {g(cost['stokes'], 3)} s in all, the same runs "
+             f"without it {g(cost['none'], 3)} s ({g(cost['stokes'] / cost['none'], 3)} times), "
+             "wall time of the simulation on one core.")
 
 
 # --- cost --------------------------------------------------------------------------------
@@ -764,6 +896,8 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),
               dc_studies, main_case, _open(paths.get("spin_shots")), _open(paths.get("fluid_torque")),
               _open(paths.get("analytic")))
+    if paths.get("fluid_torque"):
+        _fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
     _cost(doc, read_benchmarks(paths.get("benchmarks", [])))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):

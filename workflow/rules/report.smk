@@ -17,6 +17,8 @@ REPORT_BENCHMARKS = (
     + [bench("fig_pt_main", f"fig{nn}") for nn in ("03", "04", "05", "06", "07", "08")]
     + [bench("fig_dc_pdf", f"fig{nn}") for nn in (("09", "10", "11") if WITH_DC else ())]
     + ([bench("lammps_verification")] if WITH_LAMMPS else [])
+    + ([bench("fluid_torque_run", f"{FLUID_TORQUE_CASE}/M{v}") for v in FLUID_TORQUE_VALUES]
+       + [bench("fluid_torque_study"), bench("fig_study_fluid_torque")] if FLUID_TORQUE_ON else [])
 )
 
 
@@ -43,6 +45,9 @@ def _report_inputs(wildcards):
         inputs["spin_shots"] = "results/rebound/spin_shots.nc"
     if config["verification"]["lammps"]:
         inputs["lammps"] = "results/verification/lammps.nc"
+    if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
+        inputs["fluid_torque"] = FLUID_TORQUE_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
     return inputs
 
 
