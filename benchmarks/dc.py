@@ -24,7 +24,8 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from saltpipe.config import bed, contact_law, dc_options, dc_settings, load_config  # noqa: E402
+from saltpipe.config import contact_law, dc_options, dc_settings, load_config  # noqa: E402
+from saltpipe.stages import bed  # noqa: E402
 from saltpipe.dc import kernel, run  # noqa: E402
 
 ST, SH = 100.0, 0.05

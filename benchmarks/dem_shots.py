@@ -13,7 +13,8 @@ import argparse
 import statistics
 import time
 
-from saltpipe.config import bed, contact_law, load_config, shot_options
+from saltpipe.config import contact_law, load_config, shot_options
+from saltpipe.stages import bed
 from saltpipe.dem.bed import surface_height
 from saltpipe.dem.bounce import shoot
 from saltpipe.dem.contact import contact_time

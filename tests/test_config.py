@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from saltpipe.config import (
-    ConfigError, case_name, cases, load_config, load_schema, number_name, rebound_law, validate)
+    ConfigError, case_name, cases, load_config, load_schema, number_name, validate)
+from saltpipe.stages import rebound_law
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -9,16 +9,15 @@ its value and what is allowed.
 from __future__ import annotations
 
 import copy
-import hashlib
-import json
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
 
 import jsonschema
 import yaml
 
-from .params import AnalyticFamilyOptions, ContactLaw, Flow, ReboundLaw, ShotOptions
+from .params import (AnalyticFamilyOptions, BedOptions, ContactLaw, DCError, DCOptions, Flow,
+                     NumericOptions, ReboundLaw, ShotOptions)
 
 
 class ConfigError(ValueError):
@@ -156,9 +155,7 @@ def _cross_checks(config: dict) -> list[str]:
         if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
             problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
                             f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
-    from .dc.run import DCError   # the run's own checks, with the key paths of the config
-
-    try:
+    try:   # the run's own checks, with the key paths of the config
         dc_options(config["dc"]).check()
     except DCError as err:
         problems.append(str(err))
@@ -215,12 +212,6 @@ def load_config(path) -> dict:
     return validate(raw)
 
 
-def section_hash(section) -> str:
-    """SHA-256 of a config section in canonical JSON: identifies what made an output."""
-    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
 @dataclass(frozen=True)
 class Case:
     """One (St, Sh) case of a validated config and its per-stage settings."""
@@ -235,17 +226,20 @@ class Case:
         return numeric_options(self.config["pt_numeric"])
 
 
-def numeric_options(n: dict):
-    """NumericOptions from a (resolved) pt_numeric section."""
-    from .pt.numeric import NumericOptions
+_CASTS = {"float": float, "int": int, "str": str}
 
-    return NumericOptions(
-        members=int(n["members"]), tolerance=float(n["tolerance"]),
-        initial_nodes=int(n["initial_nodes"]), max_nodes=int(n["max_nodes"]),
-        concentration_cap=float(n["concentration_cap"]),
-        cap_alternative=float(n["cap_alternative"]), shooting_rtol=float(n["shooting_rtol"]),
-        jacobian_fd_step=float(n["jacobian_fd_step"]),
-        step_check_every=int(n["step_check_every"]), cap_check_every=int(n["cap_check_every"]))
+
+def options(cls, settings: dict):
+    """The one way a config section becomes a parameter dataclass: every field of cls that
+    the section sets, cast to the field's type; fields it leaves out keep their defaults
+    (the schema's)."""
+    return cls(**{f.name: _CASTS.get(f.type, lambda v: v)(settings[f.name])
+                  for f in fields(cls) if f.name in settings})
+
+
+def numeric_options(n: dict) -> NumericOptions:
+    """NumericOptions from a (resolved) pt_numeric section."""
+    return options(NumericOptions, n)
 
 
 def make_case(entry: dict, analytic_defaults: dict, numeric_defaults: dict | None = None) -> Case:
@@ -256,9 +250,7 @@ def make_case(entry: dict, analytic_defaults: dict, numeric_defaults: dict | Non
     return Case(
         name=case_name(entry["St"], entry["Sh"]),
         flow=Flow(St=float(entry["St"]), Sh=float(entry["Sh"])),
-        analytic=AnalyticFamilyOptions(members=int(analytic["members"]),
-                                       spacing=analytic["spacing"],
-                                       jacobian_fd_step=float(analytic["jacobian_fd_step"])),
+        analytic=options(AnalyticFamilyOptions, analytic),
         config={**entry, "pt_analytic": analytic, "pt_numeric": numeric},
     )
 
@@ -283,18 +275,6 @@ def paper_rebound_law(config: dict) -> ReboundLaw:
                       b_y=float(p["b_y"]), source="paper")
 
 
-def rebound_law(config: dict, law_path=None) -> ReboundLaw:
-    """The rebound law the PT stages use: rebound.paper when rebound.source is 'paper',
-    else the fit stored in law_path (results/rebound/law.nc)."""
-    if config["rebound"]["source"] == "paper":
-        return paper_rebound_law(config)
-    if law_path is None:
-        raise ConfigError("rebound.source = 'fitted' needs the fitted law (results/rebound/law.nc)")
-    from .io import open_dataset, rebound_law_from_dataset
-
-    return rebound_law_from_dataset(open_dataset(law_path))
-
-
 def dc_settings(config: dict, entry: dict) -> dict:
     """The resolved DC settings of one case entry: top-level dc with the case's overrides
     (hold_ups removed)."""
@@ -317,9 +297,6 @@ def dc_study_settings(config: dict) -> dict:
 
 
 def _dc_study_checks(config: dict) -> list[str]:
-    from .dc.convergence import knob_options
-    from .dc.run import DCError
-
     if main_case_entry(config) is None:
         return []     # (reported above)
     base = dc_options(dc_study_settings(config))
@@ -333,7 +310,7 @@ def _dc_study_checks(config: dict) -> list[str]:
             continue
         for v in values:
             try:
-                knob_options(base, knob, v).check()
+                base.with_knob(knob, v).check()
             except DCError as err:
                 problems.append(f"dc_convergence.knobs.{knob} = {v!r}: {err}")
     return problems
@@ -370,36 +347,25 @@ def _fluid_torque_study_checks(config: dict) -> list[str]:
     return problems
 
 
-def dc_options(settings: dict):
+def dc_options(settings: dict) -> DCOptions:
     """DCOptions from resolved DC settings (seed is not an option of one run)."""
-    from .dc.run import DCOptions
-
-    fields = DCOptions.__dataclass_fields__
-    return DCOptions(**{k: v for k, v in settings.items() if k in fields})
+    return options(DCOptions, settings)
 
 
 def contact_law(config: dict, **changes) -> ContactLaw:
-    c = {**config["contact"], **changes}
-    return ContactLaw(k_n=float(c["k_n"]), gamma_n=float(c["gamma_n"]),
-                      gamma_t=float(c["gamma_t"]), mu=float(c["mu"]),
-                      friction_bound=str(c.get("friction_bound", "positive")))
+    return options(ContactLaw, {**config["contact"], **changes})
 
 
 def shot_options(config: dict, **changes) -> ShotOptions:
-    s = {**config["impact_shots"], **changes}
-    return ShotOptions(steps_per_contact=int(s["steps_per_contact"]),
-                       max_contact_steps=int(s["max_contact_steps"]),
-                       clearance=float(s["clearance"]))
+    return options(ShotOptions, {**config["impact_shots"], **changes})
 
 
-def bed(config: dict, **changes):
-    from .dem.bed import make_bed
-
-    b = {**config["bed"], **changes}
-    return make_bed(b["variant"], int(b["count"]), float(b["polydispersity"]), int(b["seed"]))
+def bed_options(config: dict, **changes) -> BedOptions:
+    """BedOptions of the bed section (dem.bed.bed_from builds the bed from them)."""
+    return options(BedOptions, {**config["bed"], **changes})
 
 
 __all__ = ["ConfigError", "validate", "load_config", "section_defaults", "cases", "case", "case_name",
-           "number_name", "make_case", "rebound_law", "paper_rebound_law", "contact_law",
-           "shot_options", "bed", "section_hash", "dc_settings", "dc_options",
+           "number_name", "make_case", "paper_rebound_law", "contact_law", "options",
+           "shot_options", "bed_options", "numeric_options", "dc_settings", "dc_options",
            "dc_study_settings", "main_case_entry", "fluid_torque_study"]

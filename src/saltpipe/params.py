@@ -6,7 +6,26 @@ Solvers take these dataclasses, never config dictionaries or paths.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from importlib import resources
+
+import yaml
+
+def _schema_defaults(section: str) -> dict:
+    """The defaults of one section of the config schema (saltpipe/schema.yaml): the one
+    place where every option's default is written."""
+    with resources.files("saltpipe").joinpath("schema.yaml").open() as fh:
+        props = yaml.safe_load(fh)["properties"][section]["properties"]
+    # (a number the schema writes as 5120 is a float where the schema says "number")
+    return {k: float(v["default"]) if v.get("type") == "number" else v["default"]
+            for k, v in props.items() if "default" in v}
+
+
+_CONTACT, _SHOTS = _schema_defaults("contact"), _schema_defaults("impact_shots")
+_PT_ANALYTIC, _PT_NUMERIC = _schema_defaults("pt_analytic"), _schema_defaults("pt_numeric")
+_DC, _BED = _schema_defaults("dc"), _schema_defaults("bed")
+#: the fluid torque on a DC particle's spin: none (eq. 2.13) or stokes (kernel codes in dc)
+FLUID_TORQUES = ("none", "stokes")
 
 #: Drag coefficient times St: C_D = 18 / St (Stokes drag per unit particle mass).
 STOKES_DRAG_FACTOR = 18.0
@@ -77,9 +96,9 @@ class AnalyticFamilyOptions:
     jacobian_fd_step : relative step of the central finite differences of the jump map.
     """
 
-    members: int = 400
-    spacing: str = "cosine"
-    jacobian_fd_step: float = 1e-6
+    members: int = _PT_ANALYTIC["members"]
+    spacing: str = _PT_ANALYTIC["spacing"]
+    jacobian_fd_step: float = _PT_ANALYTIC["jacobian_fd_step"]
 
     def __post_init__(self):
         if self.members < 5:
@@ -101,11 +120,11 @@ class ContactLaw:
     friction while the dashpot pulls), "absolute" by mu |f_n| (LAMMPS's gran/hooke).
     """
 
-    k_n: float = 1e7
-    gamma_n: float = 181.8
-    gamma_t: float = 181.8
-    mu: float = 0.5
-    friction_bound: str = "positive"
+    k_n: float = _CONTACT["k_n"]
+    gamma_n: float = _CONTACT["gamma_n"]
+    gamma_t: float = _CONTACT["gamma_t"]
+    mu: float = _CONTACT["mu"]
+    friction_bound: str = _CONTACT["friction_bound"]
 
     def __post_init__(self):
         if not self.k_n > 0:
@@ -125,6 +144,17 @@ class ContactLaw:
 
 
 @dataclass(frozen=True)
+class BedOptions:
+    """The rigid bumpy bed (dem.bed.make_bed): variant "regular" (equal diameters) or
+    "random" (diameters uniform within 1 +- polydispersity, seeded), count spheres."""
+
+    variant: str = _BED["variant"]
+    count: int = _BED["count"]
+    polydispersity: float = _BED["polydispersity"]
+    seed: int = _BED["seed"]
+
+
+@dataclass(frozen=True)
 class ShotOptions:
     """Numerics of the impact-shot experiment.
 
@@ -135,9 +165,9 @@ class ShotOptions:
     clearance         : height above the bed's reach at which a shot starts [d].
     """
 
-    steps_per_contact: int = 50
-    max_contact_steps: int = 100_000
-    clearance: float = 0.01
+    steps_per_contact: int = _SHOTS["steps_per_contact"]
+    max_contact_steps: int = _SHOTS["max_contact_steps"]
+    clearance: float = _SHOTS["clearance"]
 
     def __post_init__(self):
         if self.steps_per_contact < 4:
@@ -145,3 +175,91 @@ class ShotOptions:
         if self.max_contact_steps < 10 * self.steps_per_contact:
             raise ValueError(f"max_contact_steps = {self.max_contact_steps!r}: at least "
                              f"10 x steps_per_contact")
+
+
+@dataclass(frozen=True)
+class NumericOptions:
+    """Numerics of the numerical PT.
+
+    members           : family members between the two M = 0 ends (the fold is added).
+    tolerance         : solve_bvp tolerance (relative residual of the collocation).
+    initial_nodes     : nodes of the initial sigma mesh (refined by the solver).
+    max_nodes         : largest mesh solve_bvp may build.
+    concentration_cap : c_max of the smooth cap of c inside 1/(1 - c).
+    cap_alternative   : second c_max, to report the sensitivity of M and Q to the cap.
+    shooting_rtol     : relative tolerance of the shooting integrator (DOP853).
+    jacobian_fd_step  : relative step of the finite-difference stability Jacobian.
+    """
+
+    members: int = _PT_NUMERIC["members"]
+    tolerance: float = _PT_NUMERIC["tolerance"]
+    step_check_every: int = _PT_NUMERIC["step_check_every"]
+    cap_check_every: int = _PT_NUMERIC["cap_check_every"]
+    initial_nodes: int = _PT_NUMERIC["initial_nodes"]
+    max_nodes: int = _PT_NUMERIC["max_nodes"]
+    concentration_cap: float = _PT_NUMERIC["concentration_cap"]
+    cap_alternative: float = _PT_NUMERIC["cap_alternative"]
+    shooting_rtol: float = _PT_NUMERIC["shooting_rtol"]
+    jacobian_fd_step: float = _PT_NUMERIC["jacobian_fd_step"]
+
+
+class DCError(ValueError):
+    """Settings a DC run cannot start from; the message names the key and the value."""
+
+
+@dataclass(frozen=True)
+class DCOptions:
+    """Settings of the DC runs (config section dc; units of d, sqrt(d/g'), sqrt(g'd))."""
+
+    domain_length: float = _DC["domain_length"]
+    polydispersity: float = _DC["polydispersity"]
+    fluid_origin: str = _DC["fluid_origin"]          # "top" of the bed spheres or their "centres"
+    bin_height: float = _DC["bin_height"]
+    grid_height: float = _DC["grid_height"]
+    fluid_interval: float = _DC["fluid_interval"]
+    fluid_averaging_time: float = _DC["fluid_averaging_time"]    # 0: no time averaging
+    flight_step: float = _DC["flight_step"]
+    steps_per_contact: int = _DC["steps_per_contact"]
+    mode: str = _DC["mode"]            # or "uniform" (the fine-step reference)
+    coupling: str = _DC["coupling"]          # or "one_way": the undisturbed profile, no solve
+    fluid_torque: str = _DC["fluid_torque"]         # or "stokes": spin relaxes to half the vorticity
+    freeze_speed: float = _DC["freeze_speed"]
+    deposition_fraction: float = _DC["deposition_fraction"]
+    family_split_height: float = _DC["family_split_height"]
+    bed_layer: float = _DC["bed_layer"]
+    transient_min: float = _DC["transient_min"]
+    steady_window: float = _DC["steady_window"]
+    steady_tolerance: float = _DC["steady_tolerance"]
+    averaging_time: float = _DC["averaging_time"]
+    max_time: float = _DC["max_time"]
+    block_time: float = _DC["block_time"]
+    checkpoint_interval: float = _DC["checkpoint_interval"]
+    progress_interval: float = _DC["progress_interval"]
+    initial_height: float = _DC["initial_height"]
+    initial_spacing: float = _DC["initial_spacing"]
+    max_contact_steps: int = _DC["max_contact_steps"]
+
+    def with_knob(self, knob: str, value: float) -> "DCOptions":
+        """These options with knob = value (an averaging window keeps the transient
+        allowance max_time - averaging_time)."""
+        opts = replace(self, **{knob: int(value) if knob == "steps_per_contact" else float(value)})
+        if knob == "averaging_time":
+            opts = replace(opts, max_time=self.max_time - self.averaging_time + float(value))
+        return opts
+
+    def check(self) -> None:
+        if self.fluid_torque not in FLUID_TORQUES:
+            raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
+                          + ", ".join(FLUID_TORQUES))
+        ratio = self.block_time / self.fluid_interval
+        if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
+            raise DCError(f"dc.block_time = {self.block_time:g}: must be a whole multiple of "
+                          f"dc.fluid_interval = {self.fluid_interval:g}")
+        for key in ("steady_window", "averaging_time", "checkpoint_interval"):
+            value = getattr(self, key)
+            if value < self.block_time:
+                raise DCError(f"dc.{key} = {value:g}: must be at least dc.block_time = "
+                              f"{self.block_time:g}")
+        if self.max_time < self.averaging_time:
+            raise DCError(f"dc.max_time = {self.max_time:g}: must be at least "
+                          f"dc.averaging_time = {self.averaging_time:g}")

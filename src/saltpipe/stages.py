@@ -13,10 +13,27 @@ from dataclasses import replace
 import numpy as np
 
 from . import io
-from .config import make_case, rebound_law
+from .config import (ConfigError, bed_options, case_name, contact_law, dc_options, make_case,
+                     numeric_options, paper_rebound_law, shot_options)
+from .dem.bed import bed_from
 from .pt import analytic
 
 log = logging.getLogger("saltpipe")
+
+
+def rebound_law(config: dict, law_path=None):
+    """The rebound law the PT stages use: rebound.paper when rebound.source is 'paper',
+    else the fit stored in law_path (results/rebound/law.nc)."""
+    if config["rebound"]["source"] == "paper":
+        return paper_rebound_law(config)
+    if law_path is None:
+        raise ConfigError("rebound.source = 'fitted' needs the fitted law (results/rebound/law.nc)")
+    return io.rebound_law_from_dataset(io.open_dataset(law_path))
+
+
+def bed(config: dict, **changes):
+    """The bed of a config's bed section (with changes)."""
+    return bed_from(bed_options(config, **changes))
 
 
 def pt_analytic(section: dict, output, law_path=None) -> int:
@@ -76,7 +93,6 @@ def configure_logging(logfile=None) -> None:
 
 def impact_shots(section: dict, output) -> None:
     """The impact-shot campaign of figure 2: section = {"contact", "bed", "impact_shots"}."""
-    from .config import bed, contact_law, shot_options
     from .dem.shots import campaign, intercept_level, time_step
 
     shots = section["impact_shots"]
@@ -102,7 +118,6 @@ def impact_shots(section: dict, output) -> None:
 
 def rebound_law_fit(section: dict, shots_path, output) -> None:
     """Per-angle restitution and the constrained fit (law.nc): section = {"rebound"}."""
-    from .config import paper_rebound_law
     from .dem.shots import fit_law
 
     reb = section["rebound"]
@@ -125,7 +140,6 @@ def shot_sensitivity(section: dict, output) -> None:
     """How e, e_vec and e_y depend on the shot speed, the bed variant and the reading of
     gamma_n, and how normal impacts split over impact positions: section = {"contact",
     "bed", "impact_shots", "impact_shots_sensitivity", "rebound"}."""
-    from .config import bed, contact_law, shot_options
     from .dem.contact import normal_restitution
     from .dem.shots import (_per_angle, campaign, fit_law, head_on_restitution,
                             normal_impact_split, speed_sweep)
@@ -168,7 +182,6 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
     spin_shots.arrival_angle_max in the DC run at dc_run_path, then a campaign at that
     spin and the fitted law. section = {"contact", "bed", "impact_shots", "spin_shots",
     "rebound"}."""
-    from .config import bed, contact_law, paper_rebound_law, shot_options
     from .dc.run import arrival_spin_ratio
     from .dem.shots import _per_angle, campaign, fit_law, fit_per_angle
 
@@ -214,7 +227,6 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
 def shot_robustness(section: dict, output) -> None:
     """Stiff and extreme impact shots, each converged or with a clear outcome:
     section = {"contact", "bed", "impact_shots", "impact_shots_robustness"}."""
-    from .config import bed, contact_law, shot_options
     from .dem.shots import robustness_case, stiffness_scaled
 
     rob, shots = section["impact_shots_robustness"], section["impact_shots"]
@@ -240,7 +252,6 @@ def shot_convergence(section: dict, output) -> None:
     """Work-precision study of the impact shots: the discretisation error against n_c and
     the statistical error against shots per angle, each with its wall time. section =
     {"contact", "bed", "impact_shots", "shot_convergence", "rebound": {"fit_to"}}."""
-    from .config import bed, contact_law, shot_options
     from .dem.convergence import (QUANTITIES, at_steps, discretisation_study,
                                   spread_relative_error, statistical_study)
     from .dem.shots import time_step
@@ -361,8 +372,8 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
                  family.wall_time, stability["wall_time"])
     else:
         log.warning("%s: %s", case.name, family.message)
-    io.write_netcdf(io.numeric_family_dataset(family, stability, cap, by_member, at_hold_up,
-                                              heights, section), output)
+    io.write_netcdf(io.numeric_family_dataset(family, numeric.family_quantities(family), stability,
+                                              cap, by_member, at_hold_up, heights, section), output)
     return family.status
 
 
@@ -410,7 +421,6 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
 
     law = rebound_law(section, law_path)
     ext = section["pt_extremes"]
-    from .config import numeric_options
 
     options = numeric_options(section["pt_numeric"])
     rows = numeric.extreme_cases(law, options, ext["St"], ext["shields_factors"],
@@ -425,7 +435,6 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "run_index": k, "dc": resolved
     settings, "contact", "bed"}. Resumes from `checkpoint` if one made with the same section
     exists. Returns the run's status."""
-    from .config import bed, case_name, contact_law, dc_options, section_hash
     from .dc.run import STATUS_FLAGS, simulate
     from .params import Flow
 
@@ -435,7 +444,7 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     seed = int(section["dc"]["seed"]) + int(section["run_index"])
     M = float(section["hold_up"])
     result = simulate(St, Sh, M, opts, bed(section), contact_law(section),
-                      seed, checkpoint=checkpoint, key=section_hash(section))
+                      seed, checkpoint=checkpoint, key=io.section_hash(section))
     s, m = result["scalars"], result["meta"]
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
              "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", name, M,
@@ -476,7 +485,6 @@ def dc_convergence(section: dict, knob: str, output) -> None:
     """Work-precision runs of one DC knob (results/convergence/dc/<knob>.nc): section =
     {"case": {St, Sh}, "dc": resolved study settings, "defaults": the main case's own DC
     settings (the defaults marked), "dc_convergence", "contact", "bed"}."""
-    from .config import bed, contact_law, dc_options
     from .dc import convergence
 
     St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
@@ -500,7 +508,6 @@ def dc_extremes(section: dict, output) -> None:
     """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc): section =
     {"dc": top-level settings, "dc_extremes", "contact", "bed"}. A run that fails or does
     not become steady is a row with its status, not a crash."""
-    from .config import bed, contact_law, dc_options
     from .dc.run import STATUS_FLAGS, simulate
 
     ext = section["dc_extremes"]

@@ -15,7 +15,7 @@ and the cost N times the mean wall time of a run.
 """
 from __future__ import annotations
 
-from dataclasses import replace
+
 
 import numpy as np
 
@@ -58,12 +58,8 @@ def _summary(rows: list, spread_rows: list, wall_time: float) -> dict:
 
 
 def knob_options(base: DCOptions, knob: str, value: float) -> DCOptions:
-    """base with knob = value (an averaging window keeps the transient allowance
-    max_time - averaging_time of base)."""
-    opts = replace(base, **{knob: int(value) if knob == "steps_per_contact" else float(value)})
-    if knob == "averaging_time":
-        opts = replace(opts, max_time=base.max_time - base.averaging_time + float(value))
-    return opts
+    """base with knob = value (DCOptions.with_knob)."""
+    return base.with_knob(knob, value)
 
 
 def knob_study(St: float, Sh: float, M: float, base: DCOptions, bed: Bed, contact: ContactLaw,

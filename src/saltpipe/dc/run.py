@@ -31,9 +31,9 @@ from pathlib import Path
 import numpy as np
 
 from ..dem.bed import Bed
-from ..dem.bounce import FLUID_TORQUES
 from ..dem.contact import contact_time
-from ..params import ContactLaw
+from ..dem.bounce import FLUID_TORQUES
+from ..params import ContactLaw, DCError, DCOptions  # noqa: F401 (DCError: part of this API)
 from . import kernel
 
 log = logging.getLogger("saltpipe.dc")
@@ -43,60 +43,6 @@ STATUS_NOT_STEADY = 1
 STATUS_FAILED = 2
 STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
                 STATUS_FAILED: "failed_stalled_particles"}
-
-
-class DCError(ValueError):
-    """Settings a DC run cannot start from; the message names the key and the value."""
-
-
-@dataclass(frozen=True)
-class DCOptions:
-    """Settings of the DC runs (config section dc; units of d, sqrt(d/g'), sqrt(g'd))."""
-
-    domain_length: float = 5120.0
-    polydispersity: float = 0.1
-    fluid_origin: str = "top"          # "top" of the bed spheres or their "centres"
-    bin_height: float = 0.5
-    grid_height: float = 2000.0
-    fluid_interval: float = 0.25
-    fluid_averaging_time: float = 0.0    # 0: no time averaging
-    flight_step: float = 0.5
-    steps_per_contact: int = 50
-    mode: str = "multirate"            # or "uniform" (the fine-step reference)
-    coupling: str = "two_way"          # or "one_way": the undisturbed profile, no solve
-    fluid_torque: str = "none"         # or "stokes": spin relaxes to half the vorticity
-    freeze_speed: float = 0.01
-    deposition_fraction: float = 0.01
-    family_split_height: float = 15.0
-    bed_layer: float = 1.0
-    transient_min: float = 200.0
-    steady_window: float = 200.0
-    steady_tolerance: float = 0.05
-    averaging_time: float = 2000.0
-    max_time: float = 8000.0
-    block_time: float = 100.0
-    checkpoint_interval: float = 500.0
-    progress_interval: float = 500.0
-    initial_height: float = 2.0
-    initial_spacing: float = 2.0
-    max_contact_steps: int = 10_000_000
-
-    def check(self) -> None:
-        if self.fluid_torque not in FLUID_TORQUES:
-            raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
-                          + ", ".join(FLUID_TORQUES))
-        ratio = self.block_time / self.fluid_interval
-        if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
-            raise DCError(f"dc.block_time = {self.block_time:g}: must be a whole multiple of "
-                          f"dc.fluid_interval = {self.fluid_interval:g}")
-        for key in ("steady_window", "averaging_time", "checkpoint_interval"):
-            value = getattr(self, key)
-            if value < self.block_time:
-                raise DCError(f"dc.{key} = {value:g}: must be at least dc.block_time = "
-                              f"{self.block_time:g}")
-        if self.max_time < self.averaging_time:
-            raise DCError(f"dc.max_time = {self.max_time:g}: must be at least "
-                          f"dc.averaging_time = {self.averaging_time:g}")
 
 
 def particle_count(hold_up: float, opts: DCOptions) -> int:
@@ -380,6 +326,30 @@ def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: f
         return float("nan"), 0
     ratio = np.asarray(impact_spin, float)[pick] * 0.5 * np.asarray(diameter, float)[pick] / vx[pick]
     return float(np.median(ratio)), int(pick.sum())
+
+
+def small_angle_statistics(impact_vx, impact_vy, rebound_vx, rebound_vy, impact_spin=None,
+                           diameter=None, max_angle: float = 5.0) -> dict:
+    """Restitution and arrival spin of the bounces (per-bounce arrays of shape (n,)) whose
+    impact angle is in (0, max_angle) degrees: e = mean of |xi+|/|xi-| with its standard
+    error (bounces taken as independent), the median of omega r / xi_x at the first touch
+    (arrival_spin_ratio; needs impact_spin and diameter) and their count. NaN where there
+    is no such bounce."""
+    ivx, ivy = np.asarray(impact_vx, float), np.asarray(impact_vy, float)
+    rvx, rvy = np.asarray(rebound_vx, float), np.asarray(rebound_vy, float)
+    theta = np.degrees(np.arctan2(-ivy, ivx))
+    small = (theta > 0) & (theta < max_angle)
+    n = int(small.sum())
+    out = {"small_angle_e": np.nan, "small_angle_e_err": np.nan,
+           "small_angle_impact_spin": np.nan, "small_angle_bounces": n}
+    if n:
+        e = np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small]
+        out["small_angle_e"] = float(e.mean())
+        out["small_angle_e_err"] = float(e.std(ddof=1) / np.sqrt(n)) if n > 1 else np.nan
+        if impact_spin is not None and diameter is not None:
+            out["small_angle_impact_spin"], _ = arrival_spin_ratio(ivx, ivy, impact_spin, diameter,
+                                                                   max_angle)
+    return out
 
 
 _JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",

@@ -59,3 +59,9 @@ def surface_height(bed: Bed, x, radius: float):
     with np.errstate(invalid="ignore"):
         h = cy + np.sqrt(reach**2 - dx**2)
     return np.nanmax(np.where(np.abs(dx) < reach, h, np.nan), axis=-1)
+
+
+def bed_from(options) -> Bed:
+    """The bed of a params.BedOptions."""
+    return make_bed(options.variant, int(options.count), float(options.polydispersity),
+                    int(options.seed))

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.integrate import solve_bvp, solve_ivp
 from scipy.optimize import minimize_scalar
 
-from ..params import Flow, ReboundLaw
+from ..params import Flow, NumericOptions, ReboundLaw  # noqa: F401 (NumericOptions: part of this API)
 from ..rebound import restitution, rebound_velocity, sin_impact_angle
 from . import flight
 from .analytic import STATUS_CONVERGED, STATUS_FAILED, STATUS_NO_TRANSPORT
@@ -48,32 +48,6 @@ from .stability import classify, jacobian_finite_difference
 
 STATUS_UNPHYSICAL = 3
 STATUS_FLAGS = {**ANALYTIC_STATUS_FLAGS, STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
-
-
-@dataclass(frozen=True)
-class NumericOptions:
-    """Numerics of the numerical PT.
-
-    members           : family members between the two M = 0 ends (the fold is added).
-    tolerance         : solve_bvp tolerance (relative residual of the collocation).
-    initial_nodes     : nodes of the initial sigma mesh (refined by the solver).
-    max_nodes         : largest mesh solve_bvp may build.
-    concentration_cap : c_max of the smooth cap of c inside 1/(1 - c).
-    cap_alternative   : second c_max, to report the sensitivity of M and Q to the cap.
-    shooting_rtol     : relative tolerance of the shooting integrator (DOP853).
-    jacobian_fd_step  : relative step of the finite-difference stability Jacobian.
-    """
-
-    members: int = 101
-    tolerance: float = 1e-6
-    step_check_every: int = 10
-    cap_check_every: int = 10
-    initial_nodes: int = 41
-    max_nodes: int = 5000
-    concentration_cap: float = 0.6
-    cap_alternative: float = 0.3
-    shooting_rtol: float = 1e-11
-    jacobian_fd_step: float = 1e-5
 
 
 def boundary_velocities(w, drag, law: ReboundLaw) -> dict:
@@ -435,6 +409,13 @@ def member_quantities(member: MemberSolution, flow: Flow) -> dict:
         "concentration_bed_ascending": c_up,
         "flux": phi * length, "hold_up": phi * geo.flight_time,
     }
+
+
+def family_quantities(family) -> list[dict]:
+    """member_quantities of every member of a NumericFamily ({} where it has no solution)."""
+    return [member_quantities(m, family.flow)
+            if m.geometry is not None and np.isfinite(m.vertical_flux) else {}
+            for m in family.members]
 
 
 def profiles(member: MemberSolution, flow: Flow, heights) -> dict:

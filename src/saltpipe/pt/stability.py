@@ -102,3 +102,35 @@ def classify(jacobian):
     eig = np.linalg.eigvals(jacobian)
     max_abs = np.max(np.abs(eig), axis=-1)
     return eig, max_abs, (max_abs < 1.0).astype(np.int8)
+
+
+def boundary_values(rebound_vy, values: dict, boundary_rebound_vy: float) -> dict:
+    """Each member quantity of a family (values: name -> array over the members, in the
+    order of rebound_vy, increasing) linearly interpolated in w at the w where the stability
+    label changes; NaN where that w is not within the family."""
+    w = np.asarray(rebound_vy, float)
+    inside = np.isfinite(boundary_rebound_vy) and w.size > 1 and w[0] <= boundary_rebound_vy <= w[-1]
+    return {name: float(np.interp(boundary_rebound_vy, w, np.asarray(v, float))) if inside
+            else np.nan for name, v in values.items()}
+
+
+def stable_branch_value(member_hold_up, member_values, stable, hold_up, log_hold_up: bool = True,
+                        fold_hold_up: float = np.inf):
+    """A quantity of the stable branch of a family at the given hold-up(s): interpolated
+    linearly in log M (log_hold_up) or in M between the stable members (member_hold_up,
+    member_values, stable: arrays over the members); NaN outside the stable members' range
+    of M, beyond fold_hold_up, or where no member is stable. Returns a float for a scalar
+    hold_up, else an array of its shape."""
+    hold_up = np.asarray(hold_up, float)
+    out = np.full(hold_up.shape, np.nan)
+    m = np.asarray(member_hold_up, float)
+    v = np.asarray(member_values, float)
+    keep = np.asarray(stable, bool) & np.isfinite(m) & np.isfinite(v) & (m > 0)
+    if np.count_nonzero(keep) > (0 if log_hold_up else 1):
+        order = np.argsort(m[keep])
+        m, v = m[keep][order], v[keep][order]
+        inside = (np.isfinite(hold_up) & (hold_up >= m[0]) & (hold_up <= m[-1])
+                  & (hold_up <= fold_hold_up))
+        x, at = (np.log(m), np.log(hold_up[inside])) if log_hold_up else (m, hold_up[inside])
+        out[inside] = np.interp(at, x, v)
+    return out if out.ndim else float(out)

@@ -580,10 +580,11 @@ def run_from_settings(section: dict, lmp: str | None = None, progress=None) -> d
     """cross_check with the settings of a config: contact, bed, impact_shots (speed,
     seed, n_c, clearance, incoming spin) and verification (angles, shots per angle,
     saltpipe's n_c)."""
-    from ..config import bed, contact_law, shot_options
+    from ..config import bed_options, contact_law, shot_options
+    from ..dem.bed import bed_from
 
     shots, ver = section["impact_shots"], section["verification"]
-    return cross_check(bed(section), contact_law(section), shot_options(section),
+    return cross_check(bed_from(bed_options(section)), contact_law(section), shot_options(section),
                        float(shots["speed"]), [float(a) for a in ver["angles"]],
                        int(ver["shots_per_angle"]), int(shots["seed"]), lmp=lmp,
                        saltpipe_steps_per_contact=int(ver["saltpipe_steps_per_contact"]),

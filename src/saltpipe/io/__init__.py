@@ -1,0 +1,21 @@
+"""Results as xarray Datasets in netCDF (``from saltpipe import io``).
+
+variables: the one table of names, units and long names; netcdf: writing, opening,
+provenance; rebound, pt, dc: the dataset builders of each model, which name and write
+what the solvers computed (they compute no physics).
+"""
+from .variables import (  # noqa: F401
+    VELOCITY, LENGTH, TIME, STRESS, RATE, VARIABLES, register, annotate, variables_markdown,
+)
+from .netcdf import (  # noqa: F401
+    section_hash, git_commit, provenance, make_dataset, write_netcdf, open_dataset,
+)
+from .rebound import (  # noqa: F401
+    shots_dataset, shot_sets_from_dataset, law_dataset, rebound_law_from_dataset, sensitivity_dataset, robustness_dataset, shot_convergence_dataset, lammps_verification_dataset,
+)
+from .pt import (  # noqa: F401
+    ANALYTIC_MEMBERS, analytic_family_dataset, trajectory_dataset, critical_shields_dataset, NUMERIC_PROFILES, numeric_family_dataset, stability_dataset, convergence_dataset, extremes_dataset, stable_pt_value,
+)
+from .dc import (  # noqa: F401
+    dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, FLUID_TORQUE_ARMS, fluid_torque_study_dataset,
+)

@@ -1,0 +1,350 @@
+"""Datasets of the DC simulations: one run, a case's runs, the DC studies, where the DC
+runs sit against the PT, and the fluid-torque study.
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..dc.run import small_angle_statistics
+from ..pt.stability import stable_branch_value
+from .netcdf import make_dataset, provenance
+from .pt import stable_pt_value
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+
+
+# --- DC simulations -------------------------------------------------------------------
+_PER = {  # per-jump / per-bounce records: name -> (units, meaning)
+    "impact_vx": (VELOCITY, "horizontal impact velocity xi_x-(0) at the first touch"),
+    "impact_vy": (VELOCITY, "vertical impact velocity xi_y-(0) at the first touch (negative)"),
+    "impact_spin": (RATE, "angular velocity at the first touch (counter-clockwise positive)"),
+    "rebound_vx": (VELOCITY, "horizontal rebound velocity xi_x+(0) at the last separation"),
+    "rebound_vy": (VELOCITY, "vertical rebound velocity xi_y+(0) at the last separation"),
+    "rebound_spin": (RATE, "angular velocity at the last separation"),
+}
+register({
+    "hold_up_target": ("rho_p d", "hold-up M asked for in the config (hold_up: the one simulated)"),
+    "n_particles": ("1", "number of particles of the run"),
+    "moving_hold_up": ("rho_p d", "time-averaged hold-up of the particles not frozen at rest"),
+    "frozen_fraction": ("1", "time-averaged fraction of the hold-up frozen at rest on the bed"),
+    "deposition": ("1", "deposition regime: particles at rest on the bed (1) or not (0)"),
+    "drag_rate": (STRESS, "drag the fluid gives the particles per unit bed area (particle side)"),
+    "bed_momentum_rate": (STRESS, "horizontal momentum the particles give the bed in contacts "
+                                  "per unit bed area and time"),
+    "momentum_balance_residual": (STRESS, "s(0) from the fluid solve minus bed_momentum_rate"),
+    "jump_count": ("1", "number of jumps completed in the averaging window"),
+    "high_family_fraction": ("1", "fraction of the jumps higher than family_split_height"),
+    "seed": ("1", "seed of the particle diameters"),
+    "flight_steps": ("1", "closed-form flight steps (multirate mode)"),
+    "fine_steps": ("1", "fine steps of the uniform mode"),
+    "touches": ("1", "first touches of bed spheres"),
+    "fluid_updates": ("1", "fluid solves (one per fluid interval)"),
+    "dropped_records": ("1", "jump or bounce records lost to a full buffer (should be 0)"),
+    "freezes": ("1", "times a particle was frozen at rest"),
+    "releases": ("1", "times a frozen particle was released by the flow"),
+    "above_grid_samples": ("1", "particle samples above the fluid grid (should be 0)"),
+    "stalls": ("1", "particle-intervals taken out of the run by its guards (non-finite or runaway "
+               "state, work budget exceeded); should be 0"),
+    "steady_time": (TIME, "time at which the flux was found stationary (averaging starts)"),
+    "end_time": (TIME, "simulated time at the end of the run"),
+    "averaging_time": (TIME, "length of the averaging window"),
+    "contact_time_step": (TIME, "contact time step t_c / n_c"),
+    "flux_series": ("rho_p d sqrt(g' d)", "instantaneous flux Q(t) at each fluid update"),
+    "moving_hold_up_series": ("rho_p d", "hold-up of the particles not frozen, at each fluid update"),
+    "particle_stress_bed_series": (STRESS, "s(0)(t) from the fluid solve at each fluid update"),
+    "concentration_bed_series": ("1", "c(0)(t) at each fluid update"),
+    "height": (LENGTH, "height y above the fluid origin (bin centres)"),
+    "dc_profile_fluid_velocity": (VELOCITY, "fluid velocity U(y), time average"),
+    "dc_profile_particle_vx": (VELOCITY, "mean horizontal particle velocity xi_x(y) (volume weighted)"),
+    "dc_profile_concentration": ("1", "particle volume concentration c(y)"),
+    "dc_profile_particle_stress": (STRESS, "particle shear stress s(y) = Sh - S(y)"),
+    "dc_profile_fluid_stress": (STRESS, "fluid shear stress S(y)"),
+    "jump": ("1", "index of a jump (completed in the averaging window)"),
+    "bounce": ("1", "index of a bounce (completed in the averaging window)"),
+    "per_jump_end_time": (TIME, "time of the impact that ends the jump"),
+    "per_jump_particle": ("1", "index of the particle"),
+    "per_jump_diameter": (LENGTH, "diameter of the particle"),
+    "per_jump_height": (LENGTH, "jump height H: highest centre position minus take-off height"),
+    "per_jump_length": (LENGTH, "jump length L: landing x minus take-off x"),
+    "per_jump_flight_time": (TIME, "duration of the jump"),
+    "per_jump_impact_speed": (VELOCITY, "impact speed |xi-(0)| at the end of the jump"),
+    "per_jump_rebound_speed": (VELOCITY, "rebound speed |xi+(0)| that starts the jump"),
+    "per_jump_impact_angle": ("degree", "impact angle theta = atan(-xi_y-(0)/xi_x-(0))"),
+    "per_jump_rebound_angle": ("degree", "rebound angle psi = atan(xi_y+(0)/xi_x+(0))"),
+    "per_jump_family": ("1", "1: high family (H >= family_split_height), 0: low family"),
+    "per_bounce_time": (TIME, "time of the last separation of the bounce"),
+    "per_bounce_particle": ("1", "index of the particle"),
+    "per_bounce_diameter": (LENGTH, "diameter of the particle"),
+    **{f"per_jump_{k}": (u, m + " (of the jump's rebound and impact)") for k, (u, m) in _PER.items()},
+    **{f"per_bounce_{k}": v for k, v in _PER.items()},
+})
+register({f"{name}_err": (VARIABLES[name][0], "statistical error (block averages) of " + name)
+          for name in ("flux", "impact_angle", "impact_speed", "impact_vx", "impact_vy",
+                       "rebound_angle", "rebound_speed", "rebound_vx", "rebound_vy",
+                       "jump_height", "jump_length", "flight_time", "concentration_bed",
+                       "particle_stress_bed", "fluid_stress_bed", "drag_rate",
+                       "bed_momentum_rate", "momentum_balance_residual")})
+_DC_SCALARS = ("hold_up", "hold_up_target", "n_particles", "flux", "flux_err", "particle_stress_bed",
+               "particle_stress_bed_err", "fluid_stress_bed", "fluid_stress_bed_err",
+               "concentration_bed", "concentration_bed_err", "moving_hold_up", "frozen_fraction",
+               "deposition", "drag_rate", "drag_rate_err", "bed_momentum_rate",
+               "bed_momentum_rate_err", "momentum_balance_residual",
+               "momentum_balance_residual_err", "jump_count", "high_family_fraction",
+               *[n + s for n in ("impact_angle", "impact_speed", "impact_vx", "impact_vy",
+                                 "rebound_angle", "rebound_speed", "rebound_vx", "rebound_vy",
+                                 "jump_height", "jump_length", "flight_time") for s in ("", "_err")])
+_DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fine_steps", "touches",
+            "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples", "stalls",
+            "steady_time", "end_time", "averaging_time", "contact_time_step")
+_DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
+
+
+
+# --- DC work-precision study (results/convergence/dc/<knob>.nc) ---------------------------
+_DC_STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+register({
+    "knob_value": ("1", "value of the knob varied (units of the DC setting of that name)"),
+    "n_particles_mean": ("1", "number of particles of a run"),
+    "contact_steps_mean": ("1", "contact steps of a run"),
+    "flight_steps_mean": ("1", "free-flight steps of a run"),
+    **{f"{q}_mean": (VARIABLES[q][0], f"mean of {q} over the seeds of the setting")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_seed_err": (VARIABLES[q][0], f"statistical error of {q}_mean (seed spread / sqrt(seeds))")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_diff": (VARIABLES[q][0], f"{q}_mean minus that of the reference (last) setting: "
+                     "the discretisation error, to within its _err")
+       for q in _DC_STUDY_QUANTITIES},
+    **{f"{q}_diff_err": (VARIABLES[q][0], f"statistical error of {q}_diff")
+       for q in _DC_STUDY_QUANTITIES},
+})
+
+
+def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh: float,
+                           hold_up: float, config_section) -> xr.Dataset:
+    """Error against cost of one DC knob (see saltpipe.dc.convergence)."""
+    rename = {"value": "knob_value", "n_particles": "n_particles_mean",
+              "contact_steps": "contact_steps_mean", "flight_steps": "flight_steps_mean",
+              **{f"{q}_err": f"{q}_seed_err" for q in _DC_STUDY_QUANTITIES}}
+    data = {rename.get(k, k): ("setting", np.asarray(v)) for k, v in study.items()}
+    data["status"] = ("setting", data["status"][1].astype(np.int8))
+    ds = make_dataset(data, {"setting": np.arange(len(study["value"]))},
+                      f"DC: error against wall time, knob {knob}", config_section,
+                      {"knob": knob, "default_value": default, "St": St, "Sh": Sh,
+                       "hold_up_target": hold_up,
+                       "reference": "the last setting"})
+    from ..dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds["wall_time"].attrs["long_name"] = ("wall-clock time of one estimate (one run; for the "
+                                          "knob seeds, all its runs)")
+    return ds
+
+
+register({
+    "run": ("1", "index of a run of the study"),
+    "label": ("1", "what the case tests"),
+})
+
+
+def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
+    """DC runs in stiff and extreme cases (results/convergence/dc_extremes.nc); with no
+    rows (dc_extremes.runs empty), a dataset with an empty run dimension."""
+    if not rows:
+        return make_dataset({}, {"run": np.arange(0)}, "DC runs in stiff and extreme cases (none)",
+                            config_section)
+    data = {k: ("run", np.array([r[k] for r in rows], dtype=object if k in ("label", "outcome")
+                                 else None)) for k in rows[0]}
+    ds = make_dataset(data, {"run": np.arange(len(rows))}, "DC runs in stiff and extreme cases",
+                      config_section)
+    from ..dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds["outcome"].attrs["long_name"] = "how the run ended (the status flag)"
+    return ds
+
+
+def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dataset:
+    """One DC run (results/dc/<case>/M<value>.nc): steady averages with errors, run
+    metadata, time series, profiles, every jump and bounce of the averaging window."""
+    from ..dc.run import STATUS_FLAGS
+
+    s, m = result["scalars"], result["meta"]
+    data = {name: ((), s[name]) for name in _DC_SCALARS}
+    data.update({name: ((), m[name]) for name in _DC_META})
+    series = result["series"]
+    for k, name in enumerate(("flux_series", "moving_hold_up_series", "particle_stress_bed_series",
+                              "concentration_bed_series"), start=1):
+        data[name] = ("time", series[:, k])
+    for name in _DC_PROFILES:
+        data["dc_profile_" + name] = ("height", result["profiles"][name])
+    jumps, bounces = result["jumps"], result["bounces"]
+    jump_names = {"end_time": "time", "particle": "particle", "diameter": "diameter",
+                  "height": "jump_height", "length": "jump_length", "flight_time": "flight_time",
+                  "impact_speed": "impact_speed", "rebound_speed": "rebound_speed",
+                  "impact_angle": "impact_angle", "rebound_angle": "rebound_angle",
+                  "family": "family", **{k: k for k in _PER}}
+    for out, key in jump_names.items():
+        data["per_jump_" + out] = ("jump", jumps[key])
+    bounce_names = {"time": "time", "particle": "particle", "diameter": "diameter",
+                    **{k: k for k in _PER}}
+    for out, key in bounce_names.items():
+        data["per_bounce_" + out] = ("bounce", bounces[key])
+    coords = {"time": series[:, 0], "height": result["height"],
+              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size)}
+    opts = result["options"]
+    ds = make_dataset(data, coords, "DC simulation: one run", config_section,
+                      {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
+                       "mode": opts["mode"], "coupling": opts["coupling"],
+                       "fluid_origin": opts["fluid_origin"],
+                       "fluid_torque": opts.get("fluid_torque", "none")})
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
+    """One case's DC runs collected over the M grid (results/dc/<case>.nc): the scalars of
+    every run on hold_up_target, and their profiles on (hold_up_target, height)."""
+    runs = sorted(runs, key=lambda r: float(r["hold_up_target"]))
+    targets = np.array([float(r["hold_up_target"]) for r in runs])
+    names = [n for n in _DC_SCALARS if n != "hold_up_target"] + list(_DC_META)
+    data = {name: ("hold_up_target", np.array([float(r[name]) for r in runs])) for name in names}
+    n_height = max((r.sizes["height"] for r in runs), default=0)
+    height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
+    for name in _DC_PROFILES:
+        table = np.full((len(runs), n_height), np.nan)
+        for k, r in enumerate(runs):
+            v = r["dc_profile_" + name].values
+            table[k, :v.size] = v
+        data["dc_profile_" + name] = (("hold_up_target", "height"), table)
+    attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
+                                                 "coupling", "fluid_origin")} if runs else {}
+    if runs:    # (a run file made before the switch existed had no fluid torque)
+        attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
+    ds = make_dataset(data, {"hold_up_target": targets, "height": height},
+                      "DC simulations of one case over the hold-up grid", config_section, attrs)
+    from ..dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+def dc_stability_variables(stability: xr.Dataset, dc: xr.Dataset) -> xr.Dataset:
+    """Where each DC run sits relative to the numerical PT branches: its hold-up over the
+    fold's, and its flux over the stable branch's flux at that hold-up (NaN beyond the fold)."""
+    M = dc["hold_up"].values
+    fold = float(stability["numeric_fold_hold_up"])
+    q_pt = stable_branch_value(stability["numeric_hold_up"].values, stability["numeric_flux"].values,
+                               stability["numeric_stable"].values.astype(bool), M,
+                               log_hold_up=False, fold_hold_up=fold)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        data = {"dc_hold_up": ("dc_run", M), "dc_flux": ("dc_run", dc["flux"].values),
+                "dc_hold_up_over_fold": ("dc_run", M / fold if fold > 0 else np.full(M.size, np.nan)),
+                "dc_flux_over_stable_pt": ("dc_run", dc["flux"].values / q_pt),
+                "dc_beyond_fold": ("dc_run", (M > fold).astype(np.int8)),
+                "dc_deposition": ("dc_run", dc["deposition"].values.astype(np.int8))}
+    out = stability.assign(data).assign_coords(dc_run=np.arange(M.size))
+    return annotate(out)
+
+
+#: the DC bounces compared with the impact shots' law at grazing angles: impact angle below this
+SMALL_IMPACT_ANGLE = 5.0
+
+
+def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) -> dict:
+    """dc.run.small_angle_statistics of one DC run dataset's per_bounce_* records."""
+    get = lambda k: run[f"per_bounce_{k}"].values if f"per_bounce_{k}" in run else None  # noqa: E731
+    return small_angle_statistics(get("impact_vx"), get("impact_vy"), get("rebound_vx"),
+                                  get("rebound_vy"), get("impact_spin"), get("diameter"), max_angle)
+# --- study: the fluid torque (results/studies/fluid_torque/<case>.nc) ---------------------
+FLUID_TORQUE_ARMS = ("none", "stokes")
+#: DC quantities of the study, each with its _err from the run files
+_TORQUE_STUDY_DC = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+                    "particle_stress_bed")
+#: quantities of the stable numerical PT beside them
+_TORQUE_STUDY_PT = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+                    "particle_stress_bed", "e")
+register({
+    "fluid_torque": ("1", "fluid torque on the spin of the DC particles: none (eq. 2.13, the "
+                          "paper's model) or stokes (the spin relaxes towards half the fluid "
+                          "vorticity)"),
+    "small_angle_e": ("1", f"restitution e = mean |xi+(0)|/|xi-(0)| of the DC bounces with an "
+                           f"impact angle below {SMALL_IMPACT_ANGLE:g} deg"),
+    "small_angle_e_err": ("1", "standard error of small_angle_e (bounces taken as independent)"),
+    "small_angle_impact_spin": ("1", f"median of omega r / xi_x-(0) at the first touch of the DC "
+                                     f"bounces with an impact angle below {SMALL_IMPACT_ANGLE:g} "
+                                     "deg (-1: arriving rolling forward)"),
+    "small_angle_bounces": ("1", f"number of DC bounces with an impact angle below "
+                                 f"{SMALL_IMPACT_ANGLE:g} deg in the averaging window"),
+    **{f"pt_stable_{name}": (VARIABLES[name][0], f"stable numerical PT at the DC run's hold-up "
+                             f"(NaN outside its stable branch): {VARIABLES[name][1]}")
+       for name in _TORQUE_STUDY_PT},
+})
+
+
+def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr.Dataset],
+                               numeric: xr.Dataset | None, config_section) -> xr.Dataset:
+    """The fluid-torque study of one case: its DC runs without (the case's own grid runs) and
+    with the Stokes torque, on (fluid_torque, hold_up_target), and the stable numerical PT at
+    the same hold-ups. Each arm's runs must say they were made with that arm's torque."""
+    arms = {"none": sorted(none_runs, key=lambda r: float(r["hold_up_target"])),
+            "stokes": sorted(stokes_runs, key=lambda r: float(r["hold_up_target"]))}
+    targets = np.array([float(r["hold_up_target"]) for r in arms["none"]])
+    for arm, runs in arms.items():
+        got = np.array([float(r["hold_up_target"]) for r in runs])
+        if got.shape != targets.shape or not np.array_equal(got, targets):
+            raise ValueError(f"fluid-torque study: the {arm} runs have hold-ups {got.tolist()}, "
+                             f"the none runs {targets.tolist()}")
+        made = {r.attrs.get("fluid_torque", "none") for r in runs}
+        if made - {arm}:
+            raise ValueError(f"fluid-torque study: a run of the {arm} arm was made with "
+                             f"fluid_torque = {', '.join(sorted(made - {arm}))}")
+    dims = ("fluid_torque", "hold_up_target")
+
+    def table(fn):
+        return np.array([[fn(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS], dtype=float)
+
+    data = {}
+    for name in ("hold_up", *[n + s for n in _TORQUE_STUDY_DC for s in ("", "_err")],
+                 "jump_count", "status", "deposition", "frozen_fraction", "wall_time",
+                 "contact_steps", "flight_steps", "seed"):
+        data[name] = (dims, table(lambda r, name=name: float(r[name])))
+    small = {a: [small_angle_bounces(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS}
+    for name in ("small_angle_e", "small_angle_e_err", "small_angle_impact_spin",
+                 "small_angle_bounces"):
+        data[name] = (dims, np.array([[row[name] for row in small[a]] for a in FLUID_TORQUE_ARMS],
+                                     dtype=float))
+    for name, kind in (("status", np.int8), ("deposition", np.int8),
+                       ("small_angle_bounces", np.int64), ("jump_count", np.int64),
+                       ("contact_steps", np.int64), ("flight_steps", np.int64), ("seed", np.int64)):
+        data[name] = (dims, data[name][1].astype(kind))
+    at = data["hold_up"][1][0]     # (the same particles in both arms: the same seeds)
+    for name in _TORQUE_STUDY_PT:
+        data[f"pt_stable_{name}"] = ("hold_up_target", stable_pt_value(numeric, name, at))
+    from ..dem.bounce import SPIN_RATE_PER_DRAG
+
+    first = arms["none"][0].attrs if arms["none"] else {}
+    St = float(first.get("St", np.nan))
+    ds = make_dataset(data, {"fluid_torque": np.array(FLUID_TORQUE_ARMS, dtype=object),
+                             "hold_up_target": targets},
+                      "DC runs without and with the Stokes fluid torque on the spin, beside the "
+                      "stable numerical PT", config_section,
+                      {"St": St, "Sh": float(first.get("Sh", np.nan)),
+                       "small_impact_angle": SMALL_IMPACT_ANGLE,
+                       "spin_relaxation_rate": SPIN_RATE_PER_DRAG * 18.0 / St,   # C_D = 18/St
+                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""})
+    from ..dc.run import STATUS_FLAGS
+
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    return ds
+
+
+register({
+    "dc_run": ("1", "index of a DC run of the case (increasing hold-up)"),
+    "dc_hold_up": ("rho_p d", "hold-up of a DC run"),
+    "dc_flux": ("rho_p d sqrt(g' d)", "flux Q of a DC run"),
+    "dc_hold_up_over_fold": ("1", "hold-up of a DC run over the numerical PT's fold hold-up M_max"),
+    "dc_flux_over_stable_pt": ("1", "flux of a DC run over the stable numerical PT's flux at its "
+                                    "hold-up (NaN beyond the fold)"),
+    "dc_beyond_fold": ("1", "the DC run's hold-up exceeds the numerical PT's M_max (1) or not (0)"),
+    "dc_deposition": ("1", "the DC run is in the deposition regime (1) or not (0)"),
+})

@@ -1,0 +1,251 @@
+"""Datasets of the PT models: the analytical and numerical families, the trajectory of
+figure 12, Sh_c(St), the stability classification and the PT studies.
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..pt.stability import boundary_values, stable_branch_value
+from .netcdf import make_dataset, provenance
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+
+
+#: Per-member variables of an analytical PT family, in file order.
+ANALYTIC_MEMBERS = (
+    "rebound_vx", "rebound_speed", "rebound_angle", "impact_vx", "impact_vy", "impact_speed",
+    "impact_angle", "e", "e_y", "flight_time", "apex_time", "jump_height", "jump_length",
+    "fluid_shear_rate", "fluid_velocity_apex", "fluid_stress_bed", "particle_stress_bed",
+    "vertical_mass_flux", "concentration_bed", "concentration_bed_ascending", "flux",
+    "hold_up", "max_abs_eigenvalue", "stable", "jacobian_fd_discrepancy",
+)
+
+
+def analytic_family_dataset(family, config_section) -> xr.Dataset:
+    """Dataset of one analytical PT family (results/pt_analytic/<case>.nc)."""
+    from ..pt.analytic import STATUS_FLAGS
+
+    m = family.members
+    n = len(m["rebound_vy"]) if m else 0
+    empty = np.empty(0)
+    data = {name: ("rebound_vy", m.get(name, empty)) for name in ANALYTIC_MEMBERS}
+    data["status"] = ("rebound_vy", m.get("status", np.empty(0, dtype=np.int8)))
+    eig = m.get("eigenvalues", np.empty((0, 2), dtype=complex))
+    data["eigenvalue_real"] = (("rebound_vy", "mode"), eig.real)
+    data["eigenvalue_imag"] = (("rebound_vy", "mode"), eig.imag)
+    data["jacobian"] = (("rebound_vy", "jacobian_row", "jacobian_col"),
+                        m.get("jacobian", np.empty((0, 2, 2))))
+    for name, value in family.scalars.items():
+        data[name] = ((), value)
+    ds = xr.Dataset(
+        data,
+        coords={"rebound_vy": m.get("rebound_vy", empty), "mode": [0, 1],
+                "jacobian_row": ["rebound_vx", "rebound_vy"],
+                "jacobian_col": ["rebound_vx", "rebound_vy"]},
+    )
+    annotate(ds)
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
+                              flag_meanings="unstable stable")
+    law = family.law
+    ds.attrs.update(
+        title=f"Analytical periodic-trajectory family, St = {family.flow.St:g}, Sh = {family.flow.Sh:g}",
+        St=family.flow.St, Sh=family.flow.Sh, members=n,
+        status=np.int8(family.status), status_message=family.message,
+        rebound_source=law.source, rebound_a=law.a, rebound_b=law.b,
+        rebound_a_y=law.a_y, rebound_b_y=law.b_y,
+        **provenance(config_section),
+    )
+    return ds
+
+
+def trajectory_dataset(traj: dict, St: float, config_section) -> xr.Dataset:
+    """Dataset of one analytical trajectory x(t), y(t) (figure 12)."""
+    scalars = ("rebound_vy", "rebound_vx", "impact_vx", "impact_vy", "flight_time",
+               "apex_time", "jump_height", "jump_length", "fluid_velocity_apex", "impact_angle")
+    ds = xr.Dataset({"x": ("time", traj["x"]), "y": ("time", traj["y"]),
+                     **{k: ((), traj[k]) for k in scalars}},
+                    coords={"time": traj["time"]})
+    annotate(ds)
+    ds.attrs.update(title=f"Analytical periodic trajectory, St = {St:g}, "
+                          f"w = {traj['rebound_vy']:g}", St=St, **provenance(config_section))
+    return ds
+
+
+def critical_shields_dataset(table: dict, config_section) -> xr.Dataset:
+    """Dataset of Sh_c(St) and the curves S(0)(w) (results/pt_analytic/critical_shields.nc)."""
+    from ..pt.analytic import STATUS_FLAGS
+
+    ds = xr.Dataset(
+        {"critical_shields": ("St", table["critical_shields"]),
+         "critical_rebound_vy": ("St", table["critical_rebound_vy"]),
+         "critical_shields_St2": ("St", table["critical_shields"] * table["St"] ** 2),
+         "status": ("St", table["status"]),
+         "fluid_stress_bed_curve": (("curve_St", "curve_rebound_vy"), table["curves"])},
+        coords={"St": table["St"], "curve_St": table["curve_St"],
+                "curve_rebound_vy": table["curve_rebound_vy"]},
+    )
+    annotate(ds)
+    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    ds.attrs.update(title="Critical Shields number of the analytical PT model",
+                    **provenance(config_section))
+    return ds
+
+
+NUMERIC_PROFILES = ("fluid_velocity", "particle_vx_ascending", "particle_vx_descending",
+                    "particle_vx", "concentration", "particle_stress", "fluid_stress")
+register({"profile_" + name: (VARIABLES[name][0], VARIABLES[name][1] + ", of the member at profile_hold_up")
+          for name in NUMERIC_PROFILES + ("jump_height", "jump_length", "flux", "rebound_vy")})
+
+
+def numeric_family_dataset(family, rows, stability, cap, profiles_by_member, profile_members,
+                           heights, config_section) -> xr.Dataset:
+    """Dataset of one numerical PT family (results/pt_numeric/<case>.nc): members along
+    rebound_vy (rows: the solver's per-member quantities, pt.numeric.family_quantities) with
+    their profiles on height_fraction, and the profiles of the stable-branch members at the
+    config's hold-ups (profile_hold_up)."""
+    from ..pt.numeric import STATUS_FLAGS
+
+    flow = family.flow
+    members = family.members
+    n = len(members)
+    names = [k for k in ANALYTIC_MEMBERS if k not in ("max_abs_eigenvalue", "stable",
+                                                      "jacobian_fd_discrepancy", "fluid_shear_rate")]
+    data = {k: ("rebound_vy", np.array([r.get(k, np.nan) for r in rows])) for k in names}
+    data["status"] = ("rebound_vy", np.array([m.status for m in members], np.int8))
+    data["solver_message"] = ("rebound_vy", np.array([m.message for m in members], dtype=object))
+    data["solver_nodes"] = ("rebound_vy", np.array([m.nodes for m in members]))
+    data["wall_time"] = ("rebound_vy", np.array([m.wall_time for m in members]))
+    stab = stability or {}
+    if stab:
+        eig = stab["eigenvalues"]
+        data.update(
+            jacobian=(("rebound_vy", "jacobian_row", "jacobian_col"), stab["jacobian"]),
+            eigenvalue_real=(("rebound_vy", "mode"), eig.real),
+            eigenvalue_imag=(("rebound_vy", "mode"), eig.imag),
+            max_abs_eigenvalue=("rebound_vy", stab["max_abs_eigenvalue"]),
+            stable=("rebound_vy", stab["stable"]),
+            stability_status=("rebound_vy", stab["stability_status"]),
+            jacobian_step_check=("rebound_vy", stab["jacobian_step_check"]),
+            stability_boundary_rebound_vy=((), stab["stability_boundary_rebound_vy"]),
+            stability_changes=((), stab["stability_changes"]),
+            stability_wall_time=((), stab["wall_time"]))
+    if cap is not None:
+        data["hold_up_cap_sensitivity"] = ("rebound_vy", cap[0])
+        data["flux_cap_sensitivity"] = ("rebound_vy", cap[1])
+    for name in NUMERIC_PROFILES:
+        data[name] = (("rebound_vy", "height_fraction"),
+                      np.array([p[name] if p else np.full(len(heights), np.nan)
+                                for p in profiles_by_member]).reshape(n, len(heights)))
+        data["profile_" + name] = (("profile_hold_up", "height_fraction"),
+                                   np.array([p[name] for _, p in profile_members]).reshape(
+                                       len(profile_members), len(heights)))
+    for name in ("jump_height", "jump_length", "flux", "rebound_vy"):
+        data["profile_" + name] = ("profile_hold_up", np.array([q[name] for q, _ in profile_members]))
+    for name, value in family.scalars.items():
+        data[name] = ((), value)
+    data["family_wall_time"] = ((), family.wall_time)
+    coords = {"rebound_vy": [m.w for m in members], "height_fraction": np.asarray(heights, float),
+              "profile_hold_up": [q["hold_up"] for q, _ in profile_members],
+              "mode": [0, 1], "jacobian_row": ["rebound_vx", "rebound_vy"],
+              "jacobian_col": ["rebound_vx", "rebound_vy"]}
+    ds = make_dataset(data, coords, f"Numerical periodic-trajectory family, St = {flow.St:g}, "
+                      f"Sh = {flow.Sh:g}", config_section,
+                      {"St": flow.St, "Sh": flow.Sh, "members": n, "status": np.int8(family.status),
+                       "status_message": family.message, "rebound_source": family.law.source,
+                       "rebound_a": family.law.a, "rebound_b": family.law.b,
+                       "rebound_a_y": family.law.a_y, "rebound_b_y": family.law.b_y})
+    for var in ("status", "stability_status"):
+        if var in ds:
+            ds[var].attrs.update(_status_attrs(STATUS_FLAGS))
+    if "stable" in ds:
+        ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
+                                  flag_meanings="unstable stable")
+    return ds
+
+
+for _model in ("analytic", "numeric"):
+    register({f"{_model}_{name}": (VARIABLES[name][0], f"{_model} PT: {VARIABLES[name][1]}")
+              for name in ("rebound_vy", "hold_up", "flux", "stable", "max_abs_eigenvalue")})
+    for _name, _what in (("rebound_vy", "w"), ("hold_up", "M"), ("flux", "Q")):
+        register({f"{_model}_boundary_{_name}": (
+                      VARIABLES[_name][0], f"{_model} PT: {_what} where the stability label changes"),
+                  f"{_model}_fold_{_name}": (VARIABLES[_name][0], f"{_model} PT: {_what} at the fold")})
+register({"analytic_member": ("1", "index of an analytical PT family member"),
+          "numeric_member": ("1", "index of a numerical PT family member")})
+
+
+def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_section) -> xr.Dataset:
+    """Both families in the (M, Q) plane with their stability labels, and where each
+    model's label changes (results/stability/<case>.nc)."""
+    data, coords = {}, {}
+    for model, ds in (("analytic", analytic_ds), ("numeric", numeric_ds)):
+        dim = f"{model}_member"
+        n = ds.sizes["rebound_vy"]
+        coords[dim] = np.arange(n)
+        for name in ("hold_up", "flux", "stable", "max_abs_eigenvalue"):
+            values = ds[name].values if name in ds else np.full(n, np.nan)
+            data[f"{model}_{name}"] = (dim, values)
+        data[f"{model}_rebound_vy"] = (dim, ds["rebound_vy"].values)
+        w_b = float(ds["stability_boundary_rebound_vy"]) if "stability_boundary_rebound_vy" in ds else np.nan
+        at_boundary = boundary_values(ds["rebound_vy"].values,
+                                      {k: ds[k].values for k in ("hold_up", "flux")}, w_b)
+        for name in ("rebound_vy", "hold_up", "flux"):
+            key = "fold_" + name
+            data[f"{model}_fold_{name}"] = ((), float(ds[key]) if key in ds else np.nan)
+            data[f"{model}_boundary_{name}"] = ((), w_b if name == "rebound_vy" else at_boundary[name])
+    return make_dataset(data, coords, "Stability of the periodic trajectories: analytical and "
+                        "numerical families", config_section,
+                        {"St": analytic_ds.attrs.get("St"), "Sh": analytic_ds.attrs.get("Sh")})
+
+
+register({
+    "setting": ("1", "index of a solver setting of the convergence study"),
+    "member": ("1", "which member: on the stable branch or at the fold"),
+    "method": ("1", "collocation (solve_bvp) or shooting (DOP853 + Newton)"),
+    "tolerance": ("1", "solve_bvp tolerance or shooting rtol"),
+    "initial_nodes": ("1", "initial mesh nodes (collocation)"),
+    "hold_up_error": ("1", "relative error of M against the finest shooting solution"),
+    "flux_error": ("1", "relative error of Q against the finest shooting solution"),
+})
+
+
+def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Dataset:
+    """Error against cost of the numerical PT methods (results/convergence/pt_numeric.nc)."""
+    data = {}
+    for key, value in study.items():
+        data[key] = ("setting", value.astype(object) if value.dtype.kind in "US" else value)
+    data["solver_nodes"] = ("setting", study["solver_nodes"])
+    return make_dataset(data, {"setting": np.arange(len(study["method"]))},
+                        "Numerical PT: error of M and Q against wall time", config_section,
+                        {f"default_{k}": v for k, v in defaults.items()})
+
+
+register({
+    "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
+    "members_failed": ("1", "members that did not converge"),
+    "low_end_jump_height": (LENGTH, "jump height H of the low-w end member"),
+    "fold_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the member nearest the fold"),
+    "low_end_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the low-w end member"),
+    "Sh": (STRESS, "Shields number Sh"),
+})
+
+
+def extremes_dataset(rows, config_section) -> xr.Dataset:
+    """Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc)."""
+    data = {k: ("case", np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
+            for k in rows[0]}
+    return make_dataset(data, {"case": np.arange(len(rows))},
+                        "Numerical PT in stiff and extreme cases", config_section)
+
+
+# --- the stable numerical PT at a hold-up, and DC bounces at small impact angles ---------
+def stable_pt_value(numeric: xr.Dataset, name: str, hold_up):
+    """The numerical PT's `name` on its stable branch at hold_up (a number or an array),
+    read from a results/pt_numeric/<case>.nc dataset: pt.stability.stable_branch_value
+    (linear in log M; NaN outside the stable members' range)."""
+    if numeric is None or name not in numeric or "hold_up" not in numeric:
+        out = np.full(np.shape(hold_up), np.nan)
+        return out if out.ndim else float(out)
+    stable = numeric["stable"].values == 1 if "stable" in numeric else np.ones(numeric.sizes["rebound_vy"], bool)
+    return stable_branch_value(numeric["hold_up"].values, numeric[name].values, stable, hold_up)

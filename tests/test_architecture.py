@@ -1,0 +1,106 @@
+"""The module boundaries of src/saltpipe, from every import statement (function-local
+ones included): data flows one way, YAML -> parameters -> solver -> Dataset -> netCDF ->
+figure, so
+
+- there is no import cycle between saltpipe's modules;
+- config (YAML -> parameter objects) imports no solver and no io;
+- a solver (dem, pt, dc, rebound) imports no io, config, plotting, report or stages;
+- plotting imports no solver, config, stages or report (it draws Datasets).
+"""
+import ast
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+PACKAGE = SRC / "saltpipe"
+SOLVERS = ("saltpipe.dem", "saltpipe.pt", "saltpipe.dc", "saltpipe.rebound")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(SRC).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports(path: Path) -> set[str]:
+    """saltpipe modules imported anywhere in the file (resolved, absolute)."""
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("saltpipe")}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if not target.startswith("saltpipe"):
+                continue
+            # `from pkg import module` imports the module; `from module import name` the module
+            for alias in node.names:
+                candidate = f"{target}.{alias.name}"
+                found.add(candidate if _exists(candidate) else target)
+    return found - {name}
+
+
+def _exists(module: str) -> bool:
+    path = SRC.joinpath(*module.split("."))
+    return path.with_suffix(".py").exists() or (path / "__init__.py").exists()
+
+
+@pytest.fixture(scope="module")
+def graph() -> dict[str, set[str]]:
+    return {_module_name(p): _imports(p) for p in PACKAGE.rglob("*.py")}
+
+
+def _within(module: str, prefixes) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in prefixes)
+
+
+def test_the_walk_sees_function_local_imports(graph):
+    """(a check of the test itself: stages imports the DC driver inside a function)"""
+    assert "saltpipe.dc.run" in graph["saltpipe.stages"]
+
+
+def test_no_import_cycle(graph):
+    state, cycles = {}, []
+
+    def visit(node, stack):
+        state[node] = "open"
+        for nxt in sorted(graph.get(node, ())):
+            if nxt not in graph:
+                continue
+            # a package's __init__ that only re-exports its own submodules is not a cycle
+            if node.startswith(nxt + ".") and nxt in graph and node in graph[nxt]:
+                continue
+            if state.get(nxt) == "open":
+                cycles.append(stack[stack.index(nxt):] + [nxt] if nxt in stack else [node, nxt])
+            elif nxt not in state:
+                visit(nxt, stack + [nxt])
+        state[node] = "done"
+
+    for module in sorted(graph):
+        if module not in state:
+            visit(module, [module])
+    assert not cycles, cycles
+
+
+def test_config_imports_no_solver_and_no_io(graph):
+    bad = {m for m in graph["saltpipe.config"] if _within(m, SOLVERS + ("saltpipe.io",))}
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("layer, forbidden", [
+    (SOLVERS, ("saltpipe.io", "saltpipe.config", "saltpipe.plotting", "saltpipe.report",
+               "saltpipe.stages", "saltpipe.verification")),
+    (("saltpipe.plotting",), SOLVERS + ("saltpipe.config", "saltpipe.stages", "saltpipe.report")),
+])
+def test_layers_import_only_downstream(graph, layer, forbidden):
+    bad = {(m, i) for m, deps in graph.items() if _within(m, layer)
+           for i in deps if _within(i, forbidden)}
+    assert not bad, sorted(bad)
