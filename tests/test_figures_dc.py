@@ -9,7 +9,8 @@ import xarray as xr
 from saltpipe import plotting
 from saltpipe.plotting import dc as dc_figs
 from saltpipe.plotting import pt
-from saltpipe.plotting.rebound import dc_restitution, fig02
+from saltpipe.dem.shots import binned_restitution
+from saltpipe.plotting.rebound import fig02
 
 PT_NAMES = ("flux", "impact_angle", "impact_speed", "rebound_speed", "rebound_angle",
             "jump_height", "jump_length", "concentration_bed", "particle_stress_bed")
@@ -93,7 +94,26 @@ def fake_law():
     for prefix in ("", "paper_"):
         data.update({prefix + "a": 0.86, prefix + "b": 0.1, prefix + "a_y": 1.44,
                      prefix + "b_y": 0.68})
-    return xr.Dataset(data, coords={"impact_angle": theta}, attrs={"fit_to": "e_vec"})
+    curve = np.linspace(1.0, 90.0, 50)
+    s = np.sin(np.radians(curve))
+    for name in ("law", "paper"):
+        data[f"{name}_e_curve"] = ("curve_angle", 0.86 - 0.1 * s)
+        data[f"{name}_e_y_curve"] = ("curve_angle", 1.44 / np.sqrt(s) - 0.68)
+    return xr.Dataset(data, coords={"impact_angle": theta, "curve_angle": curve},
+                      attrs={"fit_to": "e_vec"})
+
+
+def fake_spin(run):
+    """A spin_shots.nc-like dataset: shots at one spin and the run's binned bed impacts."""
+    law = fake_law()
+    get = lambda k: run[f"per_bounce_{k}"].values  # noqa: E731
+    dc = binned_restitution(np.stack([get("impact_vx"), get("impact_vy")], -1),
+                            np.stack([get("rebound_vx"), get("rebound_vy")], -1))
+    spin = law.assign_coords(dc_angle_bin=np.arange(dc["count"].size))
+    for k in ("impact_angle", "e_vec", "e_vec_err", "e_y", "e_y_err"):
+        spin[f"dc_{k}"] = ("dc_angle_bin", dc[k])
+    spin.attrs.update(incoming_spin=-0.9, dc_hold_up=float(run["hold_up"]))
+    return spin
 
 
 def squares(ax):
@@ -178,12 +198,13 @@ def test_fig02_with_and_without_dc_run(tmp_path):
     law, run = fake_law(), fake_run()
     for ax in check(fig02(law), 2):
         assert not [ln for ln in squares(ax) if ln.get_markerfacecolor() != "none"]
-    axes = check(fig02(law, run), 2, tmp_path, "fig02_dc")
+    axes = check(fig02(law, fake_spin(run)), 2, tmp_path, "fig02_dc")
     for ax in axes:
         assert [ln for ln in squares(ax) if ln.get_markerfacecolor() != "none"]
         assert any(t.get_text().startswith("DC") or "(DC" in t.get_text()
                    for t in ax.get_legend().get_texts())
-    binned = dc_restitution(run)
+    binned = binned_restitution(np.stack([run["per_bounce_impact_vx"], run["per_bounce_impact_vy"]], -1),
+                                np.stack([run["per_bounce_rebound_vx"], run["per_bounce_rebound_vy"]], -1))
     assert binned["count"].size and np.all(binned["count"] >= 10)
     assert np.all(np.isfinite(binned["e_vec_err"])) and np.all(binned["e_y_err"] > 0)
 
@@ -227,7 +248,7 @@ def test_pdf_with_an_empty_family_or_no_jumps(tmp_path):
             plotting.save(fig, [tmp_path / f"empty_{nn}.png"], dpi=50)
         else:
             plt.close(fig)
-    fig = fig02(fake_law(), fake_run(n_jumps=0, n_bounces=0))
+    fig = fig02(fake_law(), fake_spin(fake_run(n_jumps=0, n_bounces=0)))
     check(fig, 2, tmp_path, "fig02_empty", ("png",))
 
 

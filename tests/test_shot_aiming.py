@@ -173,3 +173,28 @@ def test_arrival_spin_ratio_is_the_median_over_small_angles():
     expected = np.median([-200 * 0.5 / 100, -180 * 0.5 / 100, -150 * 0.55 / 100, -40 * 0.45 / 10])
     assert n == 4 and ratio == pytest.approx(expected)
     assert arrival_spin_ratio(vx[3:4], vy[3:4], spin[3:4], diameter[3:4], 5.0)[1] == 0
+
+
+def test_binned_restitution_errors_follow_the_scatter_of_both_velocities():
+    """Binned DC-like impacts: e_vec and e_y per bin are ratios of means, and their standard
+    errors (delta method with the impact velocities' scatter) match the spread of the same
+    statistics over many independent samples, computed here directly."""
+    from saltpipe.dem.shots import binned_restitution
+
+    rng = np.random.default_rng(11)
+
+    def sample(n):
+        theta = np.radians(rng.uniform(2.0, 4.0, n))
+        speed = rng.normal(100.0, 10.0, n)
+        impact = np.stack([speed * np.cos(theta), -speed * np.sin(theta)], -1)
+        rebound = np.stack([0.9 * impact[:, 0] + rng.normal(0, 3, n),
+                            -3.0 * impact[:, 1] + rng.normal(0, 2, n)], -1)
+        return impact, rebound
+
+    edges = np.array([1.0, 5.0])
+    stats_ = [binned_restitution(*sample(400), edges=edges) for _ in range(300)]
+    one = stats_[0]
+    for key in ("e_vec", "e_y"):
+        spread = np.std([s[key][0] for s in stats_], ddof=1)
+        assert one[key + "_err"][0] == pytest.approx(spread, rel=0.2)
+    assert one["count"][0] == 400

@@ -20,6 +20,12 @@ import numpy as np
 from .params import ReboundLaw
 
 
+def law_curves(law: ReboundLaw, angles_deg) -> dict:
+    """e(theta) and e_y(theta) of a law at the given impact angles (degrees), for figures."""
+    s = np.sin(np.radians(np.asarray(angles_deg, float)))
+    return {"e": restitution(law, s), "e_y": vertical_restitution(law, s)}
+
+
 def restitution(law: ReboundLaw, sin_theta):
     """e = a - b sin(theta): ratio of rebound to impact speed (2.10)."""
     return law.a - law.b * np.asarray(sin_theta)

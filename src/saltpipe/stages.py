@@ -19,6 +19,20 @@ from .dem.bed import bed_from
 from .pt import analytic
 
 log = logging.getLogger("saltpipe")
+#: impact angles (degrees) at which law.nc and spin_shots.nc store the laws' curves
+CURVE_ANGLES = np.geomspace(0.5, 90.0, 300)
+
+
+def _law_curves(fitted: dict, paper) -> dict:
+    """The fitted law (a fit's dict of coefficients) and the paper's at CURVE_ANGLES."""
+    from .params import ReboundLaw
+    from .rebound import law_curves
+
+    law = ReboundLaw(a=fitted["a"], b=fitted["b"], a_y=fitted["a_y"],
+                     b_y=fitted["a_y"] - fitted["a"] + fitted["b"], source="fitted")
+    mine, theirs = law_curves(law, CURVE_ANGLES), law_curves(paper, CURVE_ANGLES)
+    return {"angle": CURVE_ANGLES, "e": mine["e"], "e_y": mine["e_y"],
+            "paper_e": theirs["e"], "paper_e_y": theirs["e_y"]}
 
 
 def rebound_law(config: dict, law_path=None):
@@ -130,9 +144,10 @@ def rebound_law_fit(section: dict, shots_path, output) -> None:
     log.info("rebound law fitted to %s: a = %.4f, b = %.4f, a_y = %.4f, b_y = %.4f, "
              "chi2/dof = %.3g", reb["fit_to"], chosen["a"], chosen["b"], chosen["a_y"],
              chosen["b_y"], chosen["chi2_per_dof"])
-    ds = io.law_dataset(result, reb["fit_to"], paper_rebound_law(section),
-                        [s.angle for s in sets], contacts, section,
-                        {"shot_speed": shots.attrs["shot_speed"], "shots_config": shots.attrs["config"]})
+    paper = paper_rebound_law(section)
+    ds = io.law_dataset(result, reb["fit_to"], paper, [s.angle for s in sets], contacts, section,
+                        {"shot_speed": shots.attrs["shot_speed"], "shots_config": shots.attrs["config"]},
+                        _law_curves(chosen, paper))
     io.write_netcdf(ds, output)
 
 
@@ -183,7 +198,7 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
     spin and the fitted law. section = {"contact", "bed", "impact_shots", "spin_shots",
     "rebound"}."""
     from .dc.run import arrival_spin_ratio
-    from .dem.shots import _per_angle, campaign, fit_law, fit_per_angle
+    from .dem.shots import _per_angle, binned_restitution, campaign, fit_law, fit_per_angle
 
     spin_cfg, shots = section["spin_shots"], section["impact_shots"]
     run = io.open_dataset(dc_run_path)
@@ -210,16 +225,27 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
     chosen = result[reb["fit_to"]]
     log.info("spin shots: a = %.4f, b = %.4f, a_y = %.4f, b_y = %.4f", chosen["a"], chosen["b"],
              chosen["a_y"], chosen["b_y"])
-    ds = io.law_dataset(result, reb["fit_to"], paper_rebound_law(section), [s.angle for s in sets],
+    paper = paper_rebound_law(section)
+    ds = io.law_dataset(result, reb["fit_to"], paper, [s.angle for s in sets],
                         contacts, section, {"shot_speed": float(shots["speed"]),
                                             "incoming_spin": ratio, "arrival_impacts": impacts,
                                             "arrival_angle_max": float(spin_cfg["arrival_angle_max"]),
-                                            "dc_hold_up": float(run["hold_up"])})
+                                            "dc_hold_up": float(run["hold_up"])},
+                        _law_curves(chosen, paper))
     ds.attrs["title"] = "Impact shots arriving with the DC particles' spin, and the fitted law"
     for k in ("e", "e_vec", "e_y"):
         ds["no_spin_" + k] = ("impact_angle", baseline["angles"][k])
     for c in ("a", "b", "a_y", "b_y"):
         ds["no_spin_" + c] = ((), baseline[reb["fit_to"]][c])
+    # the DC run's own bed impacts, binned by impact angle (figure 2 draws them beside)
+    get = lambda k: run[f"per_bounce_{k}"].values  # noqa: E731
+    dc = binned_restitution(np.stack([get("impact_vx"), get("impact_vy")], -1),
+                            np.stack([get("rebound_vx"), get("rebound_vy")], -1))
+    ds = ds.assign_coords(dc_angle_bin=np.arange(dc["count"].size))
+    for k, name in (("impact_angle", "dc_impact_angle"), ("e_vec", "dc_e_vec"),
+                    ("e_vec_err", "dc_e_vec_err"), ("e_y", "dc_e_y"), ("e_y_err", "dc_e_y_err"),
+                    ("count", "dc_bounces")):
+        ds[name] = ("dc_angle_bin", dc[k])
     io.annotate(ds)
     io.write_netcdf(ds, output)
 

@@ -17,7 +17,7 @@ def _with_dc(**inputs):
 
 rule fig02:
     input:
-        unpack(_with_dc(dc_run=PDF_RUN, spin="results/rebound/spin_shots.nc")),
+        unpack(_with_dc(spin="results/rebound/spin_shots.nc")),
         law=rules.rebound_law.output[0],
     output:
         expand("results/figures/fig02.{ext}", ext=FIGURE_FORMATS),

@@ -60,8 +60,24 @@ _PER_ANGLE = ("e", "e_err", "e_vec", "e_vec_err", "e_y", "e_y_err", "impact_spee
               "rebound_angle", "rebound_angle_std", "shots_ok", "shots_failed")
 
 
+register({
+    "curve_angle": ("degree", "impact angle theta of the law curves"),
+    "law_e_curve": ("1", "e(theta) of the fitted law (a - b sin theta)"),
+    "law_e_y_curve": ("1", "e_y(theta) of the fitted law (a_y / sqrt(sin theta) - b_y)"),
+    "paper_e_curve": ("1", "e(theta) of the paper's law"),
+    "paper_e_y_curve": ("1", "e_y(theta) of the paper's law"),
+    "dc_angle_bin": ("1", "index of an impact-angle bin of the DC run's bed impacts"),
+    "dc_impact_angle": ("degree", "mean impact angle of the DC bed impacts in the bin"),
+    "dc_e_vec": ("1", "mean-vector restitution e_vec of the DC bed impacts in the bin"),
+    "dc_e_vec_err": ("1", "standard error of dc_e_vec (delta method)"),
+    "dc_e_y": ("1", "e_y of the DC bed impacts in the bin"),
+    "dc_e_y_err": ("1", "standard error of dc_e_y"),
+    "dc_bounces": ("1", "number of DC bed impacts in the bin"),
+})
+
+
 def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_mean,
-                config_section, attrs=None) -> xr.Dataset:
+                config_section, attrs=None, curves=None) -> xr.Dataset:
     """Per-angle restitution, the fitted law and the paper's (results/rebound/law.nc).
 
     a, b, a_y, b_y fit the definition fit_to of e (e_vec or e); alt_* fit the other one.
@@ -82,7 +98,13 @@ def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_m
         data["alt_" + c] = ((), other[c])
         data["alt_" + c + "_err"] = ((), other[c + "_bootstrap_err"])
         data["paper_" + c] = ((), getattr(paper_law, c))
-    return make_dataset(data, {"impact_angle": per_angle["impact_angle"]},
+    coords = {"impact_angle": per_angle["impact_angle"]}
+    if curves is not None:   # {"angle", "e", "e_y", "paper_e", "paper_e_y"}: the laws drawn
+        coords["curve_angle"] = curves["angle"]
+        for key, name in (("e", "law_e_curve"), ("e_y", "law_e_y_curve"),
+                          ("paper_e", "paper_e_curve"), ("paper_e_y", "paper_e_y_curve")):
+            data[name] = ("curve_angle", curves[key])
+    return make_dataset(data, coords,
                         "Restitution of impacts on the rigid bumpy bed and the fitted rebound law",
                         config_section, {"fit_to": fit_to, "alt_fit_to": "e" if fit_to == "e_vec" else "e_vec",
                                          **(attrs or {})})
