@@ -104,3 +104,25 @@ def test_layers_import_only_downstream(graph, layer, forbidden):
     bad = {(m, i) for m, deps in graph.items() if _within(m, layer)
            for i in deps if _within(i, forbidden)}
     assert not bad, sorted(bad)
+
+
+def test_no_duplicated_code_in_src():
+    """pylint's duplicate-code check (six or more similar lines) finds nothing in src/."""
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "pylint", "--disable=all", "--enable=duplicate-code",
+                          "--min-similarity-lines=6", str(PACKAGE)], capture_output=True, text=True,
+                         timeout=300)
+    assert "No module named pylint" not in run.stderr, "pip install -e '.[test]' installs pylint"
+    assert run.returncode == 0, run.stdout
+
+
+def test_a_long_module_says_why_in_its_docstring():
+    """No module over ~500 lines without a reason ("Over 500 lines: ...") in its docstring."""
+    long = []
+    for path in PACKAGE.rglob("*.py"):
+        text = path.read_text()
+        if text.count("\n") > 520 and "Over 500 lines" not in (ast.get_docstring(ast.parse(text)) or ""):
+            long.append(str(path.relative_to(PACKAGE)))
+    assert not long, long

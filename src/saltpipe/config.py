@@ -167,11 +167,10 @@ def _cross_checks(config: dict) -> list[str]:
                 problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
     problems += _fluid_torque_study_checks(config)
-    law = config["rebound"]["paper"]
-    gap = (law["a"] - law["b"]) - (law["a_y"] - law["b_y"])
-    if abs(gap) > 1e-9 * max(1.0, abs(law["a"] - law["b"])):
-        problems.append(f"rebound.paper: a - b = {law['a'] - law['b']:g} differs from "
-                        f"a_y - b_y = {law['a_y'] - law['b_y']:g}; they must be equal (e = e_y at 90 deg)")
+    try:   # (the law's own check: a - b = a_y - b_y)
+        paper_rebound_law(config)
+    except ValueError as err:
+        problems.append(f"rebound.paper: {err}")
     return problems
 
 

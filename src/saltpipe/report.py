@@ -8,6 +8,9 @@ verdict ("agrees", "differs") is computed, never typed.
 Sections: error against run time (one work-precision study per solver), stiff and extreme
 cases (one table), the impact shots against LAMMPS (when verification.lammps ran),
 fidelity to the paper (one table), cost of the reproduction (from the benchmark files).
+
+(Over 500 lines: one function per section of one document, sharing its formatting
+helpers; a split into a package of sections is planned with the report's redesign.)
 """
 from __future__ import annotations
 

@@ -1,5 +1,7 @@
 """One function per pipeline stage: config sections in, a netCDF file out.
 
+(Over 500 lines: a table of ~25 stages of 10-40 lines each, one per Snakemake rule.)
+
 These are what the Snakemake scripts call (and what a user can call by hand): each takes
 the config sections the stage depends on, which are also written into the output's
 provenance, and the output path.

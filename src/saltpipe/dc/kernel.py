@@ -1,5 +1,9 @@
 """The DC time loop (numba): particles over the rigid bumpy bed, coupled to the fluid.
 
+(Over 500 lines: the @njit kernels of one time loop and their private helpers stay in one
+module, because numba's cache does not notice an edited callee in another module:
+docs/numerics.md.)
+
 Time is cut into fluid intervals of length dt_fluid. At the start of each interval the
 particles' moments are taken, time-averaged and the fluid profile is solved (fluid.py);
 the profile is then frozen while every particle is advanced to the end of the interval:

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dem.bed import Bed
-from ..dem.contact import contact_time
+from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
 from ..params import ContactLaw, DCError, DCOptions  # noqa: F401 (DCError: part of this API)
 from . import kernel
@@ -193,7 +193,7 @@ def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: D
     """Advance state by n_intervals fluid intervals (one kernel call), appending the time
     series and, while recording, the block sums; wall_time accumulates."""
     mode = kernel.UNIFORM if opts.mode == "uniform" else kernel.MULTIRATE
-    dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
+    dt = time_step(contact.k_n, contact.gamma_n, opts.steps_per_contact)
     z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
     series = np.zeros((n_intervals, 5))
     acc_before = state.acc.copy()
@@ -225,7 +225,7 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     """Run one DC simulation to the end of its averaging window; returns its results
     (see results())."""
     opts.check()
-    dt = contact_time(contact.k_n, contact.gamma_n, 1.0) / opts.steps_per_contact
+    dt = time_step(contact.k_n, contact.gamma_n, opts.steps_per_contact)
     area = float(opts.domain_length) * 1.0
     per_chunk = int(round(opts.block_time / opts.fluid_interval))
     if state is None and checkpoint is not None:
@@ -352,7 +352,8 @@ def small_angle_statistics(impact_vx, impact_vy, rebound_vx, rebound_vy, impact_
     return out
 
 
-_JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
+#: the per-jump quantities whose means (with block errors) a run reports
+JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
                "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
                "flight_time")
 
@@ -389,7 +390,7 @@ def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, ar
     jumps = jump_table(state, opts)
     nb = max(1, int(round(opts.averaging_time / opts.block_time)))
     which = np.clip(((jumps["time"] - state.t_record) / opts.block_time).astype(int), 0, nb - 1)
-    for name in _JUMP_MEANS:
+    for name in JUMP_MEANS:
         v = jumps[name]
         scalars[name] = float(v.mean()) if v.size else float("nan")
         means = np.array([v[which == k].mean() if np.any(which == k) else np.nan for k in range(nb)])

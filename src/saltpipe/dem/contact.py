@@ -83,6 +83,13 @@ def contact_time(k_n: float, gamma_n: float, m_eff: float) -> float:
     return math.pi / math.sqrt(omega_sq)
 
 
+def time_step(k_n: float, gamma_n: float, steps_per_contact: int, m_eff: float = 1.0) -> float:
+    """The contact time step dt = t_c / n_c, t_c the normal contact time of a unit sphere
+    (m_eff = m) against an immobile one: the one definition the shots, the DC runs and the
+    LAMMPS cross-check use."""
+    return contact_time(k_n, gamma_n, m_eff) / steps_per_contact
+
+
 def damping_for_restitution(e_n: float, k_n: float, m_eff: float) -> float:
     """gamma_n that gives the normal restitution e_n (inverse of normal_restitution)."""
     log_e = math.log(e_n)

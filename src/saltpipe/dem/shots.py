@@ -33,7 +33,7 @@ import numpy as np
 from ..params import ContactLaw, ShotOptions
 from .bed import Bed
 from .bounce import STATUS_OK, line_touches, shoot_many
-from .contact import contact_time
+from .contact import time_step as contact_step
 
 SHOT_RADIUS = 0.5
 #: distance travelled before the touch at which a shot starts [d] (times 1 + U[0, 0.5))
@@ -42,7 +42,7 @@ LEAD_DISTANCE = 0.05
 
 def time_step(contact: ContactLaw, options: ShotOptions) -> float:
     """dt = t_c / n_c, t_c the normal contact time of a unit sphere on an immobile one."""
-    return contact_time(contact.k_n, contact.gamma_n, 1.0) / options.steps_per_contact
+    return contact_step(contact.k_n, contact.gamma_n, options.steps_per_contact)
 
 
 def intercept_level(bed: Bed, clearance: float) -> float:

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..dc.run import small_angle_statistics
+from ..dc.convergence import QUANTITIES as DC_STUDY_QUANTITIES
+from ..dc.run import JUMP_MEANS, small_angle_statistics
 from ..pt.stability import stable_branch_value
 from .netcdf import make_dataset, provenance
 from .pt import stable_pt_value
@@ -90,9 +91,7 @@ _DC_SCALARS = ("hold_up", "hold_up_target", "n_particles", "flux", "flux_err", "
                "deposition", "drag_rate", "drag_rate_err", "bed_momentum_rate",
                "bed_momentum_rate_err", "momentum_balance_residual",
                "momentum_balance_residual_err", "jump_count", "high_family_fraction",
-               *[n + s for n in ("impact_angle", "impact_speed", "impact_vx", "impact_vy",
-                                 "rebound_angle", "rebound_speed", "rebound_vx", "rebound_vy",
-                                 "jump_height", "jump_length", "flight_time") for s in ("", "_err")])
+               *[n + s for n in JUMP_MEANS for s in ("", "_err")])
 _DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fine_steps", "touches",
             "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples", "stalls",
             "steady_time", "end_time", "averaging_time", "contact_time_step")
@@ -101,7 +100,7 @@ _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stre
 
 
 # --- DC work-precision study (results/convergence/dc/<knob>.nc) ---------------------------
-_DC_STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+_DC_STUDY_QUANTITIES = DC_STUDY_QUANTITIES   # (the study's own list)
 register({
     "knob_value": ("1", "value of the knob varied (units of the DC setting of that name)"),
     "n_particles_mean": ("1", "number of particles of a run"),

@@ -1,5 +1,9 @@
 """Numerical solution of the PT model (paper §2.1, eqs 2.1-2.11; docs/numerics.md).
 
+(Over 500 lines: one solver, assembled from small tested stages — geometry, right-hand
+side and Jacobian, collocation, shooting, family continuation through the fold, its
+stability and studies — that share the Geometry and MemberSolution types.)
+
 For a vertical rebound velocity w = xi_y+(0) the vertical motion is exact (flight.py), and
 with the exact impact angle the rebound laws fix both boundary velocities:
 u0 = xi_x+(0) and u1 = xi_x-(0) (boundary_velocities). What remains is the horizontal

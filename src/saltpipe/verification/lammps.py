@@ -1,5 +1,8 @@
 """The impact shots checked by an independent DEM code: LAMMPS's granular pair style.
 
+(Over 500 lines: one driver — input writer, runner, output parser, paired statistics,
+table and command line — for one check; each part is tested on its own.)
+
 The same shots (start states from saltpipe.dem.shots.initial_states, drawn from the same
 seeded streams as shots.campaign) are run by saltpipe and by LAMMPS (`lmp`, GRANULAR
 package), and the per-angle restitution of both is compared shot by shot.
@@ -69,7 +72,8 @@ import numpy as np
 
 from ..dem.bed import Bed
 from ..dem.bounce import STATUS_OK, shoot_many
-from ..dem.contact import contact_time, normal_restitution
+from ..dem.contact import normal_restitution
+from ..dem.contact import time_step as contact_step
 from ..dem.shots import LEAD_DISTANCE, SHOT_RADIUS, initial_states, time_step
 from ..params import ContactLaw, ShotOptions
 
@@ -126,7 +130,7 @@ def measurement_level(bed: Bed, clearance: float = LEVEL_CLEARANCE) -> float:
 
 def lammps_time_step(law: ContactLaw, steps_per_contact: int) -> float:
     """dt = t_c / n, t_c the normal contact time of the shot on an immobile bed sphere."""
-    return contact_time(law.k_n, law.gamma_n, SHOT_MASS) / steps_per_contact
+    return contact_step(law.k_n, law.gamma_n, steps_per_contact, SHOT_MASS)
 
 
 # --- LAMMPS input -------------------------------------------------------------------------
