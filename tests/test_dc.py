@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from saltpipe import stages
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.bounce import FLUID_TORQUES
@@ -319,11 +320,11 @@ def test_kill_and_resume_is_bit_identical(bed, tmp_path):
     opts = _short_options(averaging_time=100.0, max_time=300.0)
     whole = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9)
     ck = tmp_path / "run.checkpoint.npz"
-    with pytest.raises(run.Interrupted):
-        run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k",
-                     interrupt_after=5)
-    assert ck.exists()
-    resumed = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
+    with pytest.raises(stages.Interrupted):
+        stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k",
+                      interrupt_after=5)
+    assert ck.exists() and not list(tmp_path.glob(".*tmp*"))
+    resumed = stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
     assert not ck.exists()
     for part in ("scalars", "profiles", "jumps", "bounces"):
         for name, value in whole[part].items():

@@ -459,11 +459,46 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
     io.write_netcdf(io.extremes_dataset(rows, section), output)
 
 
+class Interrupted(RuntimeError):
+    """Raised by run_dc(interrupt_after=k) after k chunks (tests of resuming)."""
+
+
+def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: int,
+           checkpoint=None, key: str = "", interrupt_after: int | None = None) -> dict:
+    """dc.run.simulate with the stage's checkpoints: resumes from `checkpoint` if it holds
+    a state made with the same settings (key), writes one every dc.checkpoint_interval of
+    simulated time, and removes it when the run is done. interrupt_after: stop (raise
+    Interrupted) after that many chunks, checkpoint written (tests)."""
+    from .dc.run import simulate
+
+    state = io.load_checkpoint(checkpoint, key) if checkpoint is not None else None
+    if state is not None:
+        log.info("resuming from %s at t = %g", checkpoint, state.t)
+    done = {"chunks": 0, "last": state.t if state is not None else 0.0}
+
+    def on_chunk(st):
+        done["chunks"] += 1
+        if checkpoint is not None and st.t - done["last"] >= opts.checkpoint_interval - 1e-9:
+            done["last"] = st.t
+            io.save_checkpoint(st, checkpoint, key)
+        if interrupt_after is not None and done["chunks"] >= interrupt_after:
+            if checkpoint is not None:
+                io.save_checkpoint(st, checkpoint, key)
+            raise Interrupted(f"interrupted at t = {st.t:g}")
+
+    result = simulate(St, Sh, hold_up, opts, the_bed, contact, seed, state=state, on_chunk=on_chunk)
+    if checkpoint is not None:
+        from pathlib import Path
+
+        Path(checkpoint).unlink(missing_ok=True)
+    return result
+
+
 def dc_run(section: dict, output, checkpoint=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "run_index": k, "dc": resolved
     settings, "contact", "bed"}. Resumes from `checkpoint` if one made with the same section
     exists. Returns the run's status."""
-    from .dc.run import STATUS_FLAGS, simulate
+    from .dc.run import STATUS_FLAGS
     from .params import Flow
 
     St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
@@ -471,8 +506,8 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     opts = dc_options(section["dc"])
     seed = int(section["dc"]["seed"]) + int(section["run_index"])
     M = float(section["hold_up"])
-    result = simulate(St, Sh, M, opts, bed(section), contact_law(section),
-                      seed, checkpoint=checkpoint, key=io.section_hash(section))
+    result = run_dc(St, Sh, M, opts, bed(section), contact_law(section), seed,
+                    checkpoint=checkpoint, key=io.section_hash(section))
     s, m = result["scalars"], result["meta"]
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
              "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", name, M,

@@ -10,9 +10,10 @@ chunk the driver (this module) decides:
   with status not_steady.
 - deposition: particles frozen at rest on the bed (kernel.py) for more than
   deposition_fraction of the hold-up on average over the averaging window.
-- checkpoints every checkpoint_interval (atomic npz); a run started with an existing
-  checkpoint of the same settings resumes from it and ends bit-identical to an
-  uninterrupted one (every chunk is a pure function of the state at its start).
+- after every chunk, the caller's callback (the DC stage writes its checkpoints there,
+  every checkpoint_interval: io.checkpoint); a run started from a checkpoint's State ends
+  bit-identical to an uninterrupted one (every chunk is a pure function of the state at
+  its start). This module does no file I/O.
 
 The domain is periodic in x with length domain_length and width 1; as particles interact
 only through the horizontally averaged fluid (no particle-particle contacts), the length
@@ -23,10 +24,8 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import time
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -54,7 +53,7 @@ def particle_count(hold_up: float, opts: DCOptions) -> int:
 
 
 @dataclass
-class _State:
+class State:
     """Everything the kernel advances; the checkpoint holds exactly this."""
 
     t: float
@@ -88,7 +87,7 @@ class _State:
 
 
 def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Bed,
-                  seed: int) -> _State:
+                  seed: int) -> State:
     """The paper's start: a row of particles at rest, their bottoms initial_height above
     the bed top, initial_spacing apart; diameters drawn from the seed."""
     rng = np.random.default_rng(seed)
@@ -108,7 +107,7 @@ def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Be
     flags = np.zeros((n, kernel.N_FLAGS), dtype=np.int64)
     flags[:, kernel.F_PAST_APEX] = 1      # falling from rest: the first touch opens a bounce
     cap = max(1024, 64 * n)
-    return _State(
+    return State(
         t=0.0, pos=pos, vel=np.zeros((n, 2)), spin=np.zeros(n), radius=radius,
         volume=math.pi / 6 * diameter**3, phase=np.zeros(n, dtype=np.int64),
         active=np.zeros((n, 8), dtype=np.int64), n_active=np.zeros(n, dtype=np.int64),
@@ -120,35 +119,24 @@ def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Be
         series=np.zeros((0, 5)), blocks=np.zeros((0, kernel.N_ACC + 1)))
 
 
-_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active", "book",
+STATE_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active", "book",
            "flags", "U", "S", "moments", "profile_sums", "acc", "jumps", "n_jumps", "bounces",
            "n_bounces", "counters", "series", "blocks")
 
 
-def save_checkpoint(state: _State, path: Path, key: str) -> None:
-    """Write the state atomically (temporary file, then rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, key=np.array(key), t=state.t, recording=state.recording,
-             t_record=state.t_record, status=state.status, wall_time=state.wall_time,
-             **{name: getattr(state, name) for name in _ARRAYS})
-    os.replace(tmp, path)
+def state_arrays(state: "State") -> dict:
+    """Everything a State holds, as named numpy values (what a checkpoint stores)."""
+    return {"t": state.t, "recording": state.recording, "t_record": state.t_record,
+            "status": state.status, "wall_time": state.wall_time,
+            **{name: getattr(state, name) for name in STATE_ARRAYS}}
 
 
-def load_checkpoint(path: Path, key: str) -> _State | None:
-    """The checkpointed state if it exists and was made with the same settings."""
-    path = Path(path)
-    if not path.exists():
-        return None
-    with np.load(path) as data:
-        if str(data["key"]) != key:
-            log.warning("checkpoint %s was made with other settings: starting afresh", path)
-            return None
-        return _State(t=float(data["t"]), recording=bool(data["recording"]),
-                      t_record=float(data["t_record"]), status=int(data["status"]),
-                      wall_time=float(data["wall_time"]),
-                      **{name: data[name].copy() for name in _ARRAYS})
+def state_from_arrays(data) -> "State":
+    """The State of state_arrays' values (a mapping, e.g. an opened npz)."""
+    return State(t=float(data["t"]), recording=bool(data["recording"]),
+                 t_record=float(data["t_record"]), status=int(data["status"]),
+                 wall_time=float(data["wall_time"]),
+                 **{name: np.array(data[name]) for name in STATE_ARRAYS})
 
 
 def _steady(flux: np.ndarray, t: float, opts: DCOptions) -> bool:
@@ -167,17 +155,13 @@ def _steady(flux: np.ndarray, t: float, opts: DCOptions) -> bool:
     return diff <= opts.steady_tolerance * scale or diff <= 2.0 * se
 
 
-def _grow(state: _State) -> None:
+def _grow(state: State) -> None:
     for name, count in (("jumps", "n_jumps"), ("bounces", "n_bounces")):
         buf = getattr(state, name)
         if getattr(state, count)[0] > buf.shape[0] // 2:
             bigger = np.zeros((2 * buf.shape[0], buf.shape[1]))
             bigger[:buf.shape[0]] = buf
             setattr(state, name, bigger)
-
-
-class Interrupted(RuntimeError):
-    """Raised by simulate(interrupt_after=k) after k chunks (tests of resuming)."""
 
 
 def _moving_average_weight(opts: DCOptions) -> float:
@@ -188,7 +172,7 @@ def _moving_average_weight(opts: DCOptions) -> float:
     return 1.0 - math.exp(-opts.fluid_interval / opts.fluid_averaging_time)
 
 
-def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: DCOptions,
+def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DCOptions,
                   bed: Bed, contact: ContactLaw) -> None:
     """Advance state by n_intervals fluid intervals (one kernel call), appending the time
     series and, while recording, the block sums; wall_time accumulates."""
@@ -213,25 +197,23 @@ def advance_state(state: _State, n_intervals: int, St: float, Sh: float, opts: D
         state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque])
     state.wall_time += time.perf_counter() - start
     state.series = np.concatenate([state.series, series])
-    if state.recording:
+    if state.recording and n_intervals > 0:   # (the compiling warm-up adds no block)
         delta = np.concatenate([[state.t], state.acc - acc_before])
         state.blocks = np.concatenate([state.blocks, delta[None, :]])
     _grow(state)
 
 
 def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
-             contact: ContactLaw, seed: int, checkpoint=None, key: str = "",
-             interrupt_after: int | None = None, state: _State | None = None) -> dict:
+             contact: ContactLaw, seed: int, state: State | None = None,
+             on_chunk=None) -> dict:
     """Run one DC simulation to the end of its averaging window; returns its results
-    (see results())."""
+    (see results()). It starts from `state` (e.g. a checkpoint's) or afresh, and calls
+    on_chunk(state) after every chunk (the caller's checkpoints, or an interruption by an
+    exception): this function does no file I/O."""
     opts.check()
     dt = time_step(contact.k_n, contact.gamma_n, opts.steps_per_contact)
     area = float(opts.domain_length) * 1.0
     per_chunk = int(round(opts.block_time / opts.fluid_interval))
-    if state is None and checkpoint is not None:
-        state = load_checkpoint(checkpoint, key)
-        if state is not None:
-            log.info("resuming from %s at t = %g", checkpoint, state.t)
     if state is None:
         state = initial_state(hold_up, St, Sh, opts, bed, seed)
     # compile the kernel first (an advance of no interval changes nothing), so that
@@ -239,8 +221,6 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     wall = state.wall_time
     advance_state(state, 0, St, Sh, opts, bed, contact)
     state.wall_time = wall
-    chunks_done = 0
-    last_checkpoint = state.t
     last_progress = state.t
     while True:
         if state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9:
@@ -258,7 +238,6 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
                 log.info("M = %g: %s at t = %g, averaging over %g", hold_up,
                          "steady" if steady else "NOT steady (max_time reached)", state.t,
                          opts.averaging_time)
-        chunks_done += 1
         if state.t - last_progress >= opts.progress_interval - 1e-9:
             last_progress = state.t
             rate = state.wall_time / max(state.t, 1e-9)
@@ -267,17 +246,9 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
             log.info("M = %g: t = %g, flux = %.4g, moving hold-up = %.4g, ~%.0f s left",
                      hold_up, state.t, state.series[-per_chunk:, 1].mean(),
                      state.series[-1, 2], rate * max(end - state.t, 0.0))
-        if checkpoint is not None and state.t - last_checkpoint >= opts.checkpoint_interval - 1e-9:
-            last_checkpoint = state.t
-            save_checkpoint(state, checkpoint, key)
-        if interrupt_after is not None and chunks_done >= interrupt_after:
-            if checkpoint is not None:
-                save_checkpoint(state, checkpoint, key)
-            raise Interrupted(f"interrupted at t = {state.t:g}")
-    out = results(state, St, Sh, hold_up, opts, seed, dt, area)
-    if checkpoint is not None and Path(checkpoint).exists():
-        Path(checkpoint).unlink()
-    return out
+        if on_chunk is not None:
+            on_chunk(state)
+    return results(state, St, Sh, hold_up, opts, seed, dt, area)
 
 
 def _block_error(values: np.ndarray) -> float:
@@ -287,7 +258,7 @@ def _block_error(values: np.ndarray) -> float:
     return float(values.std(ddof=1) / math.sqrt(values.size))
 
 
-def jump_table(state: _State, opts: DCOptions) -> dict:
+def jump_table(state: State, opts: DCOptions) -> dict:
     """Per-jump arrays of the averaging window (impact/rebound velocities, angles, H, L)."""
     j = state.jumps[:state.n_jumps[0]]
     K = kernel
@@ -304,7 +275,7 @@ def jump_table(state: _State, opts: DCOptions) -> dict:
     return out
 
 
-def bounce_table(state: _State) -> dict:
+def bounce_table(state: State) -> dict:
     b = state.bounces[:state.n_bounces[0]]
     K = kernel
     return {"time": b[:, K.K_T], "particle": b[:, K.K_PARTICLE].astype(np.int64),
@@ -358,7 +329,7 @@ JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound
                "flight_time")
 
 
-def results(state: _State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area) -> dict:
+def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area) -> dict:
     """Steady averages with block errors, time series, profiles, jumps and run metadata."""
     K = kernel
     T = state.acc[K.A_TIME]

@@ -1,0 +1,39 @@
+"""Checkpoint files of the DC runs (npz): everything a dc.run.State holds, and the key
+(the SHA-256 of the config section) of the settings it was made with.
+"""
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..dc.run import State, state_arrays, state_from_arrays
+
+log = logging.getLogger("saltpipe.dc")
+
+
+def save_checkpoint(state: State, path, key: str) -> None:
+    """Write the state atomically: a temporary file of this process, then a rename (the
+    temporary file is removed if anything fails)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
+    try:
+        np.savez(tmp, key=np.array(key), **state_arrays(state))
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def load_checkpoint(path, key: str) -> State | None:
+    """The checkpointed state if the file exists and was made with the same settings."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        if str(data["key"]) != key:
+            log.warning("checkpoint %s was made with other settings: starting afresh", path)
+            return None
+        return state_from_arrays(data)
