@@ -439,7 +439,7 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
                                       w_stable, s["fold_rebound_vy"])
     defaults = {"tolerance": options.tolerance, "initial_nodes": options.initial_nodes,
                 "shooting_rtol": options.shooting_rtol}
-    io.write_netcdf(io.convergence_dataset(study, defaults, section), output)
+    io.write_netcdf(io.pt_convergence_dataset(study, defaults, section), output)
 
 
 def pt_extremes(section: dict, output, law_path=None) -> None:
@@ -456,7 +456,7 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
     for r in rows:
         log.info("extreme: St = %g, Sh = %.4g x Sh_c: %s (%.1f s)", r["St"], r["shields_factor"],
                  r["outcome"], r["wall_time"])
-    io.write_netcdf(io.extremes_dataset(rows, section), output)
+    io.write_netcdf(io.pt_extremes_dataset(rows, section), output)
 
 
 class Interrupted(RuntimeError):

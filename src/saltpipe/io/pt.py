@@ -210,7 +210,7 @@ register({
 })
 
 
-def convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Dataset:
+def pt_convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Dataset:
     """Error against cost of the numerical PT methods (results/convergence/pt_numeric.nc)."""
     data = {}
     for key, value in study.items():
@@ -231,7 +231,7 @@ register({
 })
 
 
-def extremes_dataset(rows, config_section) -> xr.Dataset:
+def pt_extremes_dataset(rows, config_section) -> xr.Dataset:
     """Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc)."""
     data = {k: ("case", np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
             for k in rows[0]}
