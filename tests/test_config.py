@@ -7,7 +7,7 @@ import yaml
 
 from saltpipe.config import (
     ConfigError, case_name, cases, load_config, load_schema, number_name, validate)
-from saltpipe.stages import rebound_law
+from saltpipe.stages import pt_rebound_law as rebound_law
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -37,7 +37,7 @@ def _law_curves(fitted: dict, paper) -> dict:
             "paper_e": theirs["e"], "paper_e_y": theirs["e_y"]}
 
 
-def rebound_law(config: dict, law_path=None):
+def pt_rebound_law(config: dict, law_path=None):
     """The rebound law the PT stages use: rebound.paper when rebound.source is 'paper',
     else the fit stored in law_path (results/rebound/law.nc)."""
     if config["rebound"]["source"] == "paper":
@@ -59,7 +59,7 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
     family whose status attribute says why, and one warning is logged.
     """
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     start = time.perf_counter()
     family = analytic.analytic_family(case.flow, law, case.analytic)
     elapsed = time.perf_counter() - start
@@ -77,7 +77,7 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
 def critical_shields(section: dict, output, law_path=None) -> None:
     """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
     cs = section["critical_shields"]
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
     w = np.geomspace(cs["curves_rebound_vy_min"], cs["curves_rebound_vy_max"], cs["curves_samples"])
     table = analytic.critical_shields_table(St, law, cs["curves_St"], w)
@@ -90,7 +90,7 @@ def critical_shields(section: dict, output, law_path=None) -> None:
 def pt_trajectory(section: dict, output, law_path=None) -> None:
     """The trajectory of figure 12: section = {"trajectory", "rebound"}."""
     tr = section["trajectory"]
-    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), rebound_law(section, law_path),
+    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), pt_rebound_law(section, law_path),
                                int(tr["samples"]))
     if not np.all(np.isfinite(traj["x"])):
         raise ValueError(f"trajectory: the rebound laws admit no trajectory with "
@@ -360,7 +360,7 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     from .pt import numeric
 
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     options = case.numeric()
     settings = case.config["pt_numeric"]
     heights = np.linspace(0.0, 1.0, int(settings["profile_heights"]))
@@ -426,7 +426,7 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
     from .pt import numeric
 
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     conv = section["pt_convergence"]
     options = case.numeric()
     family = numeric.numeric_family(case.flow, law, replace(options, members=9))
@@ -447,7 +447,7 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
     {"rebound", "pt_numeric", "pt_extremes"}."""
     from .pt import numeric
 
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     ext = section["pt_extremes"]
 
     options = numeric_options(section["pt_numeric"])
