@@ -87,7 +87,7 @@ def dem_files(tmp_path_factory):
         "rebound": {"bootstrap": 5}})
     pick = lambda *keys: {k: config[k] for k in keys}  # noqa: E731
     stages.impact_shots(pick("contact", "bed", "impact_shots"), out / "shots.nc")
-    stages.rebound_law_fit(pick("rebound"), out / "shots.nc", out / "law.nc")
+    stages.rebound_law(pick("rebound"), out / "shots.nc", out / "law.nc")
     stages.shot_sensitivity(pick("contact", "bed", "impact_shots", "impact_shots_sensitivity",
                                  "rebound"), out / "sensitivity.nc")
     stages.shot_robustness(pick("contact", "bed", "impact_shots", "impact_shots_robustness"),

@@ -13,7 +13,8 @@ from dataclasses import replace
 import numpy as np
 
 from . import io
-from .config import make_case, rebound_law
+from .config import make_case
+from .config import rebound_law as pt_rebound_law
 from .pt import analytic
 
 log = logging.getLogger("saltpipe")
@@ -26,7 +27,7 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
     family whose status attribute says why, and one warning is logged.
     """
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     start = time.perf_counter()
     family = analytic.analytic_family(case.flow, law, case.analytic)
     elapsed = time.perf_counter() - start
@@ -44,7 +45,7 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
 def critical_shields(section: dict, output, law_path=None) -> None:
     """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
     cs = section["critical_shields"]
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
     w = np.geomspace(cs["curves_rebound_vy_min"], cs["curves_rebound_vy_max"], cs["curves_samples"])
     table = analytic.critical_shields_table(St, law, cs["curves_St"], w)
@@ -57,7 +58,7 @@ def critical_shields(section: dict, output, law_path=None) -> None:
 def pt_trajectory(section: dict, output, law_path=None) -> None:
     """The trajectory of figure 12: section = {"trajectory", "rebound"}."""
     tr = section["trajectory"]
-    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), rebound_law(section, law_path),
+    traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), pt_rebound_law(section, law_path),
                                int(tr["samples"]))
     if not np.all(np.isfinite(traj["x"])):
         raise ValueError(f"trajectory: the rebound laws admit no trajectory with "
@@ -100,7 +101,7 @@ def impact_shots(section: dict, output) -> None:
     io.write_netcdf(io.shots_dataset(sets, section, attrs), output)
 
 
-def rebound_law_fit(section: dict, shots_path, output) -> None:
+def rebound_law(section: dict, shots_path, output) -> None:
     """Per-angle restitution and the constrained fit (law.nc): section = {"rebound"}."""
     from .config import paper_rebound_law
     from .dem.shots import fit_law
@@ -321,7 +322,7 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     from .pt import numeric
 
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     options = case.numeric()
     settings = case.config["pt_numeric"]
     heights = np.linspace(0.0, 1.0, int(settings["profile_heights"]))
@@ -366,8 +367,7 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     return family.status
 
 
-def stability_classification(section: dict, analytic_path, numeric_path, output,
-                             dc_path=None) -> None:
+def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) -> None:
     """Both PT families of one case, labelled stable or unstable, with the stability
     boundaries of both models side by side, and (given the case's DC dataset) where each
     DC run sits relative to them (results/stability/<case>.nc)."""
@@ -387,7 +387,7 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
     from .pt import numeric
 
     case = make_case(section["case"], {})
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     conv = section["pt_convergence"]
     options = case.numeric()
     family = numeric.numeric_family(case.flow, law, replace(options, members=9))
@@ -408,7 +408,7 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
     {"rebound", "pt_numeric", "pt_extremes"}."""
     from .pt import numeric
 
-    law = rebound_law(section, law_path)
+    law = pt_rebound_law(section, law_path)
     ext = section["pt_extremes"]
     from .config import numeric_options
 
@@ -446,7 +446,7 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     return m["status"]
 
 
-def dc_collect(section: dict, run_paths, output) -> None:
+def dc_case(section: dict, run_paths, output) -> None:
     """One case's DC runs over its M grid (results/dc/<case>.nc)."""
     runs = [io.open_dataset(p) for p in run_paths]
     io.write_netcdf(io.dc_case_dataset(runs, section), output)

@@ -57,7 +57,7 @@ rule dc_case:
     benchmark:
         bench("dc_case", "{case}")
     script:
-        "../scripts/dc_collect.py"
+        "../scripts/dc_case.py"
 
 
 # Work-precision study (the report): one job per knob, at one hold-up of the main case.

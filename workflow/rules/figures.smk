@@ -83,7 +83,7 @@ rule fig_pt_main:
     benchmark:
         bench("fig_pt_main", "fig{nn}")
     script:
-        "../scripts/fig_pt.py"
+        "../scripts/fig_pt_main.py"
 
 
 rule fig_dc_pdf:

@@ -1,9 +1,8 @@
-"""Snakemake adapter of saltpipe.stages.stability_classification."""
+"""Snakemake adapter of saltpipe.stages.stability."""
 from saltpipe import stages
 
 if __name__ == "__main__":
     stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.stability_classification(dict(snakemake.params.config),  # noqa: F821
-                                    snakemake.input.analytic, snakemake.input.numeric,  # noqa: F821
-                                    snakemake.output[0],  # noqa: F821
-                                    dc_path=snakemake.input.get("dc"))  # noqa: F821
+    stages.stability(dict(snakemake.params.config), snakemake.input.analytic,  # noqa: F821
+                     snakemake.input.numeric, snakemake.output[0],  # noqa: F821
+                     dc_path=snakemake.input.get("dc"))  # noqa: F821
