@@ -267,10 +267,55 @@ def test_switching_the_rebound_source_leaves_the_fit_and_the_shots_be(tmp_path):
     assert "rule rebound_law" in changed.stdout and "rule shot_sensitivity" in changed.stdout
 
 
+RULE_HEADER = re.compile(r"^(?:rule (\w+)|use rule (\w+) as (\w+) with):\s*$", re.M)
+
+
+def workflow_rules():
+    """Rule -> (the rule it is made from with `use rule ... as`, or None; the text of its
+    body), parsed from the Snakefile and workflow/rules/*.smk (no Snakemake run)."""
+    rules = {}
+    for path in [ROOT / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]:
+        text = path.read_text()
+        headers = list(RULE_HEADER.finditer(text))
+        for header, following in zip(headers, headers[1:] + [None]):
+            body = text[header.end():following.start() if following else len(text)]
+            body = re.split(r"^\S", body, maxsplit=1, flags=re.M)[0]   # up to the next top-level line
+            name = header.group(1) or header.group(3)
+            rules[name] = (header.group(2), body)
+    return rules
+
+
+def rule_script(body):
+    found = re.search(r"^\s+script:\s*\n\s+\"([^\"]+)\"", body, re.M)
+    return found and found.group(1)
+
+
+def test_every_rule_runs_the_script_and_the_stage_of_its_own_name():
+    """rule X runs workflow/scripts/X.py, which calls saltpipe.stages.X (figure scripts call
+    plotting functions instead); a rule made with `use rule X as Y` runs X's script."""
+    rules = workflow_rules()
+    from saltpipe import stages
+
+    for rule, (base, body) in rules.items():
+        if rule == "all":
+            assert rule_script(body) is None
+            continue
+        if base is not None:
+            assert base in rules and rule_script(body) is None, rule
+            continue
+        assert rule_script(body) == f"../scripts/{rule}.py", rule
+        script = (ROOT / "workflow" / "scripts" / f"{rule}.py").read_text()
+        called = set(re.findall(r"\bstages\.(\w+)\(", script)) - {"configure_logging"}
+        if rule.startswith("fig"):
+            assert not called, rule
+        else:
+            assert called == {rule} and callable(getattr(stages, rule)), (rule, called)
+    scripts = {p.stem for p in (ROOT / "workflow" / "scripts").glob("*.py")}
+    assert scripts == {r for r, (base, body) in rules.items() if base is None and r != "all"}
+
+
 def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
-    rules = set()
-    for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:
-        rules |= set(re.findall(r"^rule (\w+):", path.read_text(), re.M))
+    rules = set(workflow_rules())
     profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     assert set(profile["set-resources"]) == rules - {"all"}   # all runs no job
     for rule, resources in profile["set-resources"].items():

@@ -127,7 +127,8 @@ def _fluid_torque_run_config(wc):
     return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
 
 
-rule fluid_torque_run:
+# a DC run like dc_run's (its script, its threads), written beside the study
+use rule dc_run as fluid_torque_run with:
     output:
         "results/studies/fluid_torque/{case}/M{value}.nc",
     wildcard_constraints:
@@ -140,9 +141,6 @@ rule fluid_torque_run:
         "logs/studies/fluid_torque/{case}/M{value}.log",
     benchmark:
         bench("fluid_torque_run", "{case}/M{value}")
-    threads: 1
-    script:
-        "../scripts/dc_run.py"
 
 
 rule fluid_torque_study:
