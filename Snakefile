@@ -33,9 +33,7 @@ rule all:
         "results/rebound/robustness.nc",
         *(["results/rebound/spin_shots.nc"] if WITH_DC else []),
         expand("results/dc/{case}.nc", case=DC_CASES),
-        expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS,
-               nn=["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"]
-               + (["09", "10", "11"] if WITH_DC else [])),
+        expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS, nn=PAPER_FIGURES),
         VERIFICATION_TARGETS,   # results/verification/lammps.nc when verification.lammps is on
         # the studies beyond the paper's model, each only when switched on
         ([FLUID_TORQUE_STUDY] + expand("results/figures/study_fluid_torque.{ext}",

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import yaml
+from snakemake.io import strip_wildcard_constraints
 from snakemake.utils import update_config
 
 from saltpipe.config import ConfigError, case_name, cases, validate
@@ -35,10 +36,43 @@ wildcard_constraints:
     case="|".join(map(re.escape, CASES)),
 
 
-def bench(rule, job=None):
-    """Benchmark file of a job: benchmarks/out/<rule>.tsv, or benchmarks/out/<rule>/<job>.tsv
-    for a rule with wildcards (the report groups the files by rule from this layout)."""
-    return f"benchmarks/out/{rule}.tsv" if job is None else f"benchmarks/out/{rule}/{job}.tsv"
+#: rule -> (its benchmark file's pattern, the wildcards of the jobs this config runs, whether
+#: it runs the rule): filled by bench() in the rules' benchmark directives, read back by
+#: benchmark_files() for the report's cost table
+BENCHMARK_JOBS = {}
+
+
+def bench(rule, job=None, jobs=None, when=True):
+    """Benchmark file of a rule's jobs: benchmarks/out/<rule>.tsv, or benchmarks/out/<rule>/<job>.tsv
+    for a rule with wildcards (job: its pattern, e.g. "{case}/M{value}"; the report groups the
+    files by rule from this layout).
+
+    It also records which jobs this config runs, for the report: `jobs`, the wildcards of each
+    (required with `job`), and `when`, whether the config runs the rule at all: a bool, or a
+    function of no argument (for a switch set in a later rule file), called at DAG time.
+    """
+    if (job is None) != (jobs is None):
+        raise ValueError(f"bench({rule!r}): give both the job pattern and the jobs, or neither")
+    pattern = f"benchmarks/out/{rule}.tsv" if job is None else f"benchmarks/out/{rule}/{job}.tsv"
+    BENCHMARK_JOBS[rule] = (pattern, [{}] if jobs is None else list(jobs), when)
+    return pattern
+
+
+def benchmark_files():
+    """The benchmark file of every job this config runs, in the order of the rules, from
+    bench(); every rule of the workflow with a benchmark must have named it with bench()."""
+    files = []
+    for each in workflow.rules:     # (`rule` is a keyword in a Snakefile)
+        if each.benchmark is None:
+            continue
+        named = strip_wildcard_constraints(str(each.benchmark))
+        if each.name not in BENCHMARK_JOBS or named != BENCHMARK_JOBS[each.name][0]:
+            raise ValueError(f"rule {each.name}: name its benchmark file with "
+                             f"bench({each.name!r}, ...) (common.smk), for the report")
+        pattern, jobs, when = BENCHMARK_JOBS[each.name]
+        if when() if callable(when) else when:
+            files += [pattern.format(**wildcards) for wildcards in jobs]
+    return files
 
 
 def section(*keys):

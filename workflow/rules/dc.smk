@@ -39,7 +39,8 @@ rule dc_run:
     log:
         "logs/dc/{case}/M{value}.log",
     benchmark:
-        bench("dc_run", "{case}/M{value}")
+        bench("dc_run", "{case}/M{value}",
+              jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]])
     threads: 1
     script:
         "../scripts/dc_run.py"
@@ -55,7 +56,7 @@ rule dc_case:
     log:
         "logs/dc/{case}.log",
     benchmark:
-        bench("dc_case", "{case}")
+        bench("dc_case", "{case}", jobs=[{"case": c} for c in DC_CASES])
     script:
         "../scripts/dc_case.py"
 
@@ -79,7 +80,7 @@ rule dc_convergence:
     log:
         "logs/convergence/dc/{knob}.log",
     benchmark:
-        bench("dc_convergence", "{knob}")
+        bench("dc_convergence", "{knob}", jobs=[{"knob": k} for k in DC_KNOBS])
     threads: 1
     script:
         "../scripts/dc_convergence.py"
@@ -140,7 +141,8 @@ use rule dc_run as fluid_torque_run with:
     log:
         "logs/studies/fluid_torque/{case}/M{value}.log",
     benchmark:
-        bench("fluid_torque_run", "{case}/M{value}")
+        bench("fluid_torque_run", "{case}/M{value}", when=FLUID_TORQUE_ON,
+              jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES])
 
 
 rule fluid_torque_study:
@@ -155,6 +157,6 @@ rule fluid_torque_study:
     log:
         f"logs/studies/fluid_torque/{FLUID_TORQUE_CASE}.log",
     benchmark:
-        bench("fluid_torque_study")
+        bench("fluid_torque_study", when=FLUID_TORQUE_ON)
     script:
         "../scripts/fluid_torque_study.py"

@@ -7,6 +7,11 @@ FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cas
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
 
+PT_MAIN_FIGURES = ["03", "04", "05", "06", "07", "08"]   # rule fig_pt_main
+DC_PDF_FIGURES = ["09", "10", "11"]                      # rule fig_dc_pdf
+#: the paper's figures this config draws (`all` and the report): 9-11 only with DC
+PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
+
 
 def _with_dc(**inputs):
     """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
@@ -75,13 +80,13 @@ rule fig_pt_main:
     output:
         expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
     wildcard_constraints:
-        nn="03|04|05|06|07|08",
+        nn="|".join(PT_MAIN_FIGURES),
     params:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig{nn}.log",
     benchmark:
-        bench("fig_pt_main", "fig{nn}")
+        bench("fig_pt_main", "fig{nn}", jobs=[{"nn": nn} for nn in PT_MAIN_FIGURES])
     script:
         "../scripts/fig_pt_main.py"
 
@@ -93,13 +98,13 @@ rule fig_dc_pdf:
     output:
         expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
     wildcard_constraints:
-        nn="09|10|11",
+        nn="|".join(DC_PDF_FIGURES),
     params:
         dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig{nn}.log",
     benchmark:
-        bench("fig_dc_pdf", "fig{nn}")
+        bench("fig_dc_pdf", "fig{nn}", jobs=[{"nn": nn} for nn in DC_PDF_FIGURES], when=WITH_DC)
     script:
         "../scripts/fig_dc_pdf.py"
 
@@ -192,6 +197,6 @@ rule fig_study_fluid_torque:
     log:
         "logs/figures/study_fluid_torque.log",
     benchmark:
-        bench("fig_study_fluid_torque")
+        bench("fig_study_fluid_torque", when=FLUID_TORQUE_ON)
     script:
         "../scripts/fig_study_fluid_torque.py"

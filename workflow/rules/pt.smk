@@ -13,7 +13,7 @@ rule pt_analytic:
     log:
         "logs/pt_analytic/{case}.log",
     benchmark:
-        bench("pt_analytic", "{case}")
+        bench("pt_analytic", "{case}", jobs=[{"case": c} for c in CASES])
     script:
         "../scripts/pt_analytic.py"
 
@@ -59,7 +59,7 @@ rule pt_numeric:
     log:
         "logs/pt_numeric/{case}.log",
     benchmark:
-        bench("pt_numeric", "{case}")
+        bench("pt_numeric", "{case}", jobs=[{"case": c} for c in CASES])
     script:
         "../scripts/pt_numeric.py"
 
@@ -82,7 +82,7 @@ rule stability:
     log:
         "logs/stability/{case}.log",
     benchmark:
-        bench("stability", "{case}")
+        bench("stability", "{case}", jobs=[{"case": c} for c in CASES])
     script:
         "../scripts/stability.py"
 

@@ -83,6 +83,6 @@ rule spin_shots:
     log:
         "logs/rebound/spin_shots.log",
     benchmark:
-        bench("spin_shots")
+        bench("spin_shots", when=lambda: WITH_DC)   # WITH_DC: figures.smk
     script:
         "../scripts/spin_shots.py"

@@ -1,26 +1,5 @@
 # The accuracy, cost and robustness report: built from the outputs and benchmark files only.
 
-PAPER_FIGURES = ["02", "03", "04", "05", "06", "07", "08", "12", "13", "14"] + (
-    ["09", "10", "11"] if WITH_DC else [])
-
-# every job's benchmark file, as the rules name them (see bench() in common.smk)
-REPORT_BENCHMARKS = (
-    [bench(r) for r in ("impact_shots", "rebound_law", "shot_sensitivity", "shot_robustness",
-                        *(["spin_shots"] if WITH_DC else []),
-                        "critical_shields", "pt_trajectory", "pt_convergence", "pt_extremes",
-                        "dc_extremes", "shot_convergence", "fig02", "fig12", "fig13", "fig14",
-                        "fig_pt_convergence", "fig_dc_convergence", "fig_shot_convergence")]
-    + [bench(r, c) for r in ("pt_analytic", "pt_numeric", "stability") for c in CASES]
-    + [bench("dc_run", f"{c}/M{v}") for c in DC_CASES for v in DC_GRID[c]]
-    + [bench("dc_case", c) for c in DC_CASES]
-    + [bench("dc_convergence", k) for k in DC_KNOBS]
-    + [bench("fig_pt_main", f"fig{nn}") for nn in ("03", "04", "05", "06", "07", "08")]
-    + [bench("fig_dc_pdf", f"fig{nn}") for nn in (("09", "10", "11") if WITH_DC else ())]
-    + ([bench("lammps_verification")] if WITH_LAMMPS else [])
-    + ([bench("fluid_torque_run", f"{FLUID_TORQUE_CASE}/M{v}") for v in FLUID_TORQUE_VALUES]
-       + [bench("fluid_torque_study"), bench("fig_study_fluid_torque")] if FLUID_TORQUE_ON else [])
-)
-
 
 def _report_inputs(wildcards):
     inputs = {
@@ -59,7 +38,9 @@ rule report:
         md="results/report/index.md",
     params:
         main_case=MAIN_CASE,
-        benchmarks=REPORT_BENCHMARKS,
+        # every job's benchmark file, as the rules name them with bench() (common.smk);
+        # a function, so that it is read once every rule file is
+        benchmarks=lambda wildcards: benchmark_files(),
     log:
         "logs/report.log",
     script:

@@ -15,6 +15,6 @@ rule lammps_verification:
     log:
         "logs/verification/lammps.log",
     benchmark:
-        bench("lammps_verification")
+        bench("lammps_verification", when=WITH_LAMMPS)
     script:
         "../scripts/lammps_verification.py"
