@@ -358,3 +358,68 @@ def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_pa
     jobs = scheduled(tmp_path, "results/studies/fluid_torque/St100_Sh0.05.nc", *PAPER_LAW, config=CI)
     n = len(yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"])
     assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}
+
+
+# Scripts run by hand: saltpipe.workflow.mock_snakemake builds the job's `snakemake` object.
+ONE_CASE = {"cases": [{"St": 100, "Sh": 0.05}], "rebound": {"source": "paper"}}
+
+
+def test_a_script_runs_by_hand_and_writes_its_output(tmp_path):
+    """python workflow/scripts/pt_analytic.py, in a directory of one's own, builds the job's
+    output and log there, with the config given, as the rule would."""
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(ONE_CASE))
+    run = subprocess.run([sys.executable, str(ROOT / "workflow" / "scripts" / "pt_analytic.py"),
+                          "--configfile", "config.yaml", "case=St100_Sh0.05"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "NUMBA_NUM_THREADS": "1"})
+    assert run.returncode == 0, run.stderr
+    from saltpipe import io
+    family = io.open_dataset(tmp_path / "results" / "pt_analytic" / "St100_Sh0.05.nc")
+    assert family.attrs["status"] == 0 and family.sizes["rebound_vy"] > 0
+    assert family.attrs["rebound_source"] == "paper"
+    assert (tmp_path / "logs" / "pt_analytic" / "St100_Sh0.05.log").exists()
+
+
+def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
+    from saltpipe.workflow import mock_snakemake
+
+    monkeypatch.chdir(tmp_path)
+    ci = ROOT / "config" / "ci.yaml"
+    run = mock_snakemake("dc_run", configfile=ci, case="St100_Sh0.05", value="0.012")
+    assert run.rule == "dc_run" and run.output == ["results/dc/St100_Sh0.05/M0.012.nc"]
+    assert run.log == ["logs/dc/St100_Sh0.05/M0.012.log"] and (tmp_path / "logs" / "dc").is_dir()
+    assert run.params.config["hold_up"] == 0.012 and run.params.config["dc"]["fluid_torque"] == "none"
+    assert run.config["cases"][0]["St"] == 100 and run.threads == 1
+    torque = mock_snakemake("fluid_torque_run", configfile=ci, case="St100_Sh0.05", value="0.012")
+    assert torque.params.config["dc"]["fluid_torque"] == "stokes"
+    assert torque.params.config["run_index"] == run.params.config["run_index"]   # same seed
+    only = mock_snakemake("pt_analytic", configfile=ci, case="St60_Sh0.05")   # the fitted law
+    assert only.wildcards.case == "St60_Sh0.05" and "law" in only.input.keys()
+    with pytest.raises(ValueError, match="3 jobs .*case=St20_Sh0.1"):
+        mock_snakemake("pt_analytic", configfile=ci)     # which case?
+    with pytest.raises(ValueError, match="no wildcard knob"):
+        mock_snakemake("pt_analytic", configfile=ci, knob="seeds")
+
+
+@pytest.mark.parametrize("switches", [
+    {},
+    {"figures": {"with_dc": False}, "studies": {"fluid_torque": False},
+     "verification": {"lammps": True}},
+])
+def test_the_report_reads_the_benchmark_file_of_every_job_of_the_workflow(tmp_path, monkeypatch,
+                                                                          switches):
+    """The report's benchmark list (bench() in common.smk) is exactly the benchmark files of
+    the jobs that `all` schedules, whichever switches are on."""
+    from snakemake.utils import update_config
+
+    from saltpipe.workflow import mock_snakemake, scheduled_jobs
+
+    monkeypatch.chdir(tmp_path)
+    config = yaml.safe_load(CI)
+    update_config(config, switches)
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
+    report = mock_snakemake("report", configfile="config.yaml")
+    jobs = scheduled_jobs(configfile="config.yaml")
+    assert len(report.params.benchmarks) == len(set(report.params.benchmarks))
+    assert set(report.params.benchmarks) == {j.benchmark for j in jobs if j.benchmark}
+    assert {j.rule for j in jobs if j.benchmark is None} == {"all", "report"}

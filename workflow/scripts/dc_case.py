@@ -1,7 +1,14 @@
-"""Snakemake adapter of saltpipe.stages.dc_case."""
+"""Snakemake adapter of saltpipe.stages.dc_case.
+
+By hand: python workflow/scripts/dc_case.py [--configfile FILE] case=St100_Sh0.05
+"""
 from saltpipe import stages
 
 if __name__ == "__main__":
-    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.dc_case(dict(snakemake.params.config), list(snakemake.input),  # noqa: F821
-                   snakemake.output[0])  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("dc_case", **command_line())
+    stages.configure_logging(snakemake.log[0])
+    stages.dc_case(dict(snakemake.params.config), list(snakemake.input),
+                   snakemake.output[0])

@@ -1,4 +1,7 @@
-"""Snakemake adapter of saltpipe.stages.dc_run (resumes from its checkpoint)."""
+"""Snakemake adapter of saltpipe.stages.dc_run (resumes from its checkpoint).
+
+By hand: python workflow/scripts/dc_run.py [--configfile FILE] case=St100_Sh0.05 value=0.012
+"""
 import os
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # one process per core (docs/numerics.md)
@@ -6,6 +9,10 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # one process per core (docs/n
 from saltpipe import stages  # noqa: E402
 
 if __name__ == "__main__":
-    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.dc_run(dict(snakemake.params.config), snakemake.output[0],  # noqa: F821
-                  checkpoint=snakemake.params.checkpoint)  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("dc_run", **command_line())
+    stages.configure_logging(snakemake.log[0])
+    stages.dc_run(dict(snakemake.params.config), snakemake.output[0],
+                  checkpoint=snakemake.params.checkpoint)

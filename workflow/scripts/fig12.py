@@ -1,7 +1,14 @@
-"""Snakemake adapter: figure 12 of the paper from its dataset."""
+"""Snakemake adapter: figure 12 of the paper from its dataset.
+
+By hand: python workflow/scripts/fig12.py [--configfile FILE]
+"""
 from saltpipe import io, plotting
 from saltpipe.plotting.analytic import fig12
 
 if __name__ == "__main__":
-    dataset = io.open_dataset(snakemake.input[0])  # noqa: F821 (injected by Snakemake)
-    plotting.save(fig12(dataset), snakemake.output, dpi=snakemake.params.dpi)  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("fig12", **command_line())
+    dataset = io.open_dataset(snakemake.input[0])
+    plotting.save(fig12(dataset), snakemake.output, dpi=snakemake.params.dpi)

@@ -1,7 +1,14 @@
-"""Snakemake adapter: work-precision figure of the DC runs."""
+"""Snakemake adapter: work-precision figure of the DC runs.
+
+By hand: python workflow/scripts/fig_dc_convergence.py [--configfile FILE]
+"""
 from saltpipe import io, plotting
 from saltpipe.plotting.dc import work_precision
 
 if __name__ == "__main__":
-    studies = [io.open_dataset(p) for p in snakemake.input]  # noqa: F821 (injected by Snakemake)
-    plotting.save(work_precision(studies), snakemake.output, dpi=snakemake.params.dpi)  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("fig_dc_convergence", **command_line())
+    studies = [io.open_dataset(p) for p in snakemake.input]
+    plotting.save(work_precision(studies), snakemake.output, dpi=snakemake.params.dpi)

@@ -1,7 +1,14 @@
-"""Snakemake adapter: the fluid-torque study's figure."""
+"""Snakemake adapter: the fluid-torque study's figure.
+
+By hand: python workflow/scripts/fig_study_fluid_torque.py [--configfile FILE]
+"""
 from saltpipe import io, plotting
 from saltpipe.plotting.studies import fluid_torque_study
 
 if __name__ == "__main__":
-    study = io.open_dataset(snakemake.input.study)  # noqa: F821 (injected by Snakemake)
-    plotting.save(fluid_torque_study(study), snakemake.output, dpi=snakemake.params.dpi)  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("fig_study_fluid_torque", **command_line())
+    study = io.open_dataset(snakemake.input.study)
+    plotting.save(fluid_torque_study(study), snakemake.output, dpi=snakemake.params.dpi)

@@ -1,7 +1,14 @@
-"""Snakemake adapter of saltpipe.stages.pt_convergence (runs by hand too)."""
+"""Snakemake adapter of saltpipe.stages.pt_convergence.
+
+By hand: python workflow/scripts/pt_convergence.py [--configfile FILE]
+"""
 from saltpipe import stages
 
 if __name__ == "__main__":
-    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.pt_convergence(dict(snakemake.params.config), snakemake.output[0],  # noqa: F821
-                          law_path=snakemake.input.get("law"))  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("pt_convergence", **command_line())
+    stages.configure_logging(snakemake.log[0])
+    stages.pt_convergence(dict(snakemake.params.config), snakemake.output[0],
+                          law_path=snakemake.input.get("law"))

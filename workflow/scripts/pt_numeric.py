@@ -1,7 +1,14 @@
-"""Snakemake adapter of saltpipe.stages.pt_numeric (runs by hand too: see the function)."""
+"""Snakemake adapter of saltpipe.stages.pt_numeric.
+
+By hand: python workflow/scripts/pt_numeric.py [--configfile FILE] case=St100_Sh0.05
+"""
 from saltpipe import stages
 
 if __name__ == "__main__":
-    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.pt_numeric(dict(snakemake.params.config), snakemake.output[0],  # noqa: F821
-                      law_path=snakemake.input.get("law"))  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("pt_numeric", **command_line())
+    stages.configure_logging(snakemake.log[0])
+    stages.pt_numeric(dict(snakemake.params.config), snakemake.output[0],
+                      law_path=snakemake.input.get("law"))

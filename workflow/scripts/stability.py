@@ -1,8 +1,15 @@
-"""Snakemake adapter of saltpipe.stages.stability."""
+"""Snakemake adapter of saltpipe.stages.stability.
+
+By hand: python workflow/scripts/stability.py [--configfile FILE] case=St100_Sh0.05
+"""
 from saltpipe import stages
 
 if __name__ == "__main__":
-    stages.configure_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
-    stages.stability(dict(snakemake.params.config), snakemake.input.analytic,  # noqa: F821
-                     snakemake.input.numeric, snakemake.output[0],  # noqa: F821
-                     dc_path=snakemake.input.get("dc"))  # noqa: F821
+    if "snakemake" not in globals():   # run by hand, not by Snakemake
+        from saltpipe.workflow import command_line, mock_snakemake
+
+        snakemake = mock_snakemake("stability", **command_line())
+    stages.configure_logging(snakemake.log[0])
+    stages.stability(dict(snakemake.params.config), snakemake.input.analytic,
+                     snakemake.input.numeric, snakemake.output[0],
+                     dc_path=snakemake.input.get("dc"))

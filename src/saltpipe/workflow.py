@@ -1,0 +1,135 @@
+"""The Snakemake workflow seen from Python: the `snakemake` object of one job, for running a
+workflow script by hand, and the jobs a target schedules.
+
+Snakemake gives each script of workflow/scripts a `snakemake` object (input, output, params,
+log, wildcards, config of its job). Run by hand, a script builds the same object with
+mock_snakemake, from the Snakefile and a config, as Snakemake would for that job:
+
+    python workflow/scripts/pt_analytic.py case=St100_Sh0.05
+    python workflow/scripts/critical_shields.py --configfile config/ci.yaml
+
+Paths are relative to the current directory, as in a `snakemake` run from it; the inputs
+must exist (a script run by hand builds its own output, nothing before it). This module and
+workflow/scripts are the only places that know about Snakemake.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+#: the workflow of the repository this package is installed from (pip install -e)
+SNAKEFILE = Path(__file__).resolve().parents[2] / "Snakefile"
+
+
+@dataclass(frozen=True)
+class ScheduledJob:
+    """One job of a DAG: its rule, its wildcards and its benchmark file (None without)."""
+    rule: str
+    wildcards: dict
+    benchmark: str | None
+
+
+@contextmanager
+def _workflow(configfile=None):
+    """The loaded workflow, in the current directory, with config/config.yaml or configfile."""
+    from snakemake.api import SnakemakeApi
+    from snakemake.settings.enums import Quietness
+    from snakemake.settings.types import ConfigSettings, OutputSettings, ResourceSettings
+
+    if not SNAKEFILE.exists():
+        raise FileNotFoundError(f"{SNAKEFILE} not found: saltpipe.workflow needs the repository "
+                                "(pip install -e .)")
+    configfiles = [Path(configfile).resolve()] if configfile is not None else []
+    with SnakemakeApi(OutputSettings(quiet={Quietness.ALL})) as api:
+        yield api.workflow(ResourceSettings(cores=1), ConfigSettings(configfiles=configfiles),
+                           snakefile=SNAKEFILE)
+
+
+def _jobs(workflow_api, targets=()):
+    """The jobs of the forced DAG of targets (default: the Snakefile's default target), as
+    `snakemake -n --forceall` would plan them."""
+    from snakemake.settings.types import DAGSettings
+
+    dag_api = workflow_api.dag(DAGSettings(targets=frozenset(targets), forceall=True))
+    # the public API runs or prints a DAG but does not hand it out: build it as printdag does
+    workflow = dag_api.workflow_api._workflow
+    workflow._prepare_dag(forceall=True, ignore_incomplete=True, lock_warn_only=True, nolock=True)
+    workflow._build_dag()
+    return list(workflow.dag.jobs)
+
+
+def scheduled_jobs(targets=(), configfile=None) -> list[ScheduledJob]:
+    """Every job that targets (default: rule all) need, with config/config.yaml or
+    configfile, whether or not its output exists."""
+    with _workflow(configfile) as workflow_api:
+        return [ScheduledJob(job.rule.name, dict(job.wildcards),
+                             None if job.benchmark is None else str(job.benchmark))
+                for job in _jobs(workflow_api, targets)]
+
+
+def mock_snakemake(rule: str, configfile=None, **wildcards):
+    """The `snakemake` object Snakemake would give the script of one job of `rule`, with
+    config/config.yaml (the Snakefile's default) or `configfile`, and the parent folders of its
+    output and log files made.
+
+    wildcards: the job's wildcards as strings (case="St100_Sh0.05"); those left out are
+    chosen from the jobs of the default target, which must leave exactly one job.
+    """
+    from snakemake.io import apply_wildcards
+    from snakemake.iocontainers import Snakemake
+
+    with _workflow(configfile) as workflow_api:
+        workflow = workflow_api._workflow      # the Snakefile read, the config validated
+        if not workflow.is_rule(rule):
+            raise ValueError(f"no rule {rule!r} in {SNAKEFILE} (rules: "
+                             f"{', '.join(sorted(r.name for r in workflow.rules))})")
+        names = set(workflow.get_rule(rule).wildcard_names)
+        if set(wildcards) - names:
+            raise ValueError(f"rule {rule} has no wildcard "
+                             f"{', '.join(sorted(set(wildcards) - names))} "
+                             f"(its wildcards: {', '.join(sorted(names)) or 'none'})")
+        if not names:
+            targets = [rule]
+        elif set(wildcards) == names:
+            targets = [apply_wildcards(str(workflow.get_rule(rule).output[0]), wildcards)]
+        else:
+            targets = []     # choose among the default target's jobs of the rule
+        found = [job for job in _jobs(workflow_api, targets) if job.rule.name == rule
+                 and all(job.wildcards.get(k) == str(v) for k, v in wildcards.items())]
+        given = " ".join(f"{k}={v}" for k, v in wildcards.items())
+        if not found:
+            raise ValueError(f"rule {rule}: no job with {given} in this config's workflow")
+        if len(found) > 1:
+            choices = "; ".join(" ".join(f"{k}={v}" for k, v in job.wildcards.items())
+                                for job in found)
+            raise ValueError(f"rule {rule}: {len(found)} jobs in this config's workflow"
+                             + (f" with {given}" if given else "") + f" ({choices}): name one "
+                             f"with its wildcards ({', '.join(sorted(names))})")
+        job = found[0]
+        for path in [*job.output, *job.log]:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+        return Snakemake(job.input, job.output, job.params, job.wildcards, job.threads,
+                         job.resources, job.log, workflow.config, job.rule.name, None,
+                         str(SNAKEFILE.parent / "workflow" / "scripts"))
+
+
+def command_line(argv=None) -> dict:
+    """mock_snakemake's keywords from a script's command line:
+    [--configfile FILE] [WILDCARD=VALUE ...]."""
+    parser = argparse.ArgumentParser(
+        description="Run one job of the workflow's rule by hand, with config/config.yaml "
+                    "or --configfile (saltpipe.workflow.mock_snakemake).")
+    parser.add_argument("--configfile", help="the config to use instead of config/config.yaml")
+    parser.add_argument("wildcards", nargs="*", metavar="WILDCARD=VALUE",
+                        help="the job's wildcards, e.g. case=St100_Sh0.05")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    wildcards = {}
+    for item in args.wildcards:
+        name, sep, value = item.partition("=")
+        if not sep or not name:
+            parser.error(f"{item!r}: give a wildcard as NAME=VALUE")
+        wildcards[name] = value
+    return {"configfile": args.configfile, **wildcards}
