@@ -9,8 +9,8 @@ mock_snakemake, from the Snakefile and a config, as Snakemake would for that job
     python workflow/scripts/critical_shields.py --configfile config/ci.yaml
 
 Paths are relative to the current directory, as in a `snakemake` run from it; the inputs
-must exist (a script run by hand builds its own output, nothing before it). This module and
-workflow/scripts are the only places that know about Snakemake.
+must exist (a script run by hand builds its own output, nothing before it). In the package,
+this module alone knows about Snakemake (besides it, only workflow/ does).
 """
 from __future__ import annotations
 
