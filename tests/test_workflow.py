@@ -267,10 +267,55 @@ def test_switching_the_rebound_source_leaves_the_fit_and_the_shots_be(tmp_path):
     assert "rule rebound_law" in changed.stdout and "rule shot_sensitivity" in changed.stdout
 
 
+RULE_HEADER = re.compile(r"^(?:rule (\w+)|use rule (\w+) as (\w+) with):\s*$", re.M)
+
+
+def workflow_rules():
+    """Rule -> (the rule it is made from with `use rule ... as`, or None; the text of its
+    body), parsed from the Snakefile and workflow/rules/*.smk (no Snakemake run)."""
+    rules = {}
+    for path in [ROOT / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]:
+        text = path.read_text()
+        headers = list(RULE_HEADER.finditer(text))
+        for header, following in zip(headers, headers[1:] + [None]):
+            body = text[header.end():following.start() if following else len(text)]
+            body = re.split(r"^\S", body, maxsplit=1, flags=re.M)[0]   # up to the next top-level line
+            name = header.group(1) or header.group(3)
+            rules[name] = (header.group(2), body)
+    return rules
+
+
+def rule_script(body):
+    found = re.search(r"^\s+script:\s*\n\s+\"([^\"]+)\"", body, re.M)
+    return found and found.group(1)
+
+
+def test_every_rule_runs_the_script_and_the_stage_of_its_own_name():
+    """rule X runs workflow/scripts/X.py, which calls saltpipe.stages.X (figure scripts call
+    plotting functions instead); a rule made with `use rule X as Y` runs X's script."""
+    rules = workflow_rules()
+    from saltpipe import stages
+
+    for rule, (base, body) in rules.items():
+        if rule == "all":
+            assert rule_script(body) is None
+            continue
+        if base is not None:
+            assert base in rules and rule_script(body) is None, rule
+            continue
+        assert rule_script(body) == f"../scripts/{rule}.py", rule
+        script = (ROOT / "workflow" / "scripts" / f"{rule}.py").read_text()
+        called = set(re.findall(r"\bstages\.(\w+)\(", script)) - {"configure_logging"}
+        if rule.startswith("fig"):
+            assert not called, rule
+        else:
+            assert called == {rule} and callable(getattr(stages, rule)), (rule, called)
+    scripts = {p.stem for p in (ROOT / "workflow" / "scripts").glob("*.py")}
+    assert scripts == {r for r, (base, body) in rules.items() if base is None and r != "all"}
+
+
 def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
-    rules = set()
-    for path in [ROOT / "Snakefile", *(ROOT / "workflow" / "rules").glob("*.smk")]:
-        rules |= set(re.findall(r"^rule (\w+):", path.read_text(), re.M))
+    rules = set(workflow_rules())
     profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     assert set(profile["set-resources"]) == rules - {"all"}   # all runs no job
     for rule, resources in profile["set-resources"].items():
@@ -313,3 +358,68 @@ def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_pa
     jobs = scheduled(tmp_path, "results/studies/fluid_torque/St100_Sh0.05.nc", *PAPER_LAW, config=CI)
     n = len(yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"])
     assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}
+
+
+# Scripts run by hand: saltpipe.workflow.mock_snakemake builds the job's `snakemake` object.
+ONE_CASE = {"cases": [{"St": 100, "Sh": 0.05}], "rebound": {"source": "paper"}}
+
+
+def test_a_script_runs_by_hand_and_writes_its_output(tmp_path):
+    """python workflow/scripts/pt_analytic.py, in a directory of one's own, builds the job's
+    output and log there, with the config given, as the rule would."""
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(ONE_CASE))
+    run = subprocess.run([sys.executable, str(ROOT / "workflow" / "scripts" / "pt_analytic.py"),
+                          "--configfile", "config.yaml", "case=St100_Sh0.05"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "NUMBA_NUM_THREADS": "1"})
+    assert run.returncode == 0, run.stderr
+    from saltpipe import io
+    family = io.open_dataset(tmp_path / "results" / "pt_analytic" / "St100_Sh0.05.nc")
+    assert family.attrs["status"] == 0 and family.sizes["rebound_vy"] > 0
+    assert family.attrs["rebound_source"] == "paper"
+    assert (tmp_path / "logs" / "pt_analytic" / "St100_Sh0.05.log").exists()
+
+
+def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
+    from saltpipe.workflow import mock_snakemake
+
+    monkeypatch.chdir(tmp_path)
+    ci = ROOT / "config" / "ci.yaml"
+    run = mock_snakemake("dc_run", configfile=ci, case="St100_Sh0.05", value="0.012")
+    assert run.rule == "dc_run" and run.output == ["results/dc/St100_Sh0.05/M0.012.nc"]
+    assert run.log == ["logs/dc/St100_Sh0.05/M0.012.log"] and (tmp_path / "logs" / "dc").is_dir()
+    assert run.params.config["hold_up"] == 0.012 and run.params.config["dc"]["fluid_torque"] == "none"
+    assert run.config["cases"][0]["St"] == 100 and run.threads == 1
+    torque = mock_snakemake("fluid_torque_run", configfile=ci, case="St100_Sh0.05", value="0.012")
+    assert torque.params.config["dc"]["fluid_torque"] == "stokes"
+    assert torque.params.config["run_index"] == run.params.config["run_index"]   # same seed
+    only = mock_snakemake("pt_analytic", configfile=ci, case="St60_Sh0.05")   # the fitted law
+    assert only.wildcards.case == "St60_Sh0.05" and "law" in only.input.keys()
+    with pytest.raises(ValueError, match="3 jobs .*case=St20_Sh0.1"):
+        mock_snakemake("pt_analytic", configfile=ci)     # which case?
+    with pytest.raises(ValueError, match="no wildcard knob"):
+        mock_snakemake("pt_analytic", configfile=ci, knob="seeds")
+
+
+@pytest.mark.parametrize("switches", [
+    {},
+    {"figures": {"with_dc": False}, "studies": {"fluid_torque": False},
+     "verification": {"lammps": True}},
+])
+def test_the_report_reads_the_benchmark_file_of_every_job_of_the_workflow(tmp_path, monkeypatch,
+                                                                          switches):
+    """The report's benchmark list (bench() in common.smk) is exactly the benchmark files of
+    the jobs that `all` schedules, whichever switches are on."""
+    from snakemake.utils import update_config
+
+    from saltpipe.workflow import mock_snakemake, scheduled_jobs
+
+    monkeypatch.chdir(tmp_path)
+    config = yaml.safe_load(CI)
+    update_config(config, switches)
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
+    report = mock_snakemake("report", configfile="config.yaml")
+    jobs = scheduled_jobs(configfile="config.yaml")
+    assert len(report.params.benchmarks) == len(set(report.params.benchmarks))
+    assert set(report.params.benchmarks) == {j.benchmark for j in jobs if j.benchmark}
+    assert {j.rule for j in jobs if j.benchmark is None} == {"all", "report"}

@@ -132,7 +132,7 @@ def impact_shots(section: dict, output) -> None:
     io.write_netcdf(io.shots_dataset(sets, section, attrs), output)
 
 
-def rebound_law_fit(section: dict, shots_path, output) -> None:
+def rebound_law(section: dict, shots_path, output) -> None:
     """Per-angle restitution and the constrained fit (law.nc): section = {"rebound"}."""
     from .dem.shots import fit_law
 
@@ -405,8 +405,7 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     return family.status
 
 
-def stability_classification(section: dict, analytic_path, numeric_path, output,
-                             dc_path=None) -> None:
+def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) -> None:
     """Both PT families of one case, labelled stable or unstable, with the stability
     boundaries of both models side by side, and (given the case's DC dataset) where each
     DC run sits relative to them (results/stability/<case>.nc)."""
@@ -518,7 +517,7 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     return m["status"]
 
 
-def dc_collect(section: dict, run_paths, output) -> None:
+def dc_case(section: dict, run_paths, output) -> None:
     """One case's DC runs over its M grid (results/dc/<case>.nc)."""
     runs = [io.open_dataset(p) for p in run_paths]
     io.write_netcdf(io.dc_case_dataset(runs, section), output)
