@@ -80,3 +80,16 @@ def test_classify_flags_eigenvalues_by_modulus():
     np.testing.assert_allclose(max_abs, [0.9, 1.2, 1.0])
     np.testing.assert_array_equal(stable, [1, 0, 0])
     assert np.iscomplexobj(eig)
+
+
+def test_dc_points_above_or_below_the_unstable_branch():
+    """A line Q = M on the unstable members between M = 1 and 3: a point at M = 2 is above
+    it with Q = 2.5 and below with Q = 1.5; points outside the branch's range do not count."""
+    from saltpipe.pt.stability import above_unstable_branch
+
+    M = np.array([0.5, 1.0, 2.0, 3.0])
+    Q = np.array([9.0, 1.0, 2.0, 3.0])
+    stable = np.array([True, False, False, False])
+    assert above_unstable_branch(M, Q, stable, [2.0, 5.0], [2.5, 0.0])
+    assert not above_unstable_branch(M, Q, stable, [2.0], [1.5])
+    assert above_unstable_branch(M, Q, np.ones(4, bool), [2.0], [0.0])   # no unstable member

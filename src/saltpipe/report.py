@@ -615,7 +615,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
             c = claims["dc_upper_branch_only"]
             _row(rows, "DC runs and the PT fold", c["value"],
                  f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable branch's",
-                 c["source"], "agrees" if _above_unstable(nu, dc) else "differs", _causes(0, 1, [], 0))
+                 c["source"], "agrees" if io.above_unstable_pt(nu, dc) else "differs", _causes(0, 1, [], 0))
     if pdf_run is not None:
         fam = pdf_run["per_jump_family"].values
         L = pdf_run["per_jump_length"].values
@@ -669,19 +669,6 @@ def _shot_e_small_angles(law: xr.Dataset) -> float:
     """e of the impact shots (law.nc) averaged over the nominal angles up to the DC
     bounces' small-angle bound (io.SMALL_IMPACT_ANGLE)."""
     return float(np.mean(law["e"].values[law["nominal_angle"].values <= io.SMALL_IMPACT_ANGLE]))
-
-
-def _above_unstable(nu: xr.Dataset, dc: xr.Dataset) -> bool:
-    unstable = nu["stable"].values == 0
-    if not unstable.any():
-        return True
-    M, Q = nu["hold_up"].values[unstable], nu["flux"].values[unstable]
-    order = np.argsort(M)
-    ok = True
-    for m, q in zip(dc["hold_up"].values, dc["flux"].values):
-        if M.min() <= m <= M.max():
-            ok &= bool(q > np.interp(m, M[order], Q[order]))
-    return ok
 
 
 # --- study: the fluid torque --------------------------------------------------------------

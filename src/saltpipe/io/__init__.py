@@ -14,7 +14,7 @@ from .rebound import (  # noqa: F401
     shots_dataset, shot_sets_from_dataset, law_dataset, rebound_law_from_dataset, sensitivity_dataset, robustness_dataset, shot_convergence_dataset, lammps_verification_dataset,
 )
 from .pt import (  # noqa: F401
-    ANALYTIC_MEMBERS, analytic_family_dataset, trajectory_dataset, critical_shields_dataset, NUMERIC_PROFILES, numeric_family_dataset, stability_dataset, pt_convergence_dataset, pt_extremes_dataset, stable_pt_value,
+    ANALYTIC_MEMBERS, analytic_family_dataset, trajectory_dataset, critical_shields_dataset, NUMERIC_PROFILES, numeric_family_dataset, stability_dataset, pt_convergence_dataset, pt_extremes_dataset, stable_pt_value, above_unstable_pt,
 )
 from .checkpoint import load_checkpoint, save_checkpoint  # noqa: F401
 from .dc import (  # noqa: F401

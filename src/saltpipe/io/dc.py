@@ -130,12 +130,12 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
                       f"DC: error against wall time, knob {knob}", config_section,
                       {"knob": knob, "default_value": default, "St": St, "Sh": Sh,
                        "hold_up_target": hold_up,
-                       "reference": "the last setting"})
+                       "reference": "the last setting",
+                       "comment": "wall_time is that of one estimate: one run; for the knob "
+                                  "seeds, all its runs"})
     from ..dc.run import STATUS_FLAGS
 
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
-    ds["wall_time"].attrs["long_name"] = ("wall-clock time of one estimate (one run; for the "
-                                          "knob seeds, all its runs)")
     return ds
 
 
@@ -154,11 +154,10 @@ def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
     data = {k: ("run", np.array([r[k] for r in rows], dtype=object if k in ("label", "outcome")
                                  else None)) for k in rows[0]}
     ds = make_dataset(data, {"run": np.arange(len(rows))}, "DC runs in stiff and extreme cases",
-                      config_section)
+                      config_section, {"comment": "outcome: how the run ended (the status flag)"})
     from ..dc.run import STATUS_FLAGS
 
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
-    ds["outcome"].attrs["long_name"] = "how the run ended (the status flag)"
     return ds
 
 

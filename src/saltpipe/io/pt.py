@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..pt.stability import boundary_values, stable_branch_value
+from ..pt.stability import above_unstable_branch, boundary_values, stable_branch_value
 from .netcdf import make_dataset, provenance
 from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
 
@@ -240,6 +240,14 @@ def pt_extremes_dataset(rows, config_section) -> xr.Dataset:
 
 
 # --- the stable numerical PT at a hold-up, and DC bounces at small impact angles ---------
+def above_unstable_pt(numeric: xr.Dataset, dc: xr.Dataset) -> bool:
+    """pt.stability.above_unstable_branch of a case's DC runs (dc: results/dc/<case>.nc)
+    against its numerical PT family (numeric: results/pt_numeric/<case>.nc)."""
+    return above_unstable_branch(numeric["hold_up"].values, numeric["flux"].values,
+                                 numeric["stable"].values == 1, dc["hold_up"].values,
+                                 dc["flux"].values)
+
+
 def stable_pt_value(numeric: xr.Dataset, name: str, hold_up):
     """The numerical PT's `name` on its stable branch at hold_up (a number or an array),
     read from a results/pt_numeric/<case>.nc dataset: pt.stability.stable_branch_value

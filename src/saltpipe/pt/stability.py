@@ -134,3 +134,18 @@ def stable_branch_value(member_hold_up, member_values, stable, hold_up, log_hold
         x, at = (np.log(m), np.log(hold_up[inside])) if log_hold_up else (m, hold_up[inside])
         out[inside] = np.interp(at, x, v)
     return out if out.ndim else float(out)
+
+
+def above_unstable_branch(member_hold_up, member_flux, stable, hold_up, flux) -> bool:
+    """Whether every (hold_up, flux) point (arrays) lies above the family's unstable branch
+    (its flux linearly interpolated in M between the unstable members) wherever that branch
+    reaches its hold-up; True where there is no unstable member."""
+    unstable = ~np.asarray(stable, bool)
+    if not unstable.any():
+        return True
+    m, q = np.asarray(member_hold_up, float)[unstable], np.asarray(member_flux, float)[unstable]
+    order = np.argsort(m)
+    m, q = m[order], q[order]
+    hold_up, flux = np.asarray(hold_up, float), np.asarray(flux, float)
+    inside = (hold_up >= m[0]) & (hold_up <= m[-1])
+    return bool(np.all(flux[inside] > np.interp(hold_up[inside], m, q)))
