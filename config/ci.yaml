@@ -52,7 +52,7 @@ shot_convergence:   # work-precision of the impact shots, tiny
 
 verification:       # optional: the impact shots checked against LAMMPS (needs lmp on PATH)
   lammps: false     # true: rule lammps_verification -> results/verification/lammps.nc, in the report
-  shots_per_angle: 500
+  shots_per_angle: 520   # (>= 500 paired: a few grazing shots do not reach the level)
   angles: [3, 10, 30, 90]
   saltpipe_steps_per_contact: 400   # saltpipe's compared run (converged); n_c above beside
 

@@ -278,7 +278,7 @@ properties:
         type: integer
         minimum: 2
         maximum: 1000000
-        default: 500
+        default: 520
       angles:
         description: impact angles theta of the cross-check [degree], in (0, 90]
         type: array

@@ -186,7 +186,7 @@ def _fake_result(fail_row=None):
     rng = np.random.default_rng(5)
     na, nq, nn = 2, 3, 2
     r = {k: rng.uniform(0.5, 1.0, (na, nq)) for k in (
-        "saltpipe", "difference_err", "lammps_dt_error", "saltpipe_configured",
+        "saltpipe", "lammps_extrapolated", "difference_err", "lammps_dt_error", "saltpipe_configured",
         "configured_difference_err", "saltpipe_positive_bound", "friction_bound_effect",
         "friction_bound_effect_err")}
     r["difference"] = 0.1 * r["difference_err"]
@@ -242,3 +242,18 @@ def test_the_text_table_says_which_rows_fail():
     text = L.format_table(_fake_result(fail_row=(0, 1)))
     assert "1 row(s) fail" in text and text.count("FAIL") == 1
     assert "every row passes" in L.format_table(_fake_result())
+
+
+def test_a_first_order_error_is_extrapolated_away():
+    """Values with an error c dt (first order, LAMMPS's contact start) at dt and dt/2 give
+    the exact value back; a second-order error c dt^2 leaves -c dt^2 / 2, still within the
+    rule's allowance |coarse - fine| = 3 c dt^2 / 4."""
+    from saltpipe.verification.lammps import extrapolated_to_zero_step
+
+    exact, c, dt = np.array([0.88, 6.3]), np.array([0.02, -0.5]), 0.01
+    coarse, fine = exact + c * dt, exact + c * dt / 2
+    np.testing.assert_allclose(extrapolated_to_zero_step(fine, coarse, 2.0), exact, rtol=1e-14)
+    coarse2, fine2 = exact + c * dt**2, exact + c * (dt / 2) ** 2
+    left = extrapolated_to_zero_step(fine2, coarse2, 2.0) - exact
+    np.testing.assert_allclose(left, -0.5 * c * dt**2, rtol=1e-9)
+    assert np.all(np.abs(left) < np.abs(coarse2 - fine2))

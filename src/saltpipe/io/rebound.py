@@ -259,7 +259,9 @@ register({
     "crosscheck_saltpipe": ("1", "saltpipe's e, e_vec or e_y at verification.saltpipe_steps_per_contact, "
                             "friction bound mu |f_n| as LAMMPS, paired shots"),
     "crosscheck_lammps": ("1", "LAMMPS's e, e_vec or e_y, paired shots"),
-    "crosscheck_difference": ("1", "paired difference saltpipe - LAMMPS at its finest time step"),
+    "crosscheck_lammps_extrapolated": ("1", "LAMMPS's e, e_vec or e_y extrapolated to dt -> 0 (first "
+                                            "order, per shot, from its two time steps)"),
+    "crosscheck_difference": ("1", "paired difference saltpipe - LAMMPS extrapolated to dt -> 0"),
     "crosscheck_difference_err": ("1", "standard error of crosscheck_difference (per-shot differences; "
                                   "delta method for e_vec and e_y)"),
     "crosscheck_lammps_dt_error": ("1", "|LAMMPS(coarse dt) - LAMMPS(fine dt)|: LAMMPS's time-step error "
@@ -297,6 +299,7 @@ register({
 })
 
 _CROSSCHECK = {"saltpipe": "crosscheck_saltpipe", "difference": "crosscheck_difference",
+               "lammps_extrapolated": "crosscheck_lammps_extrapolated",
                "difference_err": "crosscheck_difference_err",
                "lammps_dt_error": "crosscheck_lammps_dt_error", "allowed": "crosscheck_allowed",
                "passed": "crosscheck_pass", "saltpipe_configured": "crosscheck_saltpipe_configured",

@@ -43,11 +43,16 @@ the comparison is paired. The impact velocity of both is the nominal one, the sh
 velocity at its planned first touch, v (cos theta, -sin theta).
 
 Per angle: e = <|v_out|/|v_in|>, e_vec = |<v_out>| / <|v_in|>, e_y = -<v_y,out>/<v_y,in>,
-and the paired difference saltpipe - LAMMPS(t_c/200) with its standard error from the
-per-shot differences (delta method for the ratios of means: `paired_difference`).
-A row passes if |difference| <= 3 SE + |LAMMPS(t_c/100) - LAMMPS(t_c/200)|, the last term
-LAMMPS's own time-step error at t_c/200 (first order: halving dt halves the error, so
-the change is the error that remains). saltpipe's compared run is at n_c = 400
+and the paired difference of saltpipe from LAMMPS extrapolated to dt -> 0 with its
+standard error from the per-shot differences (delta method for the ratios of means:
+`paired_difference`). LAMMPS's contacts start at whatever overlap its step lands on, so
+its error is first order in dt: halving dt halves it, and the change |LAMMPS(t_c/100) -
+LAMMPS(t_c/200)| is the error that remains at t_c/200 (measured: saltpipe - LAMMPS(t_c/200)
+equals that change to a few per cent at every angle). Compared with LAMMPS(t_c/200) itself,
+the rule below would then hold with no margin at all, and fail on half the samples; each
+shot's LAMMPS velocity is therefore extrapolated (Richardson, first order: 2 v(t_c/200) -
+v(t_c/100)). A row passes if |difference| <= 3 SE + |LAMMPS(t_c/100) - LAMMPS(t_c/200)|,
+the last term a bound on what the extrapolation leaves of LAMMPS's time-step error. saltpipe's compared run is at n_c = 400
 (verification.saltpipe_steps_per_contact), where its own error (second order) is below
 1e-5: at the configured n_c = 50 it reaches 2e-4 in e_vec at 90 deg and 6e-4 in e_y at
 3 deg, more than the comparison resolves; that run's difference is reported beside.
@@ -402,6 +407,13 @@ def head_on(bed: Bed, law: ContactLaw, speed: float,
     return result
 
 
+def extrapolated_to_zero_step(fine, coarse, ratio: float):
+    """First-order Richardson extrapolation to dt -> 0 of values at two steps, the fine
+    one `ratio` times smaller: (ratio fine - coarse) / (ratio - 1); exact when the error is
+    proportional to dt."""
+    return (ratio * np.asarray(fine, float) - np.asarray(coarse, float)) / (ratio - 1.0)
+
+
 def cross_check(bed: Bed, law: ContactLaw, options: ShotOptions, speed: float, angles,
                 count: int, seed: int, lmp: str | None = None,
                 steps_per_contact=LAMMPS_STEPS_PER_CONTACT,
@@ -427,7 +439,9 @@ def cross_check(bed: Bed, law: ContactLaw, options: ShotOptions, speed: float, a
     positive = replace(law, friction_bound="positive")
     na, nq, nn = len(angles), len(QUANTITIES), len(steps)
     nan = lambda *shape: np.full(shape, np.nan)  # noqa: E731
-    r = {"saltpipe": nan(na, nq), "lammps": nan(na, nq, nn), "difference": nan(na, nq),
+    ratio = steps[fine] / steps[coarse]     # (2: the two LAMMPS steps t_c/100, t_c/200)
+    r = {"saltpipe": nan(na, nq), "lammps": nan(na, nq, nn), "lammps_extrapolated": nan(na, nq),
+         "difference": nan(na, nq),
          "difference_err": nan(na, nq), "lammps_dt_error": nan(na, nq),
          "saltpipe_configured": nan(na, nq), "configured_difference": nan(na, nq),
          "configured_difference_err": nan(na, nq),
@@ -465,11 +479,15 @@ def cross_check(bed: Bed, law: ContactLaw, options: ShotOptions, speed: float, a
             v_in = np.tile(v_nominal, (m, 1))
             ours, conf = restitution(v_in, v_s[paired]), restitution(v_in, v_c[paired])
             theirs = [restitution(v_in, v[paired]) for v in v_l]
-            diff = paired_difference(v_in, v_s[paired], v_l[fine][paired])
-            diff_conf = paired_difference(v_in, v_c[paired], v_l[fine][paired])
+            # first-order Richardson extrapolation of each shot's LAMMPS rebound to dt -> 0
+            v_ext = extrapolated_to_zero_step(v_l[fine][paired], v_l[coarse][paired], ratio)
+            extrapolated = restitution(v_in, v_ext)
+            diff = paired_difference(v_in, v_s[paired], v_ext)
+            diff_conf = paired_difference(v_in, v_c[paired], v_ext)
             for q, name in enumerate(QUANTITIES):
                 r["saltpipe"][i, q], r["saltpipe_configured"][i, q] = ours[name], conf[name]
                 r["lammps"][i, q] = [t[name] for t in theirs]
+                r["lammps_extrapolated"][i, q] = extrapolated[name]
                 r["difference"][i, q], r["difference_err"][i, q] = diff[name]
                 r["configured_difference"][i, q], r["configured_difference_err"][i, q] = diff_conf[name]
                 r["lammps_dt_error"][i, q] = abs(theirs[coarse][name] - theirs[fine][name])
@@ -518,11 +536,12 @@ def format_table(result: dict) -> str:
     lines = [f"LAMMPS {result['lammps_version']} against saltpipe: {result['shots_per_angle']} "
              f"shots per angle at speed {result['speed']:g}, rebound measured where it rises "
              f"through y = {result['level']:.4g}; paired: the shots that cross in every run",
-             f"difference = saltpipe(t_c/{nc}) - LAMMPS(t_c/{steps[fine]}); allowed = 3 SE + "
+             f"difference = saltpipe(t_c/{nc}) - LAMMPS extrapolated to dt -> 0 (first order, "
+             f"from t_c/{steps[coarse]} and t_c/{steps[fine]}: column dt->0); allowed = 3 SE + "
              f"|LAMMPS(t_c/{steps[coarse]}) - LAMMPS(t_c/{steps[fine]})|; the last two columns: "
              f"saltpipe at its configured t_c/{conf}, same rule (for information)", "",
              f"{'angle':>5} {'quantity':>8} {'saltpipe':>9} "
-             + " ".join(f"{'LAMMPS/' + str(n):>10}" for n in steps)
+             + " ".join(f"{'LAMMPS/' + str(n):>10}" for n in steps) + f" {'dt->0':>9}"
              + f" {'difference +- SE':>19} {'allowed':>8} {'':>4} {'paired':>6}"
              f" {'saltpipe/' + str(conf):>11} {'difference +- SE':>19} {'':>4}"]
     for i, angle in enumerate(result["angles"]):
@@ -530,6 +549,7 @@ def format_table(result: dict) -> str:
             lines.append(
                 f"{angle:>5g} {name:>8} {result['saltpipe'][i, q]:>9.5f} "
                 + " ".join(f"{result['lammps'][i, q, j]:>10.5f}" for j in range(len(steps)))
+                + f" {result['lammps_extrapolated'][i, q]:>9.5f}"
                 + f" {_pm(result['difference'][i, q], result['difference_err'][i, q]):>19}"
                 f" {result['allowed'][i, q]:>8.1e} {'pass' if result['passed'][i, q] else 'FAIL':>4}"
                 f" {result['shots_paired'][i]:>6} {result['saltpipe_configured'][i, q]:>11.5f}"
