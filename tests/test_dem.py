@@ -169,3 +169,25 @@ def test_fit_recovers_known_coefficients_from_synthetic_data():
         assert abs(fit[name] - value) < 4 * fit[name + "_err"], name
     assert fit["a"] - fit["b"] == pytest.approx(fit["a_y"] - fit["b_y"], abs=1e-12)
     assert 0.3 < fit["chi2_per_dof"] < 3.0
+
+
+def test_no_compile_time_inside_a_shot_campaigns_timers(tmp_path):
+    """In a fresh process with an empty numba cache, the first timed angle of a tiny
+    campaign costs no more than about the second: compilation happens before any timer."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import numpy as np\n"
+            "from saltpipe.dem.bed import make_bed\n"
+            "from saltpipe.dem.shots import campaign\n"
+            "from saltpipe.params import ContactLaw, ShotOptions\n"
+            "sets = campaign(make_bed('regular', 16), ContactLaw(), ShotOptions(), 20.0,"
+            " [10.0, 30.0], 20, 1)\n"
+            "print(sets[0].wall_time, sets[1].wall_time)\n")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         timeout=600)
+    assert run.returncode == 0, run.stderr
+    first, second = map(float, run.stdout.split())
+    assert first < 10 * second + 5e-3, (first, second)

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..params import ContactLaw, ShotOptions
 from .bed import Bed
-from .shots import _per_angle, campaign, fit_per_angle, run_shots
+from .shots import _per_angle, campaign, compile_kernels, fit_per_angle, run_shots
 
 #: per-angle statistics of the study, then the fitted coefficients
 PER_ANGLE = ("e", "e_vec", "e_y")
@@ -34,11 +34,6 @@ def at_steps(options: ShotOptions, steps_per_contact: int) -> ShotOptions:
     that a shot may stay in contact for the same time."""
     limit = math.ceil(options.max_contact_steps * steps_per_contact / options.steps_per_contact)
     return replace(options, steps_per_contact=int(steps_per_contact), max_contact_steps=limit)
-
-
-def compile_kernels(bed: Bed, contact: ContactLaw, options: ShotOptions) -> None:
-    """Run two shots so that numba compiles (or loads) the kernels before any timing."""
-    run_shots(bed, contact, options, 20.0, 45.0, 2, np.random.default_rng(0))
 
 
 def _measure(sets, fit_to: str) -> dict:
@@ -95,7 +90,7 @@ def discretisation_study(bed: Bed, contact: ContactLaw, options: ShotOptions, sp
     ``discretisation_order[quantity]`` = -d log(error) / d log(n_c) on the finer half of
     the n_c (:func:`finer_half`), the wall times (best of `timing_repeats` rounds
     over the settings; the reference is run once) and the successful shots of every setting."""
-    compile_kernels(bed, contact, options)
+    compile_kernels()
 
     def run(n_c):
         return _measure(campaign(bed, contact, at_steps(options, n_c), speed, angles, count, seed),
@@ -139,7 +134,7 @@ def statistical_study(bed: Bed, contact: ContactLaw, options: ShotOptions, speed
     exponents ``statistical_exponent[quantity]`` = d log(spread) / d log(N) (-1/2 expected)
     with their standard errors ``statistical_exponent_err`` (from the uncertainty of a
     spread of `repeats` samples) and the mean wall time of one campaign at each N."""
-    compile_kernels(bed, contact, options)
+    compile_kernels()
     grid = []
     for k, count in enumerate(counts):
         grid.append([_measure(campaign(bed, contact, options, speed, angles, int(count), seed,

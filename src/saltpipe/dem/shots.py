@@ -111,9 +111,28 @@ class ShotSet:
     incoming_spin: float = 0.0
 
 
+_COMPILED = []
+
+
+def compile_kernels() -> None:
+    """Compile (or load from numba's cache) the shot kernels once per process, by one tiny
+    shot, so that no timer of this module measures numba's compiler."""
+    if _COMPILED:
+        return
+    tiny = Bed(x=np.array([0.0, 1.0, 2.0]), y=np.full(3, 0.5), radius=np.full(3, 0.5),
+               period=3.0, variant="regular")
+    st = initial_states(tiny, 20.0, 45.0, 1, np.random.default_rng(0))
+    shoot_many(st.x, st.y, st.vx, st.vy, st.w, SHOT_RADIUS, tiny.x, tiny.y, tiny.radius,
+               tiny.period, ContactLaw().kernel_array(), time_step(ContactLaw(), ShotOptions()),
+               ShotOptions().max_contact_steps)
+    _COMPILED.append(True)
+
+
 def run_shots(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
               angle_deg: float, count: int, rng, incoming_spin: float = 0.0) -> ShotSet:
-    """Shoot `count` spheres at one angle and speed (incoming_spin: omega r / v_x)."""
+    """Shoot `count` spheres at one angle and speed (incoming_spin: omega r / v_x).
+    wall_time is the kernel's, compilation excluded."""
+    compile_kernels()
     st = initial_states(bed, speed, angle_deg, count, rng, options.clearance, incoming_spin)
     start = time.perf_counter()
     status, impact, rebound, contacts, steps, impact_pos, rebound_pos = shoot_many(
@@ -325,6 +344,7 @@ def robustness_case(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: 
     fine = ShotOptions(steps_per_contact=2 * options.steps_per_contact,
                        max_contact_steps=2 * options.max_contact_steps,
                        clearance=options.clearance)
+    compile_kernels()
     start = time.perf_counter()
     runs = [run_shots(bed, contact, o, speed, angle, count, np.random.default_rng([seed, 1]))
             for o in (options, fine)]
