@@ -18,7 +18,7 @@ from saltpipe.stages import bed
 from saltpipe.dem.bed import surface_height
 from saltpipe.dem.bounce import shoot
 from saltpipe.dem.contact import contact_time
-from saltpipe.dem.shots import campaign, speed_sweep
+from saltpipe.dem.shots import campaign, compile_kernels, speed_sweep
 
 
 def median_time(fun, repeats):
@@ -49,12 +49,14 @@ def main(repeats: int) -> None:
 
     shots = config["impact_shots"]
     angles, count = shots["angles"], int(shots["shots_per_angle"])
+    compile_kernels()   # (numba: compiled or loaded from its cache before any timer)
     sets, wall = median_time(lambda: campaign(the_bed, law, opts, float(shots["speed"]), angles,
-                                              count, int(shots["seed"])), max(1, repeats // 2))
+                                              count, int(shots["seed"])), repeats)
     n = sum(s.status.size for s in sets)
     contact_steps = sum(int(s.steps.sum()) for s in sets)
     print(f"figure-2 campaign: {len(angles)} angles x {count} shots = {n} shots in {wall:.2f} s: "
-          f"{n / wall:.0f} shots/s, {contact_steps / wall:.3g} contact-steps/s overall "
+          f"{n / wall:.0f} shots/s ({1e6 * wall / n:.1f} us per shot, aiming included), "
+          f"{contact_steps / wall:.3g} contact-steps/s overall "
           f"({contact_steps / n:.0f} contact steps per shot)")
     sens = config["impact_shots_sensitivity"]
     _, wall_sweep = median_time(lambda: speed_sweep(the_bed, law, opts, sens["speeds"], sens["angles"],

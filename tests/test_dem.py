@@ -191,3 +191,28 @@ def test_no_compile_time_inside_a_shot_campaigns_timers(tmp_path):
     assert run.returncode == 0, run.stderr
     first, second = map(float, run.stdout.split())
     assert first < 10 * second + 5e-3, (first, second)
+
+
+@pytest.mark.parametrize("speed", [0.3, 1.0, 20.0, 200.0])
+def test_first_touch_of_a_parabola_against_a_dense_scan(speed):
+    """bounce._first_root (Newton on the convex gap function where the flight is fast
+    enough, the quartic's roots otherwise) against the first sample of a dense scan of
+    the ballistic path that lies inside the circle, over many aims and angles."""
+    from saltpipe.dem.bounce import _first_root
+
+    rng = np.random.default_rng(int(speed * 10))
+    reach, found = 1.0, 0
+    for _ in range(40):
+        angle = rng.uniform(0.5, 89.5) * math.pi / 180
+        vx, vy = speed * math.cos(angle), -speed * math.sin(angle)
+        x_rel, y_rel = rng.uniform(-2.0, -1.0), rng.uniform(-0.5, 1.5)
+        t_end = 3.0 / speed
+        t = _first_root(x_rel, y_rel, vx, vy, reach, 0.0, t_end)
+        grid = np.linspace(0.0, t_end, 200001)
+        inside = (x_rel + vx * grid) ** 2 + (y_rel + vy * grid - 0.5 * grid**2) ** 2 < reach**2
+        if inside.any():
+            found += 1
+            assert abs(t - grid[np.argmax(inside)]) <= 2 * grid[1]
+        else:
+            assert t == -1.0
+    assert found >= 3

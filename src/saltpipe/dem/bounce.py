@@ -96,15 +96,85 @@ def _below_reach(y0, vy, y_reach, t_limit):
 
 
 @njit(cache=True)
+def _gap(x_rel, y_rel, vx, vy, reach, t):
+    """f(t) = |centre - bed centre|^2 - reach^2 of the ballistic flight, and f'(t)."""
+    px, py = x_rel + vx * t, y_rel + vy * t - 0.5 * t * t
+    return px * px + py * py - reach * reach, 2.0 * (px * vx + py * (vy - t))
+
+
+@njit(cache=True)
+def _first_root_convex(x_rel, y_rel, vx, vy, reach, t_a, t_b):
+    """The entering root of f (see _gap) in [t_a, t_b] when f is convex there, by
+    safeguarded Newton steps; -1 if there is none, -2 if f is not convex on [t_a, t_b].
+
+    f''/2 = |v(t)|^2 - p_y(t) >= |v(t)|^2 - reach, since the relative height p_y is at most
+    reach within the candidate window: f is convex where the speed exceeds sqrt(reach).
+    A convex f has at most one entering root, before its minimum."""
+    if t_a <= vy <= t_b:
+        slowest_vertical = 0.0
+    else:
+        slowest_vertical = min((vy - t_a) ** 2, (vy - t_b) ** 2)
+    if vx * vx + slowest_vertical <= reach + 1e-9:
+        return -2.0
+    f_a, df_a = _gap(x_rel, y_rel, vx, vy, reach, t_a)
+    if df_a >= 0.0:                  # moving away (or at the minimum) from the start on
+        return t_a if f_a < 0.0 and df_a == 0.0 else -1.0
+    if f_a <= 0.0:                   # entering right at the start of the window
+        return t_a
+    f_b, df_b = _gap(x_rel, y_rel, vx, vy, reach, t_b)
+    lo, hi = t_a, t_b                # the minimum of f: the root of the increasing f'
+    if df_b > 0.0:
+        t = t_a - df_a * (t_b - t_a) / (df_b - df_a)
+        for _ in range(60):
+            f_t, df_t = _gap(x_rel, y_rel, vx, vy, reach, t)
+            if f_t < 0.0:            # already inside: the minimum is beyond, the root before
+                hi = t
+                break
+            if df_t < 0.0:
+                lo = t
+            else:
+                hi = t
+            d2 = 2.0 * (vx * vx + (vy - t) ** 2 - (y_rel + vy * t - 0.5 * t * t))
+            step = t - df_t / d2
+            t = step if lo < step < hi else 0.5 * (lo + hi)
+            if hi - lo <= 1e-15 * (1.0 + abs(hi)):
+                break
+        f_hi, _ = _gap(x_rel, y_rel, vx, vy, reach, hi)
+        if f_hi >= 0.0:
+            return -1.0
+    elif f_b >= 0.0:
+        return -1.0
+    lo = t_a                         # f(lo) > 0 > f(hi), f decreasing: the entering root
+    t = 0.5 * (lo + hi)
+    for _ in range(100):
+        f_t, df_t = _gap(x_rel, y_rel, vx, vy, reach, t)
+        if f_t > 0.0:
+            lo = t
+        elif f_t < 0.0:
+            hi = t
+        else:
+            return t
+        step = t - f_t / df_t if df_t < 0.0 else 0.5 * (lo + hi)
+        t = step if lo < step < hi else 0.5 * (lo + hi)
+        if hi - lo <= 1e-15 * (1.0 + abs(hi)):
+            break
+    return hi
+
+
+@njit(cache=True)
 def _first_root(x_rel, y_rel, vx, vy, reach, t_a, t_b):
     """Earliest t in [t_a, t_b] at which the ballistic centre enters the circle of radius
     reach around a bed centre: a root of the quartic
     f(t) = (x_rel + vx t)^2 + (y_rel + vy t - t^2/2)^2 - reach^2 with f' < 0, polished by
-    Newton. Returns -1 if there is none."""
+    Newton (or, where f is convex on the window, as almost always, _first_root_convex:
+    no polynomial roots at all). Returns -1 if there is none."""
+    scale = abs(t_b - t_a) + abs(t_a) + 1e-300
+    t = _first_root_convex(x_rel, y_rel, vx, vy, reach, t_a, t_b)
+    if t != -2.0:
+        return t if t > 1e-13 * scale else -1.0
     coeffs = np.array([0.25, -vy, vx * vx + vy * vy - y_rel, 2.0 * (x_rel * vx + y_rel * vy),
                        x_rel * x_rel + y_rel * y_rel - reach * reach])
     roots = np.roots(coeffs.astype(np.complex128))
-    scale = abs(t_b - t_a) + abs(t_a) + 1e-300
     best = -1.0
     for z in roots:
         t = z.real
