@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
 NUMERIC_RULES = {"pt_numeric", "stability"}
-PT_FIGURES = {"fig_pt_main", "fig14", "pt_convergence", "fig_pt_convergence", "pt_extremes"}
+PT_FIGURES = {"fig_pt_main", "fig_pt_profiles", "fig14", "pt_convergence", "fig_pt_convergence", "pt_extremes"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
 PAPER_LAW = ("--config", "rebound={source: paper}")
 NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
@@ -54,6 +54,11 @@ def job_stats(text):
     return jobs
 
 
+#: the rules that draw several figures in one job (figures.smk)
+GROUPED_FIGURES = {"fig_pt_main": ["03", "04", "05", "06"], "fig_pt_profiles": ["07", "08"],
+                   "fig_dc_pdf": ["09", "10", "11"]}
+
+
 def figure_needs(workdir, *args, config=None):
     """Figure number -> rule -> job count of the jobs each figure target in args needs (itself
     included), from one forced DAG of all of them: a job's inputs do not depend on what else
@@ -67,8 +72,9 @@ def figure_needs(workdir, *args, config=None):
     figures = {}
     for node, label in labels.items():
         lines = label.split("\\n")
-        number = re.fullmatch(r"fig(\d\d)", lines[0]) or re.fullmatch(r"nn: (\d\d)", lines[-1])
-        if not number:
+        number = re.fullmatch(r"fig(\d\d)", lines[0])
+        numbers = [number.group(1)] if number else GROUPED_FIGURES.get(lines[0], [])
+        if not numbers:
             continue
         needed, todo = set(), [node]
         while todo:
@@ -80,7 +86,8 @@ def figure_needs(workdir, *args, config=None):
         for job in needed:
             rule = labels[job].split("\\n")[0]
             jobs[rule] = jobs.get(rule, 0) + 1
-        figures[number.group(1)] = jobs
+        for nn in numbers:
+            figures[nn] = jobs
     return figures
 
 
@@ -98,7 +105,7 @@ FIGURE_JOBS = {
     "02": ({**FITTED_LAW_RULES, "fig02": 1}, {"dc_run": 1, "spin_shots": 1}),
     **{nn: ({"pt_analytic": 1, "pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC)
        for nn in ("03", "04", "05", "06")},
-    **{nn: ({"pt_numeric": 1, "fig_pt_main": 1}, MAIN_DC) for nn in ("07", "08")},  # profiles
+    **{nn: ({"pt_numeric": 1, "fig_pt_profiles": 1}, MAIN_DC) for nn in ("07", "08")},  # profiles
     **{nn: ({"pt_numeric": 1, "dc_run": 1, "fig_dc_pdf": 1}, {}) for nn in ("09", "10", "11")},
     "12": ({"pt_trajectory": 1, "fig12": 1}, {}),
     "13": ({"critical_shields": 1, "fig13": 1}, {}),
@@ -161,13 +168,13 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     jobs = scheduled(tmp_path)
     n_cases = len(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"])
     assert jobs["pt_analytic"] == n_cases and jobs["fig12"] == jobs["fig13"] == 1
-    assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == 6
+    assert jobs["pt_numeric"] == jobs["stability"] == n_cases and jobs["fig_pt_main"] == jobs["fig_pt_profiles"] == 1
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
         "shot_sensitivity", "shot_robustness", "spin_shots", "fig02", "fig12", "fig13",
         "all"} | DC_RULES | \
         SHOT_CONVERGENCE_RULES | REPORT_RULES | FLUID_TORQUE_RULES
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
-    assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 3
+    assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 1
     assert jobs["fluid_torque_run"] == grids[0]     # the study: the first case's whole grid
     knobs = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["dc_convergence"]["knobs"]
     assert jobs["dc_convergence"] == len(knobs) and jobs["report"] == 1

@@ -48,6 +48,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   fluid_torque_study:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (collects the runs)
   fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
   fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
+  fig_pt_profiles:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_dc_pdf:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig12:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig13:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
@@ -67,6 +68,7 @@ groups:
   fluid_torque_run: dc_runs
   fig02: figures
   fig_pt_main: figures
+  fig_pt_profiles: figures
   fig_dc_pdf: figures
   fig12: figures
   fig13: figures

@@ -7,8 +7,10 @@ FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cas
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
 
-PT_MAIN_FIGURES = ["03", "04", "05", "06", "07", "08"]   # rule fig_pt_main
-DC_PDF_FIGURES = ["09", "10", "11"]                      # rule fig_dc_pdf
+PT_FLUX_FIGURES = ["03", "04", "05", "06"]    # rule fig_pt_main: both PT models and DC
+PT_PROFILE_FIGURES = ["07", "08"]              # rule fig_pt_profiles: numerical PT profiles
+PT_MAIN_FIGURES = PT_FLUX_FIGURES + PT_PROFILE_FIGURES
+DC_PDF_FIGURES = ["09", "10", "11"]            # rule fig_dc_pdf
 #: the paper's figures this config draws (`all` and the report): 9-11 only with DC
 PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
 
@@ -66,29 +68,41 @@ rule fig13:
         "../scripts/fig13.py"
 
 
-def _fig_pt_analytic(wildcards):
-    """Input function: the main case's analytical PT, for figures 3-6 only (figures 7 and 8
-    draw the numerical PT's profiles)."""
-    return {} if wildcards.nn in ("07", "08") else {"analytic": f"results/pt_analytic/{MAIN_CASE}.nc"}
-
-
+# Figures drawn from the same datasets are one job each (a job's start-up costs more than
+# drawing a figure): a figure target still schedules only the datasets it draws.
 rule fig_pt_main:
     input:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
-        unpack(_fig_pt_analytic),
+        analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
-    wildcard_constraints:
-        nn="|".join(PT_MAIN_FIGURES),
+        expand("results/figures/fig{nn}.{ext}", nn=PT_FLUX_FIGURES, ext=FIGURE_FORMATS),
     params:
         dpi=config["figures"]["dpi"],
+        figures=PT_FLUX_FIGURES,
     log:
-        "logs/figures/fig{nn}.log",
+        "logs/figures/fig_pt_main.log",
     benchmark:
-        bench("fig_pt_main", "fig{nn}", jobs=[{"nn": nn} for nn in PT_MAIN_FIGURES])
+        bench("fig_pt_main")
     script:
         "../scripts/fig_pt_main.py"
+
+
+rule fig_pt_profiles:
+    input:
+        unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
+        numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
+    output:
+        expand("results/figures/fig{nn}.{ext}", nn=PT_PROFILE_FIGURES, ext=FIGURE_FORMATS),
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=PT_PROFILE_FIGURES,
+    log:
+        "logs/figures/fig_pt_profiles.log",
+    benchmark:
+        bench("fig_pt_profiles")
+    script:
+        "../scripts/fig_pt_profiles.py"
 
 
 rule fig_dc_pdf:
@@ -96,15 +110,14 @@ rule fig_dc_pdf:
         run=PDF_RUN,
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{{nn}}.{ext}", ext=FIGURE_FORMATS),
-    wildcard_constraints:
-        nn="|".join(DC_PDF_FIGURES),
+        expand("results/figures/fig{nn}.{ext}", nn=DC_PDF_FIGURES, ext=FIGURE_FORMATS),
     params:
         dpi=config["figures"]["dpi"],
+        figures=DC_PDF_FIGURES,
     log:
-        "logs/figures/fig{nn}.log",
+        "logs/figures/fig_dc_pdf.log",
     benchmark:
-        bench("fig_dc_pdf", "fig{nn}", jobs=[{"nn": nn} for nn in DC_PDF_FIGURES], when=WITH_DC)
+        bench("fig_dc_pdf", when=WITH_DC)
     script:
         "../scripts/fig_dc_pdf.py"
 

@@ -1,6 +1,7 @@
-"""Snakemake adapter: figures 9-11 (PDFs of the jumps of one DC run, with the numerical PT).
+"""Snakemake adapter: figures 9-11 (PDFs of the jumps of one DC run, with the numerical
+PT); one job draws the three.
 
-By hand: python workflow/scripts/fig_dc_pdf.py [--configfile FILE] nn=09
+By hand: python workflow/scripts/fig_dc_pdf.py [--configfile FILE]
 """
 from saltpipe import io, plotting
 from saltpipe.plotting import dc
@@ -10,10 +11,9 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_dc_pdf", **command_line())
-    nn = snakemake.wildcards.nn
-    if nn not in ("09", "10", "11"):
-        raise ValueError(f"fig_dc_pdf draws figures 09, 10 and 11, not {nn!r}")
     run = io.open_dataset(snakemake.input.run)
     numeric = io.open_dataset(snakemake.input.numeric)
-    fig = getattr(dc, f"fig{nn}")(run, numeric)
-    plotting.save(fig, snakemake.output, dpi=snakemake.params.dpi)
+    formats = len(snakemake.output) // len(snakemake.params.figures)
+    for k, nn in enumerate(snakemake.params.figures):
+        fig = getattr(dc, f"fig{nn}")(run, numeric)
+        plotting.save(fig, snakemake.output[k * formats:(k + 1) * formats], dpi=snakemake.params.dpi)

@@ -1,7 +1,7 @@
-"""Snakemake adapter: figures 3-8 from the main case's numerical PT, its analytical PT
-(figures 3-6) and, if the rule has a `dc` input (with_dc on), the DC case dataset.
+"""Snakemake adapter: figures 3-6 from the main case's analytical and numerical PT
+and, if the rule has a `dc` input (with_dc on), the DC case dataset; one job draws them all.
 
-By hand: python workflow/scripts/fig_pt_main.py [--configfile FILE] nn=03
+By hand: python workflow/scripts/fig_pt_main.py [--configfile FILE]
 """
 from saltpipe import io, plotting
 from saltpipe.plotting import pt
@@ -11,13 +11,10 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_pt_main", **command_line())
-    nn = snakemake.wildcards.nn
     numeric = io.open_dataset(snakemake.input.numeric)
-    has_dc = "dc" in snakemake.input.keys()
-    dc = io.open_dataset(snakemake.input.dc) if has_dc else None
-    draw = getattr(pt, f"fig{nn}")
-    if nn in ("07", "08"):
-        fig = draw(numeric, dc=dc)
-    else:
-        fig = draw(io.open_dataset(snakemake.input.analytic), numeric, dc=dc)
-    plotting.save(fig, snakemake.output, dpi=snakemake.params.dpi)
+    analytic = io.open_dataset(snakemake.input.analytic)
+    dc = io.open_dataset(snakemake.input.dc) if "dc" in snakemake.input.keys() else None
+    formats = len(snakemake.output) // len(snakemake.params.figures)
+    for k, nn in enumerate(snakemake.params.figures):
+        fig = getattr(pt, f"fig{nn}")(analytic, numeric, dc=dc)
+        plotting.save(fig, snakemake.output[k * formats:(k + 1) * formats], dpi=snakemake.params.dpi)
