@@ -1,6 +1,10 @@
 """One sphere against the rigid bumpy bed: free flight to the first touch, the contact
 phase, and the bounce that follows (impact-shot experiment; the DC stage reuses it).
 
+(Over 500 lines: the @njit kernels of one bounce — touch search, contact phase and their
+private helpers — stay in one module, because numba's cache does not notice an edited
+callee in another module: docs/numerics.md.)
+
 Equations (dimensionless, paper 2.12-2.13, no fluid): m dv/dt = -m e_y + sum_q f_q,
 I dw/dt = sum_q (-r f_t,q), with f_q the contact force of bed sphere q (contact.py) and
 I = m d^2 / 10. The tangential force acts at the contact point, at distance r from the
