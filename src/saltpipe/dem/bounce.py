@@ -12,8 +12,10 @@ centre.
 
 Numerics, chosen so that the error of a bounce falls as dt^2:
 - free flight (gravity only here) is exact, and the first touch is its exact time: the
-  earliest entering root, over the bed spheres under the flight, of a quartic polished by
-  Newton, so that a contact starts at zero overlap and none is missed;
+  earliest entering root, over the bed spheres under the flight, of the squared gap (a
+  quartic in t), found by safeguarded Newton where the gap is convex on the candidate
+  window (speed^2 above the reach: nearly always) and from the quartic's roots otherwise,
+  so that a contact starts at zero overlap and none is missed;
 - contacts are integrated by velocity Verlet with the velocity-dependent force evaluated at
   the predicted velocity v + a dt; the set of touching pairs is held fixed within a step,
   and a step in which a pair would start or end its contact is shortened to end at that
