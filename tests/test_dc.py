@@ -215,6 +215,38 @@ def test_fluid_solve_satisfies_its_equations_with_implicit_drag():
     np.testing.assert_allclose(U[1:], np.linalg.solve(A, rhs), rtol=1e-10, atol=1e-10)
 
 
+def test_fluid_solved_below_the_highest_particle_is_the_full_solve():
+    """fluid.solve_to (the bins above the highest particle are the closed form) gives the
+    full grid's solve to round-off (that of the full elimination over 4000 rows, ~1e-11),
+    on every node."""
+    rng = np.random.default_rng(4)
+    n, top, dz, area = 4000, 57, 0.5, 1024.0
+    m = np.zeros((4, n))
+    m[fluid.A0, :top], m[fluid.A1, :top] = rng.uniform(0, 3, top), rng.uniform(0, 3, top)
+    m[fluid.B, :top] = rng.uniform(-10, 60, top)
+    U, S = np.zeros(n + 1), np.zeros(n + 1)
+    total = fluid.solve(m, C_D, area, ST, SH, dz, U, S)
+    for cut in (top, top + 1, top + 40, n):
+        U2, S2 = np.full(n + 1, np.nan), np.full(n + 1, np.nan)
+        total2 = fluid.solve_to(cut, m, C_D, area, ST, SH, dz, U2, S2)
+        np.testing.assert_allclose(U2, U, rtol=1e-10, atol=1e-12 * U[-1])   # (round-off of the 4000-row elimination)
+        np.testing.assert_allclose(S2, S, rtol=0, atol=1e-10 * SH)
+        assert total2 == pytest.approx(total, rel=1e-9)
+
+
+def test_kernel_profile_is_the_full_solve_of_its_moments(bed):
+    """After a kernel call (which solves only below the highest particle), U and S on the
+    whole grid are the full-grid solve of the moments it used."""
+    opts = _short_options(averaging_time=50.0, max_time=100.0)
+    state = run.initial_state(1.2e-2, ST, SH, opts, bed, 5)
+    for _ in range(3):
+        run.advance_state(state, 100, ST, SH, opts, bed, CONTACT)
+        U, S = np.zeros_like(state.U), np.zeros_like(state.S)
+        fluid.solve(state.moments, C_D, opts.domain_length, ST, SH, opts.bin_height, U, S)
+        np.testing.assert_allclose(state.U, U, rtol=1e-10, atol=1e-12 * U[-1])   # (round-off of the 4000-row elimination)
+        np.testing.assert_allclose(state.S, S, rtol=0, atol=1e-10 * SH)
+
+
 def _first_bounce(bed, mode, n_c, fluid_torque=None, w=0.0):
     U = _undisturbed()
     p = _particle(bed.x[10] + 0.23, bed.top + 3.0, 6.0, -4.0, w=w)

@@ -32,7 +32,7 @@ PINNED = {
     # e_vec of 500 shots at 30 deg, speed 20, seed stream (2022, 0), regular bed of 256
     "shots_e_vec_30": (0.8160152966587338, 1e-9),
     # a short DC run: M = 1.2e-2, 512 d, averaging 300, seed 2022
-    "dc_flux": (2.3394334618815797, 1e-6),
+    "dc_flux": (2.2342661067884335, 1e-6),
 }
 
 

@@ -44,13 +44,20 @@ def deposit(moments, z, vx, vol, dz, U, St, Sh):
     (shape (4, n_bins)). A particle at or below z = 0 sees U = 0 there: a0 = a1 = 0. A
     particle above the grid exerts its drag, with U from the profile's extension above the
     grid (S = Sh there), as a fixed force on the top bin: the stress below it is right and
-    no spurious velocity is imposed on the top bin."""
+    no spurious velocity is imposed on the top bin.
+
+    U may hold fewer nodes than the grid (a profile solved only up to node m = U.size - 1,
+    linear with slope St Sh above it: see solve_to). Returns the number of bins up to the
+    highest bin deposited to (0 if none): the bins above it receive nothing."""
     n_bins = moments.shape[1]
     top = n_bins * dz
+    n_u = U.shape[0] - 1
+    extent = 0
     for p in range(z.shape[0]):
         if z[p] > top:
-            u_ext = U[n_bins] + St * Sh * (z[p] - top)
+            u_ext = U[n_u] + St * Sh * (z[p] - n_u * dz)
             moments[B, n_bins - 1] += vol[p] * (vx[p] - u_ext)
+            extent = n_bins
             continue
         k, lam = bin_of(z[p], dz, n_bins)
         if z[p] > 0.0:
@@ -58,6 +65,8 @@ def deposit(moments, z, vx, vol, dz, U, St, Sh):
             moments[A1, k] += vol[p] * lam
         moments[B, k] += vol[p] * vx[p]
         moments[VOL, k] += vol[p]
+        extent = max(extent, k + 1)
+    return extent
 
 
 @njit(cache=True)
@@ -102,6 +111,30 @@ def solve(moments, c_d, area, St, Sh, dz, U, S):
         total += kappa * (moments[A0, k] * U[k] + moments[A1, k] * U[k + 1] - moments[B, k])
         S[k] = Sh - total
     return total
+
+
+@njit(cache=True)
+def solve_to(m, moments, c_d, area, St, Sh, dz, U, S):
+    """solve() when the bins from bin m up hold no particles (zero moments): only the bins
+    below m are solved; above node m, S = Sh and U is linear with slope St Sh in closed
+    form (fill_above). That is the full solve to round-off: the full system's rows above m
+    say exactly that, and its row at node m with them substituted is the top row of the
+    truncated system. Returns sum_k G_k."""
+    n = moments.shape[1]
+    m = min(max(m, 1), n)
+    total = solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
+    fill_above(m, U, S, St, Sh, dz)
+    return total
+
+
+@njit(cache=True)
+def fill_above(m, U, S, St, Sh, dz):
+    """The closed form above node m (no particles there): S = Sh, U linear, slope St Sh."""
+    u_m = U[m]
+    slope = St * Sh * dz
+    for i in range(m + 1, U.shape[0]):
+        U[i] = u_m + slope * (i - m)
+        S[i] = Sh
 
 
 @njit(cache=True)

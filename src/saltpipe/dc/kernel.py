@@ -533,19 +533,46 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     z = np.empty(n_p)
     acc_p = np.zeros(1)
     t = k0 * dt_fluid
+    # The bins from m up hold no moments (no particle there now, nor within the moving
+    # average): the fluid is solved below bin m only and is linear above (fluid.solve_to);
+    # the particles read the profile through its first m + 1 nodes (fluid.velocity
+    # extends it linearly above), and the grid above node m is filled when the call ends.
+    m = 0
+    for k in range(n_bins):
+        for row in range(4):
+            if moments[row, k] != 0.0:
+                m = k + 1
+    m = max(m, 1)
+    if not two_way:
+        m = n_bins
+    extent = 0           # the bins of snap that may be nonzero
+    slope = St * Sh * dz
+    # profile sums above the level m_ref (the largest m of this call) are kept as sums
+    # over the intervals, sum dt (U(m) - slope m) and sum dt, and spread over the bins
+    # (closed form) when m_ref rises and when the call ends
+    m_ref = m
+    pend_u, pend_t = 0.0, 0.0
     for it in range(n_intervals):
         # 1. moments and fluid
-        snap[:, :] = 0.0
+        snap[:, :extent] = 0.0
         for p in range(n_p):
             z[p] = pos[p, 1] - z0
-        fluid.deposit(snap, z, vel[:, 0], volume, dz, U, St, Sh)
+        extent = fluid.deposit(snap, z, vel[:, 0], volume, dz, U[:m + 1], St, Sh)
         if counters[C_FLUID] == 0:
             moments[:, :] = snap
+            m_new = extent
+        elif ema_weight == 1.0:
+            m_new = max(m, extent)
+            moments[:, :m_new] = snap[:, :m_new]
+            m_new = extent
         else:
-            moments[:, :] = (1.0 - ema_weight) * moments + ema_weight * snap
+            m_new = max(m, extent)
+            moments[:, :m_new] = (1.0 - ema_weight) * moments[:, :m_new] + ema_weight * snap[:, :m_new]
+        if two_way:
+            m = max(m_new, 1)
         counters[C_FLUID] += 1
         if two_way:
-            s0 = fluid.solve(moments, c_d, area, St, Sh, dz, U, S)
+            s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
         else:
             s0 = 0.0
         flux, moving, low = 0.0, 0.0, 0.0
@@ -565,18 +592,31 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             acc[A_S0] += s0 * dt_fluid
             acc[A_FLUX] += flux / area * dt_fluid
             acc[A_MOVING] += moving / area * dt_fluid
-            for k in range(n_bins):
+            if m > m_ref:    # bins m_ref..m-1 leave the pending sums
+                for k in range(m_ref, m):
+                    profile_sums[2, k] += pend_u + pend_t * slope * (k + 0.5)
+                    profile_sums[3, k] += pend_t * Sh
+                m_ref = m
+            for k in range(extent):
                 profile_sums[0, k] += snap[VOL_ROW, k] * dt_fluid
                 profile_sums[1, k] += snap[B_ROW, k] * dt_fluid
+            for k in range(m):
                 profile_sums[2, k] += 0.5 * (U[k] + U[k + 1]) * dt_fluid
                 profile_sums[3, k] += 0.5 * (S[k] + S[k + 1]) * dt_fluid
+            u_m = U[m]
+            for k in range(m, m_ref):
+                profile_sums[2, k] += (u_m + slope * (k + 0.5 - m)) * dt_fluid
+                profile_sums[3, k] += Sh * dt_fluid
+            pend_u += (u_m - slope * m) * dt_fluid
+            pend_t += dt_fluid
+        Uv = U[:m + 1]
         # 2. particles
         t_end = (k0 + it + 1) * dt_fluid
         for p in range(n_p):
             if phase[p] == STALLED:
                 continue
             if phase[p] == FROZEN:
-                u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
+                u_f, _ = fluid.velocity(pos[p, 1] - z0, Uv, dz, St, Sh)
                 if _pocket_holds(pos[p, 0], pos[p, 1], radius[p], active[p], n_active[p],
                                  bx, by, period, c_d * u_f):
                     if recording:   # held by the bed against the drag
@@ -589,18 +629,24 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             acc_p[0] = 0.0
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                                 bx, by, br, period, law, dt, c_d, U,
+                                 bx, by, br, period, law, dt, c_d, Uv,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
                                  recording, acc_p, fluid_torque)
             else:
                 _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
                                    n_active, book, flags, bx, by, br, period, y_reach_bed,
                                    law, dt, max_steps, flight_step, c_d,
-                                   U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
+                                   Uv, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
                                    n_bounces, counters, recording, acc_p, fluid_torque)
             if recording:
                 acc[A_CONTACT] += volume[p] * acc_p[0]
                 acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])
         t = t_end
+    if recording:
+        for k in range(m_ref, n_bins):
+            profile_sums[2, k] += pend_u + pend_t * slope * (k + 0.5)
+            profile_sums[3, k] += pend_t * Sh
+    if two_way:
+        fluid.fill_above(m, U, S, St, Sh, dz)
     return t
 
