@@ -257,10 +257,32 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
         return -1.0, -2      # a non-finite or runaway state: the caller stalls the particle
     lo = _left_index(min(xa, xb) - r - 0.6, bx, period) - 1
     hi = _left_index(max(xa, xb) + r + 0.6, bx, period) + 1
+    # the second-order expansion of the flight about s0 that _touch_time's quartic is
+    # built on, P(s) = Pa + V s + A s^2 / 2: over [0, span] it stays within A span^2 / 8 of
+    # its chord, so a sphere farther than that (with a margin) from the chord has no root
+    # there, and the safety net below needs the exact end inside: neither can find a
+    # touch, and the sphere is skipped (the same result, without the quartic's roots)
+    _, _, vxa, vya = flight.state(s0, x, y, vx, vy, c, u0, g)
+    axa, aya = _flight_derivatives(ya, vxa, vya, c, u0 + g * (ya - y))
+    span = s1 - s0
+    ex = xa + vxa * span + 0.5 * axa * span * span
+    ey = ya + vya * span + 0.5 * aya * span * span
+    bend = 0.125 * math.hypot(axa, aya) * span * span
+    chord2 = (ex - xa) ** 2 + (ey - ya) ** 2
+    # (the quartic's roots are accepted a little outside [0, span]: the margin covers it)
+    slack = 1e-6 + 1e-8 * (span + 1.0) * math.hypot(vxa, vya)
     best_t, best_u = -1.0, -1
     for u in range(lo, hi + 1):
         cx, cy, j = _centre(u, bx, by, period)
         reach = r + br[j]
+        if (xb - cx) ** 2 + (yb - cy) ** 2 >= reach * reach:
+            # distance from the centre to the chord [Pa, P(span)]
+            lam = 0.0
+            if chord2 > 0.0:
+                lam = min(1.0, max(0.0, ((cx - xa) * (ex - xa) + (cy - ya) * (ey - ya)) / chord2))
+            dist = math.hypot(xa + lam * (ex - xa) - cx, ya + lam * (ey - ya) - cy)
+            if dist - bend > reach * (1.0 + 1e-3) + slack:
+                continue
         t = _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
         if t < 0.0:   # safety net: an overlap at the end that the quartic did not see
             if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
