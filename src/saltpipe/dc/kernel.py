@@ -283,6 +283,15 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
             dist = math.hypot(xa + lam * (ex - xa) - cx, ya + lam * (ey - ya) - cy)
             if dist - bend > reach * (1.0 + 1e-3) + slack:
                 continue
+            # moving away all through the window (typically the sphere just left): f(s) =
+            # |P(s) - C|^2 - reach^2 rises on [0, span] when the lower bound of f'/2 =
+            # X.V + s (V.V + X.A) + s^2 (3/2) V.A + s^3 A.A / 2 is positive there, so the
+            # quartic has no entering root
+            X, Y = xa - cx, ya - cy
+            c1 = vxa * vxa + vya * vya + X * axa + Y * aya
+            c2 = 1.5 * (vxa * axa + vya * aya)
+            if X * vxa + Y * vya + min(0.0, c1) * span + min(0.0, c2) * span * span > slack * reach:
+                continue
         t = _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
         if t < 0.0:   # safety net: an overlap at the end that the quartic did not see
             if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
