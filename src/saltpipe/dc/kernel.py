@@ -658,6 +658,32 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 counters[C_RELEASE] += 1
             vx0 = vel[p, 0]
             acc_p[0] = 0.0
+            if mode == MULTIRATE and phase[p] == FLIGHT and dt_fluid <= flight_step:
+                # the common case, here rather than through _advance_multirate (whose call,
+                # with its many array arguments, costs more than the step): a flight whose
+                # one step of the interval neither reaches the apex nor enters the bed's
+                # reach; the same operations as there, so the same result
+                h = t_end - t
+                x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
+                y_reach = y_reach_bed + radius[p]
+                if y > y_reach and flight.apex_time(vy, c_d) > h:
+                    y1, _ = flight.vertical(h, y, vy, c_d)
+                    if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
+                            and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < 1e5):
+                        u_a, g_a = fluid.velocity(y - z0, Uv, dz, St, Sh)
+                        if abs(y1 - y) > 1e-9:
+                            u_b, _ = fluid.velocity(y1 - z0, Uv, dz, St, Sh)
+                            g = (u_b - u_a) / (y1 - y)
+                        else:
+                            g = g_a
+                        counters[C_FLIGHT_STEPS] += 1
+                        x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+                        if fluid_torque != FLUID_TORQUE_NONE:
+                            spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, g)
+                        pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
+                        if recording:
+                            acc[A_DRAG] += volume[p] * (vx - vx0)
+                        continue
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                                  bx, by, br, period, law, dt, c_d, Uv,
