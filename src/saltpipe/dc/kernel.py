@@ -257,10 +257,41 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
         return -1.0, -2      # a non-finite or runaway state: the caller stalls the particle
     lo = _left_index(min(xa, xb) - r - 0.6, bx, period) - 1
     hi = _left_index(max(xa, xb) + r + 0.6, bx, period) + 1
+    # the second-order expansion of the flight about s0 that _touch_time's quartic is
+    # built on, P(s) = Pa + V s + A s^2 / 2: over [0, span] it stays within A span^2 / 8 of
+    # its chord, so a sphere farther than that (with a margin) from the chord has no root
+    # there, and the safety net below needs the exact end inside: neither can find a
+    # touch, and the sphere is skipped (the same result, without the quartic's roots)
+    _, _, vxa, vya = flight.state(s0, x, y, vx, vy, c, u0, g)
+    axa, aya = _flight_derivatives(ya, vxa, vya, c, u0 + g * (ya - y))
+    span = s1 - s0
+    ex = xa + vxa * span + 0.5 * axa * span * span
+    ey = ya + vya * span + 0.5 * aya * span * span
+    bend = 0.125 * math.hypot(axa, aya) * span * span
+    chord2 = (ex - xa) ** 2 + (ey - ya) ** 2
+    # (the quartic's roots are accepted a little outside [0, span]: the margin covers it)
+    slack = 1e-6 + 1e-8 * (span + 1.0) * math.hypot(vxa, vya)
     best_t, best_u = -1.0, -1
     for u in range(lo, hi + 1):
         cx, cy, j = _centre(u, bx, by, period)
         reach = r + br[j]
+        if (xb - cx) ** 2 + (yb - cy) ** 2 >= reach * reach:
+            # distance from the centre to the chord [Pa, P(span)]
+            lam = 0.0
+            if chord2 > 0.0:
+                lam = min(1.0, max(0.0, ((cx - xa) * (ex - xa) + (cy - ya) * (ey - ya)) / chord2))
+            dist = math.hypot(xa + lam * (ex - xa) - cx, ya + lam * (ey - ya) - cy)
+            if dist - bend > reach * (1.0 + 1e-3) + slack:
+                continue
+            # moving away all through the window (typically the sphere just left): f(s) =
+            # |P(s) - C|^2 - reach^2 rises on [0, span] when the lower bound of f'/2 =
+            # X.V + s (V.V + X.A) + s^2 (3/2) V.A + s^3 A.A / 2 is positive there, so the
+            # quartic has no entering root
+            X, Y = xa - cx, ya - cy
+            c1 = vxa * vxa + vya * vya + X * axa + Y * aya
+            c2 = 1.5 * (vxa * axa + vya * aya)
+            if X * vxa + Y * vya + min(0.0, c1) * span + min(0.0, c2) * span * span > slack * reach:
+                continue
         t = _touch_time(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
         if t < 0.0:   # safety net: an overlap at the end that the quartic did not see
             if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
@@ -533,19 +564,46 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     z = np.empty(n_p)
     acc_p = np.zeros(1)
     t = k0 * dt_fluid
+    # The bins from m up hold no moments (no particle there now, nor within the moving
+    # average): the fluid is solved below bin m only and is linear above (fluid.solve_to);
+    # the particles read the profile through its first m + 1 nodes (fluid.velocity
+    # extends it linearly above), and the grid above node m is filled when the call ends.
+    m = 0
+    for k in range(n_bins):
+        for row in range(4):
+            if moments[row, k] != 0.0:
+                m = k + 1
+    m = max(m, 1)
+    if not two_way:
+        m = n_bins
+    extent = 0           # the bins of snap that may be nonzero
+    slope = St * Sh * dz
+    # profile sums above the level m_ref (the largest m of this call) are kept as sums
+    # over the intervals, sum dt (U(m) - slope m) and sum dt, and spread over the bins
+    # (closed form) when m_ref rises and when the call ends
+    m_ref = m
+    pend_u, pend_t = 0.0, 0.0
     for it in range(n_intervals):
         # 1. moments and fluid
-        snap[:, :] = 0.0
+        snap[:, :extent] = 0.0
         for p in range(n_p):
             z[p] = pos[p, 1] - z0
-        fluid.deposit(snap, z, vel[:, 0], volume, dz, U, St, Sh)
+        extent = fluid.deposit(snap, z, vel[:, 0], volume, dz, U[:m + 1], St, Sh)
         if counters[C_FLUID] == 0:
             moments[:, :] = snap
+            m_new = extent
+        elif ema_weight == 1.0:
+            m_new = max(m, extent)
+            moments[:, :m_new] = snap[:, :m_new]
+            m_new = extent
         else:
-            moments[:, :] = (1.0 - ema_weight) * moments + ema_weight * snap
+            m_new = max(m, extent)
+            moments[:, :m_new] = (1.0 - ema_weight) * moments[:, :m_new] + ema_weight * snap[:, :m_new]
+        if two_way:
+            m = max(m_new, 1)
         counters[C_FLUID] += 1
         if two_way:
-            s0 = fluid.solve(moments, c_d, area, St, Sh, dz, U, S)
+            s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
         else:
             s0 = 0.0
         flux, moving, low = 0.0, 0.0, 0.0
@@ -565,18 +623,31 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             acc[A_S0] += s0 * dt_fluid
             acc[A_FLUX] += flux / area * dt_fluid
             acc[A_MOVING] += moving / area * dt_fluid
-            for k in range(n_bins):
+            if m > m_ref:    # bins m_ref..m-1 leave the pending sums
+                for k in range(m_ref, m):
+                    profile_sums[2, k] += pend_u + pend_t * slope * (k + 0.5)
+                    profile_sums[3, k] += pend_t * Sh
+                m_ref = m
+            for k in range(extent):
                 profile_sums[0, k] += snap[VOL_ROW, k] * dt_fluid
                 profile_sums[1, k] += snap[B_ROW, k] * dt_fluid
+            for k in range(m):
                 profile_sums[2, k] += 0.5 * (U[k] + U[k + 1]) * dt_fluid
                 profile_sums[3, k] += 0.5 * (S[k] + S[k + 1]) * dt_fluid
+            u_m = U[m]
+            for k in range(m, m_ref):
+                profile_sums[2, k] += (u_m + slope * (k + 0.5 - m)) * dt_fluid
+                profile_sums[3, k] += Sh * dt_fluid
+            pend_u += (u_m - slope * m) * dt_fluid
+            pend_t += dt_fluid
+        Uv = U[:m + 1]
         # 2. particles
         t_end = (k0 + it + 1) * dt_fluid
         for p in range(n_p):
             if phase[p] == STALLED:
                 continue
             if phase[p] == FROZEN:
-                u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
+                u_f, _ = fluid.velocity(pos[p, 1] - z0, Uv, dz, St, Sh)
                 if _pocket_holds(pos[p, 0], pos[p, 1], radius[p], active[p], n_active[p],
                                  bx, by, period, c_d * u_f):
                     if recording:   # held by the bed against the drag
@@ -587,20 +658,52 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 counters[C_RELEASE] += 1
             vx0 = vel[p, 0]
             acc_p[0] = 0.0
+            if mode == MULTIRATE and phase[p] == FLIGHT and dt_fluid <= flight_step:
+                # the common case, here rather than through _advance_multirate (whose call,
+                # with its many array arguments, costs more than the step): a flight whose
+                # one step of the interval neither reaches the apex nor enters the bed's
+                # reach; the same operations as there, so the same result
+                h = t_end - t
+                x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
+                y_reach = y_reach_bed + radius[p]
+                if y > y_reach and flight.apex_time(vy, c_d) > h:
+                    y1, _ = flight.vertical(h, y, vy, c_d)
+                    if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
+                            and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < 1e5):
+                        u_a, g_a = fluid.velocity(y - z0, Uv, dz, St, Sh)
+                        if abs(y1 - y) > 1e-9:
+                            u_b, _ = fluid.velocity(y1 - z0, Uv, dz, St, Sh)
+                            g = (u_b - u_a) / (y1 - y)
+                        else:
+                            g = g_a
+                        counters[C_FLIGHT_STEPS] += 1
+                        x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+                        if fluid_torque != FLUID_TORQUE_NONE:
+                            spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, g)
+                        pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
+                        if recording:
+                            acc[A_DRAG] += volume[p] * (vx - vx0)
+                        continue
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                                 bx, by, br, period, law, dt, c_d, U,
+                                 bx, by, br, period, law, dt, c_d, Uv,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
                                  recording, acc_p, fluid_torque)
             else:
                 _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
                                    n_active, book, flags, bx, by, br, period, y_reach_bed,
                                    law, dt, max_steps, flight_step, c_d,
-                                   U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
+                                   Uv, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
                                    n_bounces, counters, recording, acc_p, fluid_torque)
             if recording:
                 acc[A_CONTACT] += volume[p] * acc_p[0]
                 acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])
         t = t_end
+    if recording:
+        for k in range(m_ref, n_bins):
+            profile_sums[2, k] += pend_u + pend_t * slope * (k + 0.5)
+            profile_sums[3, k] += pend_t * Sh
+    if two_way:
+        fluid.fill_above(m, U, S, St, Sh, dz)
     return t
 
