@@ -579,10 +579,19 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                  _causes(slope_dc, slope_pt, [("fluid torque on the particles' spin",
                                                "studies/fluid_torque flux", torque_slope, None)], 0.2))
             c = claims["dc_over_pt_height_small_hold_up"]
+            # "small M": the runs within SMALL_HOLD_UP_SPAN of the smallest (one run of two
+            # particles is too noisy to decide), each against the stable PT at its own M
+            M_all = dc["hold_up"].values
+            small = M_all <= SMALL_HOLD_UP_SPAN * M_all.min()
             for name, sym in (("jump_height", "H"), ("jump_length", "L")):
-                ratio = float(dc[name].values[k] / nu[name].values[end])
-                with_torque = _study_value(torque, name, M_k) / float(nu[name].values[end])
-                _row(rows, f"DC {sym} / PT {sym} at small M", g(c["value"]), g(ratio), c["source"],
+                pt_at = io.stable_pt_value(nu, name, M_all[small])
+                ratio = float(np.nanmean(dc[name].values[small] / pt_at))
+                with_torque = float(np.nanmean(
+                    [_study_value(torque, name, float(m)) for m in dc["hold_up_target"].values[small]]
+                    / pt_at))
+                _row(rows, f"DC {sym} / PT {sym} at small M (mean over the {int(small.sum())} runs "
+                     f"within a factor {g(SMALL_HOLD_UP_SPAN)} of the smallest M)", g(c["value"]),
+                     g(ratio), c["source"],
                      _verdict(ratio, c["value"], 0.3),
                      _causes(ratio, c["value"], [("fluid torque on the particles' spin",
                                                   f"studies/fluid_torque {name}", with_torque, None)],
