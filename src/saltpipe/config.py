@@ -232,8 +232,10 @@ def options(cls, settings: dict):
     """The one way a config section becomes a parameter dataclass: every field of cls that
     the section sets, cast to the field's type; fields it leaves out keep their defaults
     (the schema's)."""
-    return cls(**{f.name: _CASTS.get(f.type, lambda v: v)(settings[f.name])
-                  for f in fields(cls) if f.name in settings})
+    def cast(f):
+        return _CASTS.get(f.type if isinstance(f.type, str) else f.type.__name__, lambda v: v)
+
+    return cls(**{f.name: cast(f)(settings[f.name]) for f in fields(cls) if f.name in settings})
 
 
 def numeric_options(n: dict) -> NumericOptions:

@@ -11,11 +11,14 @@ from importlib import resources
 
 import yaml
 
+with resources.files("saltpipe").joinpath("schema.yaml").open() as _fh:
+    _SCHEMA_SECTIONS = yaml.safe_load(_fh)["properties"]
+
+
 def _schema_defaults(section: str) -> dict:
     """The defaults of one section of the config schema (saltpipe/schema.yaml): the one
     place where every option's default is written."""
-    with resources.files("saltpipe").joinpath("schema.yaml").open() as fh:
-        props = yaml.safe_load(fh)["properties"][section]["properties"]
+    props = _SCHEMA_SECTIONS[section]["properties"]
     # (a number the schema writes as 5120 is a float where the schema says "number")
     return {k: float(v["default"]) if v.get("type") == "number" else v["default"]
             for k, v in props.items() if "default" in v}

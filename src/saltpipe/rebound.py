@@ -20,12 +20,6 @@ import numpy as np
 from .params import ReboundLaw
 
 
-def law_curves(law: ReboundLaw, angles_deg) -> dict:
-    """e(theta) and e_y(theta) of a law at the given impact angles (degrees), for figures."""
-    s = np.sin(np.radians(np.asarray(angles_deg, float)))
-    return {"e": restitution(law, s), "e_y": vertical_restitution(law, s)}
-
-
 def restitution(law: ReboundLaw, sin_theta):
     """e = a - b sin(theta): ratio of rebound to impact speed (2.10)."""
     return law.a - law.b * np.asarray(sin_theta)
@@ -34,6 +28,12 @@ def restitution(law: ReboundLaw, sin_theta):
 def vertical_restitution(law: ReboundLaw, sin_theta):
     """e_y = a_y / sqrt(sin(theta)) - b_y: ratio of vertical velocities (2.11)."""
     return law.a_y / np.sqrt(np.asarray(sin_theta)) - law.b_y
+
+
+def law_curves(law: ReboundLaw, angles_deg) -> dict:
+    """e(theta) and e_y(theta) of a law at the given impact angles (degrees), for figures."""
+    s = np.sin(np.radians(np.asarray(angles_deg, float)))
+    return {"e": restitution(law, s), "e_y": vertical_restitution(law, s)}
 
 
 def sin_impact_angle(law: ReboundLaw, e_y):

@@ -451,6 +451,10 @@ def _row(rows: list, what: str, paper: str, ours: str, where: str, verdict: str,
     rows.append([what, paper, ours, where, verdict, why if verdict.startswith("differs") else ""])
 
 
+#: the "why they differ" of a row with no measurable cause to try
+NOTHING_TRIED = "Unexplained. Tried: nothing."
+
+
 def _causes(ours: float, reference: float, tried: list, rel_tol: float) -> str:
     """The "why they differ" of a fidelity row, from measurements only.
 
@@ -619,12 +623,12 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                  f"Q largest ({pm(dc['flux'].values[i_max], dc['flux_err'].values[i_max])}) at "
                  f"M = {g(dc['hold_up_target'].values[i_max])}; deposition flagged from "
                  f"M = {first_dep}", c["source"],
-                 "agrees" if dep.size and dep[0] >= i_max else "differs", _causes(0, 1, [], 0))
+                 "agrees" if dep.size and dep[0] >= i_max else "differs", NOTHING_TRIED)
             frac = float(np.max(dc["hold_up"].values) / float(nu["fold_hold_up"].values))
             c = claims["dc_upper_branch_only"]
             _row(rows, "DC runs and the PT fold", c["value"],
                  f"largest DC M / M_fold = {g(frac)}; every DC flux above the unstable branch's",
-                 c["source"], "agrees" if io.above_unstable_pt(nu, dc) else "differs", _causes(0, 1, [], 0))
+                 c["source"], "agrees" if io.above_unstable_pt(nu, dc) else "differs", NOTHING_TRIED)
     if pdf_run is not None:
         fam = pdf_run["per_jump_family"].values
         L = pdf_run["per_jump_length"].values
@@ -634,7 +638,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
              f"{g(claims['family_split_height']['value'])} d) at M = {g(pdf_run['hold_up_target'].values)}",
              c["value"], f"{g(100 * share, 2)} % of it, from {g(100 * float((fam == 0).mean()), 2)} % "
              "of the jumps", c["source"] + "; figures 9-11",
-             "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", _causes(0, 1, [], 0))
+             "agrees (below 10 %)" if share < 0.1 else "differs (10 % or more)", NOTHING_TRIED)
         if "per_bounce_impact_vx" in pdf_run and law is not None:
             e_dc = io.small_angle_bounces(pdf_run)["small_angle_e"]
             e_shot = _shot_e_small_angles(law)
@@ -667,7 +671,7 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 _row(rows, f"effect on Q of an at least {g(c['value'])}-fold longer domain "
                      f"({g(v[k], 6)} → {g(v[-1], 6)} d)", "negligible", pm(rel, err, 2), c["source"],
                      "agrees (within 2 σ or 2 %)" if abs(rel) < max(2 * err, 0.02)
-                     else "differs (beyond 2 σ and 2 %)", _causes(0, 1, [], 0))
+                     else "differs (beyond 2 σ and 2 %)", NOTHING_TRIED)
     doc.table(["what", "paper", "saltpipe", "where in the paper", "verdict", "why they differ"],
               rows, "The paper's stated numbers and trends beside ours. \"Why they differ\" "
               "lists every cause tried, with the dataset variable that measured it and the "

@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -487,8 +488,6 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
 
     result = simulate(St, Sh, hold_up, opts, the_bed, contact, seed, state=state, on_chunk=on_chunk)
     if checkpoint is not None:
-        from pathlib import Path
-
         Path(checkpoint).unlink(missing_ok=True)
     return result
 
@@ -596,8 +595,6 @@ def dc_extremes(section: dict, output) -> None:
 def report(inputs: dict, main_case: str, benchmarks, output_html) -> None:
     """The report (results/report/): inputs maps the keys of saltpipe.report.build to paths;
     per-case lists (numeric, dc) are keyed by their file's case name."""
-    from pathlib import Path
-
     from . import report as rep
 
     paths = dict(inputs)

@@ -124,7 +124,7 @@ def _first_root_convex(x_rel, y_rel, vx, vy, reach, t_a, t_b):
         return -2.0
     f_a, df_a = _gap(x_rel, y_rel, vx, vy, reach, t_a)
     if df_a >= 0.0:                  # moving away (or at the minimum) from the start on
-        return t_a if f_a < 0.0 and df_a == 0.0 else -1.0
+        return -1.0
     if f_a <= 0.0:                   # entering right at the start of the window
         return t_a
     f_b, df_b = _gap(x_rel, y_rel, vx, vy, reach, t_b)

@@ -100,21 +100,20 @@ _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stre
 
 
 # --- DC work-precision study (results/convergence/dc/<knob>.nc) ---------------------------
-_DC_STUDY_QUANTITIES = DC_STUDY_QUANTITIES   # (the study's own list)
 register({
     "knob_value": ("1", "value of the knob varied (units of the DC setting of that name)"),
     "n_particles_mean": ("1", "number of particles of a run"),
     "contact_steps_mean": ("1", "contact steps of a run"),
     "flight_steps_mean": ("1", "free-flight steps of a run"),
     **{f"{q}_mean": (VARIABLES[q][0], f"mean of {q} over the seeds of the setting")
-       for q in _DC_STUDY_QUANTITIES},
+       for q in DC_STUDY_QUANTITIES},
     **{f"{q}_seed_err": (VARIABLES[q][0], f"statistical error of {q}_mean (seed spread / sqrt(seeds))")
-       for q in _DC_STUDY_QUANTITIES},
+       for q in DC_STUDY_QUANTITIES},
     **{f"{q}_diff": (VARIABLES[q][0], f"{q}_mean minus that of the reference (last) setting: "
                      "the discretisation error, to within its _err")
-       for q in _DC_STUDY_QUANTITIES},
+       for q in DC_STUDY_QUANTITIES},
     **{f"{q}_diff_err": (VARIABLES[q][0], f"statistical error of {q}_diff")
-       for q in _DC_STUDY_QUANTITIES},
+       for q in DC_STUDY_QUANTITIES},
 })
 
 
@@ -123,7 +122,7 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
     """Error against cost of one DC knob (see saltpipe.dc.convergence)."""
     rename = {"value": "knob_value", "n_particles": "n_particles_mean",
               "contact_steps": "contact_steps_mean", "flight_steps": "flight_steps_mean",
-              **{f"{q}_err": f"{q}_seed_err" for q in _DC_STUDY_QUANTITIES}}
+              **{f"{q}_err": f"{q}_seed_err" for q in DC_STUDY_QUANTITIES}}
     data = {rename.get(k, k): ("setting", np.asarray(v)) for k, v in study.items()}
     data["status"] = ("setting", data["status"][1].astype(np.int8))
     ds = make_dataset(data, {"setting": np.arange(len(study["value"]))},
