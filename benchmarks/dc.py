@@ -4,7 +4,8 @@
 
 Prints, for M = 1.6e-3, 1.2e-2 and 3.1e-2: wall time per simulated time unit and
 particle-steps per second of the multi-rate mode (medians of repeats, one core); the
-speed-up over the uniform-fine-step mode at equal simulated time from the same state;
+speed-up over the uniform mode (a plain velocity-Verlet loop at the same n_c: what a
+general DEM code does) at equal simulated time from the same state;
 with --paired, paired multi-particle runs of both modes (small domain, same seed) with
 their flux, mean impact angle and speed, and restitution statistics and statistical errors.
 
@@ -74,21 +75,27 @@ def main():
         print(f"{M:8.2g} {state.volume.size:5d} {wall:9.3f} {wall / args.time:11.2e} "
               f"{steps / wall:17.3e} {state.counters[kernel.C_CONTACT_STEPS]:9d} "
               f"{state.counters[kernel.C_FLIGHT_STEPS]:9d} {flux:8.4f}")
-    # speed-up at equal simulated time, from the same developed state
+    # speed-up at equal simulated time and equal n_c, from the same developed state: the
+    # uniform mode is the plain velocity-Verlet loop a general DEM code runs (dt = t_c / n_c,
+    # gravity, drag in the frozen profile, a contact check near the bed every step)
     M = 1.2e-2
     base = timed_run(opts, the_bed, contact, M, 500.0)
-    rates = {}
+    rates, fine = {}, 0
     for mode in ("multirate", "uniform"):
-        o = replace(opts, mode=mode, block_time=opts.fluid_interval)
+        o = replace(opts, mode=mode, block_time=1.0)
         s = _copy(base)
+        run.advance_state(s, 0, ST, SH, o, the_bed, contact)     # compile first
         s.wall_time = 0.0
-        t0 = s.t
+        t0, steps0 = s.t, int(s.counters[kernel.C_FINE_STEPS])
         while s.t < t0 + args.uniform_time - 1e-9:
-            run.advance_state(s, 1, ST, SH, o, the_bed, contact)
+            run.advance_state(s, int(round(1.0 / o.fluid_interval)), ST, SH, o, the_bed, contact)
         rates[mode] = s.wall_time / args.uniform_time
-    print(f"speed-up at M = {M:g} over {args.uniform_time:g} time units from t = 500: "
-          f"multirate {rates['multirate']:.2e} s/t.u., uniform {rates['uniform']:.2e} s/t.u., "
-          f"speed-up {rates['uniform'] / rates['multirate']:.0f}x")
+        fine = int(s.counters[kernel.C_FINE_STEPS]) - steps0 if mode == "uniform" else fine
+    print(f"speed-up at M = {M:g}, n_c = {opts.steps_per_contact} for both, over "
+          f"{args.uniform_time:g} time units from t = 500: multirate {rates['multirate']:.2e} "
+          f"s/t.u., uniform (plain velocity Verlet) {rates['uniform']:.2e} s/t.u. "
+          f"({rates['uniform'] * args.uniform_time / max(fine, 1) * 1e9:.0f} ns per "
+          f"particle-step), speed-up {rates['uniform'] / rates['multirate']:.0f}x")
     if args.paired:
         paired(opts, the_bed, contact)
 

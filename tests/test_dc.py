@@ -5,13 +5,14 @@ import math
 
 import numpy as np
 import pytest
+from numba import njit
 from scipy.integrate import solve_ivp
 
 from saltpipe import stages
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.bounce import FLUID_TORQUES
-from saltpipe.dem.contact import contact_time
+from saltpipe.dem.contact import contact_time, pair_force
 from saltpipe.params import ContactLaw
 from saltpipe.pt import flight as pt_flight
 
@@ -54,7 +55,8 @@ def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, 
                                   p["acc"], *torque)
     else:
         kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
-                                p["book"], p["flags"], *args, CONTACT.kernel_array(), dt, C_D, U, dz, ST, SH, z0,
+                                p["book"], p["flags"], *args, bed.top, CONTACT.kernel_array(), dt, C_D, U, dz,
+                                ST, SH, z0,
                                 p["jumps"], p["n_jumps"], p["bounces"], p["n_bounces"],
                                 p["counters"], True, p["acc"], *torque)
     return p
@@ -281,6 +283,67 @@ def test_multirate_and_uniform_agree_on_a_single_impact(bed, fluid_torque, w):
     b_u2, _ = _first_bounce(bed, kernel.UNIFORM, 100, fluid_torque, w)
     err = [np.abs(np.array([b[K.K_RVX], b[K.K_RVY]]) - rebound_m[:2]).max() for b in (b_u2, b_u)]
     assert err[1] < err[0]
+
+
+@njit
+def _brute_force_verlet(x, y, vx, vy, w, r, t_end, dt, bx, by, br, period, law, c_d, U, dz, z0):
+    """The uniform mode's step written out with a contact search over every bed sphere
+    within 8 spacings (not a neighbour list): positions, velocities, spin and the count
+    of steps with a contact."""
+    mass = (2.0 * r) ** 3
+    inertia = 0.1 * mass * (2.0 * r) ** 2
+    n = bx.shape[0]
+
+    def force(x, y, vx, vy, w):
+        fx, fy, torque, touching = 0.0, -mass, 0.0, 0
+        base = int(math.floor(x / period)) * n + int(np.searchsorted(bx, x % period)) - 8
+        for u in range(base, base + 16):            # ascending unwrapped index
+            j = u % n
+            cx, cy = bx[j] + (u - j) // n * period, by[j]
+            dx, dy = x - cx, y - cy
+            if dx * dx + dy * dy < (r + br[j]) ** 2:
+                touching += 1
+                dist = math.hypot(dx, dy)
+                nx, ny = dx / dist, dy / dist
+                f_n, f_t = pair_force(r + br[j] - dist, vx * nx + vy * ny, -vx * ny + vy * nx - r * w, law)
+                fx += f_n * nx - f_t * ny
+                fy += f_n * ny + f_t * nx
+                torque -= r * f_t
+        u_f, _ = fluid.velocity(y - z0, U, dz, ST, SH)
+        return fx / mass + c_d * (u_f - vx), fy / mass - c_d * vy, torque / inertia, touching
+
+    ax, ay, al, _ = force(x, y, vx, vy, w)
+    t, in_contact = 0.0, 0
+    while t < t_end - 1e-12:
+        h = min(dt, t_end - t)
+        hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * al
+        x, y = x + h * hx, y + h * hy
+        ax, ay, al, touching = force(x, y, vx + h * ax, vy + h * ay, w + h * al)
+        vx, vy, w = hx + 0.5 * h * ax, hy + 0.5 * h * ay, hw + 0.5 * h * al
+        in_contact += touching > 0
+        t += h
+    return np.array([x, y, vx, vy, w]), in_contact
+
+
+def test_the_uniform_modes_neighbour_list_finds_every_contact():
+    """The uniform mode checks contacts against a neighbour list of four bed spheres,
+    rebuilt when the particle passes a sphere's centre: on a random bed (diameters 0.7-1.3)
+    a particle hopping along it in a weak shear for 8 time units, with several touches on
+    different spheres and across the period's seam, follows the same path as a search over
+    every sphere near it at every step."""
+    the_bed = make_bed("random", 16, polydispersity=0.3, seed=4)
+    U = 0.2 * _undisturbed()
+    dt = contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / 50
+    start = (the_bed.period - 3.0, the_bed.top + 0.55, 4.0, -0.2, 0.0)
+    p = _particle(*start)
+    _advance(p, the_bed, 0.0, 8.0, U, mode=kernel.UNIFORM)
+    ref, in_contact = _brute_force_verlet(*start, 0.5, 8.0, dt, the_bed.x, the_bed.y,
+                                          the_bed.radius, the_bed.period,
+                                          CONTACT.kernel_array(), C_D, U, 0.5, the_bed.top)
+    got = np.array([*p["pos"][0], *p["vel"][0], p["spin"][0]])
+    assert got[0] > the_bed.period + 5.0                     # past the seam, 12 d on
+    assert p["counters"][kernel.C_TOUCHES] >= 3 and in_contact > 100
+    np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-9)
 
 
 def test_bounces_do_not_create_energy(bed):

@@ -14,9 +14,11 @@ the profile is then frozen while every particle is advanced to the end of the in
   expansion of the flight, then Newton on the closed form); contacts are integrated by the
   DEM contact phase of the impact shots (dem/bounce.contact_phase: velocity Verlet, every
   contact start and end landed on), with the drag included;
-- uniform mode (the reference): every particle, in flight or not, advances by velocity
-  Verlet with the fine contact step dt and the same forces (contacts switch on at the
-  first step that finds an overlap), the same fluid and the same fluid interval.
+- uniform mode (the reference): a plain velocity-Verlet loop, what a general DEM code does:
+  every particle, in flight or not, advances with the fine contact step dt under the same
+  forces (gravity, drag in the frozen profile, a contact check every step against the four
+  bed spheres around it, skipped above the bed's reach; contacts switch on at the first
+  step that finds an overlap), with the same fluid and the same fluid interval.
 
 Particles do not collide with each other (the paper's choice): nothing searches for
 particle pairs. Bed spheres come from dem/bed.py, addressed by unwrapped index.
@@ -49,6 +51,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..dem.contact import pair_force
 from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, STATUS_OK,
                           STATUS_STEP_LIMIT, _acceleration, _centre, _left_index, contact_phase)
 from . import fluid, flight
@@ -350,62 +353,87 @@ def _pocket_holds(x, y, r, active, n_active, bx, by, period, drag_accel):
 
 
 @njit(cache=True)
-def _contact_search(x, y, r, bx, by, br, period, active):
-    """Pairs overlapping now (uniform mode): fills active, returns their number."""
-    k = _left_index(x, bx, period)
-    n = 0
-    for u in range(k - 1, k + 3):
-        cx, cy, j = _centre(u, bx, by, period)
-        reach = r + br[j]
-        if (x - cx) ** 2 + (y - cy) ** 2 < reach * reach and n < _MAX_ACTIVE:
-            active[n] = u
-            n += 1
-    return n
+def _bed_neighbours(k, bx, by, br, period, cx, cy, reach, r):
+    """The four bed spheres around left index k (k - 1 .. k + 2): centres and contact
+    distances r + radius, in cx, cy, reach (the neighbour list of the plain loop)."""
+    for i in range(4):
+        cx[i], cy[i], j = _centre(k - 1 + i, bx, by, period)
+        reach[i] = r + br[j]
 
 
 @njit(cache=True)
-def _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh, z0, active,
-                   fluid_torque=FLUID_TORQUE_NONE):
-    """Accelerations of the uniform mode: gravity, drag in the frozen profile, every
-    overlapping bed sphere (the contact phase's force law) and, if switched on, the fluid
-    torque with the profile's slope at the particle; also the contact-only x acceleration
-    and the pair count."""
-    n = _contact_search(x, y, r, bx, by, br, period, active)
-    u_f, g_f = fluid.velocity(y - z0, U, dz, St, Sh)
-    if fluid_torque == FLUID_TORQUE_NONE:
-        ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
-                                      period, law, c_d, u_f, 0.0, y)
-    else:   # (the drag's slope term g_f (y - y) vanishes: the drag is unchanged)
-        ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n, bx, by, br,
-                                      period, law, c_d, u_f, g_f, y, fluid_torque)
-    return ax, ay, alpha, ax - c_d * (u_f - vx), n
+def _bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law):
+    """Force (x, y; gravity included) and torque of the overlapping neighbours (cx, cy,
+    reach: _bed_neighbours) on a particle, and their number."""
+    fx, fy, torque = 0.0, -mass, 0.0
+    n = 0
+    for i in range(4):
+        dx, dy = x - cx[i], y - cy[i]
+        d2 = dx * dx + dy * dy
+        if d2 < reach[i] * reach[i] and n < _MAX_ACTIVE:
+            n += 1
+            dist = math.hypot(dx, dy)
+            nx, ny = dx / dist, dy / dist
+            v_t = -vx * ny + vy * nx - r * w
+            f_n, f_t = pair_force(reach[i] - dist, vx * nx + vy * ny, v_t, law)
+            fx += f_n * nx - f_t * ny
+            fy += f_n * ny + f_t * nx
+            torque -= r * f_t
+    return fx, fy, torque, n
 
 
 @njit(cache=True)
 def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                     bx, by, br, period, law, dt, c_d, U, dz, St, Sh,
+                     bx, by, br, period, y_reach_bed, law, dt, c_d, U, dz, St, Sh,
                      z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
                      fluid_torque=FLUID_TORQUE_NONE):
-    """Velocity Verlet with the fine step dt from t to t_end (the reference mode)."""
+    """The reference mode: a plain velocity-Verlet loop with the fine step dt from t to
+    t_end, what a general DEM code does. Every step: gravity, the drag in the frozen
+    profile, and a contact check against the bed spheres around the particle (a neighbour
+    list of four, rebuilt when the particle passes a bed sphere's centre; the check is
+    skipped above the bed's reach, where no sphere can touch). The force is taken at the
+    predicted velocity (the dashpot and the drag depend on it). Contacts switch on at the
+    first step that finds an overlap: touches and separations are not located."""
     r = radius[p]
     mass = (2.0 * r) ** 3
     inertia = 0.1 * mass * (2.0 * r) ** 2
+    y_reach = y_reach_bed + r
     x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
-    active = np.empty(_MAX_ACTIVE, dtype=np.int64)
-    ax, ay, al, cxa, n_on = _uniform_force(x, y, vx, vy, w, r, mass, inertia, bx, by, br,
-                                           period, law, c_d, U, dz,
-                                           St, Sh, z0, active, fluid_torque)
+    cx, cy, reach = np.empty(4), np.empty(4), np.empty(4)
+    k = _left_index(x, bx, period)
+    _bed_neighbours(k, bx, by, br, period, cx, cy, reach, r)
+    fx, fy, torque, n_on = (_bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law)
+                            if y < y_reach else (0.0, -mass, 0.0, 0))
+    u_f, g_f = fluid.velocity(y - z0, U, dz, St, Sh)
+    ax, ay, al = fx / mass + c_d * (u_f - vx), fy / mass - c_d * vy, torque / inertia
+    cxa = ax - c_d * (u_f - vx)     # the contacts' x acceleration (as written, the same bits
+                                    # as the uniform mode's former force routine)
+    if fluid_torque != FLUID_TORQUE_NONE:
+        al -= SPIN_RATE_PER_DRAG * c_d * (w + 0.5 * g_f)
+    steps = 0
     while t < t_end - 1e-12:
         h = min(dt, t_end - t)
         hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * al
         x1, y1 = x + h * hx, y + h * hy
-        ax1, ay1, al1, cxa1, n1 = _uniform_force(x1, y1, vx + h * ax, vy + h * ay, w + h * al,
-                                                 r, mass, inertia, bx, by, br, period, law, c_d, U, dz, St, Sh,
-                                                 z0, active, fluid_torque)
+        near = y1 < y_reach
+        if near and not cx[1] <= x1 < cx[2]:    # passed a bed sphere's centre
+            k = _left_index(x1, bx, period)
+            _bed_neighbours(k, bx, by, br, period, cx, cy, reach, r)
+        # the force at the predicted velocity (the dashpot and the drag depend on it)
+        pvx, pvy, pw = vx + h * ax, vy + h * ay, w + h * al
+        if near:
+            fx, fy, torque, n1 = _bed_contacts(x1, y1, pvx, pvy, pw, r, mass, cx, cy, reach, law)
+        else:       # (no call: its array arguments would cost more than the step)
+            fx, fy, torque, n1 = 0.0, -mass, 0.0, 0
+        u_f, g_f = fluid.velocity(y1 - z0, U, dz, St, Sh)
+        ax1, ay1, al1 = fx / mass + c_d * (u_f - pvx), fy / mass - c_d * pvy, torque / inertia
+        cxa1 = ax1 - c_d * (u_f - pvx)
+        if fluid_torque != FLUID_TORQUE_NONE:
+            al1 -= SPIN_RATE_PER_DRAG * c_d * (pw + 0.5 * g_f)
         vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * al1
         acc_p[0] += 0.5 * h * (cxa + cxa1)   # contact impulse per unit mass
         t += h
-        counters[C_FINE_STEPS] += 1
+        steps += 1
         if n_on == 0 and n1 > 0:
             _on_touch(p, t, x1, y1, vx1, vy1, w1, r, book, flags, jumps, n_jumps, counters,
                       recording)
@@ -416,6 +444,7 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
             _on_apex(p, t, max(y, y1), r, book, flags, bounces, n_bounces, counters, recording)
         x, y, vx, vy, w = x1, y1, vx1, vy1, w1
         ax, ay, al, cxa, n_on = ax1, ay1, al1, cxa1, n1
+    counters[C_FINE_STEPS] += steps
     pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p] = x, y, vx, vy, w
     phase[p] = CONTACT if n_on > 0 else FLIGHT
 
@@ -686,7 +715,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                         continue
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
-                                 bx, by, br, period, law, dt, c_d, Uv,
+                                 bx, by, br, period, y_reach_bed, law, dt, c_d, Uv,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
                                  recording, acc_p, fluid_torque)
             else:
