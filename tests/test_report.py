@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from saltpipe import io, report
+from saltpipe import io, report, timing
 from saltpipe.dc import convergence
 
 
@@ -74,14 +74,24 @@ def test_cost_table_sums_the_benchmark_files(tmp_path):
         p.write_text(header + f"{s}\t0:00:0{int(s)}\t100.5\t1\t1\t1\t0\t0\t50\t{s}\n")
         paths.append(p)
     paths.append(tmp_path / "benchmarks" / "out" / "missing.tsv")   # skipped
-    bench = report.read_benchmarks(paths)
+    # the compile time of a job comes from its log (the line saltpipe.timing writes at exit)
+    logs = {}
+    for p, seconds in zip(paths[:2], (1.5, 0.0)):
+        log = tmp_path / "logs" / (p.stem + ".log")
+        log.parent.mkdir(exist_ok=True)
+        log.write_text("2026 INFO saltpipe.dc: step\n2026 INFO saltpipe.timing: "
+                       + timing.COMPILE_LINE.format(seconds=seconds, functions=3) + "\n")
+        logs[str(p)] = str(log)
+    bench = report.read_benchmarks(paths, logs)
     assert sorted(bench) == ["dc_run", "impact_shots"]
-    assert [j for j, _, _ in bench["dc_run"]] == ["St100_Sh0.05/M0.012", "St100_Sh0.05/M0.031"]
+    assert [j[0] for j in bench["dc_run"]] == ["St100_Sh0.05/M0.012", "St100_Sh0.05/M0.031"]
+    assert [j[3] for j in bench["dc_run"]] == [1.5, 0.0]
+    assert math.isnan(bench["impact_shots"][0][3])      # no log given: unknown
     doc = report.Document("t")
     report._cost(doc, bench)
     rows = doc.blocks[-1][1].rows
-    assert rows[0][:3] == ["dc_run", "2", report.g(8.75, 3)]
-    assert rows[-1][:3] == ["all", "3", report.g(11.75, 3)]
+    assert rows[0][:4] == ["dc_run", "2", report.g(8.75, 3), report.g(1.5, 3) + " (1 of 2 jobs)"]
+    assert rows[-1][:4] == ["all", "3", report.g(11.75, 3), report.g(1.5, 3)]
 
 
 def test_knob_options_keeps_the_transient_allowance():

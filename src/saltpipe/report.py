@@ -27,6 +27,7 @@ import xarray as xr
 import yaml
 
 from . import io
+from .timing import parse_compile_time
 
 
 # --- a tiny document model with two renderings ------------------------------------------
@@ -822,9 +823,12 @@ def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None 
 
 
 # --- cost --------------------------------------------------------------------------------
-def read_benchmarks(paths) -> dict[str, list[tuple[str, float, float]]]:
-    """{rule: [(job, wall s, max RSS MB)]} from Snakemake benchmark files named
-    benchmarks/out/<rule>/<job>.tsv (missing files are skipped)."""
+def read_benchmarks(paths, logs=None) -> dict[str, list[tuple[str, float, float, float]]]:
+    """{rule: [(job, wall s, max RSS MB, numba compile s)]} from Snakemake benchmark files
+    named benchmarks/out/<rule>/<job>.tsv (missing files are skipped); the compile time is
+    the one the job's log reports (logs: {benchmark file: log file}; saltpipe.timing), NaN
+    where there is no log or no such line."""
+    logs = {str(k): v for k, v in (logs or {}).items()}
     out: dict[str, list] = {}
     for p in map(Path, paths):
         if not p.exists():
@@ -845,7 +849,12 @@ def read_benchmarks(paths) -> dict[str, list[tuple[str, float, float]]]:
             except ValueError:
                 return float("nan")
 
-        out.setdefault(rule, []).append((job, num("s"), num("max_rss")))
+        compile_s = math.nan
+        log_file = logs.get(str(p))
+        if log_file and Path(log_file).exists():
+            found = parse_compile_time(Path(log_file).read_text(errors="replace"))
+            compile_s = math.nan if found is None else found
+        out.setdefault(rule, []).append((job, num("s"), num("max_rss"), compile_s))
     return out
 
 
@@ -855,19 +864,35 @@ def _cost(doc: Document, benchmarks: dict):
         doc.para("No benchmark files found.")
         return
     rows = []
-    total = 0.0
+    total, total_compile = 0.0, 0.0
+
+    def compile_cell(jobs):
+        known = [j[3] for j in jobs if not math.isnan(j[3])]
+        if not known:
+            return "", 0.0
+        compiled = sum(1 for c in known if c > 0.05)
+        return f"{g(sum(known), 3)} ({compiled} of {len(jobs)} jobs)", sum(known)
+
     for rule in sorted(benchmarks, key=lambda r: -sum(j[1] for j in benchmarks[r])):
         jobs = benchmarks[rule]
         s = sum(j[1] for j in jobs)
         total += s
         slow = max(jobs, key=lambda j: j[1])
-        rows.append([rule, str(len(jobs)), g(s, 3), g(slow[1], 3) + (f" ({slow[0]})" if slow[0] else ""),
+        cell, c = compile_cell(jobs)
+        total_compile += c
+        rows.append([rule, str(len(jobs)), g(s, 3), cell,
+                     g(slow[1], 3) + (f" ({slow[0]})" if slow[0] else ""),
                      g(max(j[2] for j in jobs), 3)])
-    rows.append(["all", str(sum(len(j) for j in benchmarks.values())), g(total, 3), "", ""])
-    doc.table(["rule", "jobs", "wall time, sum (s)", "slowest job (s)", "max RSS (MB)"], rows,
+    rows.append(["all", str(sum(len(j) for j in benchmarks.values())), g(total, 3),
+                 g(total_compile, 3), "", ""])
+    doc.table(["rule", "jobs", "wall time, sum (s)", "of which numba compilation (s)",
+               "slowest job (s)", "max RSS (MB)"], rows,
               "Wall time of every job of the last run of each rule, from Snakemake's benchmark "
               "files (benchmarks/out/<rule>/...); jobs run side by side on the cores given, so "
-              "the reproduction's wall time is about the sum divided by the cores")
+              "the reproduction's wall time is about the sum divided by the cores. The compile "
+              "column is the numba compilation each job's log reports (functions compiled, "
+              "not loaded from numba's cache; the jobs that compiled for more than 0.05 s "
+              "are counted): part of the job's wall time, never of a stored wall_time")
 
 
 # --- the whole report ---------------------------------------------------------------------
@@ -901,7 +926,7 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
               _open(paths.get("analytic")))
     if paths.get("fluid_torque"):
         _fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
-    _cost(doc, read_benchmarks(paths.get("benchmarks", [])))
+    _cost(doc, read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs")))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):
         doc.figure(f"figures/{Path(p).name}", f"{Path(p).stem}: see the paper's caption")

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io
+from . import io, timing
 from .config import (ConfigError, bed_options, case_name, contact_law, dc_options, make_case,
                      numeric_options, paper_rebound_law, shot_options)
 from .dem.bed import bed_from
@@ -106,6 +106,7 @@ def configure_logging(logfile=None) -> None:
         handlers.append(logging.FileHandler(logfile, mode="w"))
     logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    timing.log_compile_time_at_exit()
 
 
 def impact_shots(section: dict, output) -> None:
@@ -592,15 +593,17 @@ def dc_extremes(section: dict, output) -> None:
     io.write_netcdf(io.dc_extremes_dataset(rows, section), output)
 
 
-def report(inputs: dict, main_case: str, benchmarks, output_html) -> None:
+def report(inputs: dict, main_case: str, benchmarks, output_html, logs=None) -> None:
     """The report (results/report/): inputs maps the keys of saltpipe.report.build to paths;
-    per-case lists (numeric, dc) are keyed by their file's case name."""
+    per-case lists (numeric, dc) are keyed by their file's case name; logs maps a benchmark
+    file to its job's log (for the compile times of the cost table)."""
     from . import report as rep
 
     paths = dict(inputs)
     for key in ("numeric", "dc"):
         paths[key] = {Path(p).stem: p for p in inputs.get(key, [])}
     paths["benchmarks"] = list(benchmarks)
+    paths["benchmark_logs"] = dict(logs or {})
     out = rep.build(paths, main_case, Path(output_html).parent)
     log.info("report written: %s", out)
 

@@ -61,7 +61,14 @@ def bench(rule, job=None, jobs=None, when=True):
 def benchmark_files():
     """The benchmark file of every job this config runs, in the order of the rules, from
     bench(); every rule of the workflow with a benchmark must have named it with bench()."""
-    files = []
+    return list(benchmark_logs())
+
+
+def benchmark_logs():
+    """{benchmark file: the job's log file (None if the rule has none)} of every job this
+    config runs, in the order of the rules (the report reads each job's compile time from
+    its log)."""
+    files = {}
     for each in workflow.rules:     # (`rule` is a keyword in a Snakefile)
         if each.benchmark is None:
             continue
@@ -70,8 +77,11 @@ def benchmark_files():
             raise ValueError(f"rule {each.name}: name its benchmark file with "
                              f"bench({each.name!r}, ...) (common.smk), for the report")
         pattern, jobs, when = BENCHMARK_JOBS[each.name]
+        log_pattern = strip_wildcard_constraints(str(each.log[0])) if each.log else None
         if when() if callable(when) else when:
-            files += [pattern.format(**wildcards) for wildcards in jobs]
+            for wildcards in jobs:
+                files[pattern.format(**wildcards)] = (
+                    None if log_pattern is None else log_pattern.format(**wildcards))
     return files
 
 

@@ -41,6 +41,7 @@ rule report:
         # every job's benchmark file, as the rules name them with bench() (common.smk);
         # a function, so that it is read once every rule file is
         benchmarks=lambda wildcards: benchmark_files(),
+        benchmark_logs=lambda wildcards: benchmark_logs(),
     log:
         "logs/report.log",
     script:

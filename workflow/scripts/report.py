@@ -13,4 +13,4 @@ if __name__ == "__main__":
     inputs = {k: list(v) if not isinstance(v, str) else v
               for k, v in snakemake.input.items()}
     stages.report(inputs, snakemake.params.main_case, snakemake.params.benchmarks,
-                  snakemake.output.html)
+                  snakemake.output.html, snakemake.params.benchmark_logs)

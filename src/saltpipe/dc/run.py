@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import logging
 import math
-import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -33,6 +32,7 @@ from ..dem.bed import Bed
 from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
 from ..params import ContactLaw, DCError, DCOptions  # noqa: F401 (DCError: part of this API)
+from ..timing import Timer
 from . import kernel
 
 log = logging.getLogger("saltpipe.dc")
@@ -182,20 +182,20 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
     series = np.zeros((n_intervals, 5))
     acc_before = state.acc.copy()
     k0 = int(round(state.t / opts.fluid_interval))
-    start = time.perf_counter()
-    state.t = kernel.advance(
-        n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
-        state.vel, state.spin, state.radius, state.volume, state.phase, state.active,
-        state.n_active, state.book, state.flags, bed.x, bed.y, bed.radius, bed.period,
-        float(np.max(bed.y + bed.radius)), contact.kernel_array(), dt,
-        int(min(opts.max_contact_steps, 10 * opts.fluid_interval / dt + 1000)),
-        float(opts.flight_step), 18.0 / St, float(St), float(Sh), float(z0),
-        float(opts.bin_height), float(opts.domain_length), state.U, state.S, state.moments,
-        _moving_average_weight(opts),
-        float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
-        state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
-        state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque])
-    state.wall_time += time.perf_counter() - start
+    with Timer() as timer:
+        state.t = kernel.advance(
+            n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
+            state.vel, state.spin, state.radius, state.volume, state.phase, state.active,
+            state.n_active, state.book, state.flags, bed.x, bed.y, bed.radius, bed.period,
+            float(np.max(bed.y + bed.radius)), contact.kernel_array(), dt,
+            int(min(opts.max_contact_steps, 10 * opts.fluid_interval / dt + 1000)),
+            float(opts.flight_step), 18.0 / St, float(St), float(Sh), float(z0),
+            float(opts.bin_height), float(opts.domain_length), state.U, state.S, state.moments,
+            _moving_average_weight(opts),
+            float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
+            state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
+            state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque])
+    state.wall_time += timer.seconds
     state.series = np.concatenate([state.series, series])
     if state.recording and n_intervals > 0:   # (the compiling warm-up adds no block)
         delta = np.concatenate([[state.t], state.acc - acc_before])

@@ -25,12 +25,12 @@ with standard errors from the shot-to-shot scatter (delta method for e_vec).
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..params import ContactLaw, ShotOptions
+from ..timing import Timer
 from .bed import Bed
 from .bounce import STATUS_OK, line_touches, shoot_many
 from .contact import time_step as contact_step
@@ -134,12 +134,12 @@ def run_shots(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: float,
     wall_time is the kernel's, compilation excluded."""
     compile_kernels()
     st = initial_states(bed, speed, angle_deg, count, rng, options.clearance, incoming_spin)
-    start = time.perf_counter()
-    status, impact, rebound, contacts, steps, impact_pos, rebound_pos = shoot_many(
-        st.x, st.y, st.vx, st.vy, st.w, SHOT_RADIUS, bed.x, bed.y, bed.radius, bed.period,
-        contact.kernel_array(), time_step(contact, options), options.max_contact_steps)
+    with Timer() as timer:
+        status, impact, rebound, contacts, steps, impact_pos, rebound_pos = shoot_many(
+            st.x, st.y, st.vx, st.vy, st.w, SHOT_RADIUS, bed.x, bed.y, bed.radius, bed.period,
+            contact.kernel_array(), time_step(contact, options), options.max_contact_steps)
     return ShotSet(angle_deg, speed, st.intercept_x, status, impact, rebound, contacts, steps,
-                   time.perf_counter() - start, impact_pos, rebound_pos, incoming_spin)
+                   timer.seconds, impact_pos, rebound_pos, incoming_spin)
 
 
 def restitution_statistics(impact, rebound, status, impact_varies: bool = False) -> dict:
@@ -345,10 +345,10 @@ def robustness_case(bed: Bed, contact: ContactLaw, options: ShotOptions, speed: 
                        max_contact_steps=2 * options.max_contact_steps,
                        clearance=options.clearance)
     compile_kernels()
-    start = time.perf_counter()
-    runs = [run_shots(bed, contact, o, speed, angle, count, np.random.default_rng([seed, 1]))
-            for o in (options, fine)]
-    wall = time.perf_counter() - start
+    with Timer() as timer:
+        runs = [run_shots(bed, contact, o, speed, angle, count, np.random.default_rng([seed, 1]))
+                for o in (options, fine)]
+    wall = timer.seconds
     stats = [restitution_statistics(r.impact, r.rebound, r.status) for r in runs]
     failures = {STATUS_FLAGS[int(code)]: int(n) for code, n in
                 zip(*np.unique(runs[0].status[runs[0].status != STATUS_OK], return_counts=True))}
