@@ -723,8 +723,9 @@ def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tole
                     times.append(m.wall_time)
                 rows.append(_convergence_row(label, w, "collocation", tol, nodes, m, ref, flow,
                                              float(np.median(times))))
-        for rtol in shooting_rtols:
-            m = shoot_member(w, flow, law, replace(options, shooting_rtol=rtol), perturbed(base))
+        for rtol in shooting_rtols:   # (the smallest rtol is the reference, solved once)
+            m = reference if rtol == min(shooting_rtols) else shoot_member(
+                w, flow, law, replace(options, shooting_rtol=rtol), perturbed(base))
             rows.append(_convergence_row(label, w, "shooting", rtol, 0, m, ref, flow, m.wall_time))
     return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}
 
