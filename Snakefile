@@ -14,6 +14,19 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/report.smk"
 
+# Rules that only gather other outputs or take a second or two run where snakemake runs,
+# not through a cluster's scheduler (--executor slurm): a submission would cost more than
+# the job (in the SLURM smoke test, 5-10 s of queueing and start-up for 1-2 s of work).
+localrules:
+    rebound_law,
+    pt_analytic,
+    pt_trajectory,
+    critical_shields,
+    stability,
+    dc_case,
+    fluid_torque_study,
+    report,
+
 
 rule all:
     input:

@@ -321,14 +321,25 @@ def test_every_rule_runs_the_script_and_the_stage_of_its_own_name():
     assert scripts == {r for r, (base, body) in rules.items() if base is None and r != "all"}
 
 
+def _localrules():
+    """The rules of the Snakefile's localrules directive (run where snakemake runs)."""
+    text = (ROOT / "Snakefile").read_text()
+    block = re.search(r"^localrules:\n((?:    \w+,?\n)+)", text, re.M)
+    return set(re.findall(r"\w+", block.group(1))) if block else set()
+
+
 def test_the_slurm_profile_sizes_every_rule_and_groups_only_real_rules():
+    """Every rule that goes through the scheduler has its resources; the local rules (cheap
+    gatherers) have none, and none of them is grouped."""
     rules = set(workflow_rules())
+    local = _localrules()
+    assert local and local <= rules and "dc_run" not in local and "report" in local
     profile = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
-    assert set(profile["set-resources"]) == rules - {"all"}   # all runs no job
+    assert set(profile["set-resources"]) == rules - {"all"} - local   # all runs no job
     for rule, resources in profile["set-resources"].items():
         assert resources["cpus_per_task"] == 1 and resources["mem_mb"] > 0, rule
         assert 0 < resources["runtime"] <= 24 * 60, rule   # minutes
-    assert set(profile["groups"]) <= rules
+    assert set(profile["groups"]) <= rules - local
     assert set(profile["group-components"]) == set(profile["groups"].values())
 
 

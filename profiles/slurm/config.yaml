@@ -26,26 +26,22 @@ default-resources:
 # each; runtime about 20 times the slowest job measured, at least 5 minutes. A bigger
 # grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
 # benchmarks/out/ of a run of your own config.
+# The Snakefile's localrules (rebound_law, pt_analytic, pt_trajectory, critical_shields,
+# stability, dc_case, fluid_torque_study, report: 1-3 s each, under 250 MB) run where
+# snakemake runs and need no entry here.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
   impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (22 s with compiling, 317 MB)
-  rebound_law:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 205 MB)
   shot_sensitivity:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 244 MB)
   shot_robustness:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 243 MB)
   spin_shots:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 247 MB)
   shot_convergence:     {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (23 s, 302 MB)
-  pt_analytic:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 143 MB)
-  critical_shields:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 140 MB)
-  pt_trajectory:        {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (1 s, 114 MB)
   pt_numeric:           {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (21 s, 191 MB)
-  stability:            {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 144 MB)
   pt_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (48 s, 183 MB)
   pt_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 175 MB)
   dc_run:               {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (43 s, 313 MB)
-  dc_case:              {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 227 MB)
   dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   fluid_torque_run:     {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
-  fluid_torque_study:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (collects the runs)
   fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
   fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
   fig_pt_profiles:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
@@ -57,7 +53,6 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   fig_dc_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_shot_convergence: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   fig_study_fluid_torque: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  report:               {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
