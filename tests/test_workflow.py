@@ -35,11 +35,26 @@ def snakemake(workdir, *args, config=None):
     return subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
 
 
+#: the rules whose jobs load numba kernels that compile_kernels compiles first, by kernel set
+KERNEL_RULES = {"dc": {"dc_run", "fluid_torque_run", "dc_convergence", "dc_extremes"},
+                "shots": {"impact_shots", "shot_sensitivity", "shot_robustness",
+                          "shot_convergence", "spin_shots", "lammps_verification"}}
+
+
+def _without_kernels(jobs):
+    """jobs without its compile_kernels jobs, after checking that there is one for each
+    kernel set the other jobs use, and none else (the other tests count the rest)."""
+    needed = sum(1 for rules in KERNEL_RULES.values() if rules & set(jobs))
+    assert jobs.get("compile_kernels", 0) == needed, jobs
+    return {rule: n for rule, n in jobs.items() if rule != "compile_kernels"}
+
+
 def scheduled(workdir, *targets, config=None):
-    """Rule -> job count of a forced dry run of targets (independent of existing files)."""
+    """Rule -> job count of a forced dry run of targets (independent of existing files),
+    the compile_kernels jobs checked and left out (_without_kernels)."""
     run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
     assert run.returncode == 0, run.stderr + run.stdout
-    return job_stats(run.stdout + run.stderr)
+    return _without_kernels(job_stats(run.stdout + run.stderr))
 
 
 def job_stats(text):
@@ -87,7 +102,7 @@ def figure_needs(workdir, *args, config=None):
             rule = labels[job].split("\\n")[0]
             jobs[rule] = jobs.get(rule, 0) + 1
         for nn in numbers:
-            figures[nn] = jobs
+            figures[nn] = _without_kernels(jobs)
     return figures
 
 

@@ -30,7 +30,8 @@ default-resources:
 # stability, dc_case, fluid_torque_study, report: 1-3 s each, under 250 MB) run where
 # snakemake runs and need no entry here.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
-  impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (22 s with compiling, 317 MB)
+  compile_kernels:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (22 s for the DC kernel, 12 s for the shots, 300 MB)
+  impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (2 s, 317 MB)
   shot_sensitivity:     {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (4 s, 244 MB)
   shot_robustness:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (3 s, 243 MB)
   spin_shots:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (2 s, 247 MB)

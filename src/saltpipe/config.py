@@ -13,9 +13,9 @@ from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
 
-import jsonschema
 import yaml
 
+from .params import SAFE_LOADER
 from .params import (AnalyticFamilyOptions, BedOptions, ContactLaw, DCError, DCOptions, Flow,
                      NumericOptions, ReboundLaw, ShotOptions)
 
@@ -26,7 +26,7 @@ class ConfigError(ValueError):
 
 def load_schema() -> dict:
     with resources.files("saltpipe").joinpath("schema.yaml").open() as fh:
-        return yaml.safe_load(fh)
+        return yaml.load(fh, Loader=SAFE_LOADER)
 
 
 def number_name(x) -> str:
@@ -86,7 +86,8 @@ _TYPE_WORDS = {"number": "a number", "integer": "an integer", "object": "a mappi
 _BOUND_WORDS = {"exclusiveMinimum": ">", "minimum": ">=", "exclusiveMaximum": "<", "maximum": "<="}
 
 
-def _describe(error: jsonschema.ValidationError) -> str:
+def _describe(error) -> str:
+    """One line for a jsonschema.ValidationError."""
     where = _key_path(error.absolute_path)
     value = error.instance
     kind, limit = error.validator, error.validator_value
@@ -180,6 +181,8 @@ def validate(config: dict) -> dict:
     Numbers written as strings are read as numbers first. Raises ConfigError listing
     every problem, one line each, if the config breaks the schema.
     """
+    import jsonschema   # (here: only the validation needs it)
+
     schema = load_schema()
     checked = _coerce_numbers(copy.deepcopy(dict(config)), schema)
     validator = jsonschema.Draft202012Validator(schema)

@@ -11,8 +11,11 @@ from importlib import resources
 
 import yaml
 
+#: yaml's safe loader, in C where libyaml is there (5-10 times faster than the pure-Python one)
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 with resources.files("saltpipe").joinpath("schema.yaml").open() as _fh:
-    _SCHEMA_SECTIONS = yaml.safe_load(_fh)["properties"]
+    _SCHEMA_SECTIONS = yaml.load(_fh, Loader=SAFE_LOADER)["properties"]
 
 
 def _schema_defaults(section: str) -> dict:

@@ -19,7 +19,6 @@ from . import io, timing
 from .config import (ConfigError, bed_options, case_name, contact_law, dc_options, make_case,
                      numeric_options, paper_rebound_law, shot_options)
 from .dem.bed import bed_from
-from .pt import analytic
 
 log = logging.getLogger("saltpipe")
 #: impact angles (degrees) at which law.nc and spin_shots.nc store the laws' curves
@@ -59,6 +58,8 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
     Returns the family's status. Below the transport threshold the file holds an empty
     family whose status attribute says why, and one warning is logged.
     """
+    from .pt import analytic
+
     case = make_case(section["case"], {})
     law = pt_rebound_law(section, law_path)
     start = time.perf_counter()
@@ -77,6 +78,8 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
 
 def critical_shields(section: dict, output, law_path=None) -> None:
     """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
+    from .pt import analytic
+
     cs = section["critical_shields"]
     law = pt_rebound_law(section, law_path)
     St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
@@ -90,6 +93,8 @@ def critical_shields(section: dict, output, law_path=None) -> None:
 
 def pt_trajectory(section: dict, output, law_path=None) -> None:
     """The trajectory of figure 12: section = {"trajectory", "rebound"}."""
+    from .pt import analytic
+
     tr = section["trajectory"]
     traj = analytic.trajectory(float(tr["rebound_vy"]), float(tr["St"]), pt_rebound_law(section, law_path),
                                int(tr["samples"]))
@@ -107,6 +112,28 @@ def configure_logging(logfile=None) -> None:
     logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     timing.log_compile_time_at_exit()
+
+
+#: the numba kernels compile_kernels warms, by name: (module, what they compute)
+KERNELS = {"dc": ("saltpipe.dc.run", "the DC time loop"),
+           "shots": ("saltpipe.dem.shots", "the impact shots")}
+
+
+def compile_kernels(kernels: str, output) -> None:
+    """Compile one set of numba kernels into numba's cache (kernels: a key of KERNELS), so
+    that the jobs that use them load them instead of each compiling them side by side;
+    output: a one-line record of what it cost."""
+    import importlib
+
+    if kernels not in KERNELS:
+        raise ValueError(f"kernels = {kernels!r}: allowed are {', '.join(KERNELS)}")
+    module, what = KERNELS[kernels]
+    with timing.Timer() as timer:
+        importlib.import_module(module).compile_kernels()
+    text = (f"{what} ({module}): {timer.compile_seconds:.2f} s of numba compilation, "
+            f"{timer.wall:.2f} s in all (0 s of compilation: loaded from numba's cache)\n")
+    log.info("%s", text.strip())
+    io.write_text_atomic(output, text)
 
 
 def impact_shots(section: dict, output) -> None:

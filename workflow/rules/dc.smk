@@ -29,6 +29,8 @@ def _dc_run_config(wc):
 
 
 rule dc_run:
+    input:
+        kernels=DC_KERNELS,
     output:
         "results/dc/{case}/M{value}.nc",
     wildcard_constraints:
@@ -68,6 +70,8 @@ DC_KNOBS = list(config["dc_convergence"]["knobs"])
 
 
 rule dc_convergence:
+    input:
+        kernels=DC_KERNELS,
     output:
         "results/convergence/dc/{knob}.nc",
     wildcard_constraints:
@@ -87,6 +91,8 @@ rule dc_convergence:
 
 
 rule dc_extremes:
+    input:
+        kernels=DC_KERNELS,
     output:
         "results/convergence/dc_extremes.nc",
     params:

@@ -2,6 +2,8 @@
 
 
 rule impact_shots:
+    input:
+        kernels=SHOT_KERNELS,
     output:
         "results/rebound/shots.nc",
     params:
@@ -30,6 +32,8 @@ rule rebound_law:
 
 
 rule shot_sensitivity:
+    input:
+        kernels=SHOT_KERNELS,
     output:
         "results/rebound/sensitivity.nc",
     params:
@@ -44,6 +48,8 @@ rule shot_sensitivity:
 
 
 rule shot_robustness:
+    input:
+        kernels=SHOT_KERNELS,
     output:
         "results/rebound/robustness.nc",
     params:
@@ -57,6 +63,8 @@ rule shot_robustness:
 
 
 rule shot_convergence:
+    input:
+        kernels=SHOT_KERNELS,
     output:
         "results/convergence/impact_shots.nc",
     params:
@@ -74,6 +82,7 @@ rule shot_convergence:
 rule spin_shots:
     # shots that arrive with the spin of the DC particles (figure 2; the fidelity rows)
     input:
+        kernels=SHOT_KERNELS,
         run=lambda wildcards: PDF_RUN,
     output:
         "results/rebound/spin_shots.nc",

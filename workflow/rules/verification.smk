@@ -6,6 +6,8 @@ VERIFICATION_TARGETS = ["results/verification/lammps.nc"] if WITH_LAMMPS else []
 
 
 rule lammps_verification:
+    input:
+        kernels=SHOT_KERNELS,
     output:
         "results/verification/lammps.nc",
     params:

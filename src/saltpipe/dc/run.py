@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..dem.bed import Bed
+from ..dem.bed import Bed, make_bed
 from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
 from ..params import ContactLaw, DCError, DCOptions  # noqa: F401 (DCError: part of this API)
@@ -201,6 +201,16 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
         delta = np.concatenate([[state.t], state.acc - acc_before])
         state.blocks = np.concatenate([state.blocks, delta[None, :]])
     _grow(state)
+
+
+def compile_kernels() -> None:
+    """Compile the DC kernel (or load it from numba's cache): one advance of no interval
+    of a tiny system, with the argument types of every run (the compile_kernels rule runs
+    it once, before the DC runs, so that they load it rather than each compile it)."""
+    opts = DCOptions(domain_length=16.0, grid_height=10.0)
+    tiny = make_bed("regular", 8)
+    state = initial_state(1e-2, 100.0, 0.05, opts, tiny, 0)
+    advance_state(state, 0, 100.0, 0.05, opts, tiny, ContactLaw())
 
 
 def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,

@@ -8,7 +8,7 @@ from .variables import (  # noqa: F401
     VELOCITY, LENGTH, TIME, STRESS, RATE, VARIABLES, register, annotate, variables_markdown,
 )
 from .netcdf import (  # noqa: F401
-    section_hash, git_commit, provenance, make_dataset, write_netcdf, open_dataset,
+    section_hash, git_commit, provenance, make_dataset, write_netcdf, write_text_atomic, open_dataset,
 )
 from .rebound import (  # noqa: F401
     shots_dataset, shot_sets_from_dataset, law_dataset, rebound_law_from_dataset, sensitivity_dataset, robustness_dataset, shot_convergence_dataset, lammps_verification_dataset,

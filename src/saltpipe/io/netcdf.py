@@ -69,6 +69,19 @@ def write_netcdf(ds: xr.Dataset, path) -> Path:
     return path
 
 
+def write_text_atomic(path, text: str) -> Path:
+    """Write a small text file atomically (a temporary file, then a rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
 def open_dataset(path) -> xr.Dataset:
     """Open a saltpipe netCDF file fully into memory (the file is closed on return)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:

@@ -16,7 +16,6 @@ numpy arrays and broadcast.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import lambertw
 
 
 def scaled_flight_time(beta):
@@ -26,6 +25,8 @@ def scaled_flight_time(beta):
     steps on the residual written with expm1: near beta -> 0 the Lambert-W argument
     approaches the branch point -1/e, where W0 alone loses digits.
     """
+    from scipy.special import lambertw   # (here: scipy.special costs 0.15 s to import)
+
     beta = np.asarray(beta, dtype=float)
     k = 1.0 + beta
     tau = k + np.real(lambertw(-k * np.exp(-k), 0))
