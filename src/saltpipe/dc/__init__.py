@@ -1,6 +1,2 @@
 """Discrete-continuum (DC) simulations (paper §2.3): DEM spheres over the rigid bumpy bed,
 coupled to the horizontally averaged Stokes fluid of (2.14)-(2.16)."""
-
-from ..timing import install as _install_compile_clock
-
-_install_compile_clock()   # numba compile time is measured apart (saltpipe.timing)

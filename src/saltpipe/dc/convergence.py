@@ -22,12 +22,13 @@ import numpy as np
 from ..dem.bed import Bed
 from ..params import ContactLaw
 from .run import DCOptions, simulate
+from .statistics import STUDY_QUANTITIES
 
 #: the knobs a study can vary: DCOptions fields, plus the number of seeds averaged
 KNOBS = ("steps_per_contact", "flight_step", "fluid_interval", "fluid_averaging_time",
          "averaging_time", "domain_length", "seeds")
 #: the steady means compared
-QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+QUANTITIES = STUDY_QUANTITIES
 
 
 def _runs(St, Sh, M, opts, bed, contact, seeds, seed0, progress, label):

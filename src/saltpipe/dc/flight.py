@@ -26,6 +26,10 @@ import math
 
 from numba import njit
 
+from ..timing import install as _install_compile_clock
+
+_install_compile_clock()   # numba's compile time is measured apart (saltpipe.timing)
+
 
 @njit(cache=True)
 def state(t, x, y, vx, vy, c, u0, g):

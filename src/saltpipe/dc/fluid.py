@@ -23,6 +23,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..timing import install as _install_compile_clock
+
+_install_compile_clock()   # numba's compile time is measured apart (saltpipe.timing)
+
 #: rows of the moment array: a0, a1, b (see the module docstring) and the volume
 A0, A1, B, VOL = 0, 1, 2, 3
 

@@ -51,9 +51,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..dem.contact import pair_force
 from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, STATUS_OK,
-                          STATUS_STEP_LIMIT, _acceleration, _centre, _left_index, contact_phase)
+                          STATUS_STEP_LIMIT, _centre, _left_index, contact_phase)
+from ..dem.contact import pair_force
 from . import fluid, flight
 
 FLIGHT, CONTACT, FROZEN, STALLED = 0, 1, 2, 3

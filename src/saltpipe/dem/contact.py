@@ -26,6 +26,10 @@ import math
 import numpy as np
 from numba import njit
 
+from ..timing import install as _install_compile_clock
+
+_install_compile_clock()   # numba's compile time is measured apart (saltpipe.timing)
+
 
 #: positions in the array that carries the law into the kernels
 LAW_K_N, LAW_GAMMA_N, LAW_GAMMA_T, LAW_MU, LAW_FRICTION_BOUND = range(5)

@@ -9,14 +9,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dc.run import State, state_arrays, state_from_arrays
 
 log = logging.getLogger("saltpipe.dc")
 
 
-def save_checkpoint(state: State, path, key: str) -> None:
-    """Write the state atomically: a temporary file of this process, then a rename (the
-    temporary file is removed if anything fails)."""
+def save_checkpoint(state, path, key: str) -> None:
+    """Write the state (a dc.run.State) atomically: a temporary file of this process, then
+    a rename (the temporary file is removed if anything fails)."""
+    from ..dc.run import state_arrays   # (here: io does not import the kernel)
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
@@ -27,8 +28,11 @@ def save_checkpoint(state: State, path, key: str) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def load_checkpoint(path, key: str) -> State | None:
-    """The checkpointed state if the file exists and was made with the same settings."""
+def load_checkpoint(path, key: str):
+    """The checkpointed dc.run.State if the file exists and was made with the same
+    settings, else None."""
+    from ..dc.run import state_from_arrays
+
     path = Path(path)
     if not path.exists():
         return None

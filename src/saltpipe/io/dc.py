@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..dc.convergence import QUANTITIES as DC_STUDY_QUANTITIES
-from ..dc.run import JUMP_MEANS, small_angle_statistics
+from ..dc.statistics import JUMP_MEANS, small_angle_statistics
+from ..dc.statistics import STUDY_QUANTITIES as DC_STUDY_QUANTITIES
 from ..pt.stability import stable_branch_value
 from .netcdf import make_dataset, provenance
 from .pt import stable_pt_value

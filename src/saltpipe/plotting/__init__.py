@@ -26,15 +26,21 @@ def panel_label(ax, letter: str):
 
 
 def save(fig, paths, dpi: int = 300):
-    """Save fig to each path (format from the suffix), writing atomically."""
+    """Save fig to each path (format from the suffix), writing atomically. The layout
+    (constrained layout, the house style's) is computed by the first save and kept for
+    the others: one layout per figure, not one per format."""
     import os
 
-    for path in map(Path, paths):
+    for k, path in enumerate(map(Path, paths)):
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")
         try:
-            fig.savefig(tmp, dpi=dpi)
+            # PNG at zlib level 1: a third faster to write than the default 6, files ~1.3x
+            extra = {"pil_kwargs": {"compress_level": 1}} if path.suffix == ".png" else {}
+            fig.savefig(tmp, dpi=dpi, **extra)
             os.replace(tmp, path)
         finally:
             tmp.unlink(missing_ok=True)
+        if k == 0:
+            fig.set_layout_engine("none")     # the positions stay where the layout put them
     plt.close(fig)

@@ -1,0 +1,55 @@
+"""Statistics of the DC runs' records that need no kernel (numpy only): what io and the
+stages read from a run's per-bounce records, and the names of the quantities a run and the
+DC work-precision study report. Importing it does not import numba (a figure job does not
+pay for it)."""
+from __future__ import annotations
+
+import numpy as np
+
+#: the quantities of the DC work-precision study (dc.convergence)
+STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+
+
+def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: float = 5.0):
+    """Median spin at arrival omega r / xi_x over the bed impacts (arrays of shape (n,),
+    per-bounce records) whose impact angle atan(-xi_y / xi_x) lies in (0, max_angle)
+    degrees (open: as the DC bounces compared with the shots), and the number of those
+    impacts. Counter-clockwise positive, so a sphere rolling forward has -1. (nan, 0) when
+    there is none."""
+    vx, vy = np.asarray(impact_vx, float), np.asarray(impact_vy, float)
+    theta = np.degrees(np.arctan2(-vy, vx))
+    pick = np.isfinite(theta) & (theta > 0.0) & (theta < max_angle) & (vx > 0.0)
+    if not pick.any():
+        return float("nan"), 0
+    ratio = np.asarray(impact_spin, float)[pick] * 0.5 * np.asarray(diameter, float)[pick] / vx[pick]
+    return float(np.median(ratio)), int(pick.sum())
+
+
+def small_angle_statistics(impact_vx, impact_vy, rebound_vx, rebound_vy, impact_spin=None,
+                           diameter=None, max_angle: float = 5.0) -> dict:
+    """Restitution and arrival spin of the bounces (per-bounce arrays of shape (n,)) whose
+    impact angle is in (0, max_angle) degrees: e = mean of |xi+|/|xi-| with its standard
+    error (bounces taken as independent), the median of omega r / xi_x at the first touch
+    (arrival_spin_ratio; needs impact_spin and diameter) and their count. NaN where there
+    is no such bounce."""
+    ivx, ivy = np.asarray(impact_vx, float), np.asarray(impact_vy, float)
+    rvx, rvy = np.asarray(rebound_vx, float), np.asarray(rebound_vy, float)
+    theta = np.degrees(np.arctan2(-ivy, ivx))
+    small = (theta > 0) & (theta < max_angle)
+    n = int(small.sum())
+    out = {"small_angle_e": np.nan, "small_angle_e_err": np.nan,
+           "small_angle_impact_spin": np.nan, "small_angle_bounces": n}
+    if n:
+        e = np.hypot(rvx, rvy)[small] / np.hypot(ivx, ivy)[small]
+        out["small_angle_e"] = float(e.mean())
+        out["small_angle_e_err"] = float(e.std(ddof=1) / np.sqrt(n)) if n > 1 else np.nan
+        if impact_spin is not None and diameter is not None:
+            out["small_angle_impact_spin"], _ = arrival_spin_ratio(ivx, ivy, impact_spin, diameter,
+                                                                   max_angle)
+    return out
+
+
+#: the per-jump quantities whose means (with block errors) a run reports
+JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
+               "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
+               "flight_time")
