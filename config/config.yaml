@@ -86,7 +86,7 @@ pt_numeric:         # defaults for every case: solve_bvp in sigma, shooting cros
 pt_convergence:     # error against cost of the numerical PT, main case
   tolerances: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
   initial_nodes: [11, 41, 161]
-  shooting_rtols: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+  shooting_rtols: [1.0e-6, 1.0e-8, 1.0e-12]   # the smallest is the reference
 
 pt_extremes:        # numerical PT near threshold and far above it
   St: [10, 100, 1000]

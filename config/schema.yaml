@@ -359,7 +359,7 @@ properties:
         type: array
         minItems: 2
         items: {type: number, exclusiveMinimum: 0}
-        default: [1.0e-6, 1.0e-8, 1.0e-10, 1.0e-12]
+        default: [1.0e-6, 1.0e-8, 1.0e-12]
   dc_convergence:
     description: Error against cost of the DC runs (results/convergence/dc/<knob>.nc), for figures.main_case at one hold-up in a reduced domain, every other setting as in its dc section; in each list of knobs the last value is the reference.
     type: object

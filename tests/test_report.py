@@ -94,6 +94,17 @@ def test_cost_table_sums_the_benchmark_files(tmp_path):
     assert rows[-1][:4] == ["all", "3", report.g(11.75, 3), report.g(1.5, 3)]
 
 
+def test_the_study_costs_table_lists_the_studies_that_ran():
+    bench = {"pt_convergence": [("", 12.5, 100.0, 0.0)], "dc_run": [("a", 1.0, 1.0, 0.0)],
+             "dc_convergence": [("flux", 2.0, 1.0, 0.0), ("seeds", 3.0, 1.0, 0.0)]}
+    doc = report.Document("t")
+    report._cost(doc, bench)
+    rows = doc.blocks[-1][1].rows
+    assert [r[:3] for r in rows] == [["pt_convergence", "1", report.g(12.5, 3)],
+                                     ["dc_convergence", "2", report.g(5.0, 3)]]
+    assert all(r[3] == report.STUDY_SIZES[r[0]] for r in rows)
+
+
 def test_knob_options_keeps_the_transient_allowance():
     from saltpipe.dc.run import DCOptions
 

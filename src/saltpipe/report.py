@@ -858,6 +858,41 @@ def read_benchmarks(paths, logs=None) -> dict[str, list[tuple[str, float, float,
     return out
 
 
+#: the studies of the reproduction (rules -> what sets their size), for the cost table
+STUDY_SIZES = {
+    "shot_convergence": "n_c from 6 to 200 against 800, and shots per angle from 100 to 4000 "
+                        "(8 repeats): enough points to fit the order in n_c and to see the "
+                        "statistical error fall as 1/sqrt(N)",
+    "shot_sensitivity": "6 speeds, the other bed and the other gamma_n reading at 500 shots per "
+                        "angle: each shift of a, b, a_y, b_y against its bootstrap error",
+    "shot_robustness": "5 stiffnesses, grazing and normal angles, 2 speeds, each at n_c and 2 n_c: "
+                       "every case converges or says why",
+    "pt_convergence": "2 members (stable branch, fold), 5 tolerances x 3 initial meshes of the "
+                      "collocation, 3 shooting rtols (the smallest the reference, solved once): "
+                      "the order in the tolerance from 5 points; shooting is most of the cost",
+    "pt_extremes": "3 St x (1.001, 1.2, 2, 10) Sh_c, families of 7 members: each converges or "
+                   "reports why; only the fold and the low end are examined",
+    "dc_convergence": "M = 1.2e-2 in a 1024 d domain, 4 seeds per setting: the seed-to-seed "
+                      "scatter gives each difference its error bar (about 1 % in Q)",
+    "dc_extremes": "5 runs in a 512 d domain (fold, twice the fold, near the threshold, stiff, "
+                   "soft): each ends with a status",
+    "fluid_torque_run": "the main case's grid again with the torque on: compared run by run "
+                        "with the grid's own runs",
+    "compile_kernels": "numba compiles the DC and shot kernels once, before the jobs that "
+                       "load them",
+}
+
+
+def _study_costs(doc: Document, benchmarks: dict):
+    rows = [[rule, str(len(benchmarks[rule])), g(sum(j[1] for j in benchmarks[rule]), 3), why]
+            for rule, why in STUDY_SIZES.items() if rule in benchmarks]
+    if rows:
+        doc.table(["study", "jobs", "wall time, sum (s)", "why this size"], rows,
+                  "What each study and check beyond the paper's figures costs (from the table "
+                  "above), and what sets its size: the fewest settings, members and seeds that "
+                  "still measure each order or difference with its error bar")
+
+
 def _cost(doc: Document, benchmarks: dict):
     doc.heading(1, "Cost of the reproduction")
     if not benchmarks:
@@ -893,6 +928,7 @@ def _cost(doc: Document, benchmarks: dict):
               "column is the numba compilation each job's log reports (functions compiled, "
               "not loaded from numba's cache; the jobs that compiled for more than 0.05 s "
               "are counted): part of the job's wall time, never of a stored wall_time")
+    _study_costs(doc, benchmarks)
 
 
 # --- the whole report ---------------------------------------------------------------------

@@ -757,7 +757,7 @@ def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, 
         for factor in (near_threshold, *factors):
             flow = Flow(float(St), float(factor * threshold.critical_shields))
             start = time.perf_counter()
-            fam = numeric_family(flow, law, replace(options, members=11, step_check_every=1000,
+            fam = numeric_family(flow, law, replace(options, members=7, step_check_every=1000,
                                                     cap_check_every=1000))
             wall = time.perf_counter() - start
             row = {"St": float(St), "Sh": flow.Sh, "shields_factor": float(factor),
