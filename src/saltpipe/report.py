@@ -870,7 +870,8 @@ STUDY_SIZES = {
     "pt_convergence": "2 members (stable branch, fold), 5 tolerances x 3 initial meshes of the "
                       "collocation, 3 shooting rtols (the smallest the reference, solved once): "
                       "the order in the tolerance from 5 points; shooting is most of the cost",
-    "pt_extremes": "3 St x (1.001, 1.2, 2, 10) Sh_c, families of 7 members: each converges or "
+    "pt_extremes": "3 St x (1.001, 1.2, 2, 10) Sh_c, families of 11 members (fewer miss the "
+                   "continuation leaving the M = 0 end at 10 Sh_c): each converges or "
                    "reports why; only the fold and the low end are examined",
     "dc_convergence": "M = 1.2e-2 in a 1024 d domain, 4 seeds per setting: the seed-to-seed "
                       "scatter gives each difference its error bar (about 1 % in Q)",

@@ -757,7 +757,9 @@ def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, 
         for factor in (near_threshold, *factors):
             flow = Flow(float(St), float(factor * threshold.critical_shields))
             start = time.perf_counter()
-            fam = numeric_family(flow, law, replace(options, members=7, step_check_every=1000,
+            # (11 members: with 7 or 9 the continuation at 10 Sh_c, St = 100, no longer
+            # leaves the M = 0 end, and the warning this study exists to show is lost)
+            fam = numeric_family(flow, law, replace(options, members=11, step_check_every=1000,
                                                     cap_check_every=1000))
             wall = time.perf_counter() - start
             row = {"St": float(St), "Sh": flow.Sh, "shields_factor": float(factor),
