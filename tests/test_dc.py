@@ -411,24 +411,145 @@ def test_jump_records_are_consistent(short_run):
     assert np.all(j["jump_length"] > 0)   # the flow carries every jump downstream
 
 
-def test_kill_and_resume_is_bit_identical(bed, tmp_path):
+@pytest.fixture(scope="module")
+def resume_reference(bed):
+    """An uninterrupted run to resume against, with its options and chunk length."""
     opts = _short_options(averaging_time=100.0, max_time=300.0)
-    whole = run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9)
+    return opts, run.simulate(ST, SH, 4e-3, opts, bed, CONTACT, seed=9)
+
+
+def _phase_chunks(whole, block):
+    """Chunk counts after which to interrupt: in the transient, at the chunk whose end
+    detects the steady state, the first averaging chunk, mid-averaging, right after the
+    first checkpoint, and the last chunk before the end."""
+    steady = int(round(whole["meta"]["steady_time"] / block))
+    end = int(round(whole["meta"]["end_time"] / block))
+    assert 2 < steady < end - 2      # (the phases are distinct in this run)
+    return {"transient": 1, "steady detection": steady, "first averaging chunk": steady + 1,
+            "mid-averaging": (steady + end) // 2, "after a checkpoint": 2,
+            "before the end": end - 1}
+
+
+@pytest.mark.parametrize("phase", ["transient", "steady detection", "first averaging chunk",
+                                   "mid-averaging", "after a checkpoint", "before the end"])
+def test_kill_and_resume_is_bit_identical(bed, tmp_path, resume_reference, phase, caplog):
+    """A run interrupted in any phase and resumed from its checkpoint ends with every
+    output equal, bit for bit, to the uninterrupted run's (wall-clock time excepted)."""
+    opts, whole = resume_reference
+    chunks = _phase_chunks(whole, opts.block_time)[phase]
     ck = tmp_path / "run.checkpoint.npz"
     with pytest.raises(stages.Interrupted):
         stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k",
-                      interrupt_after=5)
+                      interrupt_after=chunks)
     assert ck.exists() and not list(tmp_path.glob(".*tmp*"))
-    resumed = stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
-    assert not ck.exists()
+    with caplog.at_level("INFO", logger="saltpipe"):
+        resumed = stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
+    assert f"resuming from {ck} at t = {chunks * opts.block_time:g}" in caplog.text
+    assert not ck.exists() and not list(tmp_path.glob("*.corrupt"))
     for part in ("scalars", "profiles", "jumps", "bounces"):
+        assert set(whole[part]) == set(resumed[part])
         for name, value in whole[part].items():
             np.testing.assert_array_equal(np.asarray(value), np.asarray(resumed[part][name]),
                                           err_msg=f"{part}.{name}")
     np.testing.assert_array_equal(whole["series"], resumed["series"])
+    np.testing.assert_array_equal(whole["height"], resumed["height"])
     meta_w = {k: v for k, v in whole["meta"].items() if k != "wall_time"}
     meta_r = {k: v for k, v in resumed["meta"].items() if k != "wall_time"}
     assert meta_w == meta_r
+
+
+def _truncate(path):
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+def _empty(path):
+    path.write_bytes(b"")
+
+
+def _flip_a_byte_of_the_arrays(path):
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2] ^= 0xFF           # inside the stored (uncompressed) array data
+    path.write_bytes(bytes(data))
+
+
+def _foreign_npz(path):
+    np.savez(path, x=np.arange(3))
+
+
+def _not_a_zip(path):
+    path.write_text("not a checkpoint\n")
+
+
+def _inconsistent_arrays(path):
+    """A file that reads and whose checksum matches, but whose arrays make no State."""
+    from saltpipe.io.checkpoint import _checksum
+
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files if k not in ("key", "checksum")}
+        key = str(data["key"])
+    arrays["vel"] = arrays["vel"][:-1]
+    np.savez(path, key=np.array(key), checksum=np.array(_checksum(arrays)), **arrays)
+
+
+@pytest.mark.parametrize("damage", [_truncate, _empty, _flip_a_byte_of_the_arrays, _foreign_npz,
+                                    _not_a_zip, _inconsistent_arrays])
+def test_a_broken_checkpoint_is_moved_aside_and_the_run_starts_afresh(
+        bed, tmp_path, resume_reference, damage, caplog):
+    """A checkpoint that does not verify is never resumed: it is moved to .corrupt with a
+    warning saying why, and the run starts afresh and ends as an uninterrupted one."""
+    opts, whole = resume_reference
+    ck = tmp_path / "run.checkpoint.npz"
+    with pytest.raises(stages.Interrupted):
+        stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k",
+                      interrupt_after=3)
+    damage(ck)
+    with caplog.at_level("WARNING", logger="saltpipe.dc"):
+        again = stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
+    assert (tmp_path / "run.checkpoint.npz.corrupt").exists() and not ck.exists()
+    assert "does not verify" in caplog.text and "starting afresh" in caplog.text
+    np.testing.assert_array_equal(whole["series"], again["series"])
+    assert whole["scalars"]["flux"] == again["scalars"]["flux"]
+
+
+def test_a_checkpoint_of_other_settings_is_not_resumed(bed, tmp_path, resume_reference, caplog):
+    opts, whole = resume_reference
+    ck = tmp_path / "run.checkpoint.npz"
+    with pytest.raises(stages.Interrupted):
+        stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="other",
+                      interrupt_after=3)
+    with caplog.at_level("WARNING", logger="saltpipe.dc"):
+        again = stages.run_dc(ST, SH, 4e-3, opts, bed, CONTACT, seed=9, checkpoint=ck, key="k")
+    assert "other settings" in caplog.text
+    np.testing.assert_array_equal(whole["series"], again["series"])
+
+
+def test_a_second_process_on_the_same_run_stops_at_once(bed, tmp_path):
+    """Two real processes: while one holds a run's lock, the other's run_dc stops with
+    io.RunLocked before touching the checkpoint; once the first exits, the run goes."""
+    import subprocess
+    import sys
+    import time
+
+    from saltpipe import io
+
+    ck = tmp_path / "M0.004.checkpoint.npz"
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time\nfrom saltpipe import io\n"
+         f"with io.run_lock({str(ck)!r}):\n    print('locked', flush=True)\n    time.sleep(30)"],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        start = time.perf_counter()
+        with pytest.raises(io.RunLocked, match="another process is running this DC run"):
+            stages.run_dc(ST, SH, 4e-3, _short_options(), bed, CONTACT, seed=9,
+                          checkpoint=ck, key="k")
+        assert time.perf_counter() - start < 1.0 and not ck.exists()
+    finally:
+        holder.kill()
+        holder.wait()
+    assert (tmp_path / "M0.004.lock").exists()
+    with io.run_lock(ck):       # released with its process
+        pass
 
 
 def test_a_resting_particle_is_frozen_and_costs_nothing(bed):
