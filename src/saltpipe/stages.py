@@ -495,8 +495,18 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
            checkpoint=None, key: str = "", interrupt_after: int | None = None) -> dict:
     """dc.run.simulate with the stage's checkpoints: resumes from `checkpoint` if it holds
     a state made with the same settings (key), writes one every dc.checkpoint_interval of
-    simulated time, and removes it when the run is done. interrupt_after: stop (raise
-    Interrupted) after that many chunks, checkpoint written (tests)."""
+    simulated time, and removes it when the run is done; with a checkpoint it holds the
+    run's lock (io.run_lock: a second process on the same run raises io.RunLocked).
+    interrupt_after: stop (raise Interrupted) after that many chunks, checkpoint written
+    (tests)."""
+    if checkpoint is None:
+        return _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, None, key, interrupt_after)
+    with io.run_lock(checkpoint):     # one process per run (io.RunLocked otherwise)
+        return _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, checkpoint, key,
+                       interrupt_after)
+
+
+def _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, checkpoint, key, interrupt_after):
     from .dc.run import simulate
 
     state = io.load_checkpoint(checkpoint, key) if checkpoint is not None else None

@@ -6,7 +6,9 @@ import os
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # one process per core (docs/numerics.md)
 
-from saltpipe import stages  # noqa: E402
+import sys  # noqa: E402
+
+from saltpipe import io, stages  # noqa: E402
 
 if __name__ == "__main__":
     if "snakemake" not in globals():   # run by hand, not by Snakemake
@@ -14,5 +16,9 @@ if __name__ == "__main__":
 
         snakemake = mock_snakemake("dc_run", **command_line())
     stages.configure_logging(snakemake.log[0])
-    stages.dc_run(dict(snakemake.params.config), snakemake.output[0],
-                  checkpoint=snakemake.params.checkpoint)
+    try:
+        stages.dc_run(dict(snakemake.params.config), snakemake.output[0],
+                      checkpoint=snakemake.params.checkpoint)
+    except io.RunLocked as err:      # another process runs it: say so, no traceback
+        stages.log.error("%s", err)
+        sys.exit(f"saltpipe: {err}")

@@ -125,6 +125,10 @@ STATE_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_
            "n_bounces", "counters", "series", "blocks")
 
 
+#: the scalars of a State that a checkpoint stores beside STATE_ARRAYS
+STATE_SCALARS = ("t", "recording", "t_record", "status", "wall_time")
+
+
 def state_arrays(state: "State") -> dict:
     """Everything a State holds, as named numpy values (what a checkpoint stores)."""
     return {"t": state.t, "recording": state.recording, "t_record": state.t_record,
@@ -133,7 +137,19 @@ def state_arrays(state: "State") -> dict:
 
 
 def state_from_arrays(data) -> "State":
-    """The State of state_arrays' values (a mapping, e.g. an opened npz)."""
+    """The State of state_arrays' values (a mapping, e.g. an opened npz); ValueError if
+    they do not make one (a scalar that is not one, particles counted differently)."""
+    for name in STATE_SCALARS:
+        if np.ndim(data[name]) != 0:
+            raise ValueError(f"{name} has shape {np.shape(data[name])}, not a scalar")
+    n = np.shape(data["pos"])[0]
+    for name in ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active",
+                 "book", "flags"):
+        if np.ndim(data[name]) < 1 or np.shape(data[name])[0] != n:
+            raise ValueError(f"{name} has shape {np.shape(data[name])}: not one row per "
+                             f"particle ({n})")
+    if not np.isfinite(float(data["t"])):
+        raise ValueError(f"t = {float(data['t'])} is not finite")
     return State(t=float(data["t"]), recording=bool(data["recording"]),
                  t_record=float(data["t_record"]), status=int(data["status"]),
                  wall_time=float(data["wall_time"]),

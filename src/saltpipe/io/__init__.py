@@ -16,7 +16,7 @@ from .rebound import (  # noqa: F401
 from .pt import (  # noqa: F401
     ANALYTIC_MEMBERS, analytic_family_dataset, trajectory_dataset, critical_shields_dataset, NUMERIC_PROFILES, numeric_family_dataset, stability_dataset, pt_convergence_dataset, pt_extremes_dataset, stable_pt_value, above_unstable_pt,
 )
-from .checkpoint import load_checkpoint, save_checkpoint  # noqa: F401
+from .checkpoint import RunLocked, load_checkpoint, run_lock, save_checkpoint  # noqa: F401
 from .dc import (  # noqa: F401
     dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, FLUID_TORQUE_ARMS, fluid_torque_study_dataset,
 )

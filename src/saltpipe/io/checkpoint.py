@@ -1,16 +1,41 @@
-"""Checkpoint files of the DC runs (npz): everything a dc.run.State holds, and the key
-(the SHA-256 of the config section) of the settings it was made with.
+"""Checkpoint files of the DC runs (npz): everything a dc.run.State holds, the key (the
+SHA-256 of the config section) of the settings it was made with, and a checksum of the
+arrays. A checkpoint is verified on load; one that does not verify (truncated, emptied,
+altered, not a checkpoint) is moved aside to `<name>.corrupt` with a warning that says
+why, and the run starts afresh: a broken file never locks a run in a crash loop.
 """
 from __future__ import annotations
 
+import errno
+import fcntl
+import hashlib
 import logging
 import os
+import zipfile
+import zlib
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-
 log = logging.getLogger("saltpipe.dc")
+
+#: the entries every checkpoint has besides the state's arrays
+_META = ("key", "checksum")
+
+
+class CorruptCheckpoint(ValueError):
+    """A checkpoint file that does not verify (the message says why)."""
+
+
+def _checksum(arrays: dict) -> str:
+    """SHA-256 over every entry's name, dtype, shape and bytes, in sorted name order."""
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        value = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name}|{value.dtype.str}|{value.shape}|".encode())
+        digest.update(value.tobytes())
+    return digest.hexdigest()
 
 
 def save_checkpoint(state, path, key: str) -> None:
@@ -21,23 +46,98 @@ def save_checkpoint(state, path, key: str) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
+    arrays = {name: np.asarray(value) for name, value in state_arrays(state).items()}
     try:
-        np.savez(tmp, key=np.array(key), **state_arrays(state))
+        np.savez(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)), **arrays)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
 
 
+def _read_verified(path: Path) -> tuple[str, dict]:
+    """(key, arrays) of a checkpoint file, or CorruptCheckpoint saying what is wrong."""
+    from ..dc.run import STATE_ARRAYS, STATE_SCALARS
+
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            names = set(data.files)
+            missing = sorted((set(_META) | set(STATE_SCALARS) | set(STATE_ARRAYS)) - names)
+            if missing:
+                raise CorruptCheckpoint(f"entries missing: {', '.join(missing)}")
+            arrays = {name: data[name] for name in names - set(_META)}
+            key, checksum = str(data["key"]), str(data["checksum"])
+    except CorruptCheckpoint:
+        raise
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError, zlib.error) as err:
+        raise CorruptCheckpoint(f"unreadable ({type(err).__name__}: {err})") from err
+    if _checksum(arrays) != checksum:
+        raise CorruptCheckpoint("its checksum does not match its arrays")
+    return key, arrays
+
+
 def load_checkpoint(path, key: str):
-    """The checkpointed dc.run.State if the file exists and was made with the same
-    settings, else None."""
+    """The checkpointed dc.run.State if the file exists, verifies and was made with the
+    same settings (key); else None (a file that does not verify is moved aside)."""
     from ..dc.run import state_from_arrays
 
     path = Path(path)
     if not path.exists():
         return None
-    with np.load(path) as data:
-        if str(data["key"]) != key:
-            log.warning("checkpoint %s was made with other settings: starting afresh", path)
+    try:
+        stored_key, arrays = _read_verified(path)
+        if stored_key != key:
+            log.warning("checkpoint %s was made with other settings: not resumed, starting "
+                        "afresh", path)
             return None
-        return state_from_arrays(data)
+        return state_from_arrays(arrays)
+    except (CorruptCheckpoint, ValueError) as err:
+        aside = path.with_name(path.name + ".corrupt")
+        os.replace(path, aside)
+        log.warning("checkpoint %s does not verify (%s): moved to %s, starting afresh",
+                    path, err, aside.name)
+        return None
+
+
+class RunLocked(RuntimeError):
+    """Another process holds the lock of this DC run."""
+
+
+_LOCK_WARNED = []
+
+
+def lock_path(checkpoint) -> Path:
+    """The lock file of the run whose checkpoint is `checkpoint` (M<v>.checkpoint.npz ->
+    M<v>.lock, beside it)."""
+    checkpoint = Path(checkpoint)
+    name = checkpoint.name
+    stem = name[: -len(".checkpoint.npz")] if name.endswith(".checkpoint.npz") else checkpoint.stem
+    return checkpoint.with_name(stem + ".lock")
+
+
+@contextmanager
+def run_lock(checkpoint):
+    """Hold an advisory exclusive lock (fcntl) on the run's lock file for the block: a
+    second process on the same run stops at once with RunLocked. Where the file system
+    does not support locks (some NFS or Lustre mounts), warn once and go on unlocked. The
+    (empty) lock file stays: removing it would let a third process lock a new file while
+    the second still holds the old one."""
+    path = lock_path(checkpoint)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError as err:
+            raise RunLocked(f"{path} is locked: another process is running this DC run "
+                            "(two snakemake invocations on one results/ folder?); wait for "
+                            "it or stop it, then run again") from err
+        except OSError as err:
+            if err.errno not in (errno.ENOLCK, errno.EOPNOTSUPP, errno.ENOSYS, errno.EINVAL):
+                raise
+            if not _LOCK_WARNED:
+                _LOCK_WARNED.append(True)
+                log.warning("the file system of %s does not support locks (%s): DC runs go "
+                            "on without one, so do not run two on the same folder", path, err)
+        yield path
+    finally:
+        os.close(fd)     # (releases the lock)
