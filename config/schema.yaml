@@ -551,11 +551,11 @@ properties:
     default: {}
     properties:
       seed: {description: "seed of the particle diameters (run k of a case uses seed + k) [-]", type: integer, minimum: 0, default: 11}
-      domain_length: {description: "streamwise length of the periodic domain (width 1) [d]", type: number, exclusiveMinimum: 0, default: 5120}
+      domain_length: {description: "streamwise length of the periodic domain (width 1); at most 1e6 (the particles are M L / (pi/6) of them: 2e5 at M = 0.1) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 5120}
       polydispersity: {description: "particle diameters uniform in [1 - p, 1 + p] [1]", type: number, minimum: 0, maximum: 0.5, default: 0.1}
       fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}
       bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
-      grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh [d]", type: number, exclusiveMinimum: 0, default: 2000}
+      grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh; at most 1e5 (grid_height / bin_height bins, held in memory) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+5, default: 2000}
       fluid_interval: {description: "interval between fluid updates; the profile is frozen in between. The momentum balance's error is first order in it (at M = 5e-2: s(0) exceeds the bed's share by 2.4 % at 0.5, 0.7 % at 0.25) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.25}
       fluid_averaging_time: {description: "time of an exponential moving average of the particle moments fed to the fluid; 0 (the default, the paper's choice): none, each update takes the ensemble average (2.14) over the particles in each slice at that instant. A moving average over few particles biases the drag the fluid loses against the drag the particles feel (a covariance of order 1/N): see the DC work-precision study [sqrt(d/g')]", type: number, minimum: 0, default: 0}
       flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
@@ -571,7 +571,7 @@ properties:
       steady_window: {description: "window of the stationarity test of the flux [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 200}
       steady_tolerance: {description: "relative change of the windowed mean flux accepted as stationary [1]", type: number, exclusiveMinimum: 0, default: 0.05}
       averaging_time: {description: "averaging window after the steady state is reached (>= 2000 for the paper's statistics) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 2000}
-      max_time: {description: "a run that is not steady by max_time - averaging_time averages anyway, flagged not_steady [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 6000}
+      max_time: {description: "a run that is not steady by max_time - averaging_time averages anyway, flagged not_steady; at most 1e7 (a run must end: 1e7 time units take hours at M = 0.1) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 1.0e+7, default: 6000}
       block_time: {description: "block length of the block-average errors and of the driver's chunks, a multiple of fluid_interval [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 100}
       checkpoint_interval: {description: "simulated time between checkpoints [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
       progress_interval: {description: "simulated time between progress messages in the log [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
@@ -609,16 +609,17 @@ properties:
         default: true
       pdf_hold_up: {description: "the DC run of the main case drawn in figures 9-11 and in figure 2; one of its dc.hold_ups [rho_p d]", type: number, exclusiveMinimum: 0, default: 0.012}
   cases:
-    description: The (St, Sh) cases of the study, each with its per-stage settings.
+    description: The (St, Sh) cases of the study, each with its per-stage settings; at most 200 (each case schedules its own PT, stability and DC jobs).
     type: array
     minItems: 1
+    maxItems: 200
     items:
       type: object
       additionalProperties: false
       required: [St, Sh]
       properties:
-        St: {description: "fall Stokes number St [1], positive", type: number, exclusiveMinimum: 0}
-        Sh: {description: "Shields number Sh [1], positive", type: number, exclusiveMinimum: 0}
+        St: {description: "fall Stokes number St [1], positive; at most 1e6 (C_D = 18/St below 2e-5: the flights no longer differ from vacuum and the solvers' time scales overflow)", type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
+        Sh: {description: "Shields number Sh [1], positive; at most 10 (far into suspension, outside a saltation model)", type: number, exclusiveMinimum: 0, maximum: 10}
         pt_analytic:
           description: Per-case settings of the analytical PT family; missing keys take the values of the top-level pt_analytic section.
           type: object
@@ -635,14 +636,15 @@ properties:
           default: {}
           properties:
             hold_ups:
-              description: the hold-ups M of the DC runs of this case [rho_p d]
+              description: "the hold-ups M of the DC runs of this case, each at most 1 (more than a close-packed layer per bed area; the paper's range ends at 0.1), at most 500 of them (each is a DC job: a larger grid builds a DAG for minutes before anything runs) [rho_p d]"
               type: array
-              items: {type: number, exclusiveMinimum: 0}
+              maxItems: 500
+              items: {type: number, exclusiveMinimum: 0, maximum: 1}
               default: []
             seed: {description: "as dc.seed [-]", type: integer, minimum: 0}
             averaging_time: {description: "as dc.averaging_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0}
-            max_time: {description: "as dc.max_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0}
-            domain_length: {description: "as dc.domain_length [d]", type: number, exclusiveMinimum: 0}
+            max_time: {description: "as dc.max_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 1.0e+7}
+            domain_length: {description: "as dc.domain_length [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
         pt_numeric:
           description: Per-case settings of the numerical PT family; missing keys take the values of the top-level pt_numeric section.
           type: object

@@ -123,6 +123,42 @@ def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(cha
     assert "Traceback" not in message
 
 
+NAN, INF = float("nan"), float("inf")
+
+
+@pytest.mark.parametrize("change, expected", [
+    # every number must be finite: jsonschema's bounds let NaN through
+    (lambda c: c.update(contact={"k_n": NAN}), ["contact.k_n = nan", "finite"]),
+    (lambda c: c.update(impact_shots={"speed": NAN}), ["impact_shots.speed = nan", "finite"]),
+    (lambda c: c.update(dc={"polydispersity": NAN}), ["dc.polydispersity = nan", "finite"]),
+    (lambda c: c.update(dc={"checkpoint_interval": NAN}), ["dc.checkpoint_interval = nan", "finite"]),
+    (lambda c: c.update(dc={"domain_length": INF}), ["dc.domain_length = inf", "finite"]),
+    (lambda c: c["cases"][0].update(St=INF), ["cases[0].St = inf", "finite"]),
+    (lambda c: c["cases"][0].update(St=NAN), ["cases[0].St = nan", "finite"]),
+    (lambda c: c.update(rebound={"paper": {"a": INF}}), ["rebound.paper.a = inf", "finite"]),
+    (lambda c: c.update(dc={"max_time": INF}), ["dc.max_time = inf", "finite"]),
+    (lambda c: c.update(dc={"fluid_interval": NAN}), ["dc.fluid_interval = nan", "finite"]),
+    (lambda c: c.update(dc={"block_time": INF}), ["dc.block_time = inf", "finite"]),
+    (lambda c: c["cases"][0].update(dc={"hold_ups": [NAN]}), ["cases[0].dc.hold_ups[0] = nan", "finite"]),
+    (lambda c: c["cases"][0].update(dc={"hold_ups": ["nan"]}), ["cases[0].dc.hold_ups[0] = nan", "finite"]),
+    # and within the range its physics allows (the maximum's reason in the schema)
+    (lambda c: c["cases"][0].update(St=1e300), ["cases[0].St = 1e+300", "<= 1e+06", "vacuum"]),
+    (lambda c: c["cases"][0].update(dc={"hold_ups": [1e300]}), ["cases[0].dc.hold_ups[0]", "<= 1"]),
+    (lambda c: c.update(dc={"grid_height": 1e300}), ["dc.grid_height", "<= 100000", "bins"]),
+    (lambda c: c["cases"][0].update(dc={"hold_ups": [1e-4 * (1 + i) for i in range(10**4)]}),
+     ["cases[0].dc.hold_ups", "10000 entries, more than the 500 allowed", "DC job"]),
+])
+def test_non_finite_and_out_of_range_numbers_are_rejected_before_any_job(change, expected):
+    """In-process (no Snakemake subprocess): each gives one clear line naming the key."""
+    config = copy.deepcopy(minimal())
+    change(config)
+    message = _error(config)
+    for part in expected:
+        assert part in message, message
+    assert message.count("\n  - ") == 1, message        # said once, not once per bound
+    assert "Traceback" not in message
+
+
 def test_every_problem_is_reported_in_one_message():
     message = _error({**minimal(), "cases": [{"St": -1, "Sh": -2}], "bogus": 1})
     assert message.count("\n  - ") == 3
@@ -159,3 +195,19 @@ def test_the_fluid_torque_study_reruns_the_first_cases_grid_or_its_chosen_part()
     config["studies"]["fluid_torque_hold_ups"] = ["3e-2", 1.6e-3]
     assert fluid_torque_study(validate(config))[1] == [1.6e-3, 3e-2]
     assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": []}
+
+
+def test_a_runs_seed_comes_from_its_own_identity():
+    """config.run_seed: the same for any spelling of the hold-up, different across hold-ups,
+    cases, replicates and dc.seed; the value is the documented hash, recomputed here."""
+    import hashlib
+
+    from saltpipe.config import run_seed
+
+    expected = int.from_bytes(hashlib.sha256(b"11|St100_Sh0.05|M0.012|0").digest()[:8],
+                              "little") >> 1
+    assert run_seed(11, "St100_Sh0.05", 1.2e-2) == run_seed(11, "St100_Sh0.05", "0.012") == expected
+    seeds = {run_seed(11, "St100_Sh0.05", 0.012), run_seed(11, "St100_Sh0.05", 0.019),
+             run_seed(11, "St60_Sh0.05", 0.012), run_seed(12, "St100_Sh0.05", 0.012),
+             run_seed(11, "St100_Sh0.05", 0.012, replicate=1)}
+    assert len(seeds) == 5 and all(0 <= s < 2**63 for s in seeds)

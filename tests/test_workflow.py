@@ -1,5 +1,6 @@
 """The Snakemake workflow: config errors stop it before any job, a target schedules only
 the rules it needs, and the reduced config runs end to end."""
+import copy
 import os
 import re
 import shutil
@@ -413,6 +414,29 @@ def test_a_script_runs_by_hand_and_writes_its_output(tmp_path):
     assert (tmp_path / "logs" / "pt_analytic" / "St100_Sh0.05.log").exists()
 
 
+def test_inserting_or_adding_a_hold_up_changes_no_other_jobs_params(tmp_path, monkeypatch):
+    """Snakemake re-runs a job whose params changed: with a hold-up inserted below the grid
+    and another added above it, every existing DC run and the case's PT jobs keep their
+    params (a run's seed comes from its own identity, config.run_seed; the PT rules do not
+    take the DC grid), so only the new runs and what collects them are scheduled."""
+    from saltpipe.workflow import mock_snakemake
+
+    monkeypatch.chdir(tmp_path)
+    base = yaml.safe_load(CI)
+    grid = [float(m) for m in base["cases"][0]["dc"]["hold_ups"]]   # (YAML reads 1.6e-3 as a string)
+    edited = copy.deepcopy(base)
+    edited["cases"][0]["dc"]["hold_ups"] = [min(grid) / 2, *grid, max(grid) * 1.5]
+    for name, cfg in (("base", base), ("edited", edited)):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(cfg))
+    case = "St100_Sh0.05"
+    jobs = [("dc_run", {"case": case, "value": format(float(m), "g")}) for m in grid]
+    jobs += [("pt_numeric", {"case": case}), ("pt_analytic", {"case": case})]
+    for rule, wildcards in jobs:
+        before = mock_snakemake(rule, configfile="base.yaml", **wildcards).params.config
+        after = mock_snakemake(rule, configfile="edited.yaml", **wildcards).params.config
+        assert before == after, (rule, wildcards)
+
+
 def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
     from saltpipe.workflow import mock_snakemake
 
@@ -425,7 +449,8 @@ def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
     assert run.config["cases"][0]["St"] == 100 and run.threads == 1
     torque = mock_snakemake("fluid_torque_run", configfile=ci, case="St100_Sh0.05", value="0.012")
     assert torque.params.config["dc"]["fluid_torque"] == "stokes"
-    assert torque.params.config["run_index"] == run.params.config["run_index"]   # same seed
+    assert torque.params.config["hold_up"] == run.params.config["hold_up"]   # same seed
+    assert torque.params.config["dc"]["seed"] == run.params.config["dc"]["seed"]
     only = mock_snakemake("pt_analytic", configfile=ci, case="St60_Sh0.05")   # the fitted law
     assert only.wildcards.case == "St60_Sh0.05" and "law" in only.input.keys()
     with pytest.raises(ValueError, match="3 jobs .*case=St20_Sh0.1"):

@@ -9,6 +9,8 @@ its value and what is allowed.
 from __future__ import annotations
 
 import copy
+import hashlib
+import math
 from dataclasses import dataclass, fields
 from importlib import resources
 from pathlib import Path
@@ -39,6 +41,21 @@ def case_name(St, Sh) -> str:
     return f"St{number_name(St)}_Sh{number_name(Sh)}"
 
 
+def run_seed(base_seed: int, case: str, hold_up, replicate: int = 0) -> int:
+    """The seed of one DC run from its own identity: a stable hash (SHA-256) of dc.seed,
+    the case name, the hold-up's canonical name and a replicate index (multi-seed
+    studies), so that adding or inserting a hold-up leaves every other run's seed (and
+    result) as it was. In [0, 2**63)."""
+    text = f"{int(base_seed)}|{case}|M{number_name(hold_up)}|{int(replicate)}"
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little") >> 1
+
+
+def pt_case_entry(case: "Case") -> dict:
+    """A case's resolved settings as the PT rules take them: without its DC grid, which
+    their outputs do not depend on (adding a hold-up re-runs no PT job)."""
+    return {k: v for k, v in case.config.items() if k != "dc"}
+
+
 def _coerce_numbers(value, schema: dict):
     """Read numbers that YAML left as strings (PyYAML takes 1e-4, without a dot, for a
     string) wherever the schema expects a number."""
@@ -57,6 +74,19 @@ def _coerce_numbers(value, schema: dict):
     if isinstance(value, list) and "items" in schema:
         return [_coerce_numbers(v, schema["items"]) for v in value]
     return value
+
+
+def _non_finite(value, path=()):
+    """Key paths and values of every NaN or infinite number in a config (jsonschema's
+    bounds do not reject NaN, and YAML spells them .nan, .inf)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        yield path, value
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            yield from _non_finite(v, (*path, k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from _non_finite(v, (*path, i))
 
 
 def _fill_defaults(value, schema: dict):
@@ -108,6 +138,9 @@ def _describe(error) -> str:
         what = f"must be {_BOUND_WORDS[kind]} {limit:g}"
     elif kind == "minItems":
         what = f"needs at least {limit} entries"
+    elif kind == "maxItems":
+        what = f"has {len(value)} entries, more than the {limit} allowed"
+        value = f"[{len(value)} entries]"
     elif kind == "uniqueItems":
         what = "a value appears twice"
     else:
@@ -156,16 +189,19 @@ def _cross_checks(config: dict) -> list[str]:
         if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
             problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
                             f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
+    top_level = None
     try:   # the run's own checks, with the key paths of the config
         dc_options(config["dc"]).check()
     except DCError as err:
-        problems.append(str(err))
+        top_level = str(err)
+        problems.append(top_level)
     for i, entry in enumerate(config["cases"]):
         if set(entry.get("dc", {})) - {"hold_ups"}:   # the case overrides some settings
             try:
                 dc_options(dc_settings(config, entry)).check()
             except DCError as err:
-                problems.append(f"cases[{i}].dc: {err}")
+                if str(err) != top_level:      # (the top-level problem is said once)
+                    problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
     problems += _fluid_torque_study_checks(config)
     try:   # (the law's own check: a - b = a_y - b_y)
@@ -187,7 +223,16 @@ def validate(config: dict) -> dict:
     checked = _coerce_numbers(copy.deepcopy(dict(config)), schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(checked), key=lambda e: list(map(str, e.absolute_path)))
-    problems = [_describe(e) for e in errors]
+    non_finite = list(_non_finite(checked))
+    flagged = {tuple(where) for where, _ in non_finite}
+    problems = [f"{_key_path(where)} = {value!r}: must be a finite number"
+                for where, value in non_finite]
+    # (a NaN also breaks every bound: say it once, as not finite; a list that is too long
+    # is said once, not once per entry)
+    too_long = [tuple(e.absolute_path) for e in errors if e.validator == "maxItems"]
+    problems += [_describe(e) for e in errors if tuple(e.absolute_path) not in flagged
+                 and not any(tuple(e.absolute_path)[:len(p)] == p and len(e.absolute_path) > len(p)
+                             for p in too_long)]
     if not problems:
         _fill_defaults(checked, schema)
         problems = _cross_checks(checked)

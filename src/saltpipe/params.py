@@ -6,6 +6,7 @@ Solvers take these dataclasses, never config dictionaries or paths.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from importlib import resources
 
@@ -37,6 +38,21 @@ FLUID_TORQUES = ("none", "stokes")
 STOKES_DRAG_FACTOR = 18.0
 
 
+def _require_finite(owner: str, **values) -> None:
+    """ValueError naming the first of values that is not a finite number."""
+    for name, value in values.items():
+        try:
+            finite = math.isfinite(value)
+        except TypeError:
+            raise ValueError(f"{owner}.{name} = {value!r}: must be a number") from None
+        if not finite:
+            raise ValueError(f"{owner}.{name} = {value!r}: must be a finite number")
+
+
+#: the largest St and Sh the solvers take (config/schema.yaml says why)
+MAX_STOKES, MAX_SHIELDS = 1.0e6, 10.0
+
+
 @dataclass(frozen=True)
 class Flow:
     """The shearing flow of one case.
@@ -49,10 +65,12 @@ class Flow:
     Sh: float
 
     def __post_init__(self):
-        for name in ("St", "Sh"):
+        _require_finite("Flow", St=self.St, Sh=self.Sh)
+        for name, top in (("St", MAX_STOKES), ("Sh", MAX_SHIELDS)):
             value = getattr(self, name)
-            if not value > 0:
-                raise ValueError(f"Flow.{name} = {value!r}: must be a positive number")
+            if not 0 < value <= top:
+                raise ValueError(f"Flow.{name} = {value!r}: must be a positive number, at most "
+                                 f"{top:g}")
 
     @property
     def drag(self) -> float:
@@ -78,6 +96,7 @@ class ReboundLaw:
     source: str = "paper"
 
     def __post_init__(self):
+        _require_finite("ReboundLaw", a=self.a, b=self.b, a_y=self.a_y, b_y=self.b_y)
         if not self.a_y > 0:
             raise ValueError(f"ReboundLaw.a_y = {self.a_y!r}: must be positive")
         gap = (self.a - self.b) - (self.a_y - self.b_y)
@@ -133,6 +152,8 @@ class ContactLaw:
     friction_bound: str = _CONTACT["friction_bound"]
 
     def __post_init__(self):
+        _require_finite("ContactLaw", k_n=self.k_n, gamma_n=self.gamma_n, gamma_t=self.gamma_t,
+                        mu=self.mu)
         if not self.k_n > 0:
             raise ValueError(f"ContactLaw.k_n = {self.k_n!r}: must be positive")
         for name in ("gamma_n", "gamma_t", "mu"):
@@ -254,6 +275,19 @@ class DCOptions:
         return opts
 
     def check(self) -> None:
+        import dataclasses
+
+        for f in dataclasses.fields(self):      # every number finite, every length positive
+            value = getattr(self, f.name)
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                if not math.isfinite(value):
+                    raise DCError(f"dc.{f.name} = {value!r}: must be a finite number")
+        for key in ("domain_length", "bin_height", "grid_height", "fluid_interval", "flight_step",
+                    "steps_per_contact", "averaging_time", "max_time", "block_time"):
+            if not getattr(self, key) > 0:
+                raise DCError(f"dc.{key} = {getattr(self, key)!r}: must be positive")
+        if not 0 <= self.polydispersity < 1:
+            raise DCError(f"dc.polydispersity = {self.polydispersity!r}: must lie in [0, 1)")
         if self.fluid_torque not in FLUID_TORQUES:
             raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
                           + ", ".join(FLUID_TORQUES))

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import io, timing
 from .config import (ConfigError, bed_options, case_name, contact_law, dc_options, make_case,
-                     numeric_options, paper_rebound_law, shot_options)
+                     numeric_options, paper_rebound_law, run_seed, shot_options)
 from .dem.bed import bed_from
 
 log = logging.getLogger("saltpipe")
@@ -531,17 +531,17 @@ def _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, checkpoint, key, inte
 
 
 def dc_run(section: dict, output, checkpoint=None) -> int:
-    """One DC run: section = {"case": entry, "hold_up": M, "run_index": k, "dc": resolved
-    settings, "contact", "bed"}. Resumes from `checkpoint` if one made with the same section
-    exists. Returns the run's status."""
+    """One DC run: section = {"case": entry, "hold_up": M, "dc": resolved settings,
+    "contact", "bed"}; its seed is config.run_seed of dc.seed, the case and M. Resumes from
+    `checkpoint` if one made with the same section exists. Returns the run's status."""
     from .dc.run import STATUS_FLAGS
     from .params import Flow
 
     St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
     name, flow = case_name(St, Sh), Flow(St=St, Sh=Sh)
     opts = dc_options(section["dc"])
-    seed = int(section["dc"]["seed"]) + int(section["run_index"])
     M = float(section["hold_up"])
+    seed = run_seed(int(section["dc"]["seed"]), name, M)
     result = run_dc(St, Sh, M, opts, bed(section), contact_law(section), seed,
                     checkpoint=checkpoint, key=io.section_hash(section))
     s, m = result["scalars"], result["meta"]

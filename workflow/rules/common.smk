@@ -4,6 +4,7 @@
 # config under config/ is complete on its own. Without --configfile the paper's
 # reproduction, config/config.yaml, is used, with any --config values merged over it.
 
+import os
 import re
 import sys
 from pathlib import Path
@@ -12,7 +13,7 @@ import yaml
 from snakemake.io import strip_wildcard_constraints
 from snakemake.utils import update_config
 
-from saltpipe.config import ConfigError, case_name, cases, validate
+from saltpipe.config import ConfigError, case_name, cases, pt_case_entry, validate
 
 if not workflow.overwrite_configfiles:
     _given = dict(config)
@@ -28,6 +29,14 @@ except ConfigError as _err:
     sys.exit(1)
 config.clear()
 config.update(_validated)
+
+# every job writes under the working directory: say so at once if it cannot (a read-only
+# results/ otherwise ends in an OSError traceback from Snakemake or a job)
+for _folder in (Path.cwd(), Path.cwd() / "results"):
+    if _folder.exists() and not os.access(_folder, os.W_OK | os.X_OK):
+        sys.stderr.write(f"saltpipe: {_folder} is not writable: the outputs go there; make it "
+                         "writable or run from another directory (snakemake --directory)\n")
+        sys.exit(1)
 
 CASES = [c.name for c in cases(config)]
 FIGURE_FORMATS = ["pdf", "png"]

@@ -9,7 +9,7 @@ def _dc_grid():
     for entry in config["cases"]:
         name = case_name(entry["St"], entry["Sh"])
         hold_ups = entry.get("dc", {}).get("hold_ups", [])
-        grid[name] = {number_name(m): (float(m), k) for k, m in enumerate(sorted(map(float, hold_ups)))}
+        grid[name] = {number_name(m): float(m) for m in sorted(map(float, hold_ups))}
     return grid
 
 
@@ -23,8 +23,9 @@ def dc_runs(case):
 
 def _dc_run_config(wc):
     entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
-    hold_up, index = DC_GRID[wc.case][wc.value]
-    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": hold_up, "run_index": index,
+    # (the run's own identity only: its seed derives from the case and M, config.run_seed,
+    # so inserting a hold-up changes no other run's params)
+    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": DC_GRID[wc.case][wc.value],
             "dc": dc_settings(config, entry), **section("contact", "bed")}
 
 

@@ -8,7 +8,7 @@ rule pt_analytic:
     output:
         "results/pt_analytic/{case}.nc",
     params:
-        config=lambda wc: {"case": next(c.config for c in cases(config) if c.name == wc.case),
+        config=lambda wc: {"case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
                            **section("rebound")},
     log:
         "logs/pt_analytic/{case}.log",
@@ -54,7 +54,7 @@ rule pt_numeric:
     output:
         "results/pt_numeric/{case}.nc",
     params:
-        config=lambda wc: {"case": next(c.config for c in cases(config) if c.name == wc.case),
+        config=lambda wc: {"case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
                            **section("rebound")},
     log:
         "logs/pt_numeric/{case}.log",

@@ -31,7 +31,7 @@ import numpy as np
 from ..dem.bed import Bed, make_bed
 from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
-from ..params import ContactLaw, DCError, DCOptions  # noqa: F401 (DCError: part of this API)
+from ..params import ContactLaw, DCError, DCOptions, Flow  # noqa: F401 (DCError: part of this API)
 from ..timing import Timer
 from . import kernel
 from .statistics import JUMP_MEANS, arrival_spin_ratio, small_angle_statistics  # noqa: F401
@@ -237,6 +237,9 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     (see results()). It starts from `state` (e.g. a checkpoint's) or afresh, and calls
     on_chunk(state) after every chunk (the caller's checkpoints, or an interruption by an
     exception): this function does no file I/O."""
+    Flow(float(St), float(Sh))          # (ValueError naming St or Sh if either is not fit)
+    if not (isinstance(hold_up, (int, float)) and math.isfinite(hold_up) and 0 < hold_up <= 1):
+        raise DCError(f"hold_up = {hold_up!r}: must be a number in (0, 1]")
     opts.check()
     dt = time_step(contact.k_n, contact.gamma_n, opts.steps_per_contact)
     area = float(opts.domain_length) * 1.0

@@ -34,6 +34,9 @@ def make_bed(variant: str = "regular", count: int = 256, polydispersity: float =
     """A closed periodic row of `count` touching spheres."""
     if count < 3:
         raise ValueError(f"bed count = {count!r}: at least 3 spheres are needed")
+    if not 0 <= polydispersity < 1:
+        raise ValueError(f"bed polydispersity = {polydispersity!r}: must lie in [0, 1) "
+                         "(diameters uniform in [1 - p, 1 + p])")
     if variant == "regular":
         diameter = np.ones(count)
     elif variant == "random":

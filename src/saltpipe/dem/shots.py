@@ -73,6 +73,12 @@ def initial_states(bed: Bed, speed: float, angle_deg: float, count: int, rng,
     """Start states of `count` shots under a uniform incoming flux (module docstring).
     The intercepts are the first draw of rng (so at 90 deg the touch points are the aim
     points of a uniform draw along the bed), the lead times the second."""
+    if not (math.isfinite(angle_deg) and 0 < angle_deg <= 90):
+        raise ValueError(f"impact angle = {angle_deg!r} deg: must lie in (0, 90]")
+    if not (math.isfinite(speed) and speed > 0):
+        raise ValueError(f"shot speed = {speed!r}: must be a positive finite number")
+    if not (math.isfinite(incoming_spin)):
+        raise ValueError(f"incoming_spin = {incoming_spin!r}: must be a finite number")
     theta = math.radians(angle_deg)
     cos_t, sin_t = math.cos(theta), math.sin(theta)
     if angle_deg == 90.0:
