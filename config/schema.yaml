@@ -619,7 +619,7 @@ properties:
       required: [St, Sh]
       properties:
         St: {description: "fall Stokes number St [1], positive; at most 1e6 (C_D = 18/St below 2e-5: the flights no longer differ from vacuum and the solvers' time scales overflow)", type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
-        Sh: {description: "Shields number Sh [1], positive; at most 10 (far into suspension, outside a saltation model)", type: number, exclusiveMinimum: 0, maximum: 10}
+        Sh: {description: "Shields number Sh [1], positive; at most 1e4 (a bound against typos: the transport threshold Sh_c, about 150 / St^2, lies below it for St above 0.13)", type: number, exclusiveMinimum: 0, maximum: 1.0e+4}
         pt_analytic:
           description: Per-case settings of the analytical PT family; missing keys take the values of the top-level pt_analytic section.
           type: object

@@ -18,7 +18,7 @@ BAD_NUMBERS = [NAN, INF, -INF]
 
 @pytest.mark.parametrize("St, Sh, named", [
     *[(v, 0.05, "Flow.St") for v in (*BAD_NUMBERS, 0.0, -1.0, 1e300)],
-    *[(100.0, v, "Flow.Sh") for v in (*BAD_NUMBERS, 0.0, -0.1, 1e3)],
+    *[(100.0, v, "Flow.Sh") for v in (*BAD_NUMBERS, 0.0, -0.1, 1e5)],
 ])
 def test_flow(St, Sh, named):
     with pytest.raises(ValueError, match=named.replace(".", r"\.")):

@@ -50,7 +50,7 @@ def _require_finite(owner: str, **values) -> None:
 
 
 #: the largest St and Sh the solvers take (config/schema.yaml says why)
-MAX_STOKES, MAX_SHIELDS = 1.0e6, 10.0
+MAX_STOKES, MAX_SHIELDS = 1.0e6, 1.0e4
 
 
 @dataclass(frozen=True)
