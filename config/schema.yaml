@@ -16,9 +16,10 @@ properties:
     default: {}
     properties:
       k_n:
-        description: normal spring stiffness k_n [m g'/d]
+        description: "normal spring stiffness k_n; at most 1e12 (the contact step is t_c / n_c with t_c ~ pi / sqrt(k_n): 1e12 already needs 300 times the steps of Table 1's 1e7) [m g'/d]"
         type: number
         exclusiveMinimum: 0
+        maximum: 1.0e+12
         default: 1.0e+7
       gamma_n:
         description: normal damping coefficient gamma_n [m sqrt(g'/d)]; 181.8 is Table 1, 257.1 gives e_n = 0.88 against the bed (docs/numerics.md)
@@ -108,9 +109,10 @@ properties:
     default: {}
     properties:
       speed:
-        description: shot speed |v_in| [sqrt(g'd)]
+        description: "shot speed |v_in|; at most 1000 (the overlap at impact, about v sqrt(m / k_n), must stay well below d: 0.3 d at 1000 with k_n = 1e7) [sqrt(g'd)]"
         type: number
         exclusiveMinimum: 0
+        maximum: 1000
         default: 20
       angles:
         description: impact angles theta of the shots [degree], in (0, 90]
@@ -159,10 +161,10 @@ properties:
     default: {}
     properties:
       speeds:
-        description: shot speeds of the sweep [sqrt(g'd)]
+        description: shot speeds of the sweep, each at most 1000 (as impact_shots.speed) [sqrt(g'd)]
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0}
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000}
         default: [5, 10, 20, 50, 100, 200]
       angles:
         description: impact angles of the sweep and of the scenario comparison [degree]
@@ -550,7 +552,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      seed: {description: "seed of the particle diameters (run k of a case uses seed + k) [-]", type: integer, minimum: 0, default: 11}
+      seed: {description: "seed of the particle diameters; each run's own seed is a hash of it, its case and its M (config.run_seed), so a grid edit changes no other run [-]", type: integer, minimum: 0, default: 11}
       domain_length: {description: "streamwise length of the periodic domain (width 1); at most 1e6 (the particles are M L / (pi/6) of them: 2e5 at M = 0.1) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 5120}
       polydispersity: {description: "particle diameters uniform in [1 - p, 1 + p] [1]", type: number, minimum: 0, maximum: 0.5, default: 0.1}
       fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}

@@ -159,6 +159,67 @@ def test_non_finite_and_out_of_range_numbers_are_rejected_before_any_job(change,
     assert "Traceback" not in message
 
 
+#: one mistake per line, each in one key of config/ci.yaml: (section, key, value, the words
+#: the message must hold besides the key and the value)
+ONE_KEY_MISTAKES = [
+    ("impact_shots", "angles", [0, 10], "must be > 0"),
+    ("impact_shots", "angles", [10, 95], "must be <= 90"),
+    ("impact_shots", "angles", [], "at least 2"),
+    ("impact_shots", "shots_per_angle", 0, "must be >= 2"),
+    ("impact_shots", "shots_per_angle", 10**12, "must be <= 1e+07"),
+    ("impact_shots", "speed", -1, "must be > 0"),
+    ("impact_shots", "speed", 1e6, "must be <= 1000"),
+    ("impact_shots", "steps_per_contact", 1, "must be >= 4"),
+    ("impact_shots", "clearance", -1, "must be > 0"),
+    ("impact_shots", "incoming_spin", INF, "finite"),
+    ("impact_shots_sensitivity", "speeds", [5, 1e5], "must be <= 1000"),
+    ("bed", "count", 2, "must be >= 3"),
+    ("bed", "count", 10**9, "must be <= 1e+06"),
+    ("bed", "polydispersity", 2, "must be <= 0.5"),
+    ("bed", "variant", "hexagonal", "regular, random"),
+    ("contact", "k_n", -1, "must be > 0"),
+    ("contact", "k_n", 1e30, "must be <= 1e+12"),
+    ("contact", "mu", -1, "must be >= 0"),
+    ("rebound", "bootstrap", -1, "must be >= 2"),
+    ("rebound", "fit_to", "e_z", "e_vec, e"),
+    ("pt_analytic", "members", 10**9, "must be <= 100000"),
+    ("pt_numeric", "tolerance", 0, "must be > 0"),
+    ("pt_numeric", "tolerance", 2, "must be <= 0.1"),
+    ("pt_numeric", "max_nodes", 1, "must be >= 100"),
+    ("pt_numeric", "concentration_cap", 1.5, "must be < 1"),
+    ("dc", "seed", -1, "must be >= 0"),
+    ("dc", "seed", "abc", "expected an integer"),
+    ("dc", "bin_height", 0, "must be > 0"),
+    ("dc", "bin_height", 1e6, "must be <= 10"),
+    ("dc", "fluid_interval", 1e6, "must be <= 100"),
+    ("dc", "flight_step", -1, "must be > 0"),
+    ("dc", "steps_per_contact", 0, "must be >= 5"),
+    ("dc", "coupling", "three_way", "two_way, one_way"),
+    ("dc", "freeze_speed", -1, "must be >= 0"),
+    ("dc", "deposition_fraction", 2, "must be <= 1"),
+    ("dc", "steady_tolerance", 0, "must be > 0"),
+    ("dc", "fluid_origin", "middle", "top, centres"),
+    ("figures", "dpi", 0, "must be >= 50"),
+    ("figures", "dpi", 10**6, "must be <= 1200"),
+    ("critical_shields", "count", 0, "must be >= 2"),
+    ("trajectory", "samples", 1, "must be >= 3"),
+    ("dc_convergence", "seeds", 0, "must be >= 2"),
+    ("dc_extremes", "domain_length", 0, "must be >= 16"),
+    ("verification", "lammps", "maybe", "true or false"),
+    ("studies", "magnus", True, "unknown key"),
+]
+
+
+@pytest.mark.parametrize("section, key, value, words", ONE_KEY_MISTAKES,
+                         ids=[f"{s}.{k}={v!r}"[:40] for s, k, v, _ in ONE_KEY_MISTAKES])
+def test_a_mistake_in_one_key_is_named_with_its_value(section, key, value, words):
+    config = copy.deepcopy(minimal())
+    config.setdefault(section, {})[key] = value
+    message = _error(config)
+    assert f"{section}.{key}" in message and words in message, message
+    assert "Traceback" not in message
+
+
 def test_every_problem_is_reported_in_one_message():
     message = _error({**minimal(), "cases": [{"St": -1, "Sh": -2}], "bogus": 1})
     assert message.count("\n  - ") == 3
