@@ -272,3 +272,16 @@ def test_a_runs_seed_comes_from_its_own_identity():
              run_seed(11, "St60_Sh0.05", 0.012), run_seed(12, "St100_Sh0.05", 0.012),
              run_seed(11, "St100_Sh0.05", 0.012, replicate=1)}
     assert len(seeds) == 5 and all(0 <= s < 2**63 for s in seeds)
+
+
+def test_a_yaml_syntax_error_names_the_file_the_line_and_the_column(tmp_path):
+    from saltpipe.config import load_config
+
+    path = tmp_path / "broken.yaml"
+    path.write_text("contact:\n  k_n: 1.0e+7\n  mu: [0.5\nbed: {}\n")
+    with pytest.raises(ConfigError) as err:
+        load_config(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}:4:") and "not valid YAML" in message, message
+    with pytest.raises(ConfigError, match="cannot be read"):
+        load_config(tmp_path / "missing.yaml")

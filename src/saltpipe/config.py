@@ -247,13 +247,28 @@ def section_defaults() -> dict:
     return _fill_defaults({}, load_schema())
 
 
+def read_yaml(path):
+    """The YAML document of a file; ConfigError naming the file, the line and the column
+    of a syntax error (PyYAML's marks count from 0)."""
+    path = Path(path)
+    try:
+        with path.open() as fh:
+            return yaml.safe_load(fh)
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot be read ({err.strerror})") from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark is not None else str(path)
+        problem = getattr(err, "problem", None) or str(err)
+        context = getattr(err, "context", None)
+        raise ConfigError(f"{where}: not valid YAML: {problem}"
+                          + (f" ({context})" if context else "")) from None
+
+
 def load_config(path) -> dict:
     """Read a YAML config file and validate it."""
     path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise ConfigError(f"{path}: not valid YAML: {err}") from None
+    raw = read_yaml(path)
     if not isinstance(raw, dict):
         raise ConfigError(f"{path}: expected a mapping of keys at the top level")
     return validate(raw)

@@ -9,20 +9,18 @@ import re
 import sys
 from pathlib import Path
 
-import yaml
 from snakemake.io import strip_wildcard_constraints
 from snakemake.utils import update_config
 
-from saltpipe.config import ConfigError, case_name, cases, pt_case_entry, validate
-
-if not workflow.overwrite_configfiles:
-    _given = dict(config)
-    with open(Path(workflow.basedir) / "config" / "config.yaml") as _fh:
-        config.clear()
-        config.update(yaml.safe_load(_fh))
-    update_config(config, _given)
+from saltpipe.config import ConfigError, case_name, cases, pt_case_entry, read_yaml, validate
 
 try:
+    if not workflow.overwrite_configfiles:
+        _given = dict(config)
+        _default = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
+        config.clear()
+        config.update(_default)
+        update_config(config, _given)
     _validated = validate(config)
 except ConfigError as _err:
     sys.stderr.write(f"saltpipe: {_err}\n")
