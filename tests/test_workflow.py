@@ -481,3 +481,21 @@ def test_the_report_reads_the_benchmark_file_of_every_job_of_the_workflow(tmp_pa
     assert len(report.params.benchmarks) == len(set(report.params.benchmarks))
     assert set(report.params.benchmarks) == {j.benchmark for j in jobs if j.benchmark}
     assert {j.rule for j in jobs if j.benchmark is None} == {"all", "report"}
+
+
+def test_a_read_only_results_folder_stops_the_workflow_with_a_message(tmp_path):
+    """results/ on a read-only mount (a bind mount here: root may write anywhere else): the
+    workflow stops before any job and says which folder, instead of an OSError traceback."""
+    results = tmp_path / "results"
+    results.mkdir()
+    mounted = subprocess.run(["mount", "--bind", str(results), str(results)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot bind-mount here: {mounted.stderr.decode().strip()}")
+    try:
+        subprocess.run(["mount", "-o", "remount,bind,ro", str(results)], check=True)
+        run = snakemake(tmp_path, "-n", config=CI)
+        assert run.returncode == 1, run.stdout + run.stderr
+        assert f"saltpipe: {results} is not writable" in run.stderr, run.stderr
+        assert "Traceback" not in run.stderr
+    finally:
+        subprocess.run(["umount", str(results)], check=False)
