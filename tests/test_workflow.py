@@ -499,3 +499,31 @@ def test_a_read_only_results_folder_stops_the_workflow_with_a_message(tmp_path):
         assert "Traceback" not in run.stderr
     finally:
         subprocess.run(["umount", str(results)], check=False)
+
+
+def test_a_failing_job_leaves_its_traceback_in_its_log_and_one_line_on_the_console(tmp_path):
+    """stages.configure_logging, as every script calls it: an uncaught exception goes to
+    the job's log with its traceback, and to stderr as one line naming the log."""
+    log = tmp_path / "job.log"
+    code = ("from saltpipe import stages\n"
+            f"stages.configure_logging({str(log)!r})\n"
+            "stages.log.info('started')\n"
+            "raise ValueError('the value that broke it')\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 1
+    text = log.read_text()
+    assert "started" in text and "Traceback" in text and "ValueError: the value that broke it" in text
+    assert "Traceback" not in run.stderr
+    assert f"ValueError: the value that broke it (traceback in {log})" in run.stderr
+
+
+def test_a_rule_that_fails_leaves_its_traceback_in_its_log(tmp_path):
+    """A real rule through Snakemake: the trajectory of figure 12 for a w that no
+    trajectory has fails, and its log (not only the console) holds the error."""
+    config = yaml.safe_load(CI)
+    config["rebound"]["source"] = "paper"
+    config["trajectory"]["rebound_vy"] = 1e-9
+    run = snakemake(tmp_path, "results/pt_analytic/trajectory.nc", config=config)
+    assert run.returncode != 0
+    text = (tmp_path / "logs" / "pt_analytic" / "trajectory.log").read_text()
+    assert "Traceback" in text and "Error" in text, text

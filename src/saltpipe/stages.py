@@ -9,6 +9,7 @@ provenance, and the output path.
 from __future__ import annotations
 
 import logging
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -104,13 +105,45 @@ def pt_trajectory(section: dict, output, law_path=None) -> None:
     io.write_netcdf(io.trajectory_dataset(traj, float(tr["St"]), section), output)
 
 
+class _OneLineErrors(logging.Formatter):
+    """The console's format: an error's traceback left to the log file, its last line
+    (type and message) and where the traceback is kept in its place."""
+
+    def __init__(self, fmt, logfile):
+        super().__init__(fmt)
+        self.logfile = logfile
+
+    def format(self, record):
+        if not record.exc_info:
+            return super().format(record)
+        exc = record.exc_info[1]
+        where = f" (traceback in {self.logfile})" if self.logfile else ""
+        short = logging.makeLogRecord({**record.__dict__, "exc_info": None, "exc_text": None,
+                                       "msg": f"{record.getMessage()}: {type(exc).__name__}: "
+                                              f"{exc}{where}", "args": ()})
+        return super().format(short)
+
+
 def configure_logging(logfile=None) -> None:
-    """Log saltpipe's messages to stderr and, if given, to logfile."""
-    handlers = [logging.StreamHandler()]
+    """Log saltpipe's messages to stderr and, if given, to logfile; an uncaught exception
+    goes to the log with its traceback, and to stderr as one line that says where the
+    traceback is (so a failed job's log holds its error)."""
+    fmt = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+    console = logging.StreamHandler()
+    console.setFormatter(_OneLineErrors(fmt, logfile) if logfile else logging.Formatter(fmt))
+    handlers = [console]
     if logfile:
         handlers.append(logging.FileHandler(logfile, mode="w"))
-    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True,
-                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+        handlers[-1].setFormatter(logging.Formatter(fmt))
+    logging.basicConfig(level=logging.INFO, handlers=handlers, force=True)
+
+    def uncaught(kind, value, trace):
+        if issubclass(kind, KeyboardInterrupt):
+            sys.__excepthook__(kind, value, trace)
+            return
+        log.error("the job failed", exc_info=(kind, value, trace))
+
+    sys.excepthook = uncaught
     timing.log_compile_time_at_exit()
 
 

@@ -4,7 +4,7 @@ cases by their St, Sh attributes).
 
 By hand: python workflow/scripts/fig14.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting.pt import fig14
 
 if __name__ == "__main__":
@@ -12,6 +12,7 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig14", **command_line())
+    stages.configure_logging(snakemake.log[0])
     numerics = [io.open_dataset(p) for p in snakemake.input.numeric]
     analytics = [io.open_dataset(p) for p in snakemake.input.analytic]
     dcs = None

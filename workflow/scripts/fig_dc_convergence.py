@@ -2,7 +2,7 @@
 
 By hand: python workflow/scripts/fig_dc_convergence.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting.dc import work_precision
 
 if __name__ == "__main__":
@@ -10,5 +10,6 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_dc_convergence", **command_line())
+    stages.configure_logging(snakemake.log[0])
     studies = [io.open_dataset(p) for p in snakemake.input]
     plotting.save(work_precision(studies), snakemake.output, dpi=snakemake.params.dpi)

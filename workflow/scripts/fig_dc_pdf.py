@@ -3,7 +3,7 @@ PT); one job draws the three.
 
 By hand: python workflow/scripts/fig_dc_pdf.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting import dc
 
 if __name__ == "__main__":
@@ -11,6 +11,7 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_dc_pdf", **command_line())
+    stages.configure_logging(snakemake.log[0])
     run = io.open_dataset(snakemake.input.run)
     numeric = io.open_dataset(snakemake.input.numeric)
     formats = len(snakemake.output) // len(snakemake.params.figures)

@@ -2,7 +2,7 @@
 
 By hand: python workflow/scripts/fig_pt_convergence.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting.pt import work_precision
 
 if __name__ == "__main__":
@@ -10,5 +10,6 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_pt_convergence", **command_line())
+    stages.configure_logging(snakemake.log[0])
     dataset = io.open_dataset(snakemake.input[0])
     plotting.save(work_precision(dataset), snakemake.output, dpi=snakemake.params.dpi)

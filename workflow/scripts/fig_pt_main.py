@@ -3,7 +3,7 @@ and, if the rule has a `dc` input (with_dc on), the DC case dataset; one job dra
 
 By hand: python workflow/scripts/fig_pt_main.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting import pt
 
 if __name__ == "__main__":
@@ -11,6 +11,7 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_pt_main", **command_line())
+    stages.configure_logging(snakemake.log[0])
     numeric = io.open_dataset(snakemake.input.numeric)
     analytic = io.open_dataset(snakemake.input.analytic)
     dc = io.open_dataset(snakemake.input.dc) if "dc" in snakemake.input.keys() else None

@@ -2,7 +2,7 @@
 
 By hand: python workflow/scripts/fig_study_fluid_torque.py [--configfile FILE]
 """
-from saltpipe import io, plotting
+from saltpipe import io, plotting, stages
 from saltpipe.plotting.studies import fluid_torque_study
 
 if __name__ == "__main__":
@@ -10,5 +10,6 @@ if __name__ == "__main__":
         from saltpipe.workflow import command_line, mock_snakemake
 
         snakemake = mock_snakemake("fig_study_fluid_torque", **command_line())
+    stages.configure_logging(snakemake.log[0])
     study = io.open_dataset(snakemake.input.study)
     plotting.save(fluid_torque_study(study), snakemake.output, dpi=snakemake.params.dpi)

@@ -2,6 +2,7 @@
 the shared style is style.mplstyle, applied by :func:`figure_style`."""
 from __future__ import annotations
 
+import logging
 from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
@@ -10,6 +11,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+log = logging.getLogger("saltpipe.plotting")
 
 
 @contextmanager
@@ -43,4 +46,5 @@ def save(fig, paths, dpi: int = 300):
             tmp.unlink(missing_ok=True)
         if k == 0:
             fig.set_layout_engine("none")     # the positions stay where the layout put them
+        log.info("figure written: %s", path)
     plt.close(fig)
