@@ -481,6 +481,22 @@ def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) 
     io.write_netcdf(ds, output)
 
 
+def _progress_log(what: str, every: float = 5.0):
+    """A progress(done, total) callback that logs done/total and the time left (from the
+    mean time per item so far) at most every `every` seconds, and at the end."""
+    start = time.perf_counter()
+    last = [start]
+
+    def progress(done, total):
+        now = time.perf_counter()
+        if now - last[0] >= every or done == total:
+            last[0] = now
+            left = (now - start) / done * (total - done)
+            log.info("%s: %d/%d done, %.0f s so far, ~%.0f s left", what, done, total,
+                     now - start, left)
+    return progress
+
+
 def pt_convergence(section: dict, output, law_path=None) -> None:
     """Work-precision data of the numerical PT for the main case: section = {"case",
     "rebound", "pt_convergence"}."""
@@ -497,7 +513,8 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
     w_stable = s["fold_rebound_vy"] + 0.5 * (s["rebound_vy_max"] - s["fold_rebound_vy"])
     study = numeric.convergence_study(case.flow, law, options, conv["tolerances"],
                                       conv["initial_nodes"], conv["shooting_rtols"],
-                                      w_stable, s["fold_rebound_vy"])
+                                      w_stable, s["fold_rebound_vy"],
+                                      _progress_log(f"{case.name}: PT convergence settings"))
     defaults = {"tolerance": options.tolerance, "initial_nodes": options.initial_nodes,
                 "shooting_rtol": options.shooting_rtol}
     io.write_netcdf(io.pt_convergence_dataset(study, defaults, section), output)
@@ -513,7 +530,7 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
 
     options = numeric_options(section["pt_numeric"])
     rows = numeric.extreme_cases(law, options, ext["St"], ext["shields_factors"],
-                                 float(ext["near_threshold"]))
+                                 float(ext["near_threshold"]), _progress_log("PT extreme cases"))
     for r in rows:
         log.info("extreme: St = %g, Sh = %.4g x Sh_c: %s (%.1f s)", r["St"], r["shields_factor"],
                  r["outcome"], r["wall_time"])

@@ -702,11 +702,14 @@ def member_at_hold_up(family: NumericFamily, hold_up: float, options: NumericOpt
 # ---------------------------------------------------------------------- error against cost
 
 def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tolerances,
-                      node_counts, shooting_rtols, w_stable: float, w_fold: float) -> dict:
+                      node_counts, shooting_rtols, w_stable: float, w_fold: float,
+                      progress=None) -> dict:
     """Relative error of M and Q against the finest setting (shooting at the smallest
     rtol), with wall time, for a stable-branch member and one at the fold: collocation
-    over tolerance x initial nodes, shooting over rtol. Returns arrays keyed by name."""
+    over tolerance x initial nodes, shooting over rtol; progress(done, total) after each
+    setting, if given. Returns arrays keyed by name."""
     rows = []
+    total = 2 * (len(tolerances) * len(node_counts) + len(shooting_rtols))
     for label, w in (("stable", w_stable), ("fold", w_fold)):
         base = solve_member(w, flow, law, options)
         if not base.converged:
@@ -723,10 +726,14 @@ def convergence_study(flow: Flow, law: ReboundLaw, options: NumericOptions, tole
                     times.append(m.wall_time)
                 rows.append(_convergence_row(label, w, "collocation", tol, nodes, m, ref, flow,
                                              float(np.median(times))))
+                if progress is not None:
+                    progress(len(rows), total)
         for rtol in shooting_rtols:   # (the smallest rtol is the reference, solved once)
             m = reference if rtol == min(shooting_rtols) else shoot_member(
                 w, flow, law, replace(options, shooting_rtol=rtol), perturbed(base))
             rows.append(_convergence_row(label, w, "shooting", rtol, 0, m, ref, flow, m.wall_time))
+            if progress is not None:
+                progress(len(rows), total)
     return {k: np.array([r[k] for r in rows]) for k in rows[0]} if rows else {}
 
 
@@ -746,7 +753,8 @@ def _convergence_row(label, w, method, tol, nodes, member, ref, flow, wall):
             "wall_time": wall, "solver_nodes": member.nodes, "status": member.status}
 
 
-def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, near_threshold: float):
+def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, near_threshold: float,
+                  progress=None):
     """Stiff and extreme cases of the numerical PT, each converged or with a status:
     Sh = factor x Sh_c(St) for each St and factor (near_threshold is the factor just above
     1, where the family shrinks to a point), and in each family the member at the fold and
@@ -780,4 +788,6 @@ def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, 
                 failed = row["members_failed"]
                 row["outcome"] = fam.message + (f"; {failed} members failed" if failed else "")
             rows.append(row)
+            if progress is not None:
+                progress(len(rows), len(St_values) * (1 + len(factors)))
     return rows
