@@ -14,9 +14,9 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/report.smk"
 
-# Rules that only gather other outputs or take a second or two run where snakemake runs,
-# not through a cluster's scheduler (--executor slurm): a submission would cost more than
-# the job (in the SLURM smoke test, 5-10 s of queueing and start-up for 1-2 s of work).
+# Rules that only gather or draw other outputs and take a few seconds run where snakemake
+# runs, not through a cluster's scheduler (--executor slurm): a submission would cost more
+# than the job (in the SLURM smoke test, 5-10 s of queueing and start-up for 1-4 s of work).
 localrules:
     rebound_law,
     pt_analytic,
@@ -26,6 +26,17 @@ localrules:
     dc_case,
     fluid_torque_study,
     report,
+    fig02,
+    fig_pt_main,
+    fig_pt_profiles,
+    fig_dc_pdf,
+    fig12,
+    fig13,
+    fig14,
+    fig_pt_convergence,
+    fig_dc_convergence,
+    fig_shot_convergence,
+    fig_study_fluid_torque,
 
 
 rule all:

@@ -27,8 +27,8 @@ default-resources:
 # grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
 # benchmarks/out/ of a run of your own config.
 # The Snakefile's localrules (rebound_law, pt_analytic, pt_trajectory, critical_shields,
-# stability, dc_case, fluid_torque_study, report: 1-3 s each, under 250 MB) run where
-# snakemake runs and need no entry here.
+# stability, dc_case, fluid_torque_study, report and the figures: 1-5 s each, under 250 MB)
+# run where snakemake runs and need no entry here.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
   compile_kernels:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (22 s for the DC kernel, 12 s for the shots, 300 MB)
   impact_shots:         {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (2 s, 317 MB)
@@ -43,36 +43,12 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   fluid_torque_run:     {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
-  fig02:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (every figure:
-  fig_pt_main:          {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    #  3-6 s, 150-180 MB)
-  fig_pt_profiles:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig_dc_pdf:           {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig12:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig13:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig14:                {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig_pt_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig_dc_convergence:   {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig_shot_convergence: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
-  fig_study_fluid_torque: {cpus_per_task: 1, mem_mb: 1000, runtime: 5}
   lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
-# 8 per submission (8 cores, 8 x mem_mb, run side by side), and every figure in one
-# submission once the datasets it draws exist.
+# 8 per submission (8 cores, 8 x mem_mb, run side by side). The figures are local rules.
 groups:
   dc_run: dc_runs
   fluid_torque_run: dc_runs
-  fig02: figures
-  fig_pt_main: figures
-  fig_pt_profiles: figures
-  fig_dc_pdf: figures
-  fig12: figures
-  fig13: figures
-  fig14: figures
-  fig_pt_convergence: figures
-  fig_dc_convergence: figures
-  fig_shot_convergence: figures
-  fig_study_fluid_torque: figures
 group-components:
   dc_runs: 8
-  figures: 20
