@@ -46,3 +46,18 @@ def test_the_repository_stands_alone():
     found = [f"{p.relative_to(ROOT)}: {word}" for p in files for word in outside
              if word in p.read_text(encoding="utf-8")]
     assert not found, found
+
+
+def test_the_citation_file_cites_the_paper_and_this_version():
+    import tomllib
+
+    import yaml
+
+    root = Path(__file__).resolve().parents[1]
+    cff = yaml.safe_load((root / "CITATION.cff").read_text())
+    project = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+    assert cff["cff-version"] == "1.2.0" and cff["type"] == "software"
+    assert cff["version"] == project["version"] and cff["license"] == "MIT"
+    paper = cff["preferred-citation"]
+    assert [a["family-names"] for a in paper["authors"]] == ["Valance", "Berzi"]
+    assert paper["journal"] == "Journal of Fluid Mechanics" and paper["year"] == 2022
