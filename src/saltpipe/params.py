@@ -7,7 +7,7 @@ Solvers take these dataclasses, never config dictionaries or paths.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from importlib import resources
 
 import yaml
@@ -275,9 +275,7 @@ class DCOptions:
         return opts
 
     def check(self) -> None:
-        import dataclasses
-
-        for f in dataclasses.fields(self):      # every number finite, every length positive
+        for f in fields(self):      # every number finite, every length positive
             value = getattr(self, f.name)
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 if not math.isfinite(value):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 import sys
 import time
+from contextlib import nullcontext
 from dataclasses import replace
 from pathlib import Path
 
@@ -163,8 +164,9 @@ def compile_kernels(kernels: str, output) -> None:
     module, what = KERNELS[kernels]
     with timing.Timer() as timer:
         importlib.import_module(module).compile_kernels()
+    cached = " (all loaded from numba's cache)" if timer.compile_seconds == 0 else ""
     text = (f"{what} ({module}): {timer.compile_seconds:.2f} s of numba compilation, "
-            f"{timer.wall:.2f} s in all (0 s of compilation: loaded from numba's cache)\n")
+            f"{timer.wall:.2f} s in all{cached}\n")
     log.info("%s", text.strip())
     io.write_text_atomic(output, text)
 
@@ -549,35 +551,29 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
     run's lock (io.run_lock: a second process on the same run raises io.RunLocked).
     interrupt_after: stop (raise Interrupted) after that many chunks, checkpoint written
     (tests)."""
-    if checkpoint is None:
-        return _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, None, key, interrupt_after)
-    with io.run_lock(checkpoint):     # one process per run (io.RunLocked otherwise)
-        return _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, checkpoint, key,
-                       interrupt_after)
-
-
-def _run_dc(St, Sh, hold_up, opts, the_bed, contact, seed, checkpoint, key, interrupt_after):
     from .dc.run import simulate
 
-    state = io.load_checkpoint(checkpoint, key) if checkpoint is not None else None
-    if state is not None:
-        log.info("resuming from %s at t = %g", checkpoint, state.t)
-    done = {"chunks": 0, "last": state.t if state is not None else 0.0}
+    with io.run_lock(checkpoint) if checkpoint is not None else nullcontext():
+        state = io.load_checkpoint(checkpoint, key) if checkpoint is not None else None
+        if state is not None:
+            log.info("resuming from %s at t = %g", checkpoint, state.t)
+        done = {"chunks": 0, "last": state.t if state is not None else 0.0}
 
-    def on_chunk(st):
-        done["chunks"] += 1
-        if checkpoint is not None and st.t - done["last"] >= opts.checkpoint_interval - 1e-9:
-            done["last"] = st.t
-            io.save_checkpoint(st, checkpoint, key)
-        if interrupt_after is not None and done["chunks"] >= interrupt_after:
-            if checkpoint is not None:
+        def on_chunk(st):
+            done["chunks"] += 1
+            if checkpoint is not None and st.t - done["last"] >= opts.checkpoint_interval - 1e-9:
+                done["last"] = st.t
                 io.save_checkpoint(st, checkpoint, key)
-            raise Interrupted(f"interrupted at t = {st.t:g}")
+            if interrupt_after is not None and done["chunks"] >= interrupt_after:
+                if checkpoint is not None:
+                    io.save_checkpoint(st, checkpoint, key)
+                raise Interrupted(f"interrupted at t = {st.t:g}")
 
-    result = simulate(St, Sh, hold_up, opts, the_bed, contact, seed, state=state, on_chunk=on_chunk)
-    if checkpoint is not None:
-        Path(checkpoint).unlink(missing_ok=True)
-    return result
+        result = simulate(St, Sh, hold_up, opts, the_bed, contact, seed, state=state,
+                          on_chunk=on_chunk)
+        if checkpoint is not None:
+            Path(checkpoint).unlink(missing_ok=True)
+        return result
 
 
 def dc_run(section: dict, output, checkpoint=None) -> int:

@@ -24,7 +24,7 @@ log = logging.getLogger("saltpipe.dc")
 _META = ("key", "checksum")
 
 
-class CorruptCheckpoint(ValueError):
+class CorruptCheckpoint(Exception):
     """A checkpoint file that does not verify (the message says why)."""
 
 
@@ -66,8 +66,6 @@ def _read_verified(path: Path) -> tuple[str, dict]:
                 raise CorruptCheckpoint(f"entries missing: {', '.join(missing)}")
             arrays = {name: data[name] for name in names - set(_META)}
             key, checksum = str(data["key"]), str(data["checksum"])
-    except CorruptCheckpoint:
-        raise
     except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError, zlib.error) as err:
         raise CorruptCheckpoint(f"unreadable ({type(err).__name__}: {err})") from err
     if _checksum(arrays) != checksum:
