@@ -54,7 +54,7 @@ from numba import njit
 from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, STATUS_OK,
                           STATUS_STEP_LIMIT, _centre, _left_index, contact_phase)
 from ..dem.contact import pair_force
-from . import fluid, flight
+from . import collisions, fluid, flight
 
 FLIGHT, CONTACT, FROZEN, STALLED = 0, 1, 2, 3
 MULTIRATE, UNIFORM = 0, 1
@@ -450,6 +450,24 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
 
 
 @njit(cache=True)
+def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0):
+    """(True, u_a, g) if the flight from (x, y, vx, vy) over h is one closed-form step
+    (flight.state with U = u_a + g (y' - y)): it neither reaches its apex nor enters the
+    bed's reach (centre height y_reach), and its state is finite; g is the chord of the
+    frozen profile between the step's end heights. Else (False, 0, 0)."""
+    if y > y_reach and flight.apex_time(vy, c_d) > h:
+        y1, _ = flight.vertical(h, y, vy, c_d)
+        if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
+                and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < 1e5):
+            u_a, g_a = fluid.velocity(y - z0, U, dz, St, Sh)
+            if abs(y1 - y) > 1e-9:
+                u_b, _ = fluid.velocity(y1 - z0, U, dz, St, Sh)
+                return True, u_a, (u_b - u_a) / (y1 - y)
+            return True, u_a, g_a
+    return False, 0.0, 0.0
+
+
+@njit(cache=True)
 def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_active, book,
                        flags, bx, by, br, period, y_reach_bed, law, dt,
                        max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
@@ -569,12 +587,266 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
 
 
 @njit(cache=True)
+def _hand_to_bed(p, t, pos, vel, spin, radius, phase, active, n_active, bx, by, br, period,
+                 book, flags, jumps, n_jumps, counters, recording):
+    """After a pair contact: a sphere that ends it overlapping bed spheres (it came within
+    the bed's reach during the contact) enters the bed contact phase with them, as at a
+    first touch (there with the overlap it has). Returns whether it did."""
+    r = radius[p]
+    x, y = pos[p, 0], pos[p, 1]
+    k = _left_index(x, bx, period)
+    n = 0
+    for u in range(k - 1, k + 3):
+        cx, cy, j = _centre(u, bx, by, period)
+        if (x - cx) ** 2 + (y - cy) ** 2 < (r + br[j]) ** 2 and n < _MAX_ACTIVE:
+            active[p, n] = u
+            n += 1
+    if n == 0:
+        return False
+    _on_touch(p, t, x, y, vel[p, 0], vel[p, 1], spin[p], r, book, flags, jumps, n_jumps,
+              counters, recording)
+    counters[C_TOUCHES] += 1
+    n_active[p] = n
+    phase[p] = CONTACT
+    return True
+
+
+#: what _advance_colliding does with a particle in an interval
+_DONE, _GENERAL, _PIECE = 0, 1, 2
+
+
+@njit(cache=True)
+def _collide(i, j, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, active,
+             n_active, book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps, c_d,
+             U, dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters, recording,
+             fluid_torque, log, n_log, cc, partner, todo, t_from, impulse):
+    """The pair contact of particles i and j, whose pieces touch at t + s (s = 0: a contact
+    the last interval's end cut, resumed from the particles' states): both advance through
+    it (collisions.pair_contact) and leave their pieces; the rest of their interval is a
+    general advance from its end. A contact the interval's end cuts leaves them partners."""
+    si = _piece_state(i, s, 0.0, pieces, pos, vel, spin, c_d, fluid_torque)
+    sj = _piece_state(j, s, shift, pieces, pos, vel, spin, c_d, fluid_torque)
+    vy_i, vy_j = si[3], sj[3]
+    dx, dy = si[0] - sj[0], si[1] - sj[1]
+    v_n = ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
+    u_i, g_i = fluid.velocity(si[1] - z0, U, dz, St, Sh)
+    u_j, g_j = fluid.velocity(sj[1] - z0, U, dz, St, Sh)
+    status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
+        si, sj, radius[i], radius[j], law, dt, max_steps, t_end - t - s, c_d, u_i, g_i,
+        u_j, g_j, fluid_torque)
+    cc[collisions.CC_STEPS] += steps
+    if status == collisions.PAIR_STEP_LIMIT:
+        cc[collisions.CC_STEP_LIMIT] += 1
+    t_c = t + s + elapsed
+    if s > 0.0:
+        cc[collisions.CC_LOCATED] += 1
+        k = n_log[0]
+        if k < log.shape[0]:
+            log[k, collisions.L_T], log[k, collisions.L_I], log[k, collisions.L_J] = t + s, i, j
+            log[k, collisions.L_Y] = 0.5 * (si[1] + sj[1])
+            log[k, collisions.L_VN], log[k, collisions.L_DURATION] = v_n, elapsed
+            n_log[0] = k + 1
+        else:
+            cc[collisions.CC_DROPPED] += 1
+    else:
+        cc[collisions.CC_RESUMED] += 1
+    cut = status == collisions.PAIR_TIME_LIMIT
+    partner[i], partner[j] = (j, i) if cut else (-1, -1)
+    sj[0] -= shift
+    _after_contact(i, si, vy_i, imp_i, t_c, pos, vel, spin, radius, phase, active, n_active,
+                   book, flags, bx, by, br, period, y_reach_bed, jumps, n_jumps, bounces,
+                   n_bounces, counters, recording, cc, todo, t_from, impulse)
+    _after_contact(j, sj, vy_j, imp_j, t_c, pos, vel, spin, radius, phase, active, n_active,
+                   book, flags, bx, by, br, period, y_reach_bed, jumps, n_jumps, bounces,
+                   n_bounces, counters, recording, cc, todo, t_from, impulse)
+
+
+@njit(cache=True)
+def _piece_state(q, s, shift, pieces, pos, vel, spin, c_d, fluid_torque):
+    """(x + shift, y, vx, vy, w) of particle q at time s into the interval: its piece's
+    state, or (s = 0) the state it holds."""
+    st = np.empty(5)
+    st[0], st[1], st[2], st[3], st[4] = pos[q, 0], pos[q, 1], vel[q, 0], vel[q, 1], spin[q]
+    if s > 0.0:
+        pc = pieces[q]
+        st[0], st[1], st[2], st[3] = flight.state(s, pc[collisions.P_X], pc[collisions.P_Y],
+                                                  pc[collisions.P_VX], pc[collisions.P_VY],
+                                                  c_d, pc[collisions.P_U], pc[collisions.P_G])
+        if fluid_torque != FLUID_TORQUE_NONE:
+            st[4] = flight.spin(s, spin[q], SPIN_RATE_PER_DRAG * c_d, pc[collisions.P_G])
+    st[0] += shift
+    return st
+
+
+@njit(cache=True)
+def _after_contact(q, st, vy0, dv, t_c, pos, vel, spin, radius, phase, active, n_active,
+                   book, flags, bx, by, br, period, y_reach_bed, jumps, n_jumps, bounces,
+                   n_bounces, counters, recording, cc, todo, t_from, impulse):
+    """Particle q leaves a pair contact at t_c in state st (rising with vy0 before it,
+    pair-force impulse dv): the rest of its interval is a general advance."""
+    pos[q, 0], pos[q, 1], vel[q, 0], vel[q, 1], spin[q] = st[0], st[1], st[2], st[3], st[4]
+    impulse[q] += dv
+    todo[q] = _GENERAL
+    t_from[q] = t_c
+    if vy0 > 0.0 >= st[3]:    # knocked from rising to falling: the contact was its apex
+        _on_apex(q, t_c, st[1], radius[q], book, flags, bounces, n_bounces, counters, recording)
+    if st[1] < y_reach_bed + radius[q] and _hand_to_bed(
+            q, t_c, pos, vel, spin, radius, phase, active, n_active, bx, by, br, period,
+            book, flags, jumps, n_jumps, counters, recording):
+        cc[collisions.CC_BED_HANDOFF] += 1
+
+
+@njit(cache=True)
+def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase, active, n_active,
+                       book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps,
+                       flight_step, c_d, U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps,
+                       bounces, n_bounces, counters, recording, acc, fluid_torque, domain,
+                       log, n_log, cc, partner, order, work, todo):
+    """One fluid interval [t, t_end] of the multi-rate mode with binary collisions
+    (collisions.py): the particles in a single flight piece over the interval
+    (_single_flight) are searched for pairs that touch, their contacts integrated in the
+    order of their times; every other particle, and the rest of the interval of those that
+    collided, advance as without collisions. With no contact found, every operation is that
+    of advance's collision-free loop, in the same order. domain: the period in x of the
+    particles' domain; order: the particles sorted by the start of their x-extent at the
+    last interval (updated); work (n, 11) and todo (n,): scratch."""
+    n_p = pos.shape[0]
+    h = t_end - t
+    pieces = work[:, :collisions.N_PIECE]
+    lo, hi = work[:, 6], work[:, 7]
+    t_from, impulse, vx0 = work[:, 8], work[:, 9], work[:, 10]
+    width = 0.0
+    for p in range(n_p):
+        todo[p] = _GENERAL
+        t_from[p] = t
+        impulse[p] = 0.0
+        vx0[p] = vel[p, 0]
+        r = radius[p]
+        x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
+        if phase[p] == STALLED:
+            todo[p] = _DONE
+        elif phase[p] == FROZEN:
+            u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
+            if _pocket_holds(pos[p, 0], pos[p, 1], r, active[p], n_active[p], bx, by, period,
+                             c_d * u_f):
+                todo[p] = _DONE
+            else:
+                phase[p] = CONTACT
+                counters[C_RELEASE] += 1
+        elif phase[p] == FLIGHT and dt_fluid <= flight_step:
+            single, u_a, g = _single_flight(pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], h,
+                                            y_reach_bed + r, c_d, U, dz, St, Sh, z0)
+            if single:
+                todo[p] = _PIECE
+                pc = pieces[p]
+                pc[collisions.P_X], pc[collisions.P_Y] = pos[p, 0], pos[p, 1]
+                pc[collisions.P_VX], pc[collisions.P_VY] = vel[p, 0], vel[p, 1]
+                pc[collisions.P_U], pc[collisions.P_G] = u_a, g
+                b = collisions.flight_bounds(pc, h, c_d)
+                x_lo, x_hi = b[6] - r, b[7] + r
+        lo[p] = x_lo - domain * math.floor(x_lo / domain)
+        hi[p] = lo[p] + (x_hi - x_lo)
+        width = max(width, x_hi - x_lo)
+    # contacts the last interval's end cut go on first, from the states they hold
+    for p in range(n_p):
+        q = partner[p]
+        if q > p and (todo[p] == _DONE or todo[q] == _DONE):   # (one was taken out)
+            partner[p], partner[q] = -1, -1
+        elif q > p:
+            _collide(p, q, 0.0, domain * round((pos[p, 0] - pos[q, 0]) / domain), t, t_end,
+                     pieces, pos, vel, spin, radius, phase, active, n_active, book, flags, bx,
+                     by, br, period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0,
+                     jumps, n_jumps, bounces, n_bounces, counters, recording, fluid_torque,
+                     log, n_log, cc, partner, todo, t_from, impulse)
+    if width < 0.5 * domain:
+        collisions.sort_order(order, lo)
+        cap = 8 * n_p + 64
+        pairs = np.empty((cap, 2), dtype=np.int64)
+        count = collisions.candidate_pairs(order, lo, hi, domain, pairs)
+        if count > cap:
+            pairs = np.empty((count, 2), dtype=np.int64)
+            collisions.candidate_pairs(order, lo, hi, domain, pairs)
+        ev_s = np.empty(count)
+        ev_i = np.empty(count, dtype=np.int64)
+        ev_j = np.empty(count, dtype=np.int64)
+        ev_shift = np.empty(count)
+        n_ev = 0
+        for k in range(count):
+            i, j = pairs[k, 0], pairs[k, 1]
+            if todo[i] != _PIECE or todo[j] != _PIECE:
+                continue
+            bi = collisions.flight_bounds(pieces[i], h, c_d)
+            bj = collisions.flight_bounds(pieces[j], h, c_d)
+            R = radius[i] + radius[j]
+            if bi[8] > bj[9] + R or bj[8] > bi[9] + R:
+                continue
+            cc[collisions.CC_PAIRS] += 1
+            shift = domain * round((pos[i, 0] - pos[j, 0]) / domain)
+            s = collisions.first_contact(pieces[i], pieces[j], shift, R, h, c_d,
+                                         collisions.bound_pair_acceleration(bi, bj, c_d))
+            if s == 0.0:
+                # overlapping already, and no cut contact: they met while one of them was
+                # not in a piece; a contact started at that overlap would be violent and
+                # wrong, so the pair is left to pass (and counted)
+                cc[collisions.CC_MISSED] += 1
+            elif s > 0.0:
+                ev_s[n_ev], ev_i[n_ev], ev_j[n_ev], ev_shift[n_ev] = s, i, j, shift
+                n_ev += 1
+        # contacts in the order of their times; a particle that has collided has left its
+        # piece, and its later contacts in this interval are not searched
+        while True:
+            best = -1
+            for e in range(n_ev):
+                if (todo[ev_i[e]] == _PIECE and todo[ev_j[e]] == _PIECE
+                        and (best < 0 or ev_s[e] < ev_s[best])):
+                    best = e
+            if best < 0:
+                break
+            _collide(ev_i[best], ev_j[best], ev_s[best], ev_shift[best], t, t_end, pieces, pos,
+                     vel, spin, radius, phase, active, n_active, book, flags, bx, by, br,
+                     period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0, jumps,
+                     n_jumps, bounces, n_bounces, counters, recording, fluid_torque, log,
+                     n_log, cc, partner, todo, t_from, impulse)
+    # every particle to the interval's end, in the collision-free loop's order
+    acc_p = np.zeros(1)
+    for p in range(n_p):
+        if todo[p] == _DONE:
+            if phase[p] == FROZEN and recording:   # held by the bed against the drag
+                u_f, _ = fluid.velocity(pos[p, 1] - z0, U, dz, St, Sh)
+                acc[A_DRAG] += volume[p] * c_d * u_f * dt_fluid
+                acc[A_CONTACT] -= volume[p] * c_d * u_f * dt_fluid
+            continue
+        if todo[p] == _PIECE:
+            pc = pieces[p]
+            counters[C_FLIGHT_STEPS] += 1
+            x, y, vx, vy = flight.state(h, pc[collisions.P_X], pc[collisions.P_Y],
+                                        pc[collisions.P_VX], pc[collisions.P_VY], c_d,
+                                        pc[collisions.P_U], pc[collisions.P_G])
+            if fluid_torque != FLUID_TORQUE_NONE:
+                spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, pc[collisions.P_G])
+            pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
+            if recording:
+                acc[A_DRAG] += volume[p] * (vx - vx0[p])
+            continue
+        acc_p[0] = 0.0
+        _advance_multirate(p, t_from[p], t_end, pos, vel, spin, radius, phase, active,
+                           n_active, book, flags, bx, by, br, period, y_reach_bed,
+                           law, dt, max_steps, flight_step, c_d,
+                           U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
+                           n_bounces, counters, recording, acc_p, fluid_torque)
+        if recording:
+            acc[A_CONTACT] += volume[p] * acc_p[0]
+            acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0[p] - acc_p[0] - impulse[p])
+
+
+@njit(cache=True)
 def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, volume,
             phase, active, n_active, book, flags, bx, by, br, period, y_reach_bed,
             law, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
             profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer,
-            fluid_torque=FLUID_TORQUE_NONE):
+            fluid_torque=FLUID_TORQUE_NONE, collision_log=None, n_collisions=None,
+            collision_counters=None, collision_partner=None):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
     every time is an integer multiple of dt_fluid, so chunking does not change a result).
 
@@ -585,6 +857,11 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     concentration of the layer z < bed_layer); when recording, the
     averaging window's sums (profiles, momentum balance) accumulate. fluid_torque:
     FLUID_TORQUE_NONE (eq. 2.13, the default) or FLUID_TORQUE_STOKES (module docstring).
+    Binary collisions (multi-rate mode; dc.collisions = binary) are on when collision_log
+    (rows of collisions.N_LOG), n_collisions (1,), collision_counters (collisions.N_CC)
+    and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each interval's particles then advance by _advance_colliding, periodic in x
+    over the domain's length area (width 1). Left out (None), the branch is pruned when
+    numba compiles: the collision-free kernel is what it was.
     Returns the time reached.
     """
     n_p = pos.shape[0]
@@ -612,6 +889,10 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     # (closed form) when m_ref rises and when the call ends
     m_ref = m
     pend_u, pend_t = 0.0, 0.0
+    if collision_log is not None:
+        order = np.arange(n_p)
+        work = np.empty((n_p, 11))
+        todo = np.empty(n_p, dtype=np.int64)
     for it in range(n_intervals):
         # 1. moments and fluid
         snap[:, :extent] = 0.0
@@ -672,6 +953,16 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
         Uv = U[:m + 1]
         # 2. particles
         t_end = (k0 + it + 1) * dt_fluid
+        if collision_log is not None:
+            _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase,
+                               active, n_active, book, flags, bx, by, br, period, y_reach_bed,
+                               law, dt, max_steps, flight_step, c_d, Uv, dz, St, Sh, z0,
+                               freeze_speed, jumps, n_jumps, bounces, n_bounces, counters,
+                               recording, acc, fluid_torque, area, collision_log,
+                               n_collisions, collision_counters, collision_partner, order,
+                               work, todo)
+            t = t_end
+            continue
         for p in range(n_p):
             if phase[p] == STALLED:
                 continue
@@ -694,25 +985,17 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 # reach; the same operations as there, so the same result
                 h = t_end - t
                 x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
-                y_reach = y_reach_bed + radius[p]
-                if y > y_reach and flight.apex_time(vy, c_d) > h:
-                    y1, _ = flight.vertical(h, y, vy, c_d)
-                    if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
-                            and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < 1e5):
-                        u_a, g_a = fluid.velocity(y - z0, Uv, dz, St, Sh)
-                        if abs(y1 - y) > 1e-9:
-                            u_b, _ = fluid.velocity(y1 - z0, Uv, dz, St, Sh)
-                            g = (u_b - u_a) / (y1 - y)
-                        else:
-                            g = g_a
-                        counters[C_FLIGHT_STEPS] += 1
-                        x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
-                        if fluid_torque != FLUID_TORQUE_NONE:
-                            spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, g)
-                        pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
-                        if recording:
-                            acc[A_DRAG] += volume[p] * (vx - vx0)
-                        continue
+                single, u_a, g = _single_flight(x, y, vx, vy, h, y_reach_bed + radius[p],
+                                                c_d, Uv, dz, St, Sh, z0)
+                if single:
+                    counters[C_FLIGHT_STEPS] += 1
+                    x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+                    if fluid_torque != FLUID_TORQUE_NONE:
+                        spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, g)
+                    pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
+                    if recording:
+                        acc[A_DRAG] += volume[p] * (vx - vx0)
+                    continue
             if mode == UNIFORM:
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                                  bx, by, br, period, y_reach_bed, law, dt, c_d, Uv,

@@ -16,9 +16,10 @@ chunk the driver (this module) decides:
   its start). This module does no file I/O.
 
 The domain is periodic in x with length domain_length and width 1; as particles interact
-only through the horizontally averaged fluid (no particle-particle contacts), the length
-enters through the particle count N (hold-up M = sum of particle volumes / bed area) and
-the size of the ensemble, while the bed row keeps its own period (bed.count spheres).
+only through the horizontally averaged fluid (no particle-particle contacts; with
+dc.collisions = binary also by contact, collisions.py), the length enters through the
+particle count N (hold-up M = sum of particle volumes / bed area) and the size of the
+ensemble, while the bed row keeps its own period (bed.count spheres).
 """
 from __future__ import annotations
 
@@ -33,7 +34,7 @@ from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
 from ..params import ContactLaw, DCError, DCOptions, Flow  # noqa: F401 (DCError: part of this API)
 from ..timing import Timer
-from . import kernel
+from . import collisions, kernel
 from .statistics import JUMP_MEANS, arrival_spin_ratio, small_angle_statistics  # noqa: F401
 
 log = logging.getLogger("saltpipe.dc")
@@ -80,6 +81,10 @@ class State:
     counters: np.ndarray
     series: np.ndarray                # (intervals so far, 5)
     blocks: np.ndarray                # per-chunk deltas of acc while recording (n, N_ACC)
+    collision_log: np.ndarray         # (rows, collisions.N_LOG): every located collision
+    n_collisions: np.ndarray          # (1,) rows of collision_log used
+    collision_counters: np.ndarray    # (collisions.N_CC,)
+    collision_partner: np.ndarray     # (n,) the partner of a contact cut at t, or -1
     recording: bool = False
     t_record: float = -1.0
     status: int = STATUS_CONVERGED
@@ -117,12 +122,17 @@ def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Be
         acc=np.zeros(kernel.N_ACC), jumps=np.zeros((cap, kernel.N_JUMP)),
         n_jumps=np.zeros(1, dtype=np.int64), bounces=np.zeros((cap, kernel.N_BOUNCE)),
         n_bounces=np.zeros(1, dtype=np.int64), counters=np.zeros(kernel.N_COUNTERS, dtype=np.int64),
-        series=np.zeros((0, 5)), blocks=np.zeros((0, kernel.N_ACC + 1)))
+        series=np.zeros((0, 5)), blocks=np.zeros((0, kernel.N_ACC + 1)),
+        collision_log=np.zeros((cap if opts.collisions == "binary" else 0, collisions.N_LOG)),
+        n_collisions=np.zeros(1, dtype=np.int64),
+        collision_counters=np.zeros(collisions.N_CC, dtype=np.int64),
+        collision_partner=np.full(n, -1, dtype=np.int64))
 
 
 STATE_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active", "book",
            "flags", "U", "S", "moments", "profile_sums", "acc", "jumps", "n_jumps", "bounces",
-           "n_bounces", "counters", "series", "blocks")
+           "n_bounces", "counters", "series", "blocks", "collision_log", "n_collisions",
+           "collision_counters", "collision_partner")
 
 
 #: the scalars of a State that a checkpoint stores beside STATE_ARRAYS
@@ -144,7 +154,7 @@ def state_from_arrays(data) -> "State":
             raise ValueError(f"{name} has shape {np.shape(data[name])}, not a scalar")
     n = np.shape(data["pos"])[0]
     for name in ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active",
-                 "book", "flags"):
+                 "book", "flags", "collision_partner"):
         if np.ndim(data[name]) < 1 or np.shape(data[name])[0] != n:
             raise ValueError(f"{name} has shape {np.shape(data[name])}: not one row per "
                              f"particle ({n})")
@@ -173,7 +183,8 @@ def _steady(flux: np.ndarray, t: float, opts: DCOptions) -> bool:
 
 
 def _grow(state: State) -> None:
-    for name, count in (("jumps", "n_jumps"), ("bounces", "n_bounces")):
+    for name, count in (("jumps", "n_jumps"), ("bounces", "n_bounces"),
+                        ("collision_log", "n_collisions")):
         buf = getattr(state, name)
         if getattr(state, count)[0] > buf.shape[0] // 2:
             bigger = np.zeros((2 * buf.shape[0], buf.shape[1]))
@@ -199,6 +210,9 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
     series = np.zeros((n_intervals, 5))
     acc_before = state.acc.copy()
     k0 = int(round(state.t / opts.fluid_interval))
+    # (left out with collisions none: the kernel compiles without the collision branch)
+    binary = ((state.collision_log, state.n_collisions, state.collision_counters,
+               state.collision_partner) if opts.collisions == "binary" else ())
     with Timer() as timer:
         state.t = kernel.advance(
             n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
@@ -211,7 +225,8 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             _moving_average_weight(opts),
             float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
             state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
-            state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque])
+            state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque],
+            *binary)
     state.wall_time += timer.seconds
     state.series = np.concatenate([state.series, series])
     if state.recording and n_intervals > 0:   # (the compiling warm-up adds no block)
@@ -305,6 +320,38 @@ def jump_table(state: State, opts: DCOptions) -> dict:
     return out
 
 
+def collisions_per_jump(jumps: dict, log: np.ndarray) -> np.ndarray:
+    """How many collisions of the log (rows of collisions.N_LOG) each jump had: those of its
+    particle in (take-off, landing], take-off = end time - flight time."""
+    times = np.concatenate([log[:, collisions.L_T], log[:, collisions.L_T]])
+    who = np.concatenate([log[:, collisions.L_I], log[:, collisions.L_J]]).astype(np.int64)
+    count = np.zeros(jumps["time"].size, dtype=np.int64)
+    for p in np.unique(jumps["particle"]):
+        mine = np.sort(times[who == p])
+        rows = jumps["particle"] == p
+        end = jumps["time"][rows]
+        count[rows] = (np.searchsorted(mine, end, side="right")
+                       - np.searchsorted(mine, end - jumps["flight_time"][rows], side="right"))
+    return count
+
+
+def collision_results(state: State, jumps: dict, n_blocks: int, block_time: float) -> dict:
+    """The collision statistics of the averaging window (dc.collisions = binary): the
+    collision rate per particle and time unit (2 per collision), with its block error, the
+    fraction of jumps with a mid-air collision, and each jump's count."""
+    log = state.collision_log[:state.n_collisions[0]]
+    log = log[log[:, collisions.L_T] >= state.t_record - 1e-9]
+    n = state.volume.size
+    which = np.clip(((log[:, collisions.L_T] - state.t_record) / block_time).astype(int), 0,
+                    n_blocks - 1)
+    per_block = np.bincount(which, minlength=n_blocks)[:n_blocks] * 2.0 / (n * block_time)
+    counts = collisions_per_jump(jumps, log)
+    return {"collision_rate": 2.0 * log.shape[0] / (n * state.acc[kernel.A_TIME]),
+            "collision_rate_err": _block_error(per_block),
+            "collision_jump_fraction": float((counts > 0).mean()) if counts.size else float("nan"),
+            "per_jump_collisions": counts}
+
+
 def bounce_table(state: State) -> dict:
     b = state.bounces[:state.n_bounces[0]]
     K = kernel
@@ -382,6 +429,20 @@ def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, are
             "above_grid_samples": int(c[K.C_ABOVE_GRID]), "stalls": int(c[K.C_STALLS]),
             "steady_time": float(state.t_record), "end_time": float(state.t),
             "averaging_time": float(T), "contact_time_step": float(dt)}
-    return {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,
-            "height": (np.arange(top) + 0.5) * dz, "jumps": jumps, "bounces": bounce_table(state),
-            "options": asdict(opts)}
+    out = {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,
+           "height": (np.arange(top) + 0.5) * dz, "jumps": jumps, "bounces": bounce_table(state),
+           "options": asdict(opts)}
+    if opts.collisions == "binary":
+        collided = collision_results(state, jumps, nb, opts.block_time)
+        jumps["collisions"] = collided.pop("per_jump_collisions")
+        cc = state.collision_counters
+        collided.update({name: int(cc[k]) for k, name in enumerate(COLLISION_COUNTERS)})
+        out["collisions"] = collided
+    return out
+
+
+#: the run's collision counters (collisions.CC_*), by their output names
+COLLISION_COUNTERS = ("collisions_located", "collisions_resumed",
+                      "collision_missed_pair_intervals", "collision_steps",
+                      "collision_pairs_compared", "collision_bed_handoffs",
+                      "collision_step_limits", "collision_records_dropped")

@@ -1,0 +1,338 @@
+"""Binary collisions between moving DC particles (dc.collisions = binary; issue 17 item 1).
+
+The paper's particles do not interact with each other; this switch lets two spheres that
+meet in flight collide with the Table 1 law (dem/contact.py). Units as in kernel.py: lengths
+in d, times in sqrt(d/g'), masses in that of a unit sphere, m = d^3, I = m d^2 / 10.
+
+Within a fluid interval [t, t + h] a particle in free flight above the bed's reach that
+reaches no apex follows one closed-form flight (flight.state with the interval's chord
+u_a, g of the frozen profile): its "piece". Collisions are searched between pieces:
+
+- pairs: the x-extent each piece can sweep (from its velocity bounds, below) plus its
+  radius, sorted along x (an insertion sort of the previous interval's order: nearly
+  sorted, O(N)); a sweep finds the pairs whose extents overlap, periodic in x with the
+  domain length (the seam: extents near the end of the domain are compared with those at
+  its start shifted by one period), then their y-extents are compared;
+- first contact: the pair distance D(s) = P_i(s) - P_j(s) (nearest periodic image) mixes
+  exponentials and polynomials. On a window [a, b] it departs from its chord by at most
+  A (b - a)^2 / 8, where A >= |D''| (bound_pair_acceleration): if the chord's distance to
+  the origin minus that bound exceeds R = r_i + r_j there is no contact in the window;
+  otherwise the window is halved, left half first. A window whose end overlaps (|D(b)| <= R,
+  |D(a)| > R) brackets the first contact when f(s) = |D|^2 - R^2 is convex on it
+  (f'' = 2 (|D'|^2 + D.D'') >= 2 (|D'(a)| - A w)^2 - 2 |D|max A > 0, so one root): it is
+  then found by Newton safeguarded by bisection. Windows stop halving at h / 2^MIN_WINDOW_LEVEL:
+  there a chord that dips inside R is checked at its closest point, so the rule misses
+  only a graze shallower than A (h / 2^MIN_WINDOW_LEVEL)^2 / 8 (~1e-14 d);
+- the contact: velocity Verlet with the bed contact's step dt (dem/bounce.contact_phase),
+  the velocity-dependent force at the predicted velocity, the contact started at the root
+  (zero overlap) and its end (zero overlap again) landed on by retaking the last step.
+  Normal spring-dashpot and regularised Coulomb friction (pair_force) on the relative
+  motion of the contact point; both spheres mobile, so the pair's effective mass
+  m_i m_j / (m_i + m_j) follows from their two equations of motion. The forces are equal
+  and opposite (linear momentum conserved to round-off) and the tangential force acts at
+  the contact point on the line of centres that divides it in the ratio of the radii,
+  lever arms l_i = r_i |D| / R and l_j = r_j |D| / R (l_i + l_j = |D|), so that the
+  torques balance the moment of the pair force exactly: angular momentum about any fixed
+  point is conserved to round-off too. Gravity and the drag c_d (U(y) - v) in the frozen
+  profile (linear about each sphere's height at the contact start) act throughout.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..dem.bounce import FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, _event_time
+from ..dem.contact import pair_force
+from ..timing import install as _install_compile_clock
+from . import flight
+
+_install_compile_clock()   # numba's compile time is measured apart (saltpipe.timing)
+
+#: dc.collisions: none (the paper) or binary
+COLLISIONS_NONE, COLLISIONS_BINARY = 0, 1
+COLLISIONS = {"none": COLLISIONS_NONE, "binary": COLLISIONS_BINARY}
+
+#: columns of the collision log (one row per collision, times absolute)
+L_T, L_I, L_J, L_Y, L_VN, L_DURATION = range(6)
+N_LOG = 6
+#: collision counters: contacts located within an interval; contacts the interval's end
+#: cut, resumed at the next start; pair-intervals found already overlapping at an interval
+#: start that are no cut contact (a contact not located because a sphere was not in a
+#: single flight piece: left to pass, see kernel._advance_colliding); pair-contact steps;
+#: pairs compared (their swept extents overlap); contacts that ended with a sphere
+#: overlapping a bed sphere (handed to the bed contact phase); contacts cut by the step
+#: limit; log rows dropped (log full)
+CC_LOCATED, CC_RESUMED, CC_MISSED, CC_STEPS, CC_PAIRS, CC_BED_HANDOFF, CC_STEP_LIMIT, \
+    CC_DROPPED = range(8)
+N_CC = 8
+
+#: status of pair_contact
+PAIR_SEPARATED, PAIR_TIME_LIMIT, PAIR_STEP_LIMIT = 0, 1, 2
+#: piece columns (the state at the interval start and the chord of the frozen profile)
+P_X, P_Y, P_VX, P_VY, P_U, P_G = range(6)
+N_PIECE = 6
+#: windows stop halving at h / 2^MIN_WINDOW_LEVEL (module docstring)
+MIN_WINDOW_LEVEL = 40
+_NEWTON_ITERATIONS = 100
+
+
+@njit(cache=True)
+def flight_bounds(piece, h, c):
+    """Bounds over [0, h] of one piece: (vx_lo, vx_hi, vy_lo, vy_hi, u_lo, u_hi, x_lo, x_hi,
+    y_lo, y_hi). y is monotone (no apex in a piece), so vy lies between its end values
+    and the fluid velocity U(y(s)) = u + g (y(s) - y0) between its end values; vx relaxes
+    towards U (dvx/ds = c (U - vx)), so it stays between min(vx0, U_lo) and max(vx0, U_hi);
+    x then lies within x0 + s [vx_lo, vx_hi]."""
+    y0, vy0 = piece[P_Y], piece[P_VY]
+    y1, vy1 = flight.vertical(h, y0, vy0, c)
+    u0 = piece[P_U]
+    u1 = u0 + piece[P_G] * (y1 - y0)
+    u_lo, u_hi = min(u0, u1), max(u0, u1)
+    vx0 = piece[P_VX]
+    vx_lo, vx_hi = min(vx0, u_lo), max(vx0, u_hi)
+    x0 = piece[P_X]
+    return (vx_lo, vx_hi, min(vy0, vy1), max(vy0, vy1), u_lo, u_hi,
+            x0 + h * min(vx_lo, 0.0), x0 + h * max(vx_hi, 0.0), min(y0, y1), max(y0, y1))
+
+
+@njit(cache=True)
+def bound_pair_acceleration(bi, bj, c):
+    """A >= |D''| over the pieces (bounds bi, bj from flight_bounds): gravity cancels in
+    the relative motion, D''_x = c (U_i - U_j - (vx_i - vx_j)), D''_y = -c (vy_i - vy_j).
+    (A relative margin of 1e-9 covers round-off.)"""
+    du = max(bi[5] - bj[4], bj[5] - bi[4])
+    dvx = max(bi[1] - bj[0], bj[1] - bi[0])
+    dvy = max(bi[3] - bj[2], bj[3] - bi[2])
+    return c * math.hypot(du + dvx, dvy) * (1.0 + 1e-9)
+
+
+@njit(cache=True)
+def _relative(s, pi, pj, shift, c):
+    """D(s) and D'(s) of pieces pi, pj (pj's x shifted by whole periods, shift)."""
+    xi, yi, vxi, vyi = flight.state(s, pi[P_X], pi[P_Y], pi[P_VX], pi[P_VY], c, pi[P_U], pi[P_G])
+    xj, yj, vxj, vyj = flight.state(s, pj[P_X], pj[P_Y], pj[P_VX], pj[P_VY], c, pj[P_U], pj[P_G])
+    return xi - xj - shift, yi - yj, vxi - vxj, vyi - vyj
+
+
+@njit(cache=True)
+def _chord_distance(ax, ay, bx, by):
+    """Distance from the origin to the segment [(ax, ay), (bx, by)], and where (0..1)."""
+    ex, ey = bx - ax, by - ay
+    e2 = ex * ex + ey * ey
+    lam = 0.0
+    if e2 > 0.0:
+        lam = min(1.0, max(0.0, -(ax * ex + ay * ey) / e2))
+    return math.hypot(ax + lam * ex, ay + lam * ey), lam
+
+
+@njit(cache=True)
+def _root(pi, pj, shift, c, R, lo, hi):
+    """The root of f(s) = |D(s)|^2 - R^2 in [lo, hi], f(lo) > 0 >= f(hi) (one root there:
+    the caller's convexity rule), from its overlapping side (f <= 0): Newton safeguarded by
+    the bracket; once its step reaches round-off, the nearest overlapping time above it."""
+    s = hi
+    for _ in range(_NEWTON_ITERATIONS):
+        dx, dy, dvx, dvy = _relative(s, pi, pj, shift, c)
+        f = dx * dx + dy * dy - R * R
+        if f <= 0.0:
+            hi = s
+        else:
+            lo = s
+        if hi - lo <= 4e-16 * (1.0 + hi):
+            return hi
+        df = 2.0 * (dx * dvx + dy * dvy)
+        step = s - f / df if df != 0.0 else 0.5 * (lo + hi)
+        if not lo < step < hi:
+            step = 0.5 * (lo + hi)
+        if abs(step - s) <= 1e-15 * (1.0 + s):
+            # converged: Newton on a convex f approaches the root from outside (f > 0), so
+            # step up to the first time that overlaps
+            nudge = 1e-15 * (1.0 + s)
+            while s + nudge < hi:
+                px, py, _, _ = _relative(s + nudge, pi, pj, shift, c)
+                if px * px + py * py <= R * R:
+                    return s + nudge
+                nudge *= 2.0
+            return hi
+        s = step
+    return hi
+
+
+@njit(cache=True)
+def first_contact(pi, pj, shift, R, h, c, A):
+    """First time s in [0, h] at which the pieces pi, pj (pj shifted by shift in x) touch,
+    |D(s)| = R; 0 if they overlap at s = 0; -1 if they do not touch in [0, h]. A bounds
+    |D''| (bound_pair_acceleration). The window rule of the module docstring."""
+    dx0, dy0, _, _ = _relative(0.0, pi, pj, shift, c)
+    if dx0 * dx0 + dy0 * dy0 <= R * R:
+        return 0.0
+    # a stack of windows (a, b, level), processed left first
+    stack_a = np.empty(MIN_WINDOW_LEVEL + 2)
+    stack_b = np.empty(MIN_WINDOW_LEVEL + 2)
+    stack_l = np.empty(MIN_WINDOW_LEVEL + 2, dtype=np.int64)
+    stack_a[0], stack_b[0], stack_l[0] = 0.0, h, 0
+    n = 1
+    while n > 0:
+        n -= 1
+        a, b, level = stack_a[n], stack_b[n], stack_l[n]
+        ax, ay, avx, avy = _relative(a, pi, pj, shift, c)
+        bx, by, _, _ = _relative(b, pi, pj, shift, c)
+        w = b - a
+        bend = 0.125 * A * w * w
+        dist, lam = _chord_distance(ax, ay, bx, by)
+        if dist - bend > R:
+            continue
+        end_in = bx * bx + by * by <= R * R
+        if level >= MIN_WINDOW_LEVEL:
+            if end_in:
+                return _root(pi, pj, shift, c, R, a, b)
+            s = a + lam * w   # the chord's closest point: a dip inside R there brackets it
+            sx, sy, _, _ = _relative(s, pi, pj, shift, c)
+            if s > a and sx * sx + sy * sy <= R * R:
+                return _root(pi, pj, shift, c, R, a, s)
+            continue
+        if end_in:
+            speed = math.hypot(avx, avy) - A * w
+            reach = max(math.hypot(ax, ay), math.hypot(bx, by)) + bend
+            if speed > 0.0 and speed * speed > reach * A:    # f convex: one root
+                return _root(pi, pj, shift, c, R, a, b)
+        mid = a + 0.5 * w
+        stack_a[n], stack_b[n], stack_l[n] = mid, b, level + 1
+        stack_a[n + 1], stack_b[n + 1], stack_l[n + 1] = a, mid, level + 1
+        n += 2
+    return -1.0
+
+
+@njit(cache=True)
+def pair_accelerations(xi, yi, vxi, vyi, wi, ri, xj, yj, vxj, vyj, wj, rj, law, c_d,
+                       ui, gi, yci, uj, gj, ycj, fluid_torque=FLUID_TORQUE_NONE):
+    """Accelerations (x, y, spin) of spheres i and j in contact, and the x acceleration of
+    each from the pair force alone: gravity, the pair force (module docstring; n from j to
+    i, t = (-n_y, n_x), slip v_t = (v_i - v_j).t - l_i w_i - l_j w_j), the drag
+    c_d (u + g (y - y_c) - v) and, with FLUID_TORQUE_STOKES, the Stokes torque. xj is that
+    of j's nearest image. Returns (axi, ayi, ali, axj, ayj, alj, cxi, cxj, overlap)."""
+    dx, dy = xi - xj, yi - yj
+    dist = math.hypot(dx, dy)
+    nx, ny = dx / dist, dy / dist
+    R = ri + rj
+    li, lj = ri * dist / R, rj * dist / R
+    v_n = (vxi - vxj) * nx + (vyi - vyj) * ny
+    v_t = -(vxi - vxj) * ny + (vyi - vyj) * nx - li * wi - lj * wj
+    f_n, f_t = pair_force(R - dist, v_n, v_t, law)
+    fx, fy = f_n * nx - f_t * ny, f_n * ny + f_t * nx
+    mi, mj = (2.0 * ri) ** 3, (2.0 * rj) ** 3
+    cxi, cxj = fx / mi, -fx / mj
+    axi = cxi + c_d * (ui + gi * (yi - yci) - vxi)
+    axj = cxj + c_d * (uj + gj * (yj - ycj) - vxj)
+    ayi = fy / mi - 1.0 - c_d * vyi
+    ayj = -fy / mj - 1.0 - c_d * vyj
+    ali = -li * f_t / (0.1 * mi * (2.0 * ri) ** 2)
+    alj = -lj * f_t / (0.1 * mj * (2.0 * rj) ** 2)
+    if fluid_torque != FLUID_TORQUE_NONE:
+        ali -= SPIN_RATE_PER_DRAG * c_d * (wi + 0.5 * gi)
+        alj -= SPIN_RATE_PER_DRAG * c_d * (wj + 0.5 * gj)
+    return axi, ayi, ali, axj, ayj, alj, cxi, cxj, R - dist
+
+
+@njit(cache=True)
+def pair_contact(si, sj, ri, rj, law, dt, max_steps, t_limit, c_d, ui, gi, uj, gj,
+                 fluid_torque=FLUID_TORQUE_NONE):
+    """Integrate the contact of spheres i and j from their states si, sj (arrays x, y, vx,
+    vy, w; updated in place; sj's x that of j's nearest image) until they separate (zero
+    overlap, landed on) or until t_limit: velocity Verlet with step dt, the force at the
+    predicted velocity (dem/bounce.contact_phase's stepping). The drag's profile is
+    U = u + g (y - y0) about each sphere's height y0 on entry. Returns (status, elapsed,
+    steps, impulse_i, impulse_j): status PAIR_SEPARATED, PAIR_TIME_LIMIT or
+    PAIR_STEP_LIMIT, and the x impulse of the pair force per unit mass of each sphere."""
+    yci, ycj = si[1], sj[1]
+    acc = pair_accelerations(si[0], si[1], si[2], si[3], si[4], ri, sj[0], sj[1], sj[2],
+                             sj[3], sj[4], rj, law, c_d, ui, gi, yci, uj, gj, ycj, fluid_torque)
+    elapsed, steps = 0.0, 0
+    imp_i, imp_j = 0.0, 0.0
+    R = ri + rj
+    while True:
+        if steps >= max_steps:
+            return PAIR_STEP_LIMIT, elapsed, steps, imp_i, imp_j
+        h = dt
+        last = False
+        if elapsed + h >= t_limit:
+            h = t_limit - elapsed
+            last = True
+            if h <= 1e-12 * dt:
+                return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j
+        for attempt in range(4):
+            hxi, hyi, hwi = si[2] + 0.5 * h * acc[0], si[3] + 0.5 * h * acc[1], si[4] + 0.5 * h * acc[2]
+            hxj, hyj, hwj = sj[2] + 0.5 * h * acc[3], sj[3] + 0.5 * h * acc[4], sj[4] + 0.5 * h * acc[5]
+            xi1, yi1 = si[0] + h * hxi, si[1] + h * hyi
+            xj1, yj1 = sj[0] + h * hxj, sj[1] + h * hyj
+            acc1 = pair_accelerations(
+                xi1, yi1, si[2] + h * acc[0], si[3] + h * acc[1], si[4] + h * acc[2], ri,
+                xj1, yj1, sj[2] + h * acc[3], sj[3] + h * acc[4], sj[4] + h * acc[5], rj,
+                law, c_d, ui, gi, yci, uj, gj, ycj, fluid_torque)
+            if acc1[8] > 0.0 or attempt == 3:
+                break
+            # the pair separates within the step: retake it to end at zero overlap (the
+            # overlap over the step is the quadratic through its start value and rate and
+            # the trial end value, as for the bed contacts)
+            dx, dy = si[0] - sj[0], si[1] - sj[1]
+            dist = math.hypot(dx, dy)
+            rate = -(dx * (si[2] - sj[2]) + dy * (si[3] - sj[3])) / dist
+            s = _event_time(R - dist, rate, acc1[8], h)
+            if s >= h * (1.0 - 1e-12):
+                break
+            h = s
+            last = False
+        imp_i += 0.5 * h * (acc[6] + acc1[6])
+        imp_j += 0.5 * h * (acc[7] + acc1[7])
+        si[0], si[1], si[4] = xi1, yi1, hwi + 0.5 * h * acc1[2]
+        si[2], si[3] = hxi + 0.5 * h * acc1[0], hyi + 0.5 * h * acc1[1]
+        sj[0], sj[1], sj[4] = xj1, yj1, hwj + 0.5 * h * acc1[5]
+        sj[2], sj[3] = hxj + 0.5 * h * acc1[3], hyj + 0.5 * h * acc1[4]
+        acc = acc1
+        elapsed += h
+        steps += 1
+        if acc1[8] <= 1e-12 * R:
+            return PAIR_SEPARATED, elapsed, steps, imp_i, imp_j
+        if last:
+            return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j
+
+
+@njit(cache=True)
+def sort_order(order, key):
+    """Insertion sort of the index array order by key[order] (in place): O(N) on the
+    nearly sorted order of the previous interval."""
+    for k in range(1, order.shape[0]):
+        p = order[k]
+        v = key[p]
+        m = k - 1
+        while m >= 0 and key[order[m]] > v:
+            order[m + 1] = order[m]
+            m -= 1
+        order[m + 1] = p
+
+
+@njit(cache=True)
+def candidate_pairs(order, lo, hi, period, pairs):
+    """Pairs (i, j) whose x-extents [lo, hi] overlap on the circle of length period (lo
+    wrapped into [0, period), hi = lo + width, width < period / 2; order sorts lo): each
+    extent is compared with those that start after it, past the seam shifted by one period.
+    Writes up to pairs.shape[0] pairs; returns how many there were."""
+    n = order.shape[0]
+    count = 0
+    for k in range(n):
+        i = order[k]
+        for step in range(1, n):
+            m = k + step
+            shift = 0.0
+            if m >= n:
+                m -= n
+                shift = period
+            j = order[m]
+            if lo[j] + shift > hi[i]:
+                break
+            if count < pairs.shape[0]:
+                pairs[count, 0], pairs[count, 1] = i, j
+            count += 1
+    return count
