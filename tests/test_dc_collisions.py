@@ -1,0 +1,327 @@
+"""Binary collisions between DC particles (dc.collisions; issue 17 item 1). Reference values
+come from closed forms (the damped oscillator, straight relative paths in uniform flow),
+brute-force searches and dense sampling done here, or from the build before the switch
+existed; not from the code under test."""
+import hashlib
+import math
+
+import numpy as np
+import pytest
+
+from saltpipe.dc import collisions, flight, run
+from saltpipe.dem.bed import make_bed
+from saltpipe.dem.contact import contact_time
+from saltpipe.params import ContactLaw, DCError, DCOptions
+
+CONTACT = ContactLaw(k_n=1e7, gamma_n=181.8, gamma_t=181.8, mu=0.5)
+LAW = CONTACT.kernel_array()
+C_D = 0.18      # 18 / St at St = 100
+
+
+def _dt(n_c):
+    """The bed contact's step: the contact time of a unit sphere on an immobile one / n_c."""
+    return contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / n_c
+
+
+def _restitution_closed_form(m_eff):
+    """e_n of m_eff x'' = -k_n x - gamma_n x' from x = 0, x' = v: the contact ends when x
+    returns to 0, half a damped period pi / omega_d later, the velocity then being
+    -v exp(-zeta omega_0 pi / omega_d)."""
+    omega_0 = math.sqrt(CONTACT.k_n / m_eff)
+    zeta = CONTACT.gamma_n / (2.0 * math.sqrt(CONTACT.k_n * m_eff))
+    omega_d = omega_0 * math.sqrt(1.0 - zeta**2)
+    return math.exp(-zeta * omega_0 * math.pi / omega_d)
+
+
+def _head_on(r_i, r_j, speed, n_c):
+    """Two spheres approaching along x at +-speed, touching: the measured e_n and duration."""
+    si = np.array([0.0, 5.0, speed, 0.0, 0.0])
+    sj = np.array([r_i + r_j, 5.0, -speed, 0.0, 0.0])
+    status, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(n_c), 10**6,
+                                                       1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    assert status == collisions.PAIR_SEPARATED
+    return -(si[2] - sj[2]) / (2.0 * speed), elapsed
+
+
+@pytest.mark.parametrize("r_i, r_j", [(0.5, 0.5), (0.55, 0.45)])
+def test_head_on_collision_gives_the_closed_form_restitution(r_i, r_j):
+    """Equal unit spheres: m_eff = 1/2 and e_n = 0.880 (Table 1); a 0.55/0.45 pair has the
+    pair's effective mass m_i m_j / (m_i + m_j) too. Gravity acts on both alike."""
+    m_i, m_j = (2 * r_i) ** 3, (2 * r_j) ** 3
+    m_eff = m_i * m_j / (m_i + m_j)
+    expected = _restitution_closed_form(m_eff)
+    if r_i == r_j:
+        assert expected == pytest.approx(0.880, abs=5e-4)
+    e, elapsed = _head_on(r_i, r_j, 2.0, 400)     # (the error is 4e-4 at n_c = 50: below)
+    assert e == pytest.approx(expected, abs=1e-5)
+    zeta = CONTACT.gamma_n / (2.0 * math.sqrt(CONTACT.k_n * m_eff))
+    assert elapsed == pytest.approx(math.pi / math.sqrt(CONTACT.k_n / m_eff * (1 - zeta**2)),
+                                    rel=1e-4)
+
+
+def test_restitution_converges_at_second_order_in_the_contact_step():
+    expected = _restitution_closed_form(0.5)
+    errors = [abs(_head_on(0.5, 0.5, 2.0, n_c)[0] - expected) for n_c in (25, 50, 100, 200)]
+    orders = [math.log2(a / b) for a, b in zip(errors, errors[1:])]
+    assert errors[1] < 1e-3                 # the default n_c = 50
+    assert all(1.8 < p < 2.2 for p in orders), (errors, orders)
+
+
+def _oblique():
+    """An oblique collision with spin, unequal spheres, friction sliding and sticking."""
+    r_i, r_j = 0.53, 0.46
+    R = r_i + r_j
+    angle = 0.7
+    si = np.array([3.0, 4.0, 6.0, -1.0, 4.0])      # (spins: the contact point slips)
+    sj = np.array([3.0 + R * math.cos(angle), 4.0 - R * math.sin(angle), -2.0, 3.0, 9.0])
+    return si, sj, r_i, r_j
+
+
+def test_an_oblique_collision_with_friction_conserves_momentum():
+    si, sj, r_i, r_j = _oblique()
+    m = np.array([(2 * r_i) ** 3, (2 * r_j) ** 3])
+    before = np.array([si.copy(), sj.copy()])
+    status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
+        si, sj, r_i, r_j, LAW, _dt(50), 10**6, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    after = np.array([si, sj])
+    assert status == collisions.PAIR_SEPARATED and steps > 20
+    assert abs(after[0, 4] - before[0, 4]) > 1.0      # friction acted on the spins
+    scale = np.abs(m * before[:, 2]).sum()
+    assert abs((m * after[:, 2]).sum() - (m * before[:, 2]).sum()) < 1e-14 * scale
+    # vertically, gravity takes (m_i + m_j) per unit time from the pair
+    vy = (m * after[:, 3]).sum() - (m * before[:, 3]).sum() + m.sum() * elapsed
+    assert abs(vy) < 1e-14 * scale
+    # the pair force's impulses are equal and opposite
+    assert m[0] * imp_i == pytest.approx(-m[1] * imp_j, rel=1e-13)
+    assert m[0] * imp_i == pytest.approx(m[0] * (after[0, 2] - before[0, 2]), rel=1e-12)
+
+
+def test_an_oblique_collision_conserves_angular_momentum_about_a_fixed_point():
+    """L = sum m (x v_y - y v_x) + I w about the origin, in the frame falling freely with
+    gravity (velocity Verlet integrates the uniform acceleration exactly, so there y' = y +
+    t^2/2 and v_y' = v_y + t): the pair force's moment and the torques at the contact point
+    cancel, so L is conserved to round-off."""
+    si, sj, r_i, r_j = _oblique()
+    m = np.array([(2 * r_i) ** 3, (2 * r_j) ** 3])
+    inertia = 0.1 * m * (2 * np.array([r_i, r_j])) ** 2
+
+    def moment(states, t):
+        x, y = states[:, 0], states[:, 1] + 0.5 * t * t
+        vx, vy = states[:, 2], states[:, 3] + t
+        return float((m * (x * vy - y * vx) + inertia * states[:, 4]).sum())
+
+    before = moment(np.array([si.copy(), sj.copy()]), 0.0)
+    _, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(50), 10**6, 1.0,
+                                                  0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    after = moment(np.array([si, sj]), elapsed)
+    assert abs(after - before) < 1e-13 * (abs(before) + 10.0)
+
+
+def _piece(x, y, vx, vy, u=0.0, g=0.0):
+    return np.array([x, y, vx, vy, u, g])
+
+
+def _straight_first_contact(pi, pj, R, c):
+    """In a uniform flow (g = 0) with the same drag, D(s) = D0 + dV (1 - e^{-cs}) / c: a
+    straight relative path; the contact is the first root of |D0 + dV tau| = R."""
+    D0 = pi[:2] - pj[:2]
+    dV = pi[2:4] - pj[2:4]
+    a, b, q = dV @ dV, 2 * D0 @ dV, D0 @ D0 - R * R
+    disc = b * b - 4 * a * q
+    if disc < 0:
+        return -1.0
+    tau = (-b - math.sqrt(disc)) / (2 * a)
+    if tau < 0 or c * tau >= 1:
+        return -1.0
+    return -math.log1p(-c * tau) / c
+
+
+@pytest.mark.parametrize("miss", [-1e-3, -1e-8, 1e-8, 0.3])
+def test_first_contact_of_a_grazing_pass_in_uniform_flow(miss):
+    """Two pieces that pass at closest distance R + miss in the middle of the interval, far
+    apart at both its ends: a graze 1e-8 deep is found at its closed-form time, a miss by
+    1e-8 is not."""
+    R, h, c = 1.0, 0.25, C_D
+    b = R + miss                             # impact parameter of the straight path
+    pi = _piece(0.0, 5.0 + b, 20.0, 0.0, u=2.0)
+    pj = _piece(0.0, 5.0, 0.0, 0.0, u=2.0)
+    # put j where the path's closest point comes at mid-interval
+    tau_mid = -math.expm1(-c * h / 2) / c
+    pj[0] = 20.0 * tau_mid
+    bi = collisions.flight_bounds(pi, h, c)
+    bj = collisions.flight_bounds(pj, h, c)
+    A = collisions.bound_pair_acceleration(bi, bj, c)
+    s = collisions.first_contact(pi, pj, 0.0, R, h, c, A)
+    expected = _straight_first_contact(pi, pj, R, c)
+    dx0 = pi[:2] - pj[:2]
+    assert dx0 @ dx0 > 4 * R * R                         # apart at the start ...
+    xi, yi, _, _ = flight.state(h, *pi[:4], c, pi[4], pi[5])
+    xj, yj, _, _ = flight.state(h, *pj[:4], c, pj[4], pj[5])
+    assert math.hypot(xi - xj, yi - yj) > 2 * R          # ... and at the end
+    if expected < 0:
+        assert s == -1.0
+    else:
+        assert s == pytest.approx(expected, abs=1e-9)
+        assert 0.1 < s < 0.125
+
+
+def test_first_contact_in_shear_matches_dense_sampling():
+    """Random pieces in a sheared profile (no closed form): the first contact agrees with
+    the first sign change of |D|^2 - R^2 on a fine grid, refined by bisection here."""
+    rng = np.random.default_rng(4)
+    h, c = 0.25, C_D
+    found = 0
+    for _ in range(300):
+        pi = _piece(0.0, rng.uniform(3, 6), rng.uniform(-2, 15), rng.uniform(-6, 6),
+                    u=rng.uniform(0, 10), g=rng.uniform(0, 2))
+        pj = _piece(rng.uniform(-3, 3), rng.uniform(3, 6), rng.uniform(-2, 15),
+                    rng.uniform(-6, 6), u=rng.uniform(0, 10), g=rng.uniform(0, 2))
+        R = rng.uniform(0.9, 1.1)
+        if any(flight.apex_time(p[3], c) <= h for p in (pi, pj)):
+            continue                 # a piece has no apex (the kernel's rule)
+        grid = np.linspace(0, h, 20001)
+
+        def gap(s):
+            a = flight.state(s, *pi[:4], c, pi[4], pi[5])
+            b = flight.state(s, *pj[:4], c, pj[4], pj[5])
+            return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 - R * R
+
+        f = np.array([gap(s) for s in grid])
+        if f[0] <= 0:
+            continue
+        inside = np.nonzero(f <= 0)[0]
+        A = collisions.bound_pair_acceleration(collisions.flight_bounds(pi, h, c),
+                                               collisions.flight_bounds(pj, h, c), c)
+        s = collisions.first_contact(pi, pj, 0.0, R, h, c, A)
+        if inside.size == 0:
+            assert s == -1.0 or gap(s) <= 0   # (a graze between grid points may be found)
+            continue
+        lo, hi = grid[inside[0] - 1], grid[inside[0]]
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if gap(mid) <= 0 else (mid, hi)
+        assert s == pytest.approx(hi, abs=1e-10)
+        found += 1
+    assert found > 20
+
+
+def test_the_pair_sweep_finds_the_brute_force_pairs_across_the_seam():
+    """Random x-extents on a periodic domain, many of them across its end: the sorted sweep
+    gives exactly the pairs a brute-force O(N^2) comparison of the circular extents gives."""
+    rng = np.random.default_rng(8)
+    period = 100.0
+    for trial in range(20):
+        n = 300
+        start = rng.uniform(-3, period + 3, n)          # some beyond either end
+        width = rng.uniform(0.5, 4.0, n)
+        lo = start - period * np.floor(start / period)
+        hi = lo + width
+        order = rng.permutation(n)
+        collisions.sort_order(order, lo)
+        assert np.all(np.diff(lo[order]) >= 0)
+        pairs = np.empty((20 * n, 2), dtype=np.int64)
+        count = collisions.candidate_pairs(order, lo, hi, period, pairs)
+        found = {tuple(sorted(p)) for p in pairs[:count]}
+        assert len(found) == count                       # each pair once
+        brute = set()
+        for i in range(n):
+            for j in range(i + 1, n):
+                gap_ij = (lo[j] - lo[i]) % period        # j starts inside i, or i inside j
+                gap_ji = (lo[i] - lo[j]) % period
+                if gap_ij <= width[i] or gap_ji <= width[j]:
+                    brute.add((i, j))
+        assert found == brute
+        assert any(hi[i] > period for i, _ in brute)     # pairs across the seam were tested
+
+
+def _short_options(**changes):
+    base = dict(domain_length=256.0, averaging_time=50.0, max_time=150.0, transient_min=25.0,
+                steady_window=25.0, block_time=12.5, checkpoint_interval=50.0,
+                progress_interval=1e9)
+    base.update(changes)
+    return DCOptions(**base)
+
+
+def _short_run_digest(**changes):
+    """SHA-256 over every output array and counter of a short DC run (M = 3.1e-2, 256 d);
+    the same function, run by the build before dc.collisions existed, made the pin below."""
+    out = run.simulate(100.0, 0.05, 3.1e-2, _short_options(**changes), make_bed("regular", 64),
+                       CONTACT, seed=7)
+    digest = hashlib.sha256()
+    for part in ("scalars", "profiles", "jumps", "bounces"):
+        for name in sorted(out[part]):
+            if name != "collisions":
+                digest.update(np.ascontiguousarray(out[part][name]).tobytes())
+    digest.update(out["series"].tobytes())
+    for name in sorted(out["meta"]):
+        if name != "wall_time":
+            digest.update(repr(out["meta"][name]).encode())
+    return digest.hexdigest(), out
+
+
+#: _short_run_digest() of main at d0b24fb, before dc.collisions (regenerate only from a
+#: build without the switch: this pins that `none` is that build, bit for bit)
+_NONE_DIGEST = "4498217885f551fa1102fd515dab0c63ac4091c565fbf54d86e2b5647fd90535"
+
+
+def test_collisions_none_is_bit_identical_to_the_build_before_the_switch():
+    digest, out = _short_run_digest(collisions="none")
+    assert digest == _NONE_DIGEST
+    assert "collisions" not in out and "collisions" not in out["jumps"]
+
+
+def test_binary_collisions_change_the_run_and_are_counted():
+    digest, out = _short_run_digest(collisions="binary")
+    assert digest != _NONE_DIGEST
+    c = out["collisions"]
+    assert c["collisions_located"] > 10
+    assert out["meta"]["stalls"] == 0
+    counts = out["jumps"]["collisions"]
+    assert counts.size == out["jumps"]["time"].size and counts.max() >= 1
+    assert c["collision_jump_fraction"] == pytest.approx((counts > 0).mean())
+    # rate per particle and time unit: two particles per collision of the window
+    assert 0 < c["collision_rate"] < 1
+
+
+def test_binary_with_no_contact_is_the_collision_free_run():
+    """Where no pair ever touches, every operation is the collision-free loop's: a dilute
+    run (two particles, whose extents overlap now and then but which never touch: seed 1)
+    gives the same outputs with binary as with none."""
+    the_bed = make_bed("regular", 64)
+    a = run.simulate(100.0, 0.05, 1.6e-3, _short_options(domain_length=512.0), the_bed,
+                     CONTACT, seed=1)
+    b = run.simulate(100.0, 0.05, 1.6e-3, _short_options(domain_length=512.0, collisions="binary"),
+                     the_bed, CONTACT, seed=1)
+    assert b["collisions"]["collision_pairs_compared"] > 10
+    assert b["collisions"]["collisions_located"] == 0
+    assert b["collisions"]["collision_missed_pair_intervals"] == 0
+    for part in ("scalars", "profiles", "bounces"):
+        for name, value in a[part].items():
+            np.testing.assert_array_equal(value, b[part][name], err_msg=f"{part}.{name}")
+    np.testing.assert_array_equal(a["series"], b["series"])
+
+
+def test_collisions_per_jump_count_the_jumps_window():
+    """Collisions of a jump's particle in (take-off, landing]; each collision counts for
+    both its particles."""
+    log = np.zeros((4, collisions.N_LOG))
+    log[:, collisions.L_T] = [1.0, 2.5, 2.5, 9.0]
+    log[:, collisions.L_I] = [0, 0, 1, 2]
+    log[:, collisions.L_J] = [1, 2, 2, 0]
+    jumps = {"time": np.array([3.0, 8.0, 10.0, 3.0]), "flight_time": np.array([2.5, 5.0, 2.0, 1.0]),
+             "particle": np.array([0, 0, 0, 2])}
+    # particle 0: collisions at 1.0, 2.5, 9.0; particle 2: 2.5 (twice), 9.0
+    np.testing.assert_array_equal(run.collisions_per_jump(jumps, log), [2, 0, 1, 2])
+
+
+@pytest.mark.parametrize("changes, words", [
+    (dict(collisions="ternary"), ["dc.collisions", "'ternary'", "none, binary"]),
+    (dict(collisions="binary", mode="uniform"), ["dc.collisions = binary", "dc.mode = 'uniform'"]),
+    (dict(collisions="binary", fluid_interval=0.5, flight_step=0.25, block_time=12.5),
+     ["dc.collisions = binary", "dc.fluid_interval = 0.5", "dc.flight_step = 0.25"]),
+])
+def test_bad_collision_settings_fail_clearly(changes, words):
+    with pytest.raises(DCError) as err:
+        _short_options(**changes).check()
+    for word in words:
+        assert word in str(err.value)
