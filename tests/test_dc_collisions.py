@@ -37,7 +37,7 @@ def _head_on(r_i, r_j, speed, n_c):
     """Two spheres approaching along x at +-speed, touching: the measured e_n and duration."""
     si = np.array([0.0, 5.0, speed, 0.0, 0.0])
     sj = np.array([r_i + r_j, 5.0, -speed, 0.0, 0.0])
-    status, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(n_c), 10**6,
+    status, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(n_c), 1.0,
                                                        1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     assert status == collisions.PAIR_SEPARATED
     return -(si[2] - sj[2]) / (2.0 * speed), elapsed
@@ -82,7 +82,7 @@ def test_an_oblique_collision_with_friction_conserves_momentum():
     m = np.array([(2 * r_i) ** 3, (2 * r_j) ** 3])
     before = np.array([si.copy(), sj.copy()])
     status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
-        si, sj, r_i, r_j, LAW, _dt(50), 10**6, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        si, sj, r_i, r_j, LAW, _dt(50), 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     after = np.array([si, sj])
     assert status == collisions.PAIR_SEPARATED and steps > 20
     assert abs(after[0, 4] - before[0, 4]) > 1.0      # friction acted on the spins
@@ -94,6 +94,23 @@ def test_an_oblique_collision_with_friction_conserves_momentum():
     # the pair force's impulses are equal and opposite
     assert m[0] * imp_i == pytest.approx(-m[1] * imp_j, rel=1e-13)
     assert m[0] * imp_i == pytest.approx(m[0] * (after[0, 2] - before[0, 2]), rel=1e-12)
+
+
+def test_a_collision_far_along_the_domain_is_the_collision_at_its_start():
+    """The contact is integrated about i's centre: at x = 5e4 (unwrapped positions grow)
+    it ends, like at x = 3, at zero overlap after the same steps (the overlap is resolved
+    to round-off of R, not of x)."""
+    near = _oblique()
+    far = _oblique()
+    far[0][0] += 5e4
+    far[1][0] += 5e4
+    a = collisions.pair_contact(near[0], near[1], near[2], near[3], LAW, _dt(50), 1.0, 1.0,
+                                0.0, 0.0, 0.0, 0.0, 0.0)
+    b = collisions.pair_contact(far[0], far[1], far[2], far[3], LAW, _dt(50), 1.0, 1.0,
+                                0.0, 0.0, 0.0, 0.0, 0.0)
+    assert a[0] == b[0] == collisions.PAIR_SEPARATED and a[2] == b[2]
+    np.testing.assert_allclose(far[0][2:], near[0][2:], rtol=1e-9)
+    np.testing.assert_allclose(far[1][2:], near[1][2:], rtol=1e-9)
 
 
 def test_an_oblique_collision_conserves_angular_momentum_about_a_fixed_point():
@@ -111,7 +128,7 @@ def test_an_oblique_collision_conserves_angular_momentum_about_a_fixed_point():
         return float((m * (x * vy - y * vx) + inertia * states[:, 4]).sum())
 
     before = moment(np.array([si.copy(), sj.copy()]), 0.0)
-    _, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(50), 10**6, 1.0,
+    _, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(50), 1.0, 1.0,
                                                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     after = moment(np.array([si, sj]), elapsed)
     assert abs(after - before) < 1e-13 * (abs(before) + 10.0)

@@ -20,9 +20,13 @@ u_a, g of the frozen profile): its "piece". Collisions are searched between piec
   otherwise the window is halved, left half first. A window whose end overlaps (|D(b)| <= R,
   |D(a)| > R) brackets the first contact when f(s) = |D|^2 - R^2 is convex on it
   (f'' = 2 (|D'|^2 + D.D'') >= 2 (|D'(a)| - A w)^2 - 2 |D|max A > 0, so one root): it is
-  then found by Newton safeguarded by bisection. Windows stop halving at h / 2^MIN_WINDOW_LEVEL:
-  there a chord that dips inside R is checked at its closest point, so the rule misses
-  only a graze shallower than A (h / 2^MIN_WINDOW_LEVEL)^2 / 8 (~1e-14 d);
+  then found by Newton safeguarded by bisection. A window is also cleared when f is
+  positive at its start and provably rising through it (the pair separating). Windows stop
+  halving where A w^2 / 8 < GRAZE_DEPTH R (or at h / 2^MIN_WINDOW_LEVEL): there a chord that
+  dips inside R is checked at its closest point, so the rule misses only a graze shallower
+  than GRAZE_DEPTH R = 1e-10 d. A pair that stays within such a graze of touching through
+  the interval (moving together) could need ~h / w windows: after WINDOW_BUDGET of them it
+  is taken as not touching and counted;
 - the contact: velocity Verlet with the bed contact's step dt (dem/bounce.contact_phase),
   the velocity-dependent force at the predicted velocity, the contact started at the root
   (zero overlap) and its end (zero overlap again) landed on by retaking the last step.
@@ -44,7 +48,7 @@ import numpy as np
 from numba import njit
 
 from ..dem.bounce import FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, _event_time
-from ..dem.contact import pair_force
+from ..dem.contact import LAW_GAMMA_N, LAW_K_N, pair_force
 from ..timing import install as _install_compile_clock
 from . import flight
 
@@ -62,19 +66,28 @@ N_LOG = 6
 #: start that are no cut contact (a contact not located because a sphere was not in a
 #: single flight piece: left to pass, see kernel._advance_colliding); pair-contact steps;
 #: pairs compared (their swept extents overlap); contacts that ended with a sphere
-#: overlapping a bed sphere (handed to the bed contact phase); contacts cut by the step
-#: limit; log rows dropped (log full)
-CC_LOCATED, CC_RESUMED, CC_MISSED, CC_STEPS, CC_PAIRS, CC_BED_HANDOFF, CC_STEP_LIMIT, \
-    CC_DROPPED = range(8)
-N_CC = 8
+#: overlapping a bed sphere (handed to the bed contact phase); enduring contacts cut
+#: (ENDURING_CONTACT_TIMES); pair searches that ran out of windows (first_contact: -2);
+#: log rows dropped (log full)
+CC_LOCATED, CC_RESUMED, CC_MISSED, CC_STEPS, CC_PAIRS, CC_BED_HANDOFF, CC_ENDURING, \
+    CC_UNRESOLVED, CC_DROPPED = range(9)
+N_CC = 9
 
 #: status of pair_contact
-PAIR_SEPARATED, PAIR_TIME_LIMIT, PAIR_STEP_LIMIT = 0, 1, 2
+PAIR_SEPARATED, PAIR_TIME_LIMIT, PAIR_ENDURING = 0, 1, 2
+#: a pair contact is cut after this many normal contact times of the pair (an enduring
+#: contact: a relative drag pressing two spheres together lets them roll about each other
+#: for ~1 time unit, 5e4 steps, blind to the bed); the spheres then go on without the
+#: pair force (counted: CC_ENDURING)
+ENDURING_CONTACT_TIMES = 20.0
 #: piece columns (the state at the interval start and the chord of the frozen profile)
 P_X, P_Y, P_VX, P_VY, P_U, P_G = range(6)
 N_PIECE = 6
-#: windows stop halving at h / 2^MIN_WINDOW_LEVEL (module docstring)
+#: windows stop halving at h / 2^MIN_WINDOW_LEVEL, or where their bend bound A w^2 / 8 is
+#: below GRAZE_DEPTH R (module docstring); a pair search gives up after WINDOW_BUDGET windows
 MIN_WINDOW_LEVEL = 40
+GRAZE_DEPTH = 1e-10
+WINDOW_BUDGET = 4096
 _NEWTON_ITERATIONS = 100
 
 
@@ -163,20 +176,29 @@ def _root(pi, pj, shift, c, R, lo, hi):
 @njit(cache=True)
 def first_contact(pi, pj, shift, R, h, c, A):
     """First time s in [0, h] at which the pieces pi, pj (pj shifted by shift in x) touch,
-    |D(s)| = R; 0 if they overlap at s = 0; -1 if they do not touch in [0, h]. A bounds
-    |D''| (bound_pair_acceleration). The window rule of the module docstring."""
+    |D(s)| = R; 0 if they overlap at s = 0; -1 if they do not touch in [0, h]; -2 if the
+    window budget ran out first (a pair that stays within a graze of touching all along:
+    treated as not touching, and counted). A bounds |D''| (bound_pair_acceleration). The
+    window rule of the module docstring; a window is also cleared when f = |D|^2 - R^2 is
+    positive at its start and provably rising through it: f'/2 = D.D' >= D(a).D'(a) -
+    w ((|D'(a)| + A w)^2 + |D|max A)."""
     dx0, dy0, _, _ = _relative(0.0, pi, pj, shift, c)
     if dx0 * dx0 + dy0 * dy0 <= R * R:
         return 0.0
-    # a stack of windows (a, b, level), processed left first
+    # windows stop halving where the bend bound is below GRAZE_DEPTH (or at h / 2^40)
+    w_min = max(h * 2.0 ** -MIN_WINDOW_LEVEL, math.sqrt(8.0 * GRAZE_DEPTH * R / max(A, 1e-300)))
+    # a stack of windows (a, b), processed left first
     stack_a = np.empty(MIN_WINDOW_LEVEL + 2)
     stack_b = np.empty(MIN_WINDOW_LEVEL + 2)
-    stack_l = np.empty(MIN_WINDOW_LEVEL + 2, dtype=np.int64)
-    stack_a[0], stack_b[0], stack_l[0] = 0.0, h, 0
+    stack_a[0], stack_b[0] = 0.0, h
     n = 1
+    windows = 0
     while n > 0:
+        windows += 1
+        if windows > WINDOW_BUDGET:
+            return -2.0
         n -= 1
-        a, b, level = stack_a[n], stack_b[n], stack_l[n]
+        a, b = stack_a[n], stack_b[n]
         ax, ay, avx, avy = _relative(a, pi, pj, shift, c)
         bx, by, _, _ = _relative(b, pi, pj, shift, c)
         w = b - a
@@ -184,8 +206,13 @@ def first_contact(pi, pj, shift, R, h, c, A):
         dist, lam = _chord_distance(ax, ay, bx, by)
         if dist - bend > R:
             continue
+        reach = max(math.hypot(ax, ay), math.hypot(bx, by)) + bend
+        speed_a = math.hypot(avx, avy)
+        start_out = ax * ax + ay * ay > R * R
+        if start_out and ax * avx + ay * avy > w * ((speed_a + A * w) ** 2 + reach * A):
+            continue
         end_in = bx * bx + by * by <= R * R
-        if level >= MIN_WINDOW_LEVEL:
+        if w <= w_min or n >= MIN_WINDOW_LEVEL:
             if end_in:
                 return _root(pi, pj, shift, c, R, a, b)
             s = a + lam * w   # the chord's closest point: a dip inside R there brackets it
@@ -194,13 +221,12 @@ def first_contact(pi, pj, shift, R, h, c, A):
                 return _root(pi, pj, shift, c, R, a, s)
             continue
         if end_in:
-            speed = math.hypot(avx, avy) - A * w
-            reach = max(math.hypot(ax, ay), math.hypot(bx, by)) + bend
+            speed = speed_a - A * w
             if speed > 0.0 and speed * speed > reach * A:    # f convex: one root
                 return _root(pi, pj, shift, c, R, a, b)
         mid = a + 0.5 * w
-        stack_a[n], stack_b[n], stack_l[n] = mid, b, level + 1
-        stack_a[n + 1], stack_b[n + 1], stack_l[n + 1] = a, mid, level + 1
+        stack_a[n], stack_b[n] = mid, b
+        stack_a[n + 1], stack_b[n + 1] = a, mid
         n += 2
     return -1.0
 
@@ -237,15 +263,40 @@ def pair_accelerations(xi, yi, vxi, vyi, wi, ri, xj, yj, vxj, vyj, wj, rj, law, 
 
 
 @njit(cache=True)
-def pair_contact(si, sj, ri, rj, law, dt, max_steps, t_limit, c_d, ui, gi, uj, gj,
+def pair_contact_time(ri, rj, law):
+    """t_c = pi / omega_d of the normal contact of spheres ri, rj (m = (2r)^3), effective
+    mass m_eff = m_i m_j / (m_i + m_j): omega_d^2 = k_n / m_eff - (gamma_n / 2 m_eff)^2."""
+    mi, mj = (2.0 * ri) ** 3, (2.0 * rj) ** 3
+    m_eff = mi * mj / (mi + mj)
+    omega_sq = law[LAW_K_N] / m_eff - (law[LAW_GAMMA_N] / (2.0 * m_eff)) ** 2
+    return math.pi / math.sqrt(omega_sq) if omega_sq > 0.0 else math.inf
+
+
+@njit(cache=True)
+def pair_contact(si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj, gj,
                  fluid_torque=FLUID_TORQUE_NONE):
     """Integrate the contact of spheres i and j from their states si, sj (arrays x, y, vx,
     vy, w; updated in place; sj's x that of j's nearest image) until they separate (zero
-    overlap, landed on) or until t_limit: velocity Verlet with step dt, the force at the
-    predicted velocity (dem/bounce.contact_phase's stepping). The drag's profile is
-    U = u + g (y - y0) about each sphere's height y0 on entry. Returns (status, elapsed,
-    steps, impulse_i, impulse_j): status PAIR_SEPARATED, PAIR_TIME_LIMIT or
-    PAIR_STEP_LIMIT, and the x impulse of the pair force per unit mass of each sphere."""
+    overlap, landed on), until t_limit or for at most max_duration: velocity Verlet with
+    step dt, the force at the predicted velocity (dem/bounce.contact_phase's stepping). The
+    drag's profile is U = u + g (y - y0) about each sphere's height y0 on entry. Returns
+    (status, elapsed, steps, impulse_i, impulse_j): status PAIR_SEPARATED, PAIR_TIME_LIMIT
+    or PAIR_ENDURING (max_duration reached), and the x impulse of the pair force per unit
+    mass of each sphere."""
+    # about i's centre on entry: the overlap is then resolved to round-off of R, not of
+    # the unwrapped x (~1e4 d)
+    x_ref, y_ref = si[0], si[1]
+    si[0], si[1], sj[0], sj[1] = 0.0, 0.0, sj[0] - x_ref, sj[1] - y_ref
+    status, elapsed, steps, imp_i, imp_j = _pair_steps(si, sj, ri, rj, law, dt, max_duration,
+                                                       t_limit, c_d, ui, gi, uj, gj, fluid_torque)
+    si[0], si[1], sj[0], sj[1] = si[0] + x_ref, si[1] + y_ref, sj[0] + x_ref, sj[1] + y_ref
+    return status, elapsed, steps, imp_i, imp_j
+
+
+@njit(cache=True)
+def _pair_steps(si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj, gj,
+                fluid_torque):
+    """pair_contact's steps, positions relative to i's centre on entry."""
     yci, ycj = si[1], sj[1]
     acc = pair_accelerations(si[0], si[1], si[2], si[3], si[4], ri, sj[0], sj[1], sj[2],
                              sj[3], sj[4], rj, law, c_d, ui, gi, yci, uj, gj, ycj, fluid_torque)
@@ -253,10 +304,10 @@ def pair_contact(si, sj, ri, rj, law, dt, max_steps, t_limit, c_d, ui, gi, uj, g
     imp_i, imp_j = 0.0, 0.0
     R = ri + rj
     while True:
-        if steps >= max_steps:
-            return PAIR_STEP_LIMIT, elapsed, steps, imp_i, imp_j
+        if elapsed >= max_duration:
+            return PAIR_ENDURING, elapsed, steps, imp_i, imp_j
         h = dt
-        last = False
+        last, landed = False, False
         if elapsed + h >= t_limit:
             h = t_limit - elapsed
             last = True
@@ -283,7 +334,7 @@ def pair_contact(si, sj, ri, rj, law, dt, max_steps, t_limit, c_d, ui, gi, uj, g
             if s >= h * (1.0 - 1e-12):
                 break
             h = s
-            last = False
+            last, landed = False, True
         imp_i += 0.5 * h * (acc[6] + acc1[6])
         imp_j += 0.5 * h * (acc[7] + acc1[7])
         si[0], si[1], si[4] = xi1, yi1, hwi + 0.5 * h * acc1[2]
@@ -293,7 +344,7 @@ def pair_contact(si, sj, ri, rj, law, dt, max_steps, t_limit, c_d, ui, gi, uj, g
         acc = acc1
         elapsed += h
         steps += 1
-        if acc1[8] <= 1e-12 * R:
+        if landed or acc1[8] <= 0.0:    # (a step landed on the zero of the overlap ends it)
             return PAIR_SEPARATED, elapsed, steps, imp_i, imp_j
         if last:
             return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j

@@ -632,11 +632,13 @@ def _collide(i, j, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, ac
     u_i, g_i = fluid.velocity(si[1] - z0, U, dz, St, Sh)
     u_j, g_j = fluid.velocity(sj[1] - z0, U, dz, St, Sh)
     status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
-        si, sj, radius[i], radius[j], law, dt, max_steps, t_end - t - s, c_d, u_i, g_i,
+        si, sj, radius[i], radius[j], law, dt,
+        collisions.ENDURING_CONTACT_TIMES * collisions.pair_contact_time(radius[i], radius[j], law),
+        t_end - t - s, c_d, u_i, g_i,
         u_j, g_j, fluid_torque)
     cc[collisions.CC_STEPS] += steps
-    if status == collisions.PAIR_STEP_LIMIT:
-        cc[collisions.CC_STEP_LIMIT] += 1
+    if status == collisions.PAIR_ENDURING:
+        cc[collisions.CC_ENDURING] += 1
     t_c = t + s + elapsed
     if s > 0.0:
         cc[collisions.CC_LOCATED] += 1
@@ -792,6 +794,8 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
             elif s > 0.0:
                 ev_s[n_ev], ev_i[n_ev], ev_j[n_ev], ev_shift[n_ev] = s, i, j, shift
                 n_ev += 1
+            elif s == -2.0:
+                cc[collisions.CC_UNRESOLVED] += 1
         # contacts in the order of their times; a particle that has collided has left its
         # piece, and its later contacts in this interval are not searched
         while True:

@@ -445,4 +445,5 @@ def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, are
 COLLISION_COUNTERS = ("collisions_located", "collisions_resumed",
                       "collision_missed_pair_intervals", "collision_steps",
                       "collision_pairs_compared", "collision_bed_handoffs",
-                      "collision_step_limits", "collision_records_dropped")
+                      "collisions_enduring_cut", "collision_searches_unresolved",
+                      "collision_records_dropped")
