@@ -342,3 +342,18 @@ def test_bad_collision_settings_fail_clearly(changes, words):
         _short_options(**changes).check()
     for word in words:
         assert word in str(err.value)
+
+
+def test_a_binary_run_writes_its_collision_outputs_with_units(tmp_path):
+    from saltpipe import io
+
+    _, out = _short_run_digest(collisions="binary")
+    ds = io.dc_run_dataset(out, 100.0, 0.05, {})
+    assert ds.attrs["collisions"] == "binary"
+    assert ds["per_jump_collisions"].sizes["jump"] == out["jumps"]["time"].size
+    for name in ("collision_rate", "collision_jump_fraction", "per_jump_collisions",
+                 "collisions_located"):
+        assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+    _, none = _short_run_digest(collisions="none")
+    plain = io.dc_run_dataset(none, 100.0, 0.05, {})
+    assert "collisions" not in plain.attrs and "per_jump_collisions" not in plain

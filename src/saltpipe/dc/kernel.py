@@ -20,8 +20,12 @@ the profile is then frozen while every particle is advanced to the end of the in
   bed spheres around it, skipped above the bed's reach; contacts switch on at the first
   step that finds an overlap), with the same fluid and the same fluid interval.
 
-Particles do not collide with each other (the paper's choice): nothing searches for
-particle pairs. Bed spheres come from dem/bed.py, addressed by unwrapped index.
+Particles do not collide with each other (the paper's choice; dc.collisions = none):
+nothing searches for particle pairs. With dc.collisions = binary (multi-rate mode), the
+particles in a single flight piece over an interval are searched for pairs that touch and
+their contacts integrated (collisions.py, _advance_colliding); the kernel then takes the
+collision arrays, and without them numba prunes that branch. Bed spheres come from
+dem/bed.py, addressed by unwrapped index.
 
 Fluid torque (fluid_torque = FLUID_TORQUE_STOKES, config dc.fluid_torque = stokes; the
 paper's eq. 2.13 has none, the default): the spin relaxes towards half the fluid vorticity,

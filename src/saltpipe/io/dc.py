@@ -96,6 +96,30 @@ _DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fin
             "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples", "stalls",
             "steady_time", "end_time", "averaging_time", "contact_time_step")
 _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
+#: the collision outputs of a run with dc.collisions = binary (none: no such variables)
+register({
+    "collision_rate": (RATE, "collisions per particle and time unit in the averaging window "
+                             "(each collision counts for both its particles)"),
+    "collision_rate_err": (RATE, "statistical error (block averages) of collision_rate"),
+    "collision_jump_fraction": ("1", "fraction of the window's jumps with at least one "
+                                     "mid-air collision"),
+    "per_jump_collisions": ("1", "mid-air collisions of the jump's particle between its take-off "
+                                 "and its landing"),
+    "collisions_located": ("1", "pair contacts located within a fluid interval, whole run"),
+    "collisions_resumed": ("1", "pair contacts cut by an interval's end and resumed, whole run"),
+    "collision_missed_pair_intervals": ("1", "pair-intervals found overlapping at an interval "
+                                             "start without a located contact (left to pass), "
+                                             "whole run"),
+    "collision_steps": ("1", "pair-contact steps, whole run"),
+    "collision_pairs_compared": ("1", "pairs whose swept extents overlap, searched for a "
+                                      "contact, whole run"),
+    "collision_bed_handoffs": ("1", "pair contacts that ended with a sphere overlapping the bed "
+                                    "(handed to the bed contact phase), whole run"),
+    "collisions_enduring_cut": ("1", "pair contacts cut after 20 contact times, whole run"),
+    "collision_searches_unresolved": ("1", "pair searches that ran out of windows (taken as no "
+                                           "contact), whole run"),
+    "collision_records_dropped": ("1", "collision records lost to a full buffer (should be 0)"),
+})
 
 
 
@@ -182,6 +206,9 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                   "family": "family", **{k: k for k in _PER}}
     for out, key in jump_names.items():
         data["per_jump_" + out] = ("jump", jumps[key])
+    if "collisions" in result:     # dc.collisions = binary
+        data.update({name: ((), value) for name, value in result["collisions"].items()})
+        data["per_jump_collisions"] = ("jump", jumps["collisions"])
     bounce_names = {"time": "time", "particle": "particle", "diameter": "diameter",
                     **{k: k for k in _PER}}
     for out, key in bounce_names.items():
@@ -193,7 +220,8 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                       {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
-                       "fluid_torque": opts.get("fluid_torque", "none")})
+                       "fluid_torque": opts.get("fluid_torque", "none"),
+                       **({"collisions": "binary"} if "collisions" in result else {})})
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
     return ds
 
