@@ -1,16 +1,22 @@
 """Benchmark of the DC simulations (St = 100, Sh = 0.05, full config's dc section).
 
     python benchmarks/dc.py [--repeats 3] [--time 3000] [--uniform-time 10] [--paired]
+                            [--collisions] [--collision-time 200]
 
 Prints, for M = 1.6e-3, 1.2e-2 and 3.1e-2: wall time per simulated time unit and
 particle-steps per second of the multi-rate mode (medians of repeats, one core); the
 speed-up over the uniform mode (a plain velocity-Verlet loop at the same n_c: what a
 general DEM code does) at equal simulated time from the same state;
 with --paired, paired multi-particle runs of both modes (small domain, same seed) with
-their flux, mean impact angle and speed, and restitution statistics and statistical errors.
+their flux, mean impact angle and speed, and restitution statistics and statistical errors;
+with --collisions, the cost of dc.collisions = binary at M = 3.1e-2 against none (runs
+alternated, medians of repeats) and its collision counts, over the first 200 time units
+(later the collisions launch particles far above the layer and the binary run does not
+settle: docs/numerics.md).
 
 Targets (issue 5): a 3000-time-unit run at M = 1.2e-2 (about 120 particles) under 10 s;
 a speed-up over uniform stepping >= 100 (aim 300); the whole DC sweep under 5 minutes.
+Issue 17: collisions on cost at most 1.5x the collision-free run at M = 3.1e-2.
 """
 from __future__ import annotations
 
@@ -27,7 +33,7 @@ import numpy as np  # noqa: E402
 
 from saltpipe.config import contact_law, dc_options, dc_settings, load_config  # noqa: E402
 from saltpipe.stages import bed  # noqa: E402
-from saltpipe.dc import kernel, run  # noqa: E402
+from saltpipe.dc import collisions, kernel, run  # noqa: E402
 
 ST, SH = 100.0, 0.05
 
@@ -54,6 +60,10 @@ def main():
     parser.add_argument("--uniform-time", type=float, default=10.0,
                         help="simulated time of the speed-up comparison")
     parser.add_argument("--paired", action="store_true", help="paired statistics of both modes")
+    parser.add_argument("--collisions", action="store_true",
+                        help="cost of dc.collisions = binary against none at M = 3.1e-2")
+    parser.add_argument("--collision-time", type=float, default=200.0,
+                        help="simulated time of the collision cost comparison")
     args = parser.parse_args()
     config = load_config(os.path.join(os.path.dirname(__file__), "..", "config", "config.yaml"))
     entry = next(c for c in config["cases"] if (c["St"], c["Sh"]) == (ST, SH))
@@ -98,11 +108,34 @@ def main():
           f"particle-step), speed-up {rates['uniform'] / rates['multirate']:.0f}x")
     if args.paired:
         paired(opts, the_bed, contact)
+    if args.collisions:
+        collision_cost(opts, the_bed, contact, args.repeats, args.collision_time)
 
 
 def _copy(state):
     import copy
     return copy.deepcopy(state)
+
+
+def collision_cost(opts, the_bed, contact, repeats, T):
+    """Wall time of dc.collisions = binary over none at M = 3.1e-2, same seed, the two
+    alternated so that a load on the machine falls on both."""
+    M = 3.1e-2
+    walls = {"none": [], "binary": []}
+    states = {}
+    for _ in range(repeats):
+        for switch in walls:
+            states[switch] = timed_run(replace(opts, collisions=switch), the_bed, contact, M, T)
+            walls[switch].append(states[switch].wall_time)
+    off, on = (statistics.median(walls[k]) for k in ("none", "binary"))
+    cc = states["binary"].collision_counters
+    n = states["binary"].volume.size
+    print(f"collisions at M = {M:g} ({n} particles, {T:g} time units): none {off:.3f} s, "
+          f"binary {on:.3f} s (medians of {repeats}: none {', '.join(f'{w:.3f}' for w in walls['none'])}; "
+          f"binary {', '.join(f'{w:.3f}' for w in walls['binary'])}), cost ratio {on / off:.2f} "
+          f"(target <= 1.5); {cc[collisions.CC_LOCATED]} collisions located "
+          f"({2 * cc[collisions.CC_LOCATED] / (n * T):.3g} per particle and time unit), "
+          f"{cc[collisions.CC_MISSED]} pair-intervals missed, {cc[collisions.CC_PAIRS]} pairs compared")
 
 
 def paired(opts, the_bed, contact):
