@@ -48,16 +48,23 @@ def test_the_repository_stands_alone():
     assert not found, found
 
 
-def test_the_citation_file_cites_the_paper_and_this_version():
+def test_the_citation_file_cites_the_paper_and_this_release():
+    """CITATION.cff's version is the last release, tag vX.Y.Z, from which setuptools-scm
+    derives this tree's version (X.Y.Z, or X.Y.Z.postN.devM+g<commit> after it)."""
     import tomllib
 
     import yaml
+    from packaging.version import Version
 
-    root = Path(__file__).resolve().parents[1]
-    cff = yaml.safe_load((root / "CITATION.cff").read_text())
-    project = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert cff["cff-version"] == "1.2.0" and cff["type"] == "software"
-    assert cff["version"] == project["version"] and cff["license"] == "MIT"
+    assert cff["license"] == project["license"] == "MIT"
+    version = subprocess.run([sys.executable, "-m", "setuptools_scm"], cwd=ROOT, check=True,
+                             capture_output=True, text=True).stdout.strip()
+    assert Version(version).base_version == cff["version"], (
+        f"CITATION.cff cites {cff['version']}, this tree's version is {version}: a clone "
+        "without the release's tag (git fetch --tags), or a new release to cite")
     paper = cff["preferred-citation"]
     assert [a["family-names"] for a in paper["authors"]] == ["Valance", "Berzi"]
     assert paper["journal"] == "Journal of Fluid Mechanics" and paper["year"] == 2022

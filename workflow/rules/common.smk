@@ -28,6 +28,11 @@ except ConfigError as _err:
 config.clear()
 config.update(_validated)
 
+# the jobs record the commit of this workflow's tree in their outputs (io.netcdf.git_commit),
+# wherever saltpipe is installed: its site-packages copy is in no git tree. Set, not read,
+# hence no envvars: directive; a job, here or on a cluster node, inherits it.
+os.environ.update(SALTPIPE_WORKFLOW_DIR=str(workflow.basedir))   # io.netcdf.WORKFLOW_DIR_VARIABLE
+
 # every job writes under the working directory: say so at once if it cannot (a read-only
 # results/ otherwise ends in an OSError traceback from Snakemake or a job)
 for _folder in (Path.cwd(), Path.cwd() / "results"):

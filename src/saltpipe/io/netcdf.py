@@ -21,17 +21,65 @@ def section_hash(section) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def git_commit() -> str:
-    """The commit of the saltpipe source tree, '+dirty' if it has uncommitted changes."""
-    here = Path(__file__).resolve().parent
+#: set by the workflow (workflow/rules/common.smk) to the folder of its Snakefile, for its jobs
+WORKFLOW_DIR_VARIABLE = "SALTPIPE_WORKFLOW_DIR"
+
+
+def _git(folder, *args) -> str | None:
+    """The output of git in folder; None if git fails there (no work tree, no git)."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                                text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               cwd=here, capture_output=True, text=True, timeout=10).stdout
+        return subprocess.run(["git", *args], cwd=folder, capture_output=True, text=True,
+                              timeout=10, check=True).stdout
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("+dirty" if dirty.strip() else "")
+        return None
+
+
+def _tree_commit(folder) -> str | None:
+    """HEAD of the git work tree holding folder, '+dirty' if a tracked file has uncommitted
+    changes; None outside a work tree."""
+    commit = _git(folder, "rev-parse", "HEAD")
+    changes = _git(folder, "status", "--porcelain", "--untracked-files=no")
+    if commit is None or changes is None:
+        return None
+    return commit.strip() + ("+dirty" if changes.strip() else "")
+
+
+def _built_commit() -> str | None:
+    """The commit saltpipe was built from, '+dirty' if its tree had uncommitted changes, as
+    setuptools-scm recorded it in saltpipe/_build.py; None if it recorded none (built outside
+    git) or saltpipe was never built (a source tree on sys.path)."""
+    try:
+        from .. import _build
+    except ImportError:
+        return None
+    if not _build.commit:
+        return None
+    # from git, setuptools-scm writes 'g' and the hash (git describe's form)
+    commit = _build.commit.removeprefix("g")
+    return commit + ("+dirty" if _build.dirty else "")
+
+
+def git_commit() -> str:
+    """The commit of the code that makes an output, '+dirty' if it had uncommitted changes:
+
+    - in a workflow job, that of the workflow's git tree (WORKFLOW_DIR_VARIABLE): the rules and
+      scripts that ran are there (and the package too, installed with pip install -e);
+    - else that of the package's own tree, if saltpipe is imported from a git checkout;
+    - else the commit saltpipe was built from (pip install . puts it where no git tree is);
+    - else 'unknown'.
+
+    saltpipe_version says which package ran, also when it is not the workflow's commit.
+    """
+    workflow = os.environ.get(WORKFLOW_DIR_VARIABLE)
+    if workflow and (commit := _tree_commit(workflow)):
+        return commit
+    package = Path(__file__).resolve().parents[1]
+    # a package in site-packages may still lie inside some git tree (a venv in a repository):
+    # only a tree that tracks the package's files is its source
+    if (_git(package, "ls-files", "--error-unmatch", "__init__.py") is not None
+            and (commit := _tree_commit(package))):
+        return commit
+    return _built_commit() or "unknown"
 
 
 def provenance(config_section) -> dict:
