@@ -7,6 +7,7 @@
 # The config is validated with config/schema.yaml before any job is scheduled.
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/kernels.smk"
 include: "workflow/rules/rebound.smk"
 include: "workflow/rules/dc.smk"
 include: "workflow/rules/pt.smk"

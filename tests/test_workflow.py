@@ -1,6 +1,7 @@
 """The Snakemake workflow: config errors stop it before any job, a target schedules only
 the rules it needs, and the reduced config runs end to end."""
 import copy
+import json
 import os
 import re
 import shutil
@@ -206,6 +207,57 @@ def test_the_report_alone_needs_every_study_but_no_figure_it_does_not_show(tmp_p
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):
     config = {"cases": [{"St": 100, "Sh": 0.05}]}
     assert scheduled(tmp_path, config=config)["pt_analytic"] == 1
+
+
+#: a Snakefile that prints the config saltpipe.workflow.workflow_config makes of a run's
+#: --configfile and --config (beside it: config/config.yaml, the repository's)
+CONFIG_PROBE = """
+import json
+from saltpipe.workflow import configfiles_given, workflow_config
+print("PROBE", json.dumps({"given": [str(f) for f in configfiles_given(workflow)],
+                           "config": workflow_config(workflow, config)}))
+"""
+
+
+def probe_config(tmp_path, *args):
+    (tmp_path / "config").mkdir(exist_ok=True)
+    shutil.copy(ROOT / "config" / "config.yaml", tmp_path / "config" / "config.yaml")
+    (tmp_path / "Snakefile").write_text(CONFIG_PROBE)
+    run = subprocess.run([SNAKEMAKE, "-n", "-s", str(tmp_path / "Snakefile"), "--directory",
+                          str(tmp_path), *args], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout.split("PROBE ", 1)[1].splitlines()[0])
+
+
+def test_a_configfile_replaces_config_yaml_and_config_values_merge_key_by_key(tmp_path):
+    """The config of a run: Snakemake's documented behaviour would merge a --configfile over
+    a configfile: directive, so saltpipe reads which files were given from Snakemake's
+    internals (saltpipe.workflow.configfiles_given): a release that changes them fails here."""
+    from saltpipe.config import validate
+
+    default = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    alone = probe_config(tmp_path)
+    assert alone == {"given": [], "config": validate(default)}
+
+    # config.yaml's studies.fluid_torque (true, not the default) is kept beside the new key
+    merged = probe_config(tmp_path, "--config", "studies={fluid_torque_hold_ups: [0.0016]}")
+    expected = copy.deepcopy(default)
+    expected["studies"]["fluid_torque_hold_ups"] = [0.0016]
+    assert default["studies"]["fluid_torque"] is True
+    assert merged == {"given": [], "config": validate(expected)}
+
+    own = {"cases": [{"St": 100, "Sh": 0.05}]}
+    (tmp_path / "own.yaml").write_text(yaml.safe_dump(own))
+    replaced = probe_config(tmp_path, "--configfile", str(tmp_path / "own.yaml"))
+    assert replaced == {"given": [str(tmp_path / "own.yaml")], "config": validate(own)}
+    assert replaced["config"]["studies"]["fluid_torque"] is False     # the schema's default
+
+
+def test_a_snakemake_without_the_configfiles_it_was_given_is_named():
+    from saltpipe.workflow import configfiles_given
+
+    with pytest.raises(RuntimeError, match=r"Snakemake \S+ has no workflow.config_settings.configfiles"):
+        configfiles_given(object())
 
 
 @pytest.mark.parametrize("config, expected", [

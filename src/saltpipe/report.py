@@ -935,7 +935,8 @@ def _cost(doc: Document, benchmarks: dict):
 # --- the whole report ---------------------------------------------------------------------
 def build(paths: dict, main_case: str, out_dir) -> Path:
     """Write out_dir/index.html, out_dir/index.md and out_dir/figures/*.png from the
-    outputs in `paths` (see workflow/rules/report.smk for its keys). Returns the HTML path."""
+    outputs in `paths` (its keys: _report_inputs in workflow/rules/common.smk). Returns the
+    HTML path."""
     out_dir = Path(out_dir)
     law = _open(paths.get("law"))
     numerics = {c: io.open_dataset(p) for c, p in paths.get("numeric", {}).items()}

@@ -24,6 +24,45 @@ from pathlib import Path
 SNAKEFILE = Path(__file__).resolve().parents[2] / "Snakefile"
 
 
+def configfiles_given(workflow) -> list[Path]:
+    """The files given with --configfile (or the API's ConfigSettings.configfiles) to the
+    Snakemake run of `workflow`, the object a Snakefile sees as `workflow`.
+
+    Snakemake documents no way to tell them apart from values given with --config (both end
+    in `config`), so this reads its internals, here and nowhere else: pyproject.toml bounds
+    Snakemake's version for it, and tests/test_workflow.py fails when a release changes it.
+    """
+    try:
+        return [Path(f) for f in workflow.config_settings.configfiles]
+    except AttributeError as err:
+        from snakemake import __version__ as snakemake_version
+
+        raise RuntimeError(
+            f"Snakemake {snakemake_version} has no workflow.config_settings.configfiles, "
+            "which saltpipe reads to tell --configfile from --config: use the Snakemake "
+            "version of requirements/lock-linux-x86_64-py311.txt (README, \"Install\")") from err
+
+
+def workflow_config(workflow, config) -> dict:
+    """The validated config of a run: the --configfile files alone, each complete (Snakemake
+    merges them in order), or else config/config.yaml beside the Snakefile; values given with
+    --config merged over either, key by key (snakemake.utils.update_config).
+
+    config: the `config` of the Snakefile, which Snakemake filled from --configfile and
+    --config. Raises saltpipe.config.ConfigError for an unreadable or invalid config.
+    """
+    from snakemake.utils import update_config
+
+    from .config import read_yaml, validate
+
+    merged = dict(config)
+    if not configfiles_given(workflow):
+        # no configfile: directive, which would merge every --configfile over the default
+        merged = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
+        update_config(merged, dict(config))
+    return validate(merged)
+
+
 @dataclass(frozen=True)
 class ScheduledJob:
     """One job of a DAG: its rule, its wildcards and its benchmark file (None without)."""

@@ -1,8 +1,11 @@
-# Configuration and naming shared by every rule file.
+# Configuration, naming and the functions of every rules file, collected here as snakemake
+# --lint asks (it flags a file with both a `def` and the word "rule" before a colon on one
+# line, a comment's too: hence no rules here, and the wording of some docstrings).
 #
 # No `configfile:` directive: Snakemake would merge a --configfile over it, and every
 # config under config/ is complete on its own. Without --configfile the paper's
-# reproduction, config/config.yaml, is used, with any --config values merged over it.
+# reproduction, config/config.yaml, is used, with any --config values merged over it
+# (saltpipe.workflow.workflow_config).
 
 import os
 import re
@@ -10,18 +13,12 @@ import sys
 from pathlib import Path
 
 from snakemake.io import strip_wildcard_constraints
-from snakemake.utils import update_config
 
-from saltpipe.config import ConfigError, case_name, cases, pt_case_entry, read_yaml, validate
+from saltpipe.config import ConfigError, case_name, cases, dc_settings, number_name, pt_case_entry
+from saltpipe.workflow import workflow_config
 
 try:
-    if not workflow.overwrite_configfiles:
-        _given = dict(config)
-        _default = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
-        config.clear()
-        config.update(_default)
-        update_config(config, _given)
-    _validated = validate(config)
+    _validated = workflow_config(workflow, config)
 except ConfigError as _err:
     sys.stderr.write(f"saltpipe: {_err}\n")
     sys.exit(1)
@@ -56,12 +53,12 @@ BENCHMARK_JOBS = {}
 
 def bench(rule, job=None, jobs=None, when=True):
     """Benchmark file of a rule's jobs: benchmarks/out/<rule>.tsv, or benchmarks/out/<rule>/<job>.tsv
-    for a rule with wildcards (job: its pattern, e.g. "{case}/M{value}"; the report groups the
+    for one with wildcards (job: its pattern, e.g. "{case}/M{value}"; the report groups the
     files by rule from this layout).
 
     It also records which jobs this config runs, for the report: `jobs`, the wildcards of each
-    (required with `job`), and `when`, whether the config runs the rule at all: a bool, or a
-    function of no argument (for a switch set in a later rule file), called at DAG time.
+    (required with `job`), and `when`, whether the config runs it at all (a bool, or a
+    function of no argument for a switch set in a later file, called at DAG time).
     """
     if (job is None) != (jobs is None):
         raise ValueError(f"bench({rule!r}): give both the job pattern and the jobs, or neither")
@@ -86,7 +83,7 @@ def benchmark_logs():
             continue
         named = strip_wildcard_constraints(str(each.benchmark))
         if each.name not in BENCHMARK_JOBS or named != BENCHMARK_JOBS[each.name][0]:
-            raise ValueError(f"rule {each.name}: name its benchmark file with "
+            raise ValueError(f"the benchmark file of {each.name}: name it with "
                              f"bench({each.name!r}, ...) (common.smk), for the report")
         pattern, jobs, when = BENCHMARK_JOBS[each.name]
         log_pattern = strip_wildcard_constraints(str(each.log[0])) if each.log else None
@@ -98,7 +95,8 @@ def benchmark_logs():
 
 
 def section(*keys):
-    """The config sections a rule depends on, passed as params: a change re-runs the rule."""
+    """The config sections that a rule's jobs depend on, passed as params (a change re-runs
+    them)."""
     return {k: config[k] for k in keys}
 
 
@@ -114,22 +112,82 @@ def rebound_fit_section():
     return {"rebound": {k: v for k, v in config["rebound"].items() if k != "source"}}
 
 
-# numba's kernels compiled once into its cache before the jobs that use them (which would
-# otherwise each compile them side by side: 20 s for the DC kernel, 12 s for the shots')
-rule compile_kernels:
-    output:
-        "results/numba/{kernels}.txt",
-    wildcard_constraints:
-        kernels="dc|shots",
-    log:
-        "logs/numba/{kernels}.log",
-    benchmark:
-        bench("compile_kernels", "{kernels}", jobs=[{"kernels": k} for k in ("dc", "shots")])
-    script:
-        "../scripts/compile_kernels.py"
+# the functions of dc.smk
+def _dc_grid():
+    grid = {}
+    for entry in config["cases"]:
+        name = case_name(entry["St"], entry["Sh"])
+        hold_ups = entry.get("dc", {}).get("hold_ups", [])
+        grid[name] = {number_name(m): float(m) for m in sorted(map(float, hold_ups))}
+    return grid
 
 
-#: the input that makes a job wait for its kernels (compile_kernels); ancient: its date
-#: never makes the job out of date (rebuilding the record does not re-run the DC grid)
-DC_KERNELS = ancient("results/numba/dc.txt")
-SHOT_KERNELS = ancient("results/numba/shots.txt")
+def dc_runs(case):
+    return [f"results/dc/{case}/M{value}.nc" for value in DC_GRID.get(case, {})]
+
+
+def _dc_run_config(wc):
+    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
+    # (the run's own identity only: its seed derives from the case and M, config.run_seed,
+    # so inserting a hold-up changes no other run's params)
+    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": DC_GRID[wc.case][wc.value],
+            "dc": dc_settings(config, entry), **section("contact", "bed")}
+
+
+def fluid_torque_runs(arm):
+    """The study's run files of one arm: none (the grid's own runs) or stokes."""
+    folder = "results/dc" if arm == "none" else "results/studies/fluid_torque"
+    return [f"{folder}/{FLUID_TORQUE_CASE}/M{v}.nc" for v in FLUID_TORQUE_VALUES]
+
+
+def _fluid_torque_run_config(wc):
+    if wc.value not in FLUID_TORQUE_VALUES:
+        raise ValueError(f"M = {wc.value} is not a hold-up of the fluid-torque study "
+                         f"({', '.join(FLUID_TORQUE_VALUES)})")
+    grid = _dc_run_config(wc)      # the grid run's section (seed, settings), torque on
+    return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
+
+
+# the functions of pt.smk
+def _stability_dc(wc):
+    """The case's DC dataset, when the case has DC runs: the file then says where each
+    run sits relative to the PT branches."""
+    return {"dc": f"results/dc/{wc.case}.nc"} if wc.case in DC_CASES else {}
+
+
+# the functions of figures.smk
+def _with_dc(**inputs):
+    """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
+    def chosen(wildcards):
+        return inputs if WITH_DC else {}
+    return chosen
+
+
+# the functions of report.smk
+def _report_inputs(wildcards):
+    inputs = {
+        "law": "results/rebound/law.nc",
+        "sensitivity": "results/rebound/sensitivity.nc",
+        "robustness": "results/rebound/robustness.nc",
+        "pt_convergence": "results/convergence/pt_numeric.nc",
+        "pt_extremes": "results/convergence/pt_numeric_extremes.nc",
+        "dc_extremes": "results/convergence/dc_extremes.nc",
+        "critical_shields": "results/pt_analytic/critical_shields.nc",
+        "numeric": expand("results/pt_numeric/{case}.nc", case=CASES),
+        "analytic": f"results/pt_analytic/{MAIN_CASE}.nc",
+        "dc": expand("results/dc/{case}.nc", case=DC_CASES),
+        "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
+        "shot_convergence": "results/convergence/impact_shots.nc",
+        "figures": expand("results/figures/convergence_{name}.png",
+                          name=["impact_shots", "pt_numeric", "dc"]),
+        "paper_figures": expand("results/figures/fig{nn}.png", nn=PAPER_FIGURES),
+    }
+    if WITH_DC:
+        inputs["pdf_run"] = PDF_RUN
+        inputs["spin_shots"] = "results/rebound/spin_shots.nc"
+    if config["verification"]["lammps"]:
+        inputs["lammps"] = "results/verification/lammps.nc"
+    if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
+        inputs["fluid_torque"] = FLUID_TORQUE_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    return inputs

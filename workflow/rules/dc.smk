@@ -1,32 +1,8 @@
 # DC simulations (paper 2.3): one job per (case, hold-up), then one dataset per case.
 # A killed run resumes from its checkpoint (results/dc/<case>/M<value>.checkpoint.npz).
 
-from saltpipe.config import dc_settings, number_name
-
-
-def _dc_grid():
-    grid = {}
-    for entry in config["cases"]:
-        name = case_name(entry["St"], entry["Sh"])
-        hold_ups = entry.get("dc", {}).get("hold_ups", [])
-        grid[name] = {number_name(m): float(m) for m in sorted(map(float, hold_ups))}
-    return grid
-
-
 DC_GRID = _dc_grid()
 DC_CASES = [name for name, runs in DC_GRID.items() if runs]
-
-
-def dc_runs(case):
-    return [f"results/dc/{case}/M{value}.nc" for value in DC_GRID.get(case, {})]
-
-
-def _dc_run_config(wc):
-    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
-    # (the run's own identity only: its seed derives from the case and M, config.run_seed,
-    # so inserting a hold-up changes no other run's params)
-    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": DC_GRID[wc.case][wc.value],
-            "dc": dc_settings(config, entry), **section("contact", "bed")}
 
 
 rule dc_run:
@@ -119,20 +95,6 @@ FLUID_TORQUE_CASE = case_name(_TORQUE_ENTRY["St"], _TORQUE_ENTRY["Sh"])
 FLUID_TORQUE_VALUES = [number_name(m) for m in _TORQUE_HOLD_UPS]
 FLUID_TORQUE_ON = bool(config["studies"]["fluid_torque"]) and bool(FLUID_TORQUE_VALUES)
 FLUID_TORQUE_STUDY = f"results/studies/fluid_torque/{FLUID_TORQUE_CASE}.nc"
-
-
-def fluid_torque_runs(arm):
-    """The study's run files of one arm: none (the grid's own runs) or stokes."""
-    folder = "results/dc" if arm == "none" else "results/studies/fluid_torque"
-    return [f"{folder}/{FLUID_TORQUE_CASE}/M{v}.nc" for v in FLUID_TORQUE_VALUES]
-
-
-def _fluid_torque_run_config(wc):
-    if wc.value not in FLUID_TORQUE_VALUES:
-        raise ValueError(f"M = {wc.value} is not a hold-up of the fluid-torque study "
-                         f"({', '.join(FLUID_TORQUE_VALUES)})")
-    grid = _dc_run_config(wc)      # the grid run's section (seed, settings), torque on
-    return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
 
 
 # a DC run like dc_run's (its script, its threads), written beside the study

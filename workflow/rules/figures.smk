@@ -15,13 +15,6 @@ DC_PDF_FIGURES = ["09", "10", "11"]            # rule fig_dc_pdf
 PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
 
 
-def _with_dc(**inputs):
-    """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
-    def chosen(wildcards):
-        return inputs if WITH_DC else {}
-    return chosen
-
-
 rule fig02:
     input:
         unpack(_with_dc(spin="results/rebound/spin_shots.nc")),

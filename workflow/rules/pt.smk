@@ -64,12 +64,6 @@ rule pt_numeric:
         "../scripts/pt_numeric.py"
 
 
-def _stability_dc(wc):
-    """The case's DC dataset, when the case has DC runs: the file then says where each
-    run sits relative to the PT branches."""
-    return {"dc": f"results/dc/{wc.case}.nc"} if wc.case in DC_CASES else {}
-
-
 rule stability:
     input:
         unpack(_stability_dc),

@@ -1,35 +1,6 @@
 # The accuracy, cost and robustness report: built from the outputs and benchmark files only.
 
 
-def _report_inputs(wildcards):
-    inputs = {
-        "law": "results/rebound/law.nc",
-        "sensitivity": "results/rebound/sensitivity.nc",
-        "robustness": "results/rebound/robustness.nc",
-        "pt_convergence": "results/convergence/pt_numeric.nc",
-        "pt_extremes": "results/convergence/pt_numeric_extremes.nc",
-        "dc_extremes": "results/convergence/dc_extremes.nc",
-        "critical_shields": "results/pt_analytic/critical_shields.nc",
-        "numeric": expand("results/pt_numeric/{case}.nc", case=CASES),
-        "analytic": f"results/pt_analytic/{MAIN_CASE}.nc",
-        "dc": expand("results/dc/{case}.nc", case=DC_CASES),
-        "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
-        "shot_convergence": "results/convergence/impact_shots.nc",
-        "figures": expand("results/figures/convergence_{name}.png",
-                          name=["impact_shots", "pt_numeric", "dc"]),
-        "paper_figures": expand("results/figures/fig{nn}.png", nn=PAPER_FIGURES),
-    }
-    if WITH_DC:
-        inputs["pdf_run"] = PDF_RUN
-        inputs["spin_shots"] = "results/rebound/spin_shots.nc"
-    if config["verification"]["lammps"]:
-        inputs["lammps"] = "results/verification/lammps.nc"
-    if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
-        inputs["fluid_torque"] = FLUID_TORQUE_STUDY
-        inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
-    return inputs
-
-
 rule report:
     input:
         unpack(_report_inputs),
