@@ -5,12 +5,12 @@
 rule compile_kernels:
     output:
         "results/numba/{kernels}.txt",
-    wildcard_constraints:
-        kernels="dc|shots",
     log:
         "logs/numba/{kernels}.log",
     benchmark:
         bench("compile_kernels", "{kernels}", jobs=[{"kernels": k} for k in ("dc", "shots")])
+    wildcard_constraints:
+        kernels="dc|shots",
     script:
         "../scripts/compile_kernels.py"
 
