@@ -116,7 +116,7 @@ def test_law_file_holds_both_fits_the_paper_and_a_consistent_law(dem_files):
 
 def test_robustness_rows_say_what_happened(dem_files):
     rob = io.open_dataset(dem_files / "robustness.nc")
-    assert rob.sizes["case"] == 3
+    assert rob.sizes["extreme_case"] == 3
     assert all(str(o).startswith(("converged", "failed")) for o in rob["outcome"].values)
 
 

@@ -359,16 +359,16 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
 
     rows = []
     if robustness is not None:
-        for k in range(robustness.sizes["case"]):
-            r = robustness.isel(case=k)
+        for k in range(robustness.sizes["extreme_case"]):
+            r = robustness.isel(extreme_case=k)
             rows.append(["impact shots", f"{r['case_label'].values} (θ = {g(r['nominal_angle'].values)}°, "
                          f"speed {g(r['shot_speed'].values)}, k_n = {g(r['k_n'].values)})",
                          str(r["outcome"].values),
                          f"dt error (n_c vs 2 n_c): e_vec {g(r['e_vec_dt_error'].values, 2)}, "
                          f"e_y {g(r['e_y_dt_error'].values, 2)}", g(r["wall_time"].values, 2)])
     if pt_extremes is not None:
-        for k in range(pt_extremes.sizes["case"]):
-            r = pt_extremes.isel(case=k)
+        for k in range(pt_extremes.sizes["extreme_case"]):
+            r = pt_extremes.isel(extreme_case=k)
             rows.append(["numerical PT", f"St = {g(r['St'].values)}, Sh = "
                          f"{g(r['shields_factor'].values, 4)} Sh_c", str(r["outcome"].values),
                          f"M at the fold {g(r['fold_hold_up'].values)}, |λ| there "

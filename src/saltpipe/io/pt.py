@@ -233,9 +233,10 @@ register({
 
 def pt_extremes_dataset(rows, config_section) -> xr.Dataset:
     """Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc)."""
-    data = {k: ("case", np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
+    data = {k: ("extreme_case",
+                np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
             for k in rows[0]}
-    return make_dataset(data, {"case": np.arange(len(rows))},
+    return make_dataset(data, {"extreme_case": np.arange(len(rows))},
                         "Numerical PT in stiff and extreme cases", config_section)
 
 

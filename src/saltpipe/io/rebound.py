@@ -181,10 +181,10 @@ def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, 
 def robustness_dataset(rows, steps_per_contact, shots, config_section):
     """Stiff and extreme impact shots, one row per case (results/rebound/robustness.nc)."""
     keys = [k for k in rows[0] if k not in ("case_label", "outcome")]
-    data = {k: ("case", np.array([r[k] for r in rows])) for k in keys}
-    data["case_label"] = ("case", np.array([r["case_label"] for r in rows], dtype=object))
-    data["outcome"] = ("case", np.array([r["outcome"] for r in rows], dtype=object))
-    return make_dataset(data, {"case": np.arange(len(rows))},
+    data = {k: ("extreme_case", np.array([r[k] for r in rows])) for k in keys}
+    data["case_label"] = ("extreme_case", np.array([r["case_label"] for r in rows], dtype=object))
+    data["outcome"] = ("extreme_case", np.array([r["outcome"] for r in rows], dtype=object))
+    return make_dataset(data, {"extreme_case": np.arange(len(rows))},
                         "Impact shots in stiff and extreme cases", config_section,
                         {"steps_per_contact": steps_per_contact, "shots_per_case": shots})
 

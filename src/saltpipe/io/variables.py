@@ -141,7 +141,7 @@ register({
     "fit_chi2_per_dof": ("1", "chi^2 per degree of freedom of the fit"),
     "alt_fit_chi2_per_dof": ("1", "chi^2 per degree of freedom of the fit to the other definition of e"),
     "scenario": ("1", "DEM scenario: bed variant and contact damping"),
-    "case": ("1", "index of the stiff or extreme case"),
+    "extreme_case": ("1", "index of the stiff or extreme case"),
     "case_label": ("1", "what the case varies"),
     "k_n": ("m g'/d", "normal spring stiffness"),
     "gamma_n": ("m sqrt(g'/d)", "normal damping coefficient"),
