@@ -52,3 +52,23 @@ def make_torque_study():
                                 "spin_relaxation_rate": 0.6})
 
     return torque_study
+
+
+@pytest.fixture
+def check_case_file(tmp_path):
+    """A check that a per-case dataset, written and read back, says its case in scalar
+    coordinates (the name as in its path, St, Sh) and still in the attributes St and Sh."""
+    import xarray as xr
+
+    from saltpipe import io
+
+    def check(ds, name, St, Sh):
+        path = io.write_netcdf(ds, tmp_path / "case_file.nc")
+        with xr.open_dataset(path) as back:
+            back.load()
+            assert {"case", "St", "Sh"} <= set(back.coords), list(back.coords)
+            assert [back[k].dims for k in ("case", "St", "Sh")] == [()] * 3
+            assert (back["case"].item(), back["St"].item(), back["Sh"].item()) == (name, St, Sh)
+            assert (back.attrs["St"], back.attrs["Sh"]) == (St, Sh)
+        return back
+    return check

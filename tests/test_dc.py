@@ -8,7 +8,7 @@ import pytest
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from saltpipe import stages
+from saltpipe import io, stages
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.bounce import FLUID_TORQUES
@@ -409,6 +409,15 @@ def test_jump_records_are_consistent(short_run):
     assert np.all(j["impact_vy"] < 0) and np.all(j["rebound_vy"] > 0)
     np.testing.assert_array_equal(j["family"], (j["jump_height"] >= 15.0).astype(np.int8))
     assert np.all(j["jump_length"] > 0)   # the flow carries every jump downstream
+
+
+def test_a_run_and_its_case_file_say_their_case_in_coordinates(short_run, check_case_file):
+    run_ds = check_case_file(io.dc_run_dataset(short_run, ST, SH, {}), "St100_Sh0.05", ST, SH)
+    assert "hold_up_target" in run_ds.coords and run_ds["hold_up_target"].dims == ()
+    assert run_ds["hold_up_target"].item() == 1.2e-2
+    case = check_case_file(io.dc_case_dataset([run_ds], {}), "St100_Sh0.05", ST, SH)
+    assert case["flux"].dims == ("hold_up_target",)
+    assert case["flux"].values.tolist() == [short_run["scalars"]["flux"]]
 
 
 @pytest.fixture(scope="module")

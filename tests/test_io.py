@@ -47,6 +47,12 @@ def test_netcdf_round_trip_keeps_every_value_and_attribute(datasets, tmp_path):
             assert back[name].attrs.keys() == ds[name].attrs.keys()
 
 
+def test_the_per_case_files_say_their_case_in_coordinates(datasets, check_case_file):
+    check_case_file(datasets[0], "St100_Sh0.05", 100.0, 0.05)
+    check_case_file(datasets[1], "St20_Sh0.1", 20.0, 0.1)
+    check_case_file(io.stability_dataset(datasets[0], datasets[0], {}), "St100_Sh0.05", 100.0, 0.05)
+
+
 def test_empty_family_records_why(datasets):
     empty = datasets[1]
     assert empty.sizes["rebound_vy"] == 0
@@ -155,13 +161,14 @@ def fake_pt(hold_ups=(1e-4, 1e-3, 1e-2, 6e-2), stable=(1, 1, 1, 0)):
     return xr.Dataset(data, coords={"rebound_vy": np.arange(m.size, dtype=float)[::-1]})
 
 
-def test_fluid_torque_study_dataset_holds_both_arms_and_the_pt():
+def test_fluid_torque_study_dataset_holds_both_arms_and_the_pt(check_case_file):
     M = [2e-3, 1e-3, 2e-2]
     none = [fake_dc_run(m, "none", 1.0 + k, [2, 3, 4, 10], [1.0, 0.98, 0.96, 0.5], -0.9)
             for k, m in enumerate(M)]
     stokes = [fake_dc_run(m, "stokes", 0.9 + k, [2, 3, 6], [0.9, 0.88, 0.2], -0.05)
               for k, m in enumerate(M)]
     ds = io.fluid_torque_study_dataset(none, stokes, fake_pt(), {"case": "St100_Sh0.05"})
+    check_case_file(ds, "St100_Sh0.05", 100.0, 0.05)
     assert list(ds["fluid_torque"].values) == ["none", "stokes"]
     np.testing.assert_array_equal(ds["hold_up_target"].values, sorted(M))
     assert ds["flux"].dims == ("fluid_torque", "hold_up_target")

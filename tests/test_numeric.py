@@ -115,6 +115,15 @@ def test_cap_of_the_concentration_pole_matters_little_on_the_stable_branch(famil
     assert stable_side.any() and np.all(np.abs(dm[stable_side]) < 1e-5)
 
 
+def test_the_family_file_says_its_case_in_coordinates(family, stability, check_case_file):
+    from saltpipe import io
+
+    ds = io.numeric_family_dataset(family, nm.family_quantities(family),
+                                   {**stability, "wall_time": 1.0}, None,
+                                   [None] * len(family.members), [], np.linspace(0, 1, 3), {})
+    check_case_file(ds, "St100_Sh0.05", 100.0, 0.05)
+
+
 def test_a_member_that_cannot_exist_returns_a_status_and_a_message():
     weak = ReboundLaw(a=0.2, b=0.0, a_y=1.0, b_y=0.8)   # rebound slower than w
     m = nm.solve_member(10.0, FLOW, weak, OPTIONS)

@@ -166,7 +166,8 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
     from ..dc.run import STATUS_FLAGS
 
     s, m = result["scalars"], result["meta"]
-    data = {name: ((), s[name]) for name in _DC_SCALARS}
+    # hold_up_target a coordinate like the case's: the run's place in its case's grid
+    data = {name: ((), s[name]) for name in _DC_SCALARS if name != "hold_up_target"}
     data.update({name: ((), m[name]) for name in _DC_META})
     series = result["series"]
     for k, name in enumerate(("flux_series", "moving_hold_up_series", "particle_stress_bed_series",
@@ -187,13 +188,14 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
     for out, key in bounce_names.items():
         data["per_bounce_" + out] = ("bounce", bounces[key])
     coords = {"time": series[:, 0], "height": result["height"],
-              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size)}
+              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size),
+              "hold_up_target": s["hold_up_target"]}
     opts = result["options"]
     ds = make_dataset(data, coords, "DC simulation: one run", config_section,
-                      {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
+                      {"family_split_height": opts["family_split_height"],
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
-                       "fluid_torque": opts.get("fluid_torque", "none")})
+                       "fluid_torque": opts.get("fluid_torque", "none")}, case=(St, Sh))
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
     return ds
 
@@ -213,12 +215,13 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
             v = r["dc_profile_" + name].values
             table[k, :v.size] = v
         data["dc_profile_" + name] = (("hold_up_target", "height"), table)
-    attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
+    attrs = {key: runs[0].attrs[key] for key in ("family_split_height", "mode",
                                                  "coupling", "fluid_origin")} if runs else {}
     if runs:    # (a run file made before the switch existed had no fluid torque)
         attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
     ds = make_dataset(data, {"hold_up_target": targets, "height": height},
-                      "DC simulations of one case over the hold-up grid", config_section, attrs)
+                      "DC simulations of one case over the hold-up grid", config_section, attrs,
+                      case=(runs[0].attrs["St"], runs[0].attrs["Sh"]) if runs else None)
     from ..dc.run import STATUS_FLAGS
 
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
@@ -325,10 +328,10 @@ def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr
                              "hold_up_target": targets},
                       "DC runs without and with the Stokes fluid torque on the spin, beside the "
                       "stable numerical PT", config_section,
-                      {"St": St, "Sh": float(first.get("Sh", np.nan)),
-                       "small_impact_angle": SMALL_IMPACT_ANGLE,
+                      {"small_impact_angle": SMALL_IMPACT_ANGLE,
                        "spin_relaxation_rate": SPIN_RATE_PER_DRAG * 18.0 / St,   # C_D = 18/St
-                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""})
+                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""},
+                      case=(St, first["Sh"]) if first else None)
     from ..dc.run import STATUS_FLAGS
 
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))

@@ -12,7 +12,8 @@ from pathlib import Path
 import xarray as xr
 
 from .. import __version__
-from .variables import annotate
+from ..config import case_name
+from .variables import annotate, register
 
 
 def section_hash(section) -> str:
@@ -47,8 +48,25 @@ def provenance(config_section) -> dict:
     }
 
 
-def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None) -> xr.Dataset:
-    """A Dataset from {name: (dims, values)} with units, long names and provenance."""
+register({"case": ("1", "name of the case, St<St>_Sh<Sh> as in the paths of its files")})
+
+
+def case_coords(St, Sh) -> dict:
+    """The scalar coordinates of a per-case file: the case's name (as in its path), St and
+    Sh. Coordinates, not only attributes, so that the files of a sweep combine along a
+    `case` dimension with St and Sh on it (saltpipe.open_results)."""
+    return {"case": case_name(St, Sh), "St": float(St), "Sh": float(Sh)}
+
+
+def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None,
+                 case=None) -> xr.Dataset:
+    """A Dataset from {name: (dims, values)} with units, long names and provenance.
+
+    case: (St, Sh) of a per-case file: its case_coords, and St and Sh also as global
+    attributes (as files had them before the coordinates)."""
+    if case is not None:
+        coords = {**coords, **case_coords(*case)}
+        attrs = {"St": float(case[0]), "Sh": float(case[1]), **(attrs or {})}
     ds = xr.Dataset(data, coords=coords)
     annotate(ds)
     ds.attrs.update(title=title, **(attrs or {}), **provenance(config_section))

@@ -37,25 +37,19 @@ def analytic_family_dataset(family, config_section) -> xr.Dataset:
                         m.get("jacobian", np.empty((0, 2, 2))))
     for name, value in family.scalars.items():
         data[name] = ((), value)
-    ds = xr.Dataset(
+    flow, law = family.flow, family.law
+    ds = make_dataset(
         data,
-        coords={"rebound_vy": m.get("rebound_vy", empty), "mode": [0, 1],
-                "jacobian_row": ["rebound_vx", "rebound_vy"],
-                "jacobian_col": ["rebound_vx", "rebound_vy"]},
-    )
-    annotate(ds)
+        {"rebound_vy": m.get("rebound_vy", empty), "mode": [0, 1],
+         "jacobian_row": ["rebound_vx", "rebound_vy"], "jacobian_col": ["rebound_vx", "rebound_vy"]},
+        f"Analytical periodic-trajectory family, St = {flow.St:g}, Sh = {flow.Sh:g}", config_section,
+        {"members": n, "status": np.int8(family.status), "status_message": family.message,
+         "rebound_source": law.source, "rebound_a": law.a, "rebound_b": law.b,
+         "rebound_a_y": law.a_y, "rebound_b_y": law.b_y},
+        case=(flow.St, flow.Sh))
     ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
     ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
                               flag_meanings="unstable stable")
-    law = family.law
-    ds.attrs.update(
-        title=f"Analytical periodic-trajectory family, St = {family.flow.St:g}, Sh = {family.flow.Sh:g}",
-        St=family.flow.St, Sh=family.flow.Sh, members=n,
-        status=np.int8(family.status), status_message=family.message,
-        rebound_source=law.source, rebound_a=law.a, rebound_b=law.b,
-        rebound_a_y=law.a_y, rebound_b_y=law.b_y,
-        **provenance(config_section),
-    )
     return ds
 
 
@@ -151,10 +145,11 @@ def numeric_family_dataset(family, rows, stability, cap, profiles_by_member, pro
               "jacobian_col": ["rebound_vx", "rebound_vy"]}
     ds = make_dataset(data, coords, f"Numerical periodic-trajectory family, St = {flow.St:g}, "
                       f"Sh = {flow.Sh:g}", config_section,
-                      {"St": flow.St, "Sh": flow.Sh, "members": n, "status": np.int8(family.status),
+                      {"members": n, "status": np.int8(family.status),
                        "status_message": family.message, "rebound_source": family.law.source,
                        "rebound_a": family.law.a, "rebound_b": family.law.b,
-                       "rebound_a_y": family.law.a_y, "rebound_b_y": family.law.b_y})
+                       "rebound_a_y": family.law.a_y, "rebound_b_y": family.law.b_y},
+                      case=(flow.St, flow.Sh))
     for var in ("status", "stability_status"):
         if var in ds:
             ds[var].attrs.update(_status_attrs(STATUS_FLAGS))
@@ -196,7 +191,7 @@ def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_se
             data[f"{model}_boundary_{name}"] = ((), w_b if name == "rebound_vy" else at_boundary[name])
     return make_dataset(data, coords, "Stability of the periodic trajectories: analytical and "
                         "numerical families", config_section,
-                        {"St": analytic_ds.attrs.get("St"), "Sh": analytic_ds.attrs.get("Sh")})
+                        case=(analytic_ds.attrs["St"], analytic_ds.attrs["Sh"]))
 
 
 register({
