@@ -72,3 +72,68 @@ def check_case_file(tmp_path):
             assert (back.attrs["St"], back.attrs["Sh"]) == (St, Sh)
         return back
     return check
+
+
+def _tiny_run(St, Sh, hold_up, jumps=3):
+    """A DC run file's layout in little (results/dc/<case>/M<value>.nc): a flux St x M,
+    `jumps` jump heights M x 1, 2, ..., on the case's coordinates and its hold_up_target."""
+    from saltpipe import io
+
+    return io.make_dataset({"flux": ((), St * hold_up),
+                            "per_jump_height": ("jump", hold_up * np.arange(1.0, jumps + 1))},
+                           {"jump": np.arange(jumps), "hold_up_target": hold_up},
+                           "DC simulation: one run (tiny)", {"hold_up": hold_up}, case=(St, Sh))
+
+
+def _tiny_dc_case(St, Sh, hold_ups):
+    """A case's DC file in little (results/dc/<case>.nc): a flux St x M on its grid."""
+    from saltpipe import io
+
+    m = np.asarray(hold_ups, float)
+    return io.make_dataset({"flux": ("hold_up_target", St * m), "flux_err": ("hold_up_target", m)},
+                           {"hold_up_target": m}, "DC simulations of one case (tiny)", {},
+                           case=(St, Sh))
+
+
+@pytest.fixture
+def make_run():
+    """A factory of tiny DC run files (_tiny_run)."""
+    return _tiny_run
+
+
+@pytest.fixture
+def make_dc_case():
+    """A factory of tiny DC case files (_tiny_dc_case)."""
+    return _tiny_dc_case
+
+
+@pytest.fixture
+def sweep_results(tmp_path, law):
+    """A results folder of two cases, St100_Sh0.05 and St60_Sh0.05, written by saltpipe.io:
+    their analytical PT families (11 members each; standing in for the numerical ones too,
+    of the same layout but minutes to compute), stability files, DC runs at M = 0.001 and
+    0.012 with their case files, and a fluid-torque study of the first; beside them
+    trajectory.nc, which is of no case."""
+    from saltpipe import io
+    from saltpipe.params import AnalyticFamilyOptions
+    from saltpipe.pt.analytic import analytic_family, trajectory
+
+    root = tmp_path / "results"
+    for name, (St, Sh) in {"St100_Sh0.05": (100.0, 0.05), "St60_Sh0.05": (60.0, 0.05)}.items():
+        section = {"case": {"St": St, "Sh": Sh}, "rebound": {"source": "paper"}}
+        family = io.analytic_family_dataset(
+            analytic_family(Flow(St, Sh), law, AnalyticFamilyOptions(members=11)), section)
+        for folder in ("pt_analytic", "pt_numeric"):
+            io.write_netcdf(family, root / folder / f"{name}.nc")
+        io.write_netcdf(io.stability_dataset(family, family, {"case": name}),
+                        root / "stability" / f"{name}.nc")
+        for M, value in ((1e-3, "0.001"), (1.2e-2, "0.012")):
+            io.write_netcdf(_tiny_run(St, Sh, M), root / "dc" / name / f"M{value}.nc")
+        io.write_netcdf(_tiny_dc_case(St, Sh, [1e-3, 1.2e-2]), root / "dc" / f"{name}.nc")
+    io.write_netcdf(_tiny_dc_case(100.0, 0.05, [1e-3]),
+                    root / "studies" / "fluid_torque" / "St100_Sh0.05.nc")
+    io.write_netcdf(_tiny_run(100.0, 0.05, 1e-3),
+                    root / "studies" / "fluid_torque" / "St100_Sh0.05" / "M0.001.nc")
+    io.write_netcdf(io.trajectory_dataset(trajectory(100.0, 100.0, law, 11), 100.0, {}),
+                    root / "pt_analytic" / "trajectory.nc")
+    return root

@@ -36,6 +36,18 @@ def test_the_q_against_m_example_plots_a_dc_case_beside_its_numerical_pt(tmp_pat
     assert (tmp_path / "q.png").stat().st_size > 0
 
 
+def test_the_users_guide_opens_a_sweep_as_one_object(sweep_results):
+    """The code of the guide's "A sweep as one object" runs, in the folder above a results
+    folder whose stability files stack and whose families do not."""
+    guide = (ROOT / "docs" / "users-guide.md").read_text()
+    section = guide.split("### A sweep as one object", 1)[1].split("\n## ", 1)[0]
+    code = section.split("```python\n", 1)[1].split("```", 1)[0]
+    run = subprocess.run([sys.executable, "-c", code], cwd=sweep_results.parent,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert "St60_Sh0.05" in run.stdout and "St100_Sh0.05" in run.stdout
+
+
 def test_the_repository_stands_alone():
     """README, docs, docstrings and configs point to docs/, never to files outside the
     repository (the paper's errata and the output contract live in docs/)."""

@@ -41,12 +41,17 @@ def case_name(St, Sh) -> str:
     return f"St{number_name(St)}_Sh{number_name(Sh)}"
 
 
+def run_name(hold_up) -> str:
+    """Canonical name of a DC run of a case, e.g. M0.012 (results/dc/<case>/M0.012.nc)."""
+    return f"M{number_name(hold_up)}"
+
+
 def run_seed(base_seed: int, case: str, hold_up, replicate: int = 0) -> int:
     """The seed of one DC run from its own identity: a stable hash (SHA-256) of dc.seed,
     the case name, the hold-up's canonical name and a replicate index (multi-seed
     studies), so that adding or inserting a hold-up leaves every other run's seed (and
     result) as it was. In [0, 2**63)."""
-    text = f"{int(base_seed)}|{case}|M{number_name(hold_up)}|{int(replicate)}"
+    text = f"{int(base_seed)}|{case}|{run_name(hold_up)}|{int(replicate)}"
     return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little") >> 1
 
 

@@ -2,13 +2,15 @@
 
 variables: the one table of names, units and long names; netcdf: writing, opening,
 provenance; rebound, pt, dc: the dataset builders of each model, which name and write
-what the solvers computed (they compute no physics).
+what the solvers computed (they compute no physics); results: a sweep's per-case files
+read back as one object (open_results).
 """
 from .variables import (  # noqa: F401
     VELOCITY, LENGTH, TIME, STRESS, RATE, VARIABLES, register, annotate, variables_markdown,
 )
 from .netcdf import (  # noqa: F401
-    section_hash, git_commit, provenance, make_dataset, write_netcdf, write_text_atomic, open_dataset,
+    section_hash, git_commit, provenance, case_coords, make_dataset, write_netcdf, write_text_atomic,
+    open_dataset,
 )
 from .rebound import (  # noqa: F401
     shots_dataset, shot_sets_from_dataset, law_dataset, rebound_law_from_dataset, sensitivity_dataset, robustness_dataset, shot_convergence_dataset, lammps_verification_dataset,
@@ -20,3 +22,4 @@ from .checkpoint import RunLocked, load_checkpoint, run_lock, save_checkpoint  #
 from .dc import (  # noqa: F401
     dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, FLUID_TORQUE_ARMS, fluid_torque_study_dataset,
 )
+from .results import open_results  # noqa: F401

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from .. import __version__
+from .._version import __version__
 from ..config import case_name
 from .variables import annotate, register
 
