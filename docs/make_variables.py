@@ -1,4 +1,5 @@
-"""Write docs/variables.md from the variable table of saltpipe.io (names, units, long names).
+"""Write docs/variables.md from the variable table of saltpipe.io (names, units, scales, long
+names).
 
     python docs/make_variables.py
 

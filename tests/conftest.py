@@ -52,3 +52,16 @@ def make_torque_study():
                                 "spin_relaxation_rate": 0.6})
 
     return torque_study
+
+
+@pytest.fixture(scope="session")
+def short_dc_run():
+    """A short DC run (St = 100, Sh = 0.05, M = 1.2e-2, 64 d, averaging 50): the result dict of
+    saltpipe.dc.run.simulate, for the writers of its datasets."""
+    from saltpipe.dc.run import DCOptions, simulate
+    from saltpipe.dem.bed import make_bed
+    from saltpipe.params import ContactLaw
+
+    opts = DCOptions(domain_length=64.0, averaging_time=50.0, max_time=100.0, transient_min=25.0,
+                     steady_window=25.0, block_time=25.0, checkpoint_interval=50.0)
+    return simulate(100.0, 0.05, 1.2e-2, opts, make_bed("regular", 16), ContactLaw(), seed=1)

@@ -192,3 +192,61 @@ def test_fluid_torque_study_refuses_mismatched_arms():
     with pytest.raises(ValueError, match="stokes arm was made with fluid_torque = none"):
         io.fluid_torque_study_dataset(none, [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)],
                                       fake_pt(), {})
+
+
+# --- units (CF 1.10: UDUNITS strings) and flags ---------------------------------------------
+def test_every_unit_in_the_files_parses_with_udunits_and_no_length_reads_as_a_time():
+    """`units` must be a UDUNITS unit: cf_units (UDUNITS-2, what the CF checker parses with)
+    refuses "sqrt(g' d)", and reads "d", a length in particle diameters, as days. Scaled
+    quantities are pure numbers; the only times in seconds are wall times."""
+    from cf_units import Unit
+
+    for name, (registered, _) in io.VARIABLES.items():
+        attrs = io.variables.unit_attributes(registered)
+        unit = Unit(attrs["units"])                   # (ValueError if UDUNITS cannot read it)
+        if "scale" in attrs:
+            assert unit == Unit("1") and attrs["scale"] == registered, name
+        if unit.is_convertible(Unit("s")):
+            assert registered == "s", name
+    assert io.variables.unit_attributes(io.VARIABLES["jump_height"][0]) == {"units": "1", "scale": "d"}
+    assert io.variables.unit_attributes(io.VARIABLES["wall_time"][0]) == {"units": "s"}
+
+
+def test_a_unit_neither_a_scale_nor_a_udunits_unit_is_refused():
+    with pytest.raises(ValueError, match="neither a scale of the paper"):
+        io.register({"test_only_area": ("d^2", "an area in d^2")})
+    assert "test_only_area" not in io.VARIABLES
+
+
+def test_a_scaled_variable_carries_its_scale_and_the_file_says_how_to_read_it():
+    ds = io.make_dataset({"jump_height": ((), 52.0), "wall_time": ((), 1.5)}, {}, "t", {},
+                         {"comment": "the builder's own comment"})
+    assert ds["jump_height"].attrs["units"] == "1" and ds["jump_height"].attrs["scale"] == "d"
+    assert ds["wall_time"].attrs["units"] == "s" and "scale" not in ds["wall_time"].attrs
+    comment = ds.attrs["comment"]
+    assert comment.startswith("the builder's own comment\n") and "scale attribute" in comment
+    assert io.annotate(ds).attrs["comment"] == comment          # (said once, however often annotated)
+    only_numbers = io.make_dataset({"e": ((), 0.9)}, {}, "t", {})
+    assert "comment" not in only_numbers.attrs
+
+
+def test_a_status_is_int8_like_its_flag_values_and_a_nan_status_is_refused():
+    ds = xr.Dataset({"status": ("x", np.array([0, 2], np.int64))})
+    io.variables.set_flags(ds, "status", {2: "failed", 0: "ok"})
+    assert ds["status"].dtype == np.int8 and ds["status"].attrs["flag_values"].dtype == np.int8
+    assert list(ds["status"].attrs["flag_values"]) == [0, 2]
+    assert ds["status"].attrs["flag_meanings"] == "ok failed"
+    with pytest.raises(ValueError, match="whole numbers"):
+        io.variables.set_flags(xr.Dataset({"status": ("x", [0.0, np.nan])}), "status", {0: "ok"})
+
+
+def test_a_case_file_keeps_the_integer_types_of_its_runs(short_dc_run):
+    """dc/<case>.nc collects its runs' scalars: status stays int8 like its flag_values (it
+    was float64 there, int64 in the run files), seeds and counters stay integers."""
+    run = io.dc_run_dataset(short_dc_run, 100.0, 0.05, {})
+    case = io.dc_case_dataset([run, run.assign(hold_up_target=2 * run["hold_up_target"])], {})
+    for ds in (run, case):
+        assert ds["status"].dtype == np.int8 == ds["status"].attrs["flag_values"].dtype
+    for name in ("seed", "contact_steps", "n_particles", "jump_count"):
+        assert case[name].dtype.kind == "i" and case[name].dtype == run[name].dtype, name
+    np.testing.assert_array_equal(case["seed"], [run["seed"], run["seed"]])

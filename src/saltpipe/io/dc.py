@@ -11,7 +11,7 @@ from ..dc.statistics import STUDY_QUANTITIES as DC_STUDY_QUANTITIES
 from ..pt.stability import stable_branch_value
 from .netcdf import make_dataset, provenance
 from .pt import stable_pt_value
-from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, annotate, register, set_flags
 
 
 # --- DC simulations -------------------------------------------------------------------
@@ -134,7 +134,7 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
                                   "seeds, all its runs"})
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -156,7 +156,7 @@ def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
                       config_section, {"comment": "outcome: how the run ended (the status flag)"})
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -194,7 +194,7 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
                        "fluid_torque": opts.get("fluid_torque", "none")})
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -204,7 +204,8 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
     runs = sorted(runs, key=lambda r: float(r["hold_up_target"]))
     targets = np.array([float(r["hold_up_target"]) for r in runs])
     names = [n for n in _DC_SCALARS if n != "hold_up_target"] + list(_DC_META)
-    data = {name: ("hold_up_target", np.array([float(r[name]) for r in runs])) for name in names}
+    # (each run's own dtype: status, seed and the counters stay integers)
+    data = {name: ("hold_up_target", np.array([r[name].values for r in runs])) for name in names}
     n_height = max((r.sizes["height"] for r in runs), default=0)
     height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
     for name in _DC_PROFILES:
@@ -221,7 +222,7 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
                       "DC simulations of one case over the hold-up grid", config_section, attrs)
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -331,7 +332,7 @@ def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr
                        "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""})
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 

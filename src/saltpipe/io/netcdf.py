@@ -48,11 +48,11 @@ def provenance(config_section) -> dict:
 
 
 def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None) -> xr.Dataset:
-    """A Dataset from {name: (dims, values)} with units, long names and provenance."""
+    """A Dataset from {name: (dims, values)} with units, long names and provenance (a
+    comment in attrs is kept: annotate adds to it)."""
     ds = xr.Dataset(data, coords=coords)
-    annotate(ds)
     ds.attrs.update(title=title, **(attrs or {}), **provenance(config_section))
-    return ds
+    return annotate(ds)
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:

@@ -7,10 +7,12 @@ import numpy as np
 import xarray as xr
 
 from ..pt.stability import above_unstable_branch, boundary_values, stable_branch_value
-from .netcdf import make_dataset, provenance
-from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+from .netcdf import make_dataset
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, register, set_flags
 
 
+#: the codes of a PT member's `stable`
+STABLE_FLAGS = {0: "unstable", 1: "stable"}
 #: Per-member variables of an analytical PT family, in file order.
 ANALYTIC_MEMBERS = (
     "rebound_vx", "rebound_speed", "rebound_angle", "impact_vx", "impact_vy", "impact_speed",
@@ -37,25 +39,19 @@ def analytic_family_dataset(family, config_section) -> xr.Dataset:
                         m.get("jacobian", np.empty((0, 2, 2))))
     for name, value in family.scalars.items():
         data[name] = ((), value)
-    ds = xr.Dataset(
-        data,
-        coords={"rebound_vy": m.get("rebound_vy", empty), "mode": [0, 1],
-                "jacobian_row": ["rebound_vx", "rebound_vy"],
-                "jacobian_col": ["rebound_vx", "rebound_vy"]},
-    )
-    annotate(ds)
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
-    ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
-                              flag_meanings="unstable stable")
     law = family.law
-    ds.attrs.update(
-        title=f"Analytical periodic-trajectory family, St = {family.flow.St:g}, Sh = {family.flow.Sh:g}",
-        St=family.flow.St, Sh=family.flow.Sh, members=n,
-        status=np.int8(family.status), status_message=family.message,
-        rebound_source=law.source, rebound_a=law.a, rebound_b=law.b,
-        rebound_a_y=law.a_y, rebound_b_y=law.b_y,
-        **provenance(config_section),
-    )
+    ds = make_dataset(
+        data,
+        {"rebound_vy": m.get("rebound_vy", empty), "mode": [0, 1],
+         "jacobian_row": ["rebound_vx", "rebound_vy"], "jacobian_col": ["rebound_vx", "rebound_vy"]},
+        f"Analytical periodic-trajectory family, St = {family.flow.St:g}, Sh = {family.flow.Sh:g}",
+        config_section,
+        {"St": family.flow.St, "Sh": family.flow.Sh, "members": n,
+         "status": np.int8(family.status), "status_message": family.message,
+         "rebound_source": law.source, "rebound_a": law.a, "rebound_b": law.b,
+         "rebound_a_y": law.a_y, "rebound_b_y": law.b_y})
+    set_flags(ds, "status", STATUS_FLAGS)
+    set_flags(ds, "stable", STABLE_FLAGS)
     return ds
 
 
@@ -63,32 +59,27 @@ def trajectory_dataset(traj: dict, St: float, config_section) -> xr.Dataset:
     """Dataset of one analytical trajectory x(t), y(t) (figure 12)."""
     scalars = ("rebound_vy", "rebound_vx", "impact_vx", "impact_vy", "flight_time",
                "apex_time", "jump_height", "jump_length", "fluid_velocity_apex", "impact_angle")
-    ds = xr.Dataset({"x": ("time", traj["x"]), "y": ("time", traj["y"]),
-                     **{k: ((), traj[k]) for k in scalars}},
-                    coords={"time": traj["time"]})
-    annotate(ds)
-    ds.attrs.update(title=f"Analytical periodic trajectory, St = {St:g}, "
-                          f"w = {traj['rebound_vy']:g}", St=St, **provenance(config_section))
-    return ds
+    return make_dataset({"x": ("time", traj["x"]), "y": ("time", traj["y"]),
+                         **{k: ((), traj[k]) for k in scalars}},
+                        {"time": traj["time"]},
+                        f"Analytical periodic trajectory, St = {St:g}, w = {traj['rebound_vy']:g}",
+                        config_section, {"St": St})
 
 
 def critical_shields_dataset(table: dict, config_section) -> xr.Dataset:
     """Dataset of Sh_c(St) and the curves S(0)(w) (results/pt_analytic/critical_shields.nc)."""
     from ..pt.analytic import STATUS_FLAGS
 
-    ds = xr.Dataset(
+    ds = make_dataset(
         {"critical_shields": ("St", table["critical_shields"]),
          "critical_rebound_vy": ("St", table["critical_rebound_vy"]),
          "critical_shields_St2": ("St", table["critical_shields"] * table["St"] ** 2),
          "status": ("St", table["status"]),
          "fluid_stress_bed_curve": (("curve_St", "curve_rebound_vy"), table["curves"])},
-        coords={"St": table["St"], "curve_St": table["curve_St"],
-                "curve_rebound_vy": table["curve_rebound_vy"]},
-    )
-    annotate(ds)
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
-    ds.attrs.update(title="Critical Shields number of the analytical PT model",
-                    **provenance(config_section))
+        {"St": table["St"], "curve_St": table["curve_St"],
+         "curve_rebound_vy": table["curve_rebound_vy"]},
+        "Critical Shields number of the analytical PT model", config_section)
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -157,10 +148,9 @@ def numeric_family_dataset(family, rows, stability, cap, profiles_by_member, pro
                        "rebound_a_y": family.law.a_y, "rebound_b_y": family.law.b_y})
     for var in ("status", "stability_status"):
         if var in ds:
-            ds[var].attrs.update(_status_attrs(STATUS_FLAGS))
+            set_flags(ds, var, STATUS_FLAGS)
     if "stable" in ds:
-        ds["stable"].attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
-                                  flag_meanings="unstable stable")
+        set_flags(ds, "stable", STABLE_FLAGS)
     return ds
 
 
@@ -212,13 +202,17 @@ register({
 
 def pt_convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Dataset:
     """Error against cost of the numerical PT methods (results/convergence/pt_numeric.nc)."""
+    from ..pt.numeric import STATUS_FLAGS
+
     data = {}
     for key, value in study.items():
         data[key] = ("setting", value.astype(object) if value.dtype.kind in "US" else value)
     data["solver_nodes"] = ("setting", study["solver_nodes"])
-    return make_dataset(data, {"setting": np.arange(len(study["method"]))},
-                        "Numerical PT: error of M and Q against wall time", config_section,
-                        {f"default_{k}": v for k, v in defaults.items()})
+    ds = make_dataset(data, {"setting": np.arange(len(study["method"]))},
+                      "Numerical PT: error of M and Q against wall time", config_section,
+                      {f"default_{k}": v for k, v in defaults.items()})
+    set_flags(ds, "status", STATUS_FLAGS)
+    return ds
 
 
 register({
@@ -233,10 +227,14 @@ register({
 
 def pt_extremes_dataset(rows, config_section) -> xr.Dataset:
     """Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc)."""
+    from ..pt.numeric import STATUS_FLAGS
+
     data = {k: ("case", np.array([r[k] for r in rows], dtype=object if k == "outcome" else None))
             for k in rows[0]}
-    return make_dataset(data, {"case": np.arange(len(rows))},
-                        "Numerical PT in stiff and extreme cases", config_section)
+    ds = make_dataset(data, {"case": np.arange(len(rows))},
+                      "Numerical PT in stiff and extreme cases", config_section)
+    set_flags(ds, "status", STATUS_FLAGS)
+    return ds
 
 
 # --- the stable numerical PT at a hold-up, and DC bounces at small impact angles ---------

@@ -7,7 +7,7 @@ import numpy as np
 import xarray as xr
 
 from .netcdf import make_dataset, provenance
-from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, annotate, register, set_flags
 
 
 def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
@@ -32,7 +32,7 @@ def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
          "wall_time": ("nominal_angle", np.array([s.wall_time for s in sets]))},
         {"nominal_angle": [s.angle for s in sets], "shot": np.arange(count)},
         "Impact shots on the rigid bumpy bed", config_section, attrs)
-    ds["shot_status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "shot_status", STATUS_FLAGS)
     return ds
 
 

@@ -1,9 +1,13 @@
-"""The one table of output names: variable -> (units, long_name).
+"""The one table of output names: variable -> (units or scale, long_name).
 
-Only saltpipe.io knows variable names and units. Units are those of the paper's scaling
-(§2): d the particle diameter, rho_p its density, g' the reduced gravity; a velocity is in
-sqrt(g' d), a stress in rho_p g' d, a hold-up in rho_p d, a flux in rho_p d sqrt(g' d).
-Every name enters the table through :func:`register`, which refuses a second meaning.
+Only saltpipe.io knows variable names and units. The model is dimensionless in the paper's
+scaling (§2): d the particle diameter, rho_p its density, m its mass, g' the reduced
+gravity; a velocity is in sqrt(g' d), a stress in rho_p g' d, a hold-up in rho_p d, a flux
+in rho_p d sqrt(g' d). A name is registered with the scale it is measured in (one of SCALES)
+or with a UDUNITS unit (one of UNITS: "1", seconds, degrees). In the files (annotate) a
+scaled quantity is a pure number, CF `units: "1"`, with its scale in the attribute `scale`:
+a string such as "d" in `units` would be read by UDUNITS as days. Every name enters the
+table through :func:`register`, which refuses a second meaning and an unknown unit.
 """
 from __future__ import annotations
 
@@ -15,19 +19,35 @@ LENGTH = "d"
 TIME = "sqrt(d/g')"
 STRESS = "rho_p g' d"
 RATE = "sqrt(g'/d)"
+#: the paper's scales a registered quantity can be measured in: it is stored as a pure
+#: number (units "1") with the scale in its `scale` attribute
+SCALES = (VELOCITY, LENGTH, TIME, STRESS, RATE, "rho_p d", "rho_p d sqrt(g' d)", "m g'/d",
+          "m sqrt(g'/d)")
+#: UDUNITS units a registered quantity can carry as they are (wall times, angles)
+UNITS = ("1", "s", "degree")
+#: the global comment of a file whose variables carry a scale
+SCALE_COMMENT = ("A variable with a scale attribute is dimensionless in the paper's scaling "
+                 "(section 2): its units are \"1\" and a value v stands for v times the scale, "
+                 "with d the particle diameter, rho_p its density, m its mass and g' the reduced "
+                 "gravity (scale \"sqrt(g' d)\": the velocity v sqrt(g' d)).")
 
 
-#: name -> (units, long_name). Add freely; keep what is here stable (docs/outputs.md).
+#: name -> (units or scale, long_name). Add freely; keep what is here stable (docs/outputs.md).
 VARIABLES: dict[str, tuple[str, str]] = {}
 
 
 def register(entries: dict) -> None:
-    """Add names to VARIABLES. A name keeps one meaning across every file: registering it
-    again with other units or another long name is an error at import."""
+    """Add names to VARIABLES, each as (units or scale, long_name). A name keeps one meaning
+    across every file: registering it again with other units or another long name is an
+    error at import, and so is a unit that is neither one of SCALES nor one of UNITS."""
     for name, value in entries.items():
         if name in VARIABLES and VARIABLES[name] != value:
             raise ValueError(f"saltpipe.io.VARIABLES: {name!r} registered twice, as "
                              f"{VARIABLES[name]} and as {value}")
+        if value[0] not in SCALES + UNITS:
+            raise ValueError(f"saltpipe.io.VARIABLES: {name!r} has units {value[0]!r}, neither a "
+                             f"scale of the paper ({', '.join(SCALES)}) nor a UDUNITS unit of "
+                             f"saltpipe.io.variables.UNITS ({', '.join(UNITS)})")
         VARIABLES[name] = value
 
 
@@ -158,21 +178,39 @@ register({
 })
 
 
+def unit_attributes(units_or_scale: str) -> dict:
+    """The CF attributes of a registered unit: {"units": "1", "scale": it} for a scale of the
+    paper, {"units": it} for a UDUNITS unit."""
+    if units_or_scale in SCALES:
+        return {"units": "1", "scale": units_or_scale}
+    return {"units": units_or_scale}
+
+
 def annotate(ds: xr.Dataset) -> xr.Dataset:
-    """Attach units and long_name to every variable and coordinate of ds from VARIABLES;
-    a name missing from the table is an error (the table is the contract)."""
+    """Attach units (with scale) and long_name to every variable and coordinate of ds from
+    VARIABLES, and SCALE_COMMENT to its global comment if a variable has a scale; a name
+    missing from the table is an error (the table is the contract)."""
     for name in list(ds.variables):
         try:
             units, long_name = VARIABLES[name]
         except KeyError:
             raise KeyError(f"variable {name!r} has no entry in saltpipe.io.VARIABLES") from None
-        ds[name].attrs.update(units=units, long_name=long_name)
+        ds[name].attrs.update(long_name=long_name, **unit_attributes(units))
+    comment = ds.attrs.get("comment", "")
+    if SCALE_COMMENT not in comment and any("scale" in v.attrs for v in ds.variables.values()):
+        ds.attrs["comment"] = f"{comment}\n{SCALE_COMMENT}" if comment else SCALE_COMMENT
     return ds
 
 
-def _status_attrs(flags: dict[int, str]) -> dict:
-    return {"flag_values": np.array(sorted(flags), dtype=np.int8),
-            "flag_meanings": " ".join(flags[k] for k in sorted(flags))}
+def set_flags(ds: xr.Dataset, name: str, flags: dict[int, str]) -> None:
+    """Make ds[name] a CF flag variable: int8 values, flag_values of the same type (CF
+    §3.5), flag_meanings; values that are not whole numbers (a NaN) are an error, not cast."""
+    values = ds[name].values
+    if values.dtype.kind not in "biu" and not np.array_equal(values, np.round(values)):
+        raise ValueError(f"{name}: flag values must be whole numbers, got {values}")
+    ds[name] = ds[name].astype(np.int8)
+    ds[name].attrs.update(flag_values=np.array(sorted(flags), dtype=np.int8),
+                          flag_meanings=" ".join(flags[k] for k in sorted(flags)))
 
 
 def _markdown_cell(text: str) -> str:
@@ -180,23 +218,29 @@ def _markdown_cell(text: str) -> str:
 
 
 def variables_markdown() -> str:
-    """The text of docs/variables.md: every name of VARIABLES with its units and long_name,
-    in alphabetical order (docs/make_variables.py writes it; a test keeps it in step)."""
+    """The text of docs/variables.md: every name of VARIABLES with its units, scale and
+    long_name, in alphabetical order (docs/make_variables.py writes it; a test keeps it in
+    step)."""
     lines = [
         "# Output variables",
         "",
         "Generated from `saltpipe.io.VARIABLES` by `python docs/make_variables.py`; do not edit.",
         "Every variable and coordinate of every netCDF file under `results/` is one of these",
-        "names and carries the `units` and `long_name` below. Units follow the paper's scaling",
-        "(§2): d the particle diameter, rho_p its density, g' the reduced gravity; `1` means",
-        "dimensionless. DC datasets give their means under the PT's names, with `_err` for the",
-        "statistical error. A status variable explains its codes in `flag_values` and",
-        "`flag_meanings`.",
+        "names and carries the `units` and `long_name` below, and the `scale` if it has one.",
+        "The model is dimensionless in the paper's scaling (§2): d the particle diameter, rho_p",
+        "its density, m its mass, g' the reduced gravity. A scaled quantity is stored as a pure",
+        "number, `units: \"1\"`, with its scale in the attribute `scale`: a value v of a variable",
+        "of scale `sqrt(g' d)` is the velocity v sqrt(g' d). `units` without a scale is a UDUNITS",
+        "unit: `1` (dimensionless), `s` (wall-clock seconds), `degree`. DC datasets give their",
+        "means under the PT's names, with `_err` for the statistical error. A status variable",
+        "explains its codes in `flag_values` and `flag_meanings`.",
         "",
-        "| name | units | meaning |",
-        "| --- | --- | --- |",
+        "| name | units | scale | meaning |",
+        "| --- | --- | --- | --- |",
     ]
     for name in sorted(VARIABLES):
-        units, long_name = VARIABLES[name]
-        lines.append(f"| `{name}` | {_markdown_cell(units)} | {_markdown_cell(long_name)} |")
+        registered, long_name = VARIABLES[name]
+        attrs = unit_attributes(registered)
+        lines.append(f"| `{name}` | {attrs['units']} | {_markdown_cell(attrs.get('scale', ''))} "
+                     f"| {_markdown_cell(long_name)} |")
     return "\n".join(lines) + "\n"
