@@ -51,6 +51,16 @@ def test_other_provenance_and_timings_pass_only_with_the_flag(tmp_path, before):
     assert compare(before, tmp_path / "after", "--ignore-provenance").returncode == 0
 
 
+def test_a_later_history_passes_without_the_flag(tmp_path, before):
+    """history says when a file was written (a time stamp): two runs never share it."""
+    path = write(tmp_path / "after")
+    with xr.open_dataset(path) as ds:
+        later = ds.load().assign_attrs(history="2030-01-01T00:00:00Z saltpipe 0.1.0: wrote it")
+    later.to_netcdf(path)
+    run = compare(before, tmp_path / "after")
+    assert run.returncode == 0, run.stdout
+
+
 def test_an_added_variable_and_an_added_file_pass_only_with_the_flag(tmp_path, before):
     write(tmp_path / "after", commit="bbb", frozen_fraction=("hold_up", [0.0, 0.5], {"units": "1"}))
     write(tmp_path / "after", "pt/St60_Sh0.05.nc")

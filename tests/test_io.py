@@ -42,6 +42,8 @@ def test_netcdf_round_trip_keeps_every_value_and_attribute(datasets, tmp_path):
     for k, ds in enumerate(datasets):
         path = io.write_netcdf(ds, tmp_path / f"out{k}.nc")
         back = io.open_dataset(path)
+        assert back.attrs.pop("history").endswith(f" saltpipe {ds.attrs['saltpipe_version']}: "
+                                                  f"wrote {path}")
         xr.testing.assert_identical(back, ds)
         for name in ds.variables:
             assert back[name].attrs.keys() == ds[name].attrs.keys()
@@ -101,7 +103,11 @@ def test_dem_outputs_carry_units_and_survive_a_round_trip(dem_files, tmp_path, n
     for var, value in ds.variables.items():
         assert value.attrs.get("units") and value.attrs.get("long_name"), var
     again = io.write_netcdf(ds, tmp_path / "again.nc")
-    xr.testing.assert_identical(io.open_dataset(again), ds)
+    back = io.open_dataset(again)
+    # a rewrite appends its line to the file's history (CF §2.6.2)
+    first, second = back.attrs.pop("history").split("\n")
+    assert first == ds.attrs.pop("history") and second.endswith(f"wrote {again}")
+    xr.testing.assert_identical(back, ds)
 
 
 def test_law_file_holds_both_fits_the_paper_and_a_consistent_law(dem_files):
@@ -250,3 +256,40 @@ def test_a_case_file_keeps_the_integer_types_of_its_runs(short_dc_run):
     for name in ("seed", "contact_steps", "n_particles", "jump_count"):
         assert case[name].dtype.kind == "i" and case[name].dtype == run[name].dtype, name
     np.testing.assert_array_equal(case["seed"], [run["seed"], run["seed"]])
+
+
+# --- the file itself: CF 1.10 ---------------------------------------------------------------
+def test_the_file_has_no_fill_value_on_coordinates_and_nan_still_reads_back(tmp_path):
+    """CF §2.5.1: a coordinate variable may not have _FillValue (xarray gives float variables
+    a NaN one by default); data variables keep it, so that NaN reads back as missing."""
+    import netCDF4
+
+    ds = io.make_dataset({"flux": ("hold_up_target", [0.5, np.nan])},
+                         {"hold_up_target": [1e-3, 2e-3], "St": 100.0}, "t", {})
+    path = io.write_netcdf(ds, tmp_path / "fill.nc")
+    with netCDF4.Dataset(path) as nc:
+        assert "_FillValue" not in nc["hold_up_target"].ncattrs()
+        assert "_FillValue" not in nc["St"].ncattrs()
+        assert "_FillValue" in nc["flux"].ncattrs()
+    back = io.open_dataset(path)
+    assert np.isnan(back["flux"].values[1]) and back["flux"].values[0] == 0.5
+
+
+def test_a_string_coordinate_is_a_cf_label_in_the_file_and_a_coordinate_again_on_opening(
+        tmp_path):
+    """CF coordinate variables are numeric (§1.3): a string one is stored as a label (§6.1)
+    on a dimension <name>_index; io.open_dataset (or swap_dims) makes it the coordinate of its
+    dimension again."""
+    ds = io.make_dataset({"flux": ("fluid_torque", [1.0, 2.0])},
+                         {"fluid_torque": np.array(["none", "stokes"], dtype=object)}, "t", {})
+    path = io.write_netcdf(ds, tmp_path / "label.nc")
+    with xr.open_dataset(path) as raw:
+        assert raw["fluid_torque"].dims == ("fluid_torque_index",)
+        assert raw["flux"].dims == ("fluid_torque_index",)
+        assert "fluid_torque" in raw["flux"].encoding["coordinates"].split()
+        plain = raw.swap_dims(fluid_torque_index="fluid_torque").load()
+    back = io.open_dataset(path)
+    for opened in (back, plain):
+        assert float(opened["flux"].sel(fluid_torque="stokes")) == 2.0
+    back.attrs.pop("history")
+    xr.testing.assert_identical(back, ds)

@@ -1,5 +1,6 @@
 """Writing and opening the netCDF files: provenance (saltpipe version, git commit, the
-config section that made a file and its SHA-256), atomic writes.
+config section that made a file and its SHA-256), atomic writes, and what CF 1.10 asks of
+the file itself (a history line, no _FillValue on coordinates, string labels).
 """
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import hashlib
 import json
 import os
 import subprocess
+from datetime import datetime, timezone
 from pathlib import Path
 
 import xarray as xr
@@ -55,14 +57,36 @@ def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=Non
     return annotate(ds)
 
 
+#: the dimension a string-valued coordinate lies on in a file: CF coordinate variables are
+#: numeric (§1.3), so a string one is stored as a label (§6.1) on a dimension of its own
+LABEL_DIM = "{}_index"
+
+
+def _cf_file_form(ds: xr.Dataset, path: Path) -> tuple[xr.Dataset, dict]:
+    """ds as its file holds it, and the encoding: a line appended to history (CF §2.6.2),
+    string coordinates as labels on LABEL_DIM, and no _FillValue on coordinates (CF §2.5.1:
+    they may not have one; xarray gives float variables a NaN one by default, which data
+    variables keep, so that NaN reads back as missing)."""
+    stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    line = f"{stamp} saltpipe {__version__}: wrote {path}"
+    history = ds.attrs.get("history")
+    out = ds.assign_attrs(history=f"{history}\n{line}" if history else line)
+    labels = {name: LABEL_DIM.format(name) for name in ds.dims
+              if name in ds.coords and ds[name].dtype.kind in "OUS"}
+    out = out.rename_dims(labels)
+    return out, {name: {"_FillValue": None} for name in out.coords}
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
-    so that a failed write never leaves a half-written file behind."""
+    so that a failed write never leaves a half-written file behind. The file is CF 1.10
+    (_cf_file_form); open_dataset gives ds back, its history line added."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    cf, encoding = _cf_file_form(ds, path)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        cf.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -83,6 +107,11 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def open_dataset(path) -> xr.Dataset:
-    """Open a saltpipe netCDF file fully into memory (the file is closed on return)."""
+    """Open a saltpipe netCDF file fully into memory (the file is closed on return), its
+    string labels back as the coordinates of their dimensions (the inverse of
+    write_netcdf's LABEL_DIM)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+        ds = ds.load()
+    labels = {LABEL_DIM.format(name): name for name in ds.coords
+              if ds[name].dims == (LABEL_DIM.format(name),)}
+    return ds.swap_dims(labels)
