@@ -56,8 +56,8 @@ def fake_case(St=100.0, Sh=0.05):
     for name in PROFILES:
         profile = np.outer(1.0 + np.arange(target.size), np.exp(-height / 20.0))
         profile[:, -10:] = np.nan          # no particle up there
-        data["dc_profile_" + name] = (("hold_up_target", "height"), profile)
-    return xr.Dataset(data, coords={"hold_up_target": target, "height": height},
+        data["dc_profile_" + name] = (("hold_up_target", "dc_profile_height"), profile)
+    return xr.Dataset(data, coords={"hold_up_target": target, "dc_profile_height": height},
                       attrs={"St": St, "Sh": Sh})
 
 

@@ -54,7 +54,8 @@ register({
     "moving_hold_up_series": ("rho_p d", "hold-up of the particles not frozen, at each fluid update"),
     "particle_stress_bed_series": (STRESS, "s(0)(t) from the fluid solve at each fluid update"),
     "concentration_bed_series": ("1", "c(0)(t) at each fluid update"),
-    "height": (LENGTH, "height y above the fluid origin (bin centres)"),
+    "series_time": (TIME, "simulated time of the time series (one sample per fluid update)"),
+    "dc_profile_height": (LENGTH, "height y above the fluid origin of the profiles (bin centres)"),
     "dc_profile_fluid_velocity": (VELOCITY, "fluid velocity U(y), time average"),
     "dc_profile_particle_vx": (VELOCITY, "mean horizontal particle velocity xi_x(y) (volume weighted)"),
     "dc_profile_concentration": ("1", "particle volume concentration c(y)"),
@@ -171,9 +172,9 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
     series = result["series"]
     for k, name in enumerate(("flux_series", "moving_hold_up_series", "particle_stress_bed_series",
                               "concentration_bed_series"), start=1):
-        data[name] = ("time", series[:, k])
+        data[name] = ("series_time", series[:, k])
     for name in _DC_PROFILES:
-        data["dc_profile_" + name] = ("height", result["profiles"][name])
+        data["dc_profile_" + name] = ("dc_profile_height", result["profiles"][name])
     jumps, bounces = result["jumps"], result["bounces"]
     jump_names = {"end_time": "time", "particle": "particle", "diameter": "diameter",
                   "height": "jump_height", "length": "jump_length", "flight_time": "flight_time",
@@ -186,7 +187,7 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                     **{k: k for k in _PER}}
     for out, key in bounce_names.items():
         data["per_bounce_" + out] = ("bounce", bounces[key])
-    coords = {"time": series[:, 0], "height": result["height"],
+    coords = {"series_time": series[:, 0], "dc_profile_height": result["height"],
               "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size)}
     opts = result["options"]
     ds = make_dataset(data, coords, "DC simulation: one run", config_section,
@@ -206,19 +207,20 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
     names = [n for n in _DC_SCALARS if n != "hold_up_target"] + list(_DC_META)
     # (each run's own dtype: status, seed and the counters stay integers)
     data = {name: ("hold_up_target", np.array([r[name].values for r in runs])) for name in names}
-    n_height = max((r.sizes["height"] for r in runs), default=0)
-    height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
+    n_height = max((r.sizes["dc_profile_height"] for r in runs), default=0)
+    height = next((r["dc_profile_height"].values for r in runs
+                   if r.sizes["dc_profile_height"] == n_height), np.zeros(0))
     for name in _DC_PROFILES:
         table = np.full((len(runs), n_height), np.nan)
         for k, r in enumerate(runs):
             v = r["dc_profile_" + name].values
             table[k, :v.size] = v
-        data["dc_profile_" + name] = (("hold_up_target", "height"), table)
+        data["dc_profile_" + name] = (("hold_up_target", "dc_profile_height"), table)
     attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
                                                  "coupling", "fluid_origin")} if runs else {}
     if runs:    # (a run file made before the switch existed had no fluid torque)
         attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
-    ds = make_dataset(data, {"hold_up_target": targets, "height": height},
+    ds = make_dataset(data, {"hold_up_target": targets, "dc_profile_height": height},
                       "DC simulations of one case over the hold-up grid", config_section, attrs)
     from ..dc.run import STATUS_FLAGS
 

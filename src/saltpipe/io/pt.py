@@ -59,9 +59,9 @@ def trajectory_dataset(traj: dict, St: float, config_section) -> xr.Dataset:
     """Dataset of one analytical trajectory x(t), y(t) (figure 12)."""
     scalars = ("rebound_vy", "rebound_vx", "impact_vx", "impact_vy", "flight_time",
                "apex_time", "jump_height", "jump_length", "fluid_velocity_apex", "impact_angle")
-    return make_dataset({"x": ("time", traj["x"]), "y": ("time", traj["y"]),
+    return make_dataset({"x": ("trajectory_time", traj["x"]), "y": ("trajectory_time", traj["y"]),
                          **{k: ((), traj[k]) for k in scalars}},
-                        {"time": traj["time"]},
+                        {"trajectory_time": traj["time"]},
                         f"Analytical periodic trajectory, St = {St:g}, w = {traj['rebound_vy']:g}",
                         config_section, {"St": St})
 

@@ -126,7 +126,7 @@ register({
     **{f"alt_{c}_err": ("1", f"bootstrap standard error of alt_{c}") for c in ("a", "b", "a_y", "b_y")},
     **{f"paper_{c}": ("1", f"the paper's {c} (§3)") for c in ("a", "b", "a_y", "b_y")},
     # figure 12 trajectory
-    "time": (TIME, "time: since take-off (a trajectory), or simulated time (a DC run)"),
+    "trajectory_time": (TIME, "time since take-off along the trajectory"),
     "x": (LENGTH, "horizontal position from the take-off point"),
     "y": (LENGTH, "height above the bed"),
     # critical Shields table and figure 13 curves

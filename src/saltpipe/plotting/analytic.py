@@ -11,7 +11,7 @@ from . import figure_style, panel_label
 def fig12(trajectory: xr.Dataset):
     """Figure 12: (a) y/H (solid) and x/L (dashed) against t/t_f; (b) the trajectory's
     shape y against x, for the rebound velocity of the dataset."""
-    t = trajectory["time"] / trajectory["flight_time"]
+    t = trajectory["trajectory_time"] / trajectory["flight_time"]
     with figure_style():
         fig, (ax_a, ax_b) = plt.subplots(1, 2)
         ax_a.plot(t, trajectory["y"] / trajectory["jump_height"], "k-", label="$y/H$")

@@ -137,7 +137,7 @@ def _dc_profiles(axes, dc: xr.Dataset, names, xlog, k: int, hold_up: float, poin
     i = dc_run_near(dc, hold_up)
     if i is None:
         return False
-    height = dc["height"].values.astype(float)
+    height = dc["dc_profile_height"].values.astype(float)
     every = max(1, int(round(height.size / points)))
     for ax, name, log in zip(axes, names, xlog):
         value = dc["dc_profile_" + name].isel(hold_up_target=i).values.astype(float)
