@@ -65,3 +65,47 @@ def short_dc_run():
     opts = DCOptions(domain_length=64.0, averaging_time=50.0, max_time=100.0, transient_min=25.0,
                      steady_window=25.0, block_time=25.0, checkpoint_interval=50.0)
     return simulate(100.0, 0.05, 1.2e-2, opts, make_bed("regular", 16), ContactLaw(), seed=1)
+
+
+@pytest.fixture(scope="session")
+def dem_files(tmp_path_factory):
+    """The DEM stages on a tiny config, written to disk: shots, law, sensitivity, robustness."""
+    from saltpipe import stages
+    from saltpipe.config import validate
+
+    out = tmp_path_factory.mktemp("rebound")
+    config = validate({
+        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
+        "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
+        "impact_shots": {"angles": [5, 30, 90], "shots_per_angle": 30},
+        "impact_shots_sensitivity": {"speeds": [10, 50], "angles": [5, 90], "shots_per_angle": 10},
+        "impact_shots_robustness": {"stiffness": [1e6], "angles": [0.5], "speeds": [1],
+                                    "speed_angles": [90], "shots": 5},
+        "rebound": {"bootstrap": 5}})
+    pick = lambda *keys: {k: config[k] for k in keys}  # noqa: E731
+    stages.impact_shots(pick("contact", "bed", "impact_shots"), out / "shots.nc")
+    stages.rebound_law(pick("rebound"), out / "shots.nc", out / "law.nc")
+    stages.shot_sensitivity(pick("contact", "bed", "impact_shots", "impact_shots_sensitivity",
+                                 "rebound"), out / "sensitivity.nc")
+    stages.shot_robustness(pick("contact", "bed", "impact_shots", "impact_shots_robustness"),
+                           out / "robustness.nc")
+    return out
+
+
+@pytest.fixture(scope="session")
+def shot_convergence_file(tmp_path_factory):
+    """The impact shots' work-precision study on a tiny config, written to disk."""
+    from saltpipe import stages
+    from saltpipe.config import validate
+
+    config = validate({
+        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
+        "impact_shots": {"steps_per_contact": 25, "shots_per_angle": 50},
+        "shot_convergence": {"steps_per_contact": [12, 25, 50], "reference_steps_per_contact": 200,
+                             "shots": 20, "shots_per_angle": [20, 50], "repeats": 3,
+                             "angles": [5, 90]}})
+    section = {k: config[k] for k in ("contact", "bed", "impact_shots", "shot_convergence")}
+    section["rebound"] = {"fit_to": "e_vec"}
+    path = tmp_path_factory.mktemp("shot_convergence") / "impact_shots.nc"
+    stages.shot_convergence(section, path)
+    return path

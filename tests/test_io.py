@@ -72,31 +72,6 @@ def test_unknown_variables_are_refused():
         io.annotate(xr.Dataset({"mystery": ((), 1.0)}))
 
 
-@pytest.fixture(scope="module")
-def dem_files(tmp_path_factory):
-    """The DEM stages on a tiny config, written to disk."""
-    from saltpipe import stages
-    from saltpipe.config import validate
-
-    out = tmp_path_factory.mktemp("rebound")
-    config = validate({
-        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
-        "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
-        "impact_shots": {"angles": [5, 30, 90], "shots_per_angle": 30},
-        "impact_shots_sensitivity": {"speeds": [10, 50], "angles": [5, 90], "shots_per_angle": 10},
-        "impact_shots_robustness": {"stiffness": [1e6], "angles": [0.5], "speeds": [1],
-                                    "speed_angles": [90], "shots": 5},
-        "rebound": {"bootstrap": 5}})
-    pick = lambda *keys: {k: config[k] for k in keys}  # noqa: E731
-    stages.impact_shots(pick("contact", "bed", "impact_shots"), out / "shots.nc")
-    stages.rebound_law(pick("rebound"), out / "shots.nc", out / "law.nc")
-    stages.shot_sensitivity(pick("contact", "bed", "impact_shots", "impact_shots_sensitivity",
-                                 "rebound"), out / "sensitivity.nc")
-    stages.shot_robustness(pick("contact", "bed", "impact_shots", "impact_shots_robustness"),
-                           out / "robustness.nc")
-    return out
-
-
 @pytest.mark.parametrize("name", ["shots", "law", "sensitivity", "robustness"])
 def test_dem_outputs_carry_units_and_survive_a_round_trip(dem_files, tmp_path, name):
     ds = io.open_dataset(dem_files / f"{name}.nc")

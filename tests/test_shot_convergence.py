@@ -6,8 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from saltpipe import io, plotting, stages
-from saltpipe.config import validate
+from saltpipe import io, plotting
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.convergence import (
     QUANTITIES, discretisation_study, finer_half, power_law_exponent, spread_relative_error,
@@ -77,18 +76,8 @@ def test_statistical_spread_falls_as_one_over_root_n(bed):
 
 
 @pytest.fixture(scope="module")
-def dataset(tmp_path_factory):
-    config = validate({
-        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
-        "impact_shots": {"steps_per_contact": 25, "shots_per_angle": 50},
-        "shot_convergence": {"steps_per_contact": [12, 25, 50], "reference_steps_per_contact": 200,
-                             "shots": 20, "shots_per_angle": [20, 50], "repeats": 3,
-                             "angles": [5, 90]}})
-    section = {k: config[k] for k in ("contact", "bed", "impact_shots", "shot_convergence")}
-    section["rebound"] = {"fit_to": "e_vec"}
-    path = tmp_path_factory.mktemp("shot_convergence") / "impact_shots.nc"
-    stages.shot_convergence(section, path)
-    return io.open_dataset(path)
+def dataset(shot_convergence_file):
+    return io.open_dataset(shot_convergence_file)
 
 
 def test_dataset_is_annotated_and_marks_the_defaults(dataset):
