@@ -3,8 +3,8 @@
     python docs/examples/q_against_m.py results/dc/St100_Sh0.05.nc \
         results/pt_numeric/St100_Sh0.05.nc q_against_m.png
 
-Uses only xarray and matplotlib: the files are plain netCDF, every variable with its
-`units` and `long_name` (docs/variables.md).
+Uses only xarray and matplotlib: the files are plain netCDF (CF-1.10), every variable with
+its `units`, `scale` and `long_name` (docs/variables.md).
 """
 import argparse
 
@@ -33,9 +33,10 @@ def main(argv=None):
         # one point per DC run: the simulated hold-up (not hold_up_target) and the mean flux
         ax.errorbar(dc["hold_up"], dc["flux"], yerr=dc["flux_err"], fmt="s", color="C3",
                     label="DC")
+        # (a scaled quantity has units "1" and its scale, e.g. "rho_p d", in `scale`)
         ax.set(xscale="log", yscale="log",
-               xlabel=f"$M$ ({dc['hold_up'].attrs['units']})",
-               ylabel=f"$Q$ ({dc['flux'].attrs['units']})",
+               xlabel=f"$M$ ({dc['hold_up'].attrs.get('scale', dc['hold_up'].attrs['units'])})",
+               ylabel=f"$Q$ ({dc['flux'].attrs.get('scale', dc['flux'].attrs['units'])})",
                title=f"St = {dc.attrs['St']:g}, Sh = {dc.attrs['Sh']:g}")
         ax.legend()
         fig.tight_layout()
