@@ -42,6 +42,8 @@ def test_netcdf_round_trip_keeps_every_value_and_attribute(datasets, tmp_path):
     for k, ds in enumerate(datasets):
         path = io.write_netcdf(ds, tmp_path / f"out{k}.nc")
         back = io.open_dataset(path)
+        assert back.attrs.pop("history").endswith(f" saltpipe {ds.attrs['saltpipe_version']}: "
+                                                  f"wrote {path}")
         xr.testing.assert_identical(back, ds)
         for name in ds.variables:
             assert back[name].attrs.keys() == ds[name].attrs.keys()
@@ -76,38 +78,17 @@ def test_unknown_variables_are_refused():
         io.annotate(xr.Dataset({"mystery": ((), 1.0)}))
 
 
-@pytest.fixture(scope="module")
-def dem_files(tmp_path_factory):
-    """The DEM stages on a tiny config, written to disk."""
-    from saltpipe import stages
-    from saltpipe.config import validate
-
-    out = tmp_path_factory.mktemp("rebound")
-    config = validate({
-        "cases": [{"St": 100, "Sh": 0.05}], "bed": {"count": 16},
-        "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]},
-        "impact_shots": {"angles": [5, 30, 90], "shots_per_angle": 30},
-        "impact_shots_sensitivity": {"speeds": [10, 50], "angles": [5, 90], "shots_per_angle": 10},
-        "impact_shots_robustness": {"stiffness": [1e6], "angles": [0.5], "speeds": [1],
-                                    "speed_angles": [90], "shots": 5},
-        "rebound": {"bootstrap": 5}})
-    pick = lambda *keys: {k: config[k] for k in keys}  # noqa: E731
-    stages.impact_shots(pick("contact", "bed", "impact_shots"), out / "shots.nc")
-    stages.rebound_law(pick("rebound"), out / "shots.nc", out / "law.nc")
-    stages.shot_sensitivity(pick("contact", "bed", "impact_shots", "impact_shots_sensitivity",
-                                 "rebound"), out / "sensitivity.nc")
-    stages.shot_robustness(pick("contact", "bed", "impact_shots", "impact_shots_robustness"),
-                           out / "robustness.nc")
-    return out
-
-
 @pytest.mark.parametrize("name", ["shots", "law", "sensitivity", "robustness"])
 def test_dem_outputs_carry_units_and_survive_a_round_trip(dem_files, tmp_path, name):
     ds = io.open_dataset(dem_files / f"{name}.nc")
     for var, value in ds.variables.items():
         assert value.attrs.get("units") and value.attrs.get("long_name"), var
     again = io.write_netcdf(ds, tmp_path / "again.nc")
-    xr.testing.assert_identical(io.open_dataset(again), ds)
+    back = io.open_dataset(again)
+    # a rewrite appends its line to the file's history (CF §2.6.2)
+    first, second = back.attrs.pop("history").split("\n")
+    assert first == ds.attrs.pop("history") and second.endswith(f"wrote {again}")
+    xr.testing.assert_identical(back, ds)
 
 
 def test_law_file_holds_both_fits_the_paper_and_a_consistent_law(dem_files):
@@ -199,3 +180,98 @@ def test_fluid_torque_study_refuses_mismatched_arms():
     with pytest.raises(ValueError, match="stokes arm was made with fluid_torque = none"):
         io.fluid_torque_study_dataset(none, [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)],
                                       fake_pt(), {})
+
+
+# --- units (CF 1.10: UDUNITS strings) and flags ---------------------------------------------
+def test_every_unit_in_the_files_parses_with_udunits_and_no_length_reads_as_a_time():
+    """`units` must be a UDUNITS unit: cf_units (UDUNITS-2, what the CF checker parses with)
+    refuses "sqrt(g' d)", and reads "d", a length in particle diameters, as days. Scaled
+    quantities are pure numbers; the only times in seconds are wall times."""
+    from cf_units import Unit
+
+    for name, (registered, _) in io.VARIABLES.items():
+        attrs = io.variables.unit_attributes(registered)
+        unit = Unit(attrs["units"])                   # (ValueError if UDUNITS cannot read it)
+        if "scale" in attrs:
+            assert unit == Unit("1") and attrs["scale"] == registered, name
+        if unit.is_convertible(Unit("s")):
+            assert registered == "s", name
+    assert io.variables.unit_attributes(io.VARIABLES["jump_height"][0]) == {"units": "1", "scale": "d"}
+    assert io.variables.unit_attributes(io.VARIABLES["wall_time"][0]) == {"units": "s"}
+
+
+def test_a_unit_neither_a_scale_nor_a_udunits_unit_is_refused():
+    with pytest.raises(ValueError, match="neither a scale of the paper"):
+        io.register({"test_only_area": ("d^2", "an area in d^2")})
+    assert "test_only_area" not in io.VARIABLES
+
+
+def test_a_scaled_variable_carries_its_scale_and_the_file_says_how_to_read_it():
+    ds = io.make_dataset({"jump_height": ((), 52.0), "wall_time": ((), 1.5)}, {}, "t", {},
+                         {"comment": "the builder's own comment"})
+    assert ds["jump_height"].attrs["units"] == "1" and ds["jump_height"].attrs["scale"] == "d"
+    assert ds["wall_time"].attrs["units"] == "s" and "scale" not in ds["wall_time"].attrs
+    comment = ds.attrs["comment"]
+    assert comment.startswith("the builder's own comment\n") and "scale attribute" in comment
+    assert io.annotate(ds).attrs["comment"] == comment          # (said once, however often annotated)
+    only_numbers = io.make_dataset({"e": ((), 0.9)}, {}, "t", {})
+    assert "comment" not in only_numbers.attrs
+
+
+def test_a_status_is_int8_like_its_flag_values_and_a_nan_status_is_refused():
+    ds = xr.Dataset({"status": ("x", np.array([0, 2], np.int64))})
+    io.variables.set_flags(ds, "status", {2: "failed", 0: "ok"})
+    assert ds["status"].dtype == np.int8 and ds["status"].attrs["flag_values"].dtype == np.int8
+    assert list(ds["status"].attrs["flag_values"]) == [0, 2]
+    assert ds["status"].attrs["flag_meanings"] == "ok failed"
+    with pytest.raises(ValueError, match="whole numbers"):
+        io.variables.set_flags(xr.Dataset({"status": ("x", [0.0, np.nan])}), "status", {0: "ok"})
+
+
+def test_a_case_file_keeps_the_integer_types_of_its_runs(short_dc_run):
+    """dc/<case>.nc collects its runs' scalars: status stays int8 like its flag_values (it
+    was float64 there, int64 in the run files), seeds and counters stay integers."""
+    run = io.dc_run_dataset(short_dc_run, 100.0, 0.05, {})
+    case = io.dc_case_dataset([run, run.assign(hold_up_target=2 * run["hold_up_target"])], {})
+    for ds in (run, case):
+        assert ds["status"].dtype == np.int8 == ds["status"].attrs["flag_values"].dtype
+    for name in ("seed", "contact_steps", "n_particles", "jump_count"):
+        assert case[name].dtype.kind == "i" and case[name].dtype == run[name].dtype, name
+    np.testing.assert_array_equal(case["seed"], [run["seed"], run["seed"]])
+
+
+# --- the file itself: CF 1.10 ---------------------------------------------------------------
+def test_the_file_has_no_fill_value_on_coordinates_and_nan_still_reads_back(tmp_path):
+    """CF §2.5.1: a coordinate variable may not have _FillValue (xarray gives float variables
+    a NaN one by default); data variables keep it, so that NaN reads back as missing."""
+    import netCDF4
+
+    ds = io.make_dataset({"flux": ("hold_up_target", [0.5, np.nan])},
+                         {"hold_up_target": [1e-3, 2e-3], "St": 100.0}, "t", {})
+    path = io.write_netcdf(ds, tmp_path / "fill.nc")
+    with netCDF4.Dataset(path) as nc:
+        assert "_FillValue" not in nc["hold_up_target"].ncattrs()
+        assert "_FillValue" not in nc["St"].ncattrs()
+        assert "_FillValue" in nc["flux"].ncattrs()
+    back = io.open_dataset(path)
+    assert np.isnan(back["flux"].values[1]) and back["flux"].values[0] == 0.5
+
+
+def test_a_string_coordinate_is_a_cf_label_in_the_file_and_a_coordinate_again_on_opening(
+        tmp_path):
+    """CF coordinate variables are numeric (§1.3): a string one is stored as a label (§6.1)
+    on a dimension <name>_index; io.open_dataset (or swap_dims) makes it the coordinate of its
+    dimension again."""
+    ds = io.make_dataset({"flux": ("fluid_torque", [1.0, 2.0])},
+                         {"fluid_torque": np.array(["none", "stokes"], dtype=object)}, "t", {})
+    path = io.write_netcdf(ds, tmp_path / "label.nc")
+    with xr.open_dataset(path) as raw:
+        assert raw["fluid_torque"].dims == ("fluid_torque_index",)
+        assert raw["flux"].dims == ("fluid_torque_index",)
+        assert "fluid_torque" in raw["flux"].encoding["coordinates"].split()
+        plain = raw.swap_dims(fluid_torque_index="fluid_torque").load()
+    back = io.open_dataset(path)
+    for opened in (back, plain):
+        assert float(opened["flux"].sel(fluid_torque="stokes")) == 2.0
+    back.attrs.pop("history")
+    xr.testing.assert_identical(back, ds)

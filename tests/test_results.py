@@ -12,8 +12,13 @@ from saltpipe import io
 
 
 def opened(path):
+    """The file as plain xarray opens it, its string labels put back as coordinates the way
+    docs/outputs.md tells a user to (ds.swap_dims(<name>_index=<name>))."""
     with xr.open_dataset(path) as ds:
-        return ds.load()
+        ds.load()
+    labels = {dim: dim.removesuffix("_index") for dim in ds.dims
+              if dim.endswith("_index") and dim.removesuffix("_index") in ds.variables}
+    return ds.swap_dims(labels)
 
 
 def test_families_whose_rebound_vy_differ_come_as_a_tree_of_their_files(sweep_results):
