@@ -116,6 +116,12 @@ def fake_spin(run):
     return spin
 
 
+def legend_texts(fig):
+    """The entries of the figure's legend (one, below its panels: plotting.legend_below)."""
+    (legend,) = fig.legends
+    return [t.get_text() for t in legend.get_texts()]
+
+
 def squares(ax):
     return [ln for ln in ax.lines if ln.get_marker() == "s" and len(ln.get_xdata())]
 
@@ -146,8 +152,7 @@ def test_pt_figures_with_and_without_dc(nn, panels, tmp_path):
     for ax in check(draw(analytic, numeric), panels):
         assert not squares(ax)
     fig = draw(analytic, numeric, dc=case)
-    labels = [t.get_text() for t in fig.get_axes()[0].get_legend().get_texts()]
-    assert "DC" in labels
+    assert "DC" in legend_texts(fig)
     # PDF writing takes about a second: one PDF per figure module, PNG for the others
     formats = ("pdf", "png") if nn == "03" else ("png",)
     for ax in check(fig, panels, tmp_path, f"fig{nn}_dc", formats):
@@ -198,11 +203,10 @@ def test_fig02_with_and_without_dc_run(tmp_path):
     law, run = fake_law(), fake_run()
     for ax in check(fig02(law), 2):
         assert not [ln for ln in squares(ax) if ln.get_markerfacecolor() != "none"]
-    axes = check(fig02(law, fake_spin(run)), 2, tmp_path, "fig02_dc")
-    for ax in axes:
+    fig = fig02(law, fake_spin(run))
+    assert any(text.startswith("DC bed impacts") for text in legend_texts(fig))
+    for ax in check(fig, 2, tmp_path, "fig02_dc"):
         assert [ln for ln in squares(ax) if ln.get_markerfacecolor() != "none"]
-        assert any(t.get_text().startswith("DC") or "(DC" in t.get_text()
-                   for t in ax.get_legend().get_texts())
     binned = binned_restitution(np.stack([run["per_bounce_impact_vx"], run["per_bounce_impact_vy"]], -1),
                                 np.stack([run["per_bounce_rebound_vx"], run["per_bounce_rebound_vy"]], -1))
     assert binned["count"].size and np.all(binned["count"] >= 10)
@@ -231,8 +235,7 @@ def test_pdf_beyond_the_fold_has_no_pt_line():
     fig = dc_figs.fig09(fake_run(hold_up=0.2), fake_numeric())
     for ax in fig.get_axes():
         assert not [ln for ln in ax.lines if ln.get_color() == "red" and len(ln.get_xdata())]
-    texts = [t.get_text() for t in fig.get_axes()[0].get_legend().get_texts()]
-    assert any("no stable PT" in t for t in texts)
+    assert any("no stable PT" in t for t in legend_texts(fig))
 
 
 def test_pdf_with_an_empty_family_or_no_jumps(tmp_path):

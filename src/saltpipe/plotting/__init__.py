@@ -11,8 +11,32 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 
 log = logging.getLogger("saltpipe.plotting")
+
+#: width of the Journal of Fluid Mechanics' text block, in inches: 32 pc (jfm.cls, Cambridge
+#: University Press's LaTeX class for the journal: \setlength\textwidth{32pc}; 1 pc = 12 pt,
+#: 72.27 pt to the inch). JFM sets one column, so a figure drawn this wide prints 1:1 at the
+#: column width; the house style's default figure width (style.mplstyle) is this.
+TEXT_WIDTH = 32 * 12 / 72.27
+
+#: the paper's scales (§2: d, rho_p and the reduced gravity g'), as written after the "/" of
+#: an axis label: an axis of a scaled quantity says its scale (see :func:`scaled`)
+SCALES = {"length": "d", "velocity": r"\sqrt{g'd}", "stress": r"(\rho_p g'd)",
+          "hold_up": r"(\rho_p d)", "flux": r"(\rho_p d\sqrt{g'd})"}
+
+
+def scaled(symbol: str, scale: str) -> str:
+    """Axis label of a quantity in the paper's scaling, e.g. scaled("H", "length") is
+    "$H/d$" and scaled("Q", "flux") is "$Q/(\\rho_p d\\sqrt{g'd})$" (SCALES)."""
+    return f"${symbol}/{SCALES[scale]}$"
+
+
+#: the axis labels shared by several figures
+HOLD_UP_LABEL = scaled("M", "hold_up")
+FLUX_LABEL = scaled("Q", "flux")
 
 
 @contextmanager
@@ -28,10 +52,42 @@ def panel_label(ax, letter: str):
     ax.text(-0.02, 1.02, f"({letter})", transform=ax.transAxes, ha="right", va="bottom")
 
 
+def decimal_log_ticks(axis):
+    """Label a log axis in plain decimals, at powers of ten and, the narrower the axis, at
+    more of their multiples (1, 2 and 5 times up to a 20-fold range on an x axis, 100-fold
+    on a y axis, whose labels are stacked), so that a range within a decade still has
+    labels and a wide one has labels that do not run into each other."""
+    widest = 20 if axis.axis_name == "x" else 100
+
+    def label(value, _):
+        low, high = sorted(axis.get_view_interval())
+        digits = (range(1, 10) if high / low < 4 else (1, 2, 3, 5) if high / low < 10
+                  else (1, 2, 5) if high / low < widest else (1,))
+        mantissa = value / 10 ** np.floor(np.log10(value) + 1e-9)
+        return f"{value:g}" if any(abs(mantissa - d) < 1e-6 for d in digits) else ""
+    axis.set_major_formatter(FuncFormatter(label))
+    axis.set_minor_formatter(FuncFormatter(label))
+
+
+def legend_below(fig, axes=None, **options):
+    """One legend for the figure below its panels (outside them: never over the data), with
+    every label of the axes (default: all) once, in the order they were drawn."""
+    handles, labels = [], []
+    for ax in fig.axes if axes is None else axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(handle)
+                labels.append(label)
+    options.setdefault("ncols", min(3, len(labels)) or 1)
+    return fig.legend(handles, labels, loc="outside lower center", **options)
+
+
 def save(fig, paths, dpi: int = 300):
-    """Save fig to each path (format from the suffix), writing atomically. The layout
-    (constrained layout, the house style's) is computed by the first save and kept for
-    the others: one layout per figure, not one per format."""
+    """Save fig to each path (format from the suffix), writing atomically. The canvas is the
+    figure (no tight bounding box: a figure keeps the width it was drawn at, TEXT_WIDTH for
+    most); the layout (constrained layout, the house style's) keeps everything inside it, is
+    computed by the first save and kept for the others: one layout per figure, not one per
+    format."""
     import os
 
     for k, path in enumerate(map(Path, paths)):

@@ -5,7 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from . import figure_style, panel_label
+from . import TEXT_WIDTH, figure_style, panel_label, scaled
 
 
 def fig12(trajectory: xr.Dataset):
@@ -13,13 +13,14 @@ def fig12(trajectory: xr.Dataset):
     shape y against x, for the rebound velocity of the dataset."""
     t = trajectory["time"] / trajectory["flight_time"]
     with figure_style():
-        fig, (ax_a, ax_b) = plt.subplots(1, 2)
+        fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.4))
         ax_a.plot(t, trajectory["y"] / trajectory["jump_height"], "k-", label="$y/H$")
         ax_a.plot(t, trajectory["x"] / trajectory["jump_length"], "k--", label="$x/L$")
         ax_a.set(xlabel="$t/t_f$", ylabel="$y/H$, $x/L$", xlim=(0, 1), ylim=(0, 1.05))
         ax_a.legend(loc="lower center", bbox_to_anchor=(0.6, 0.0))
         ax_b.plot(trajectory["x"], trajectory["y"], "k-")
-        ax_b.set(xlabel="$x$", ylabel="$y$", xlim=(0, None), ylim=(0, None))
+        ax_b.set(xlabel=scaled("x", "length"), ylabel=scaled("y", "length"), xlim=(0, None),
+                 ylim=(0, None))
         ax_b.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))
         w = float(trajectory["rebound_vy"])
         ax_b.set_title(rf"$\xi_y^+(0) = {w:g}$, St $= {trajectory.attrs['St']:g}$", loc="right")
@@ -31,7 +32,7 @@ def fig12(trajectory: xr.Dataset):
 def fig13(table: xr.Dataset):
     """Figure 13: (a) S(0) against w for the St of the curves; (b) Sh_c against St."""
     with figure_style():
-        fig, (ax_a, ax_b) = plt.subplots(1, 2)
+        fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.4))
         w = table["curve_rebound_vy"].values
         for k, St in enumerate(table["curve_St"].values):
             curve = table["fluid_stress_bed_curve"].sel(curve_St=St).values
@@ -44,7 +45,8 @@ def fig13(table: xr.Dataset):
         finite = table["fluid_stress_bed_curve"].values
         finite = finite[np.isfinite(finite)]
         top = np.quantile(finite, 0.9) if finite.size else 1.0
-        ax_a.set(xscale="log", yscale="log", xlabel=r"$\xi_y^+(0)$", ylabel="$S(0)$",
+        ax_a.set(xscale="log", yscale="log", xlabel=scaled(r"\xi_y^+(0)", "velocity"),
+                 ylabel=scaled("S(0)", "stress"),
                  ylim=(0.5 * finite.min() if finite.size else None, top))
         ok = table["status"] == 0
         ax_b.plot(table["St"][ok], table["critical_shields"][ok], "k-")

@@ -16,7 +16,7 @@ import xarray as xr
 from matplotlib.ticker import NullFormatter
 
 from .. import io
-from . import figure_style, panel_label
+from . import HOLD_UP_LABEL, TEXT_WIDTH, figure_style, legend_below, panel_label, scaled
 
 HIGH_COLOR, LOW_COLOR, PT_COLOR = "C0", "C4", "red"
 
@@ -84,13 +84,13 @@ def _pdf_panel(ax, run: xr.Dataset, numeric, name: str, pt_name: str, label: str
 
 def _pair(run: xr.Dataset, numeric, names, pt_names, labels, log_ok=False):
     with figure_style():
-        fig, axes = plt.subplots(1, 2)
+        fig, axes = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.9))
         for ax, name, pt_name, label, letter in zip(axes, names, pt_names, labels, "ab"):
             _pdf_panel(ax, run, numeric, name, pt_name, label, log_ok)
             panel_label(ax, letter)
         hold_up = float(run["hold_up"]) if "hold_up" in run else np.nan
         axes[1].set_title(f"DC, $M = {hold_up:.2g}$", loc="right")
-        axes[0].legend(loc="upper right", fontsize=6.5)
+        legend_below(fig)
     return fig
 
 
@@ -99,21 +99,23 @@ def fig09(run: xr.Dataset, numeric: xr.Dataset):
     run by family (a rebound is coloured by the family of the jump it starts), their means
     and the stable numerical PT at the run's hold-up."""
     return _pair(run, numeric, ("per_jump_impact_speed", "per_jump_rebound_speed"),
-                 ("impact_speed", "rebound_speed"), (r"$|\xi^-(0)|$", r"$|\xi^+(0)|$"))
+                 ("impact_speed", "rebound_speed"),
+                 (scaled(r"|\xi^-(0)|", "velocity"), scaled(r"|\xi^+(0)|", "velocity")))
 
 
 def fig10(run: xr.Dataset, numeric: xr.Dataset):
     """Figure 10: PDFs of (a) the impact angle theta and (b) the rebound angle psi, in
     degrees, as figure 9."""
     return _pair(run, numeric, ("per_jump_impact_angle", "per_jump_rebound_angle"),
-                 ("impact_angle", "rebound_angle"), (r"$\theta$ (deg)", r"$\psi$ (deg)"))
+                 ("impact_angle", "rebound_angle"), (r"$\theta$ (°)", r"$\psi$ (°)"))
 
 
 def fig11(run: xr.Dataset, numeric: xr.Dataset):
     """Figure 11: PDFs of (a) the jump height H and (b) the jump length L, as figure 9, on
     log-spaced bins and a log axis when the data span more than a decade."""
     return _pair(run, numeric, ("per_jump_height", "per_jump_length"),
-                 ("jump_height", "jump_length"), ("$H$", "$L$"), log_ok=True)
+                 ("jump_height", "jump_length"), (scaled("H", "length"), scaled("L", "length")),
+                 log_ok=True)
 
 
 _KNOB_LABELS = {"steps_per_contact": "contact step: $n_c$ per contact",
@@ -128,39 +130,41 @@ _STUDY_QUANTITIES = (("flux", "$Q$", "C0", "o"), ("jump_height", "$H$", "C1", "s
 def work_precision(studies: list[xr.Dataset]):
     """Error against cost of the DC runs, one panel per knob (results/convergence/dc/*.nc):
     filled symbols |q_k - q_ref| / q_ref (q = Q, H, L; the reference, the last setting, is
-    not drawn), open symbols on dotted lines its statistical error (seed spread); a filled
-    symbol above its open one is a discretisation (or finite-size) error, one below it is
-    not measurable at that cost. The default of the config is ringed; numbers are the knob
-    values."""
+    not drawn) where it exceeds its statistical error, open symbols on dotted lines that
+    statistical error (seed spread): a difference below it is not resolved at that cost and
+    is not drawn. The default of the config is ringed (on Q); numbers are the knob values."""
     with figure_style():
-        ncol = 3
-        nrow = -(-len(studies) // ncol)
-        fig, axes = plt.subplots(nrow, ncol, figsize=(7.0, 2.4 * nrow + 0.5), squeeze=False)
-        for ax in axes.flat[len(studies):]:
-            ax.set_visible(False)
+        ncol = 2
+        nrow = -(-(len(studies) + 1) // ncol)       # (+1: the legend's panel)
+        fig, axes = plt.subplots(nrow, ncol, figsize=(TEXT_WIDTH, 1.85 * nrow + 0.2),
+                                 squeeze=False)
         for k, (ax, ds) in enumerate(zip(axes.flat, studies)):
             knob = ds.attrs["knob"]
             wall = ds["wall_time"].values
             values = ds["knob_value"].values
             show = np.arange(values.size) < values.size - 1
-            q_rel = np.maximum(np.abs(ds["flux_diff"].values) / abs(ds["flux_mean"].values[-1]),
-                               1e-6)
+            anchor = np.full(values.size, np.nan)      # where Q is drawn: labels and ring
             for name, _, color, marker in _STUDY_QUANTITIES:
                 ref = abs(ds[name + "_mean"].values[-1])
                 diff = np.abs(ds[name + "_diff"].values) / ref
                 err = ds[name + "_diff_err"].values / ref
-                ax.plot(wall[show], np.maximum(diff[show], 1e-6), marker, color=color, ms=4,
-                        ls="none")
+                resolved = show & (diff > 0) & ~(diff <= err)     # (NaN error: unknown, drawn)
+                ax.plot(wall[resolved], diff[resolved], marker, color=color, ms=4, ls="none")
                 ax.plot(wall[show], err[show], marker, color=color, ms=4, mfc="none", ls=":",
                         lw=0.8)
+                if name == "flux":
+                    anchor = np.where(resolved, diff, err)
             default = np.isclose(values, ds.attrs.get("default_value", np.nan)) & show
-            if default.any():
-                ax.plot(wall[default], q_rel[default], "o", mfc="none", mec="k", ms=9)
-            for x, v, q in zip(wall[show], values[show], q_rel[show]):
-                ax.annotate(f"{v:g}", (x, q), textcoords="offset points", xytext=(3, 3),
-                            fontsize=6)
+            ringed = default & np.isfinite(anchor)
+            if ringed.any():
+                ax.plot(wall[ringed], anchor[ringed], "o", mfc="none", mec="k", ms=9)
+            for x, v, q in zip(wall[show], values[show], anchor[show]):
+                if np.isfinite(q):
+                    ax.annotate(f"{v:g}", (x, q), textcoords="offset points", xytext=(3, 3),
+                                fontsize=6)
             ax.set(xscale="log", yscale="log", xlabel="wall time per estimate (s)",
                    ylabel="relative difference" if k % ncol == 0 else None)
+            ax.margins(0.15)      # (a panel has a few points: the ring at its edge stays whole)
             lo, hi = np.nanmin(wall[show]), np.nanmax(wall[show])
             if hi < 4 * lo:     # a decade at least, so that the log axis has labelled ticks
                 mid = np.sqrt(lo * hi)
@@ -175,14 +179,8 @@ def work_precision(studies: list[xr.Dataset]):
                     plt.Line2D([], [], marker="o", mfc="none", mec="k", ls="none", ms=8,
                                label="default")]
         spare = list(axes.flat[len(studies):])
-        if spare:   # the legend in the first empty panel
-            spare[0].set_visible(True)
-            spare[0].axis("off")
-            spare[0].legend(handles=handles, loc="center", fontsize=7, frameon=False)
-            fig.tight_layout()
-        else:
-            fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7,
-                       frameon=False)
-            fig.tight_layout(rect=(0, 0.08, 1, 1))
-        fig.tight_layout()
+        for ax in spare:
+            ax.axis("off")
+        # the legend in the first empty panel (there is one: nrow counts it)
+        spare[0].legend(handles=handles, loc="center", fontsize=7, frameon=False)
     return fig

@@ -7,12 +7,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from . import figure_style, panel_label
+from . import (FLUX_LABEL, HOLD_UP_LABEL, TEXT_WIDTH, figure_style, legend_below, panel_label,
+               scaled)
 
 
 #: the M axis starts this far below the fold's M (the paper's figures span about three
 #: decades); the family's members closer to the M = 0 end are not drawn
 M_DECADES = 3.0
+#: width of the one-panel figures (3 and 14): two thirds of the text width, as the paper's
+SINGLE_WIDTH = 2 / 3 * TEXT_WIDTH
 
 
 def _series(ds: xr.Dataset, name: str, m_min: float = 0.0):
@@ -47,7 +50,7 @@ def _against_hold_up(ax, analytic: xr.Dataset, numeric: xr.Dataset, name: str, l
     ax.plot(x[pick & stable], y[pick & stable], "o", color="C0", ms=3.5, label="numerical, stable")
     ax.plot(x[pick & ~stable], y[pick & ~stable], "o", color="C0", mfc="none", ms=3.5,
             label="numerical, unstable")
-    ax.set(xscale="log", xlabel="$M$", ylabel=label)
+    ax.set(xscale="log", xlabel=HOLD_UP_LABEL, ylabel=label)
 
 
 DC_COLOR = "C1"
@@ -75,7 +78,7 @@ def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,
 
 def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
     with figure_style():
-        fig, axes = plt.subplots(1, 2)
+        fig, axes = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.9))
         for ax, name, label, log, letter in zip(axes, names, labels, logy, "ab"):
             _against_hold_up(ax, analytic, numeric, name, label,
                              m_min=_hold_up_floor(numeric, dc))
@@ -84,7 +87,7 @@ def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
             if log:
                 ax.set_yscale("log")
             panel_label(ax, letter)
-        axes[0].legend(loc="best")
+        legend_below(fig)
     return fig
 
 
@@ -92,32 +95,33 @@ def fig03(analytic: xr.Dataset, numeric: xr.Dataset, dc: xr.Dataset | None = Non
     """Figure 3: Q against M (St = 100, Sh = 0.05 in the paper); with the DC case dataset
     dc, its means as squares against the simulated hold-up."""
     with figure_style():
-        fig, ax = plt.subplots(figsize=(3.4, 2.8))
-        _against_hold_up(ax, analytic, numeric, "flux", "$Q$", m_min=_hold_up_floor(numeric, dc))
+        fig, ax = plt.subplots(figsize=(SINGLE_WIDTH, 3.4))
+        _against_hold_up(ax, analytic, numeric, "flux", FLUX_LABEL,
+                         m_min=_hold_up_floor(numeric, dc))
         if dc is not None:
             _dc_against_hold_up(ax, dc, "flux")
         ax.set_yscale("log")
-        ax.legend(loc="lower right")
+        legend_below(fig, ncols=2)
     return fig
 
 
 def fig04(analytic, numeric, dc=None):
     """Figure 4: (a) impact angle, (b) impact speed against M (DC squares if dc is given)."""
     return _pair(analytic, numeric, ("impact_angle", "impact_speed"),
-                 (r"$\theta$ (deg)", r"$|\xi^-(0)|$"), dc=dc)
+                 (r"$\theta$ (°)", scaled(r"|\xi^-(0)|", "velocity")), dc=dc)
 
 
 def fig05(analytic, numeric, dc=None):
     """Figure 5: (a) jump height H, (b) jump length L against M (DC squares if dc is given)."""
-    return _pair(analytic, numeric, ("jump_height", "jump_length"), ("$H$", "$L$"), (True, True),
-                 dc=dc)
+    return _pair(analytic, numeric, ("jump_height", "jump_length"),
+                 (scaled("H", "length"), scaled("L", "length")), (True, True), dc=dc)
 
 
 def fig06(analytic, numeric, dc=None):
     """Figure 6: (a) concentration c(0), (b) particle shear stress s(0) at the bed against M
     (DC squares if dc is given)."""
     return _pair(analytic, numeric, ("concentration_bed", "particle_stress_bed"),
-                 ("$c(0)$", "$s(0)$"), (True, True), dc=dc)
+                 ("$c(0)$", scaled("s(0)", "stress")), (True, True), dc=dc)
 
 
 def dc_run_near(dc: xr.Dataset, hold_up: float, factor: float = 1.5):
@@ -143,13 +147,16 @@ def _dc_profiles(axes, dc: xr.Dataset, names, xlog, k: int, hold_up: float, poin
         value = dc["dc_profile_" + name].isel(hold_up_target=i).values.astype(float)
         keep = np.isfinite(value) & np.isfinite(height) & ((value > 0) if log else True)
         idx = np.flatnonzero(keep)[::every]
-        ax.plot(value[idx], height[idx], "o", color=f"C{k}", mfc="none", ms=3, mew=0.7)
+        # the lowest bin's centre is half a bin above the bed (y = 0, the axis' end): drawn
+        # whole over the axis rather than cut in half
+        ax.plot(value[idx], height[idx], "o", color=f"C{k}", mfc="none", ms=3, mew=0.7,
+                clip_on=False)
     return True
 
 
 def _profiles(numeric: xr.Dataset, names, labels, xlog=(False, False), dc=None):
     with figure_style():
-        fig, axes = plt.subplots(1, 2)
+        fig, axes = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.9))
         drawn = False
         for k, hold_up in enumerate(numeric["profile_hold_up"].values):
             height = numeric["height_fraction"].values * float(numeric["profile_jump_height"][k])
@@ -162,11 +169,11 @@ def _profiles(numeric: xr.Dataset, names, labels, xlog=(False, False), dc=None):
             axes[0].plot([], [], "o", color="0.3", mfc="none", ms=3, label="DC")
             axes[0].plot([], [], "-", color="0.3", label="numerical PT")
         for ax, label, log, letter in zip(axes, labels, xlog, "ab"):
-            ax.set(xlabel=label, ylabel="$y$", ylim=(0, None))
+            ax.set(xlabel=label, ylabel=scaled("y", "length"), ylim=(0, None))
             if log:
                 ax.set_xscale("log")
             panel_label(ax, letter)
-        axes[0].legend(loc="upper left")
+        legend_below(fig, axes=axes[:1], ncols=4)
     return fig
 
 
@@ -175,14 +182,15 @@ def fig07(numeric, dc=None):
     xi_x at the configured hold-ups (numerical PT, lines); with the DC case dataset dc, the
     profiles of the DC run whose hold_up_target is nearest each profile_hold_up (within a
     factor 1.5) as circles of the same colour."""
-    return _profiles(numeric, ("fluid_velocity", "particle_vx"), ("$U$", r"$\xi_x$"), dc=dc)
+    return _profiles(numeric, ("fluid_velocity", "particle_vx"),
+                     (scaled("U", "velocity"), scaled(r"\xi_x", "velocity")), dc=dc)
 
 
 def fig08(numeric, dc=None):
     """Figure 8: profiles of (a) the concentration c and (b) the particle shear stress s
     (DC circles as in :func:`fig07`)."""
-    return _profiles(numeric, ("concentration", "particle_stress"), ("$c$", "$s$"), (True, False),
-                     dc=dc)
+    return _profiles(numeric, ("concentration", "particle_stress"),
+                     ("$c$", scaled("s", "stress")), (True, False), dc=dc)
 
 
 def _matching_dc(nu: xr.Dataset, k: int, dcs):
@@ -211,7 +219,7 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
     the case's colour (half-filled in the deposition regime)."""
     markers = "sov^D"
     with figure_style():
-        fig, ax = plt.subplots(figsize=(3.6, 2.9))
+        fig, ax = plt.subplots(figsize=(SINGLE_WIDTH, 3.6))
         any_dc = False
         for k, (nu, an) in enumerate(zip(numerics, analytics)):
             dc = _matching_dc(nu, k, dcs)
@@ -231,35 +239,42 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
             slope = float(an["flux_per_hold_up_c7"])
             span = np.geomspace(x[stable].min(), x[stable].max(), 50)
             ax.plot(span, slope * span, "--", color=f"C{k}", lw=0.9)
+        ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="numerical PT, stable (open)")
         if any_dc:
             ax.plot([], [], "s", color="0.3", ms=3.5, label="DC (filled)")
-        ax.set(xscale="log", yscale="log", xlabel="$M$", ylabel="$Q$")
-        ax.legend(loc="lower right")
+        ax.plot([], [], "--", color="0.3", lw=0.9, label="small-M law (C7)")
+        ax.set(xscale="log", yscale="log", xlabel=HOLD_UP_LABEL, ylabel=FLUX_LABEL)
+        legend_below(fig, ncols=2)
     return fig
 
 
 def work_precision(study: xr.Dataset):
     """Relative error of (a) M and (b) Q against wall time for each method and member,
-    against the finest shooting solution (not drawn); the default settings are ringed."""
+    against the finest shooting solution (not drawn). Errors below the reference's own
+    precision, its relative tolerance (the smallest shooting rtol), are not drawn: they
+    cannot be told from the reference's error. The default settings are ringed."""
+    methods = np.array([str(m) for m in study["method"].values])
+    members = [str(m) for m in study["member"].values]
+    shooting = methods == "shooting"
+    precision = float(study["tolerance"].values[shooting].min()) if shooting.any() else 0.0
+    default = ((methods == "collocation")
+               & (study["tolerance"].values == study.attrs.get("default_tolerance"))
+               & (study["initial_nodes"].values == study.attrs.get("default_initial_nodes")))
+    wall = study["wall_time"].values
     with figure_style():
-        fig, axes = plt.subplots(1, 2)
-        methods = [str(m) for m in study["method"].values]
-        members = [str(m) for m in study["member"].values]
-        tol_default = study.attrs.get("default_tolerance")
-        nodes_default = study.attrs.get("default_initial_nodes")
+        fig, axes = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.9))
         for ax, name, letter in zip(axes, ("hold_up_error", "flux_error"), "ab"):
+            resolved = study[name].values > precision
             for k, (method, member) in enumerate(sorted(set(zip(methods, members)))):
                 pick = np.array([(a, b) == (method, member) for a, b in zip(methods, members)])
-                pick &= study[name].values > 0       # the reference itself has no error
-                err = study[name].values[pick]
-                ax.plot(study["wall_time"].values[pick], err, "o" if method == "collocation" else "s",
-                        color=f"C{k}", ms=3.5, label=f"{method}, {member}")
-            default = np.array([m == "collocation" for m in methods]) & \
-                (study["tolerance"].values == tol_default) & (study["initial_nodes"].values == nodes_default)
-            ax.plot(study["wall_time"].values[default], np.maximum(study[name].values[default], 1e-16),
-                    "o", mfc="none", mec="k", ms=8, label="default")
+                pick &= resolved
+                ax.plot(wall[pick], study[name].values[pick],
+                        "o" if method == "collocation" else "s", color=f"C{k}", ms=3.5,
+                        label=f"{method}, {member}")
+            ax.plot(wall[default & resolved], study[name].values[default & resolved], "o",
+                    mfc="none", mec="k", ms=8, label="default")
             ax.set(xscale="log", yscale="log", xlabel="wall time (s)",
                    ylabel="relative error of " + ("$M$" if letter == "a" else "$Q$"))
             panel_label(ax, letter)
-        axes[0].legend(loc="upper right", fontsize=6.5)
+        legend_below(fig)
     return fig

@@ -7,7 +7,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.ticker import NullFormatter
 
-from . import figure_style, panel_label
+from . import (HOLD_UP_LABEL, FLUX_LABEL, TEXT_WIDTH, decimal_log_ticks, figure_style, legend_below,
+               panel_label, scaled)
 
 #: arm of the fluid-torque study -> (label, colour, marker)
 TORQUE_ARMS = {"none": ("DC, no fluid torque (eq. 2.13)", "C1", "s"),
@@ -16,10 +17,10 @@ PT_COLOR = "C0"
 
 #: panels of the fluid-torque figure: (DC variable, PT variable, axis label, log y)
 _TORQUE_PANELS = (
-    ("flux", "pt_stable_flux", "$Q$", True),
-    ("jump_height", "pt_stable_jump_height", "$H$", False),
-    ("jump_length", "pt_stable_jump_length", "$L$", True),
-    ("particle_stress_bed", "pt_stable_particle_stress_bed", "$s(0)$", True),
+    ("flux", "pt_stable_flux", FLUX_LABEL, True),
+    ("jump_height", "pt_stable_jump_height", scaled("H", "length"), False),
+    ("jump_length", "pt_stable_jump_length", scaled("L", "length"), True),
+    ("particle_stress_bed", "pt_stable_particle_stress_bed", scaled("s(0)", "stress"), True),
     ("small_angle_e", "pt_stable_e", None, False),
     ("small_angle_impact_spin", None, None, False),
 )
@@ -35,7 +36,7 @@ def fluid_torque_study(study: xr.Dataset):
     labels = {"small_angle_e": rf"$e$, impacts below ${angle:g}^\circ$",
               "small_angle_impact_spin": rf"$\omega r / \xi_x^-$ at arrival (${angle:g}^\circ$)"}
     with figure_style():
-        fig, axes = plt.subplots(2, 3, figsize=(7.0, 4.4))
+        fig, axes = plt.subplots(3, 2, figsize=(TEXT_WIDTH, 6.2))
         for k, (ax, (name, pt_name, label, logy)) in enumerate(zip(axes.flat, _TORQUE_PANELS)):
             for i, arm in enumerate(study["fluid_torque"].values):
                 arm = str(arm)
@@ -60,19 +61,14 @@ def fluid_torque_study(study: xr.Dataset):
             if name == "small_angle_impact_spin":
                 ax.axhline(-1.0, color="0.5", ls=":", lw=0.8, label="rolling")
                 ax.axhline(0.0, color="0.5", ls="-", lw=0.5)
-            ax.set(xscale="log", xlabel="$M$", ylabel=label or labels[name])
+            ax.set(xscale="log", xlabel=HOLD_UP_LABEL, ylabel=label or labels[name])
             _decade_at_least(ax, study["hold_up"].values)
             ax.xaxis.set_minor_formatter(NullFormatter())
             if logy:
                 ax.set_yscale("log")
+                decimal_log_ticks(ax.yaxis)
             panel_label(ax, "abcdef"[k])
-        handles, names = [], []
-        for ax in axes.flat:    # one legend for the figure, every artist once
-            for h, lab in zip(*ax.get_legend_handles_labels()):
-                if lab not in names:
-                    handles.append(h)
-                    names.append(lab)
-        fig.legend(handles, names, loc="outside lower center", ncol=3, fontsize=7)
+        legend_below(fig, ncols=2, fontsize=7)
         St, Sh = study.attrs.get("St"), study.attrs.get("Sh")
         if St is not None and Sh is not None:
             fig.suptitle(f"Fluid torque on the spin: St = {float(St):g}, Sh = {float(Sh):g}",

@@ -1,0 +1,241 @@
+"""Every figure of saltpipe.plotting, drawn from small in-process datasets, has no legend over
+its data and nothing clipped (figure_layout.layout_problems), fits the journal's column
+width, and has enough pixels there at the full config's dpi; the checks themselves catch
+what they look for; error plots leave out what the reference cannot resolve."""
+import re
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+import xarray as xr
+
+from figure_layout import layout_problems
+from saltpipe import io, plotting
+from saltpipe.config import read_yaml
+from saltpipe.plotting import analytic, dc, pt, rebound, studies
+from saltpipe.pt.analytic import critical_shields_table, trajectory
+from test_figures_dc import fake_case, fake_law, fake_numeric, fake_run, fake_spin
+from test_report import _study as dc_knob_study
+
+ROOT = Path(__file__).resolve().parents[1]
+#: the journal's least resolution at its column width (the issue's referee: 150 dpi)
+MIN_DPI_AT_COLUMN_WIDTH = 150
+STEPS, REFERENCE = np.array([6, 12, 25, 50, 100]), 400
+
+
+def fake_shot_study():
+    """An impact-shot work-precision dataset with exact power laws: D(n) = X(n) - X(n_ref) =
+    C (n^-2 - n_ref^-2) for every quantity except a, whose difference crosses zero between
+    n_c = 50 and 100 (-1e-8 there), and e_y, whose error stops at a round-off floor of 1e-12
+    at n_c = 100."""
+    quantities = ["e", "e_vec", "e_y", "a", "b", "a_y", "b_y"]
+    angles, counts = np.array([3.0, 30.0, 90.0]), np.array([25, 50, 100, 200])
+    law = 0.4 * (STEPS ** -2.0 - REFERENCE ** -2.0)
+    data, error = {}, []
+    for k, q in enumerate(quantities):
+        diff = (1 + k) * law
+        if q == "a":
+            diff[-1] = -1e-8
+        if q == "e_y":
+            diff[-1] = 1e-12
+        if q in ("e", "e_vec", "e_y"):
+            data[f"{q}_by_steps"] = (("steps_per_contact", "nominal_angle"),
+                                     0.8 + np.outer(diff, [1.0, 0.5, 0.2]))
+            data[f"{q}_reference"] = ("nominal_angle", np.full(3, 0.8))
+        else:
+            data[f"{q}_by_steps"] = ("steps_per_contact", 0.8 + diff)
+            data[f"{q}_reference"] = ((), 0.8)
+        error.append(np.abs(diff))
+    data["discretisation_error"] = (("quantity", "steps_per_contact"), np.array(error))
+    data["discretisation_order"] = ("quantity", np.full(7, 2.0))
+    data["discretisation_wall_time"] = ("steps_per_contact", 1e-4 * STEPS)
+    data["statistical_error"] = (("quantity", "shots_per_angle"),
+                                 np.outer(1.0 + np.arange(7), 0.1 / np.sqrt(counts)))
+    data["statistical_exponent"] = ("quantity", np.full(7, -0.5))
+    data["statistical_exponent_err"] = ("quantity", np.full(7, 0.1))
+    data["statistical_wall_time"] = ("shots_per_angle", 1e-4 * counts)
+    return xr.Dataset(data, coords={"steps_per_contact": STEPS, "nominal_angle": angles,
+                                    "shots_per_angle": counts, "repeat": np.arange(3),
+                                    "quantity": quantities},
+                      attrs={"fit_to": "e_vec", "default_steps_per_contact": 50,
+                             "default_shots_per_angle": 200,
+                             "reference_steps_per_contact": REFERENCE,
+                             "expected_discretisation_order": 2.0,
+                             "statistical_error_relative_uncertainty": 0.5})
+
+
+def fake_pt_study():
+    """A numerical-PT work-precision dataset: collocation at two tolerances and shooting at
+    two rtols (the smallest, 1e-11, the reference: error 0), for a stable member and the
+    fold; the fine collocation's error of M at the fold, 4e-12, is below the reference's."""
+    rows = [("collocation", "stable", 1e-4, 2e-8), ("collocation", "stable", 1e-6, 2e-10),
+            ("shooting", "stable", 1e-8, 1.6e-9), ("shooting", "stable", 1e-11, 0.0),
+            ("collocation", "fold", 1e-4, 5e-8), ("collocation", "fold", 1e-6, 4e-12),
+            ("shooting", "fold", 1e-8, 1.8e-9), ("shooting", "fold", 1e-11, 0.0)]
+    method, member, tol, err = (np.array(c) for c in zip(*rows))
+    data = {"method": ("setting", method), "member": ("setting", member),
+            "tolerance": ("setting", tol), "initial_nodes": ("setting", np.full(8, 41)),
+            "hold_up_error": ("setting", err), "flux_error": ("setting", 0.9 * err),
+            "wall_time": ("setting", np.array([0.02, 0.05, 2.7, 4.6, 0.02, 0.03, 2.7, 4.5]))}
+    return xr.Dataset(data, attrs={"default_tolerance": 1e-6, "default_initial_nodes": 41})
+
+
+def fake_dc_studies():
+    """One DC knob study per knob of the full config, three settings each."""
+    knobs = ("steps_per_contact", "flight_step", "fluid_interval", "fluid_averaging_time",
+             "averaging_time", "domain_length", "seeds")
+    return [dc_knob_study(knob, values=(4.0, 2.0, 1.0)) for knob in knobs]
+
+
+@pytest.fixture(scope="module")
+def analytic_datasets():
+    from saltpipe.params import PAPER_REBOUND_LAW as law
+
+    traj = io.trajectory_dataset(trajectory(100.0, 100.0, law, 51), 100.0, {})
+    table = io.critical_shields_dataset(
+        critical_shields_table(np.geomspace(10, 1000, 5), law, [20.0, 60.0, 100.0],
+                               np.geomspace(0.5, 200, 30)), {})
+    return traj, table
+
+
+def figures(analytic_datasets, make_torque_study):
+    """name -> a function drawing that figure from the fakes, with their DC parts."""
+    numeric, case, run = fake_numeric(), fake_case(), fake_run()
+    traj, table = analytic_datasets
+    cases = [(100.0, 0.075), (100.0, 0.05), (60.0, 0.05)]
+    numerics = [fake_numeric(St, Sh) for St, Sh in cases]
+    return {
+        "fig02": lambda: rebound.fig02(fake_law(), fake_spin(run)),
+        **{f"fig{nn}": (lambda nn=nn: getattr(pt, f"fig{nn}")(numeric.copy(), numeric, dc=case))
+           for nn in ("03", "04", "05", "06")},
+        **{f"fig{nn}": (lambda nn=nn: getattr(pt, f"fig{nn}")(numeric, dc=case))
+           for nn in ("07", "08")},
+        **{f"fig{nn}": (lambda nn=nn: getattr(dc, f"fig{nn}")(run, numeric))
+           for nn in ("09", "10", "11")},
+        "fig12": lambda: analytic.fig12(traj),
+        "fig13": lambda: analytic.fig13(table),
+        "fig14": lambda: pt.fig14(numerics, [nu.copy() for nu in numerics],
+                                  [fake_case(St, Sh) for St, Sh in cases]),
+        "shot_work_precision": lambda: rebound.shot_work_precision(fake_shot_study()),
+        "pt.work_precision": lambda: pt.work_precision(fake_pt_study()),
+        "dc.work_precision": lambda: dc.work_precision(fake_dc_studies()),
+        "fluid_torque_study": lambda: studies.fluid_torque_study(make_torque_study()),
+    }
+
+
+#: the figures checked (every figure function of saltpipe.plotting: the next test)
+FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
+           "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
+           "dc.work_precision", "fluid_torque_study"]
+
+
+def test_every_figure_function_is_checked(analytic_datasets, make_torque_study):
+    found = set()
+    for module in (analytic, dc, pt, rebound, studies):
+        for name in dir(module):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|fluid_torque_study", name):
+                found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
+                          else name)
+    assert found == set(FIGURES) == set(figures(analytic_datasets, make_torque_study))
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_no_legend_over_the_data_nothing_clipped_and_the_column_width(
+        name, analytic_datasets, make_torque_study, tmp_path):
+    fig = figures(analytic_datasets, make_torque_study)[name]()
+    # drawn at most the column's width (not scaled down in print), with enough pixels there
+    # at the full config's dpi: the canvas is the figure (plotting.save)
+    dpi = read_yaml(ROOT / "config" / "config.yaml")["figures"]["dpi"]
+    assert fig.get_figwidth() <= plotting.TEXT_WIDTH + 1e-9
+    assert fig.get_figwidth() * dpi / plotting.TEXT_WIDTH >= MIN_DPI_AT_COLUMN_WIDTH
+    assert layout_problems(fig, tmp_path) == []
+
+
+def test_the_png_has_the_figure_width_times_the_dpi(tmp_path):
+    """A saved PNG is the figure's width times the dpi (no tight bounding box): at the full
+    config's dpi, figure 2 has at least MIN_DPI_AT_COLUMN_WIDTH at the column width."""
+    dpi = read_yaml(ROOT / "config" / "config.yaml")["figures"]["dpi"]
+    fig = rebound.fig02(fake_law())
+    width = fig.get_figwidth()
+    plotting.save(fig, [tmp_path / "f.png"], dpi=dpi)
+    header = (tmp_path / "f.png").read_bytes()[16:24]        # IHDR: width, height
+    pixels = int.from_bytes(header[:4], "big")
+    assert pixels == round(width * dpi)
+    assert pixels / plotting.TEXT_WIDTH >= MIN_DPI_AT_COLUMN_WIDTH
+
+
+def test_the_house_style_is_the_column_width():
+    """JFM's text block is 32 pc (jfm.cls): 384 TeX points of 1/72.27 in."""
+    assert plotting.TEXT_WIDTH == pytest.approx(5.3134, abs=1e-4)
+    with plotting.figure_style():
+        assert plt.rcParams["figure.figsize"][0] == pytest.approx(plotting.TEXT_WIDTH, abs=0.01)
+
+
+# --- the checks catch what they look for -----------------------------------------------
+def _panel():
+    with plotting.figure_style():
+        fig, ax = plt.subplots(figsize=(3.0, 2.5))
+    return fig, ax
+
+
+def test_the_check_finds_a_legend_over_a_line_and_not_one_beside_it(tmp_path):
+    fig, ax = _panel()
+    ax.plot([0, 1], [0, 1], "o-", label="rising")
+    ax.legend(loc="upper left")                 # above y = x: nothing there
+    assert not layout_problems(fig, tmp_path)
+    fig, ax = _panel()
+    ax.plot([0, 1], [0, 1], "o-", label="rising")
+    ax.plot([0.05, 0.3], [0.95, 0.95], label="across")  # a segment through the legend
+    ax.legend(loc="upper left")
+    found = layout_problems(fig, tmp_path)
+    assert any(p.startswith("legend [rising, across] over the data of axes 0") for p in found)
+
+
+def test_the_check_finds_a_legend_over_bars(tmp_path):
+    fig, ax = _panel()
+    ax.bar([0, 1, 2, 3], [1, 1, 1, 1], width=1.0, label="bars")
+    ax.legend(loc="center")
+    assert any("over a bar of axes 0" in p for p in layout_problems(fig, tmp_path))
+
+
+def test_the_check_finds_a_marker_cut_by_the_axis_end_and_not_one_drawn_whole(tmp_path):
+    for clip, expected in ((True, 1), (False, 0)):
+        fig, ax = _panel()
+        ax.plot([10, 90], [0.5, 0.7], "o", clip_on=clip, label="shots")
+        ax.set_xlim(0, 90)
+        found = layout_problems(fig, tmp_path)
+        assert sum("cut by the edge of axes 0 at data [90.0, 0.7]" in p for p in found) == expected
+
+
+def test_the_check_finds_a_text_outside_the_canvas_and_crowded_tick_labels(tmp_path):
+    fig, ax = _panel()
+    ax.plot([0, 1], [0, 1])
+    fig.text(0.9, 0.5, "a note too long for the canvas")
+    ax.set_xticks(np.linspace(0, 1, 21))
+    found = layout_problems(fig, tmp_path)
+    assert "text 'a note too long for the canvas' outside the saved canvas" in found
+    assert any(p.startswith("tick labels '") and p.endswith("run into each other") for p in found)
+
+
+# --- error plots draw what the reference resolves ----------------------------------------
+def test_the_discretisation_error_drops_a_sign_change_and_the_round_off():
+    study = fake_shot_study()
+    law = 0.4 * (STEPS ** -2.0 - REFERENCE ** -2.0)
+    # exact power law: every n_c below n_ref / sqrt(2) is above the reference's error
+    np.testing.assert_allclose(rebound.resolved_discretisation_error(study, "b"), 5 * law)
+    a = rebound.resolved_discretisation_error(study, "a")       # the crossing at n_c = 100
+    np.testing.assert_allclose(a[:-1], 4 * law[:-1])
+    assert np.isnan(a[-1])
+    e_y = rebound.resolved_discretisation_error(study, "e_y")   # 1e-12: below C n_ref^-2
+    np.testing.assert_allclose(e_y[:-1], 3 * law[:-1])
+    assert np.isnan(e_y[-1])
+
+
+def test_the_pt_work_precision_figure_leaves_out_errors_below_the_reference_tolerance():
+    fig = pt.work_precision(fake_pt_study())
+    drawn = np.concatenate([line.get_ydata() for line in fig.axes[0].lines])
+    assert drawn.min() == pytest.approx(2e-10)              # not 4e-12, not the reference's 0
+    assert sorted(set(np.round(np.log10(drawn), 3))) == sorted(set(np.round(np.log10(
+        [2e-8, 2e-10, 1.6e-9, 5e-8, 1.8e-9]), 3)))
+    plt.close(fig)
