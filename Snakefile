@@ -6,6 +6,10 @@
 #
 # The config is validated with config/schema.yaml before any job is scheduled.
 
+# the description at the top of Snakemake's report (snakemake --report report.zip)
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/rebound.smk"
 include: "workflow/rules/dc.smk"

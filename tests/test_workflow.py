@@ -542,3 +542,37 @@ def test_long_jobs_log_their_progress_with_the_time_left(monkeypatch, caplog):
             progress(done, 4)
     assert "study: 2/4 done, 2 s so far, ~2 s left" in caplog.text
     assert "study: 4/4 done, 4 s so far, ~0 s left" in caplog.text
+
+
+def test_every_figure_and_the_report_are_in_snakemakes_report_with_their_caption():
+    """Every PNG a rule writes to results/figures/ and the accuracy report are marked with
+    report() (snakemake --report), in a category of the stage that made them, with a caption
+    file of workflow/report/ named after them; every caption file is some output's (besides
+    workflow.rst, the report's description of the workflow, the Snakefile's `report:`)."""
+    from snakemake.io import get_flag_value, is_flagged
+
+    from saltpipe.workflow import _workflow
+
+    stages = {"rebound", "PT", "stability", "DC", "convergence", "studies", "accuracy report"}
+    marked = {}
+    with _workflow(ROOT / "config" / "ci.yaml") as workflow_api:
+        for rule in workflow_api._workflow.rules:
+            for path in rule.output:
+                if rule.name == "all" or not (str(path).startswith("results/figures/") and
+                                              str(path).endswith(".png")
+                                              or str(path) == "results/report/index.html"):
+                    assert not is_flagged(path, "report"), (rule.name, path)
+                    continue
+                assert is_flagged(path, "report"), (rule.name, path)
+                flag = get_flag_value(path, "report")
+                caption = Path(flag.caption.get_path_or_uri(secret_free=True))
+                assert caption.parent == ROOT / "workflow" / "report" and caption.is_file()
+                assert flag.category in stages, (rule.name, flag.category)
+                marked[Path(str(path)).stem] = caption.stem
+    assert marked.pop("index") == "accuracy_report"
+    assert all(name == caption for name, caption in marked.items())
+    figure_rules = {p.stem for p in (ROOT / "workflow" / "scripts").glob("fig*.py")}
+    assert len(marked) >= len(figure_rules)
+    captions = {p.stem for p in (ROOT / "workflow" / "report").glob("*.rst")}
+    assert set(marked) | {"accuracy_report", "workflow"} == captions
+    assert 'report: "workflow/report/workflow.rst"' in (ROOT / "Snakefile").read_text()

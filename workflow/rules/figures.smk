@@ -1,5 +1,7 @@
 # Figures of the paper, each from the datasets it draws and nothing else.
 
+from pathlib import Path
+
 
 MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
@@ -15,6 +17,53 @@ DC_PDF_FIGURES = ["09", "10", "11"]            # rule fig_dc_pdf
 PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
 
 
+#: the captions, one .rst per figure and one of the accuracy report: the same text in
+#: Snakemake's report (snakemake --report) and in results/report/index.html (rule report)
+CAPTIONS = Path(workflow.basedir) / "workflow" / "report"
+#: figure -> (category, subcategory) of Snakemake's report: the stage that made it
+FIGURE_GROUPS = {
+    "fig02": ("rebound", "restitution on the bed"),
+    "fig03": ("stability", "flux against hold-up"),
+    "fig14": ("stability", "flux against hold-up"),
+    **{f"fig{nn}": ("PT", "against the hold-up") for nn in ("04", "05", "06")},
+    **{f"fig{nn}": ("PT", "profiles") for nn in ("07", "08")},
+    **{f"fig{nn}": ("PT", "analytical model") for nn in ("12", "13")},
+    **{f"fig{nn}": ("DC", "jump statistics of one run") for nn in ("09", "10", "11")},
+    **{
+        f"convergence_{name}": ("convergence", "work-precision")
+        for name in ("impact_shots", "pt_numeric", "dc")
+    },
+    "study_fluid_torque": ("studies", "fluid torque"),
+}
+
+
+def caption(name):
+    """The caption file of a figure (or of the accuracy report, name accuracy_report)."""
+    return str(CAPTIONS / f"{name}.rst")
+
+
+def figure_files(*names):
+    """The outputs of the figures `names`, each in every FIGURE_FORMATS, the PNG marked for
+    Snakemake's report with its caption and its stage (FIGURE_GROUPS)."""
+    return [
+        marked_png(name) if ext == "png" else f"results/figures/{name}.{ext}"
+        for name in names
+        for ext in FIGURE_FORMATS
+    ]
+
+
+def marked_png(name):
+    """The PNG of figure `name`, marked for Snakemake's report (figure_files)."""
+    category, subcategory = FIGURE_GROUPS[name]
+    # (a line must not start with report(: Snakemake's parser takes it for `report:`)
+    return report(
+        f"results/figures/{name}.png",
+        caption=caption(name),
+        category=category,
+        subcategory=subcategory,
+    )
+
+
 def _with_dc(**inputs):
     """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
     def chosen(wildcards):
@@ -27,7 +76,7 @@ rule fig02:
         unpack(_with_dc(spin="results/rebound/spin_shots.nc")),
         law=rules.rebound_law.output[0],
     output:
-        expand("results/figures/fig02.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig02"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -42,7 +91,7 @@ rule fig12:
     input:
         trajectory=rules.pt_trajectory.output[0],
     output:
-        expand("results/figures/fig12.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig12"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -57,7 +106,7 @@ rule fig13:
     input:
         table=rules.critical_shields.output[0],
     output:
-        expand("results/figures/fig13.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig13"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -76,7 +125,7 @@ rule fig_pt_main:
         analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_FLUX_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in PT_FLUX_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=PT_FLUX_FIGURES,
@@ -93,7 +142,7 @@ rule fig_pt_profiles:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_PROFILE_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in PT_PROFILE_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=PT_PROFILE_FIGURES,
@@ -110,7 +159,7 @@ rule fig_dc_pdf:
         run=PDF_RUN,
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=DC_PDF_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in DC_PDF_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=DC_PDF_FIGURES,
@@ -128,7 +177,7 @@ rule fig14:
         numeric=expand("results/pt_numeric/{case}.nc", case=FIG14_CASES),
         analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
     output:
-        expand("results/figures/fig14.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig14"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -159,7 +208,7 @@ rule fig_pt_convergence:
     input:
         rules.pt_convergence.output[0],
     output:
-        expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_pt_numeric"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -174,7 +223,7 @@ rule fig_dc_convergence:
     input:
         expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
     output:
-        expand("results/figures/convergence_dc.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_dc"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -189,7 +238,7 @@ rule fig_shot_convergence:
     input:
         rules.shot_convergence.output[0],
     output:
-        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_impact_shots"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -204,7 +253,7 @@ rule fig_study_fluid_torque:
     input:
         study=FLUID_TORQUE_STUDY,
     output:
-        expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS),
+        figure_files("study_fluid_torque"),
     params:
         dpi=config["figures"]["dpi"],
     log:

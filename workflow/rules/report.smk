@@ -27,6 +27,10 @@ def _report_inputs(wildcards):
     if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
         inputs["fluid_torque"] = FLUID_TORQUE_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
+    inputs["captions"] = [
+        caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]
+    ]
     return inputs
 
 
@@ -34,7 +38,11 @@ rule report:
     input:
         unpack(_report_inputs),
     output:
-        html="results/report/index.html",
+        html=report(
+            "results/report/index.html",
+            caption=caption("accuracy_report"),
+            category="accuracy report",
+        ),
         md="results/report/index.md",
     params:
         main_case=MAIN_CASE,
