@@ -9,8 +9,8 @@ and returns what a referee would object to, one sentence each:
 - a marker cut by the edge of its axes (a point within a marker's radius of the edge, drawn
   with clipping on), such as a point at the end of a fixed axis limit;
 - a legend, or a text (labels, tick labels, annotations, legend entries), outside the saved
-  canvas, a text cut by its clip box, an annotation not drawn at all because its point is outside the
-  axes, or neighbouring tick labels closer than TICK_LABEL_GAP_PT.
+  canvas, a text cut by its clip box, an annotation not drawn at all because its point is
+  outside the axes, or neighbouring tick labels closer than TICK_LABEL_GAP_PT.
 """
 from __future__ import annotations
 
@@ -159,9 +159,9 @@ def clipped_markers(fig):
             # (a centre on the edge itself is cut too: the inner box is closed)
             near = _within(xy, edge.padded(radius)) & ~_within(xy, edge.padded(-radius - 1e-9))
             if np.any(near):
+                at = np.round(ax.transData.inverted().transform(xy[near][0]), 4).tolist()
                 problems.append(f"marker {line.get_marker()!r} ({line.get_label()}) cut by the "
-                                f"edge of {_name(fig, ax)} at data "
-                                f"{np.round(ax.transData.inverted().transform(xy[near][0]), 4).tolist()}")
+                                f"edge of {_name(fig, ax)} at data {at}")
     return problems
 
 

@@ -1,10 +1,16 @@
 """The report: its numbers come from the datasets and benchmark files it is given (change
 a dataset and the report changes), both renderings hold the same content, and the DC
 work-precision study separates statistical from discretisation error."""
+import base64
+import html
 import math
+import re
+from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+import xarray as xr
 
 from saltpipe import io, report, timing
 from saltpipe.dc import convergence
@@ -169,3 +175,110 @@ def test_the_report_has_the_fluid_torque_section_only_when_given_the_study(tmp_p
     without = report.build({}, "St100_Sh0.05", tmp_path / "b")
     assert "Study: the fluid torque on the spin" in with_it.read_text()
     assert "fluid torque" not in without.read_text()
+
+
+# --- captions, summary, status names -------------------------------------------------------
+CAPTIONS = sorted((Path(__file__).resolve().parents[1] / "workflow" / "report").glob("*.rst"))
+
+
+def _words(text):
+    return " ".join(html.unescape(re.sub(r"<[^>]+>", " ", text)).split())
+
+
+@pytest.mark.parametrize("path", CAPTIONS, ids=lambda p: p.stem)
+def test_a_caption_is_one_plain_paragraph_that_docutils_leaves_as_it_is(path):
+    """Snakemake's report renders a caption with docutils (after Jinja: no braces), the
+    accuracy report shows its words as they are: the two agree only for plain text (no
+    markup, no |substitution|, no trailing_ reference)."""
+    from docutils.core import publish_parts
+
+    text = path.read_text(encoding="utf-8")
+    assert "{" not in text and "}" not in text
+    body = publish_parts(text, writer="html",
+                         settings_overrides={"report_level": 1, "warning_stream": False})["body"]
+    assert "system-message" not in body and body.count("<p>") == 1
+    assert _words(body) == _words(text) == report.read_captions([path])[path.stem]
+
+
+def _png(path):
+    fig = plt.figure(figsize=(1, 1))
+    fig.savefig(path, dpi=20)
+    plt.close(fig)
+    return str(path)
+
+
+def test_the_html_holds_each_figure_with_its_caption_and_the_markdown_links_it(tmp_path):
+    caption = tmp_path / "fig03.rst"
+    caption.write_text("Flux against\nhold-up, made by rule fig_pt_main.\n")
+    figure = _png(tmp_path / "fig03.png")
+    out = report.build({"paper_figures": [figure], "captions": [str(caption)]}, "x", tmp_path / "r")
+    page, md = out.read_text(), (tmp_path / "r" / "index.md").read_text()
+    encoded = base64.b64encode(Path(figure).read_bytes()).decode()
+    assert f"<img src='data:image/png;base64,{encoded}' alt='fig03'>" in page
+    assert "<figcaption>Flux against hold-up, made by rule fig_pt_main.</figcaption>" in page
+    assert "![fig03](figures/fig03.png)" in md
+    assert "*Flux against hold-up, made by rule fig_pt_main.*" in md
+    assert (tmp_path / "r" / "figures" / "fig03.png").read_bytes() == Path(figure).read_bytes()
+    # a figure without a caption file says so
+    bare = report.build({"paper_figures": [figure]}, "x", tmp_path / "s").read_text()
+    assert "fig03 (the report was given no caption for it)" in bare
+
+
+def test_the_summary_counts_the_verdicts_of_each_section():
+    doc = report.Document("t")
+    doc.heading(1, "Fidelity to the paper")
+    doc.table(["what", "verdict"], [["a", "agrees (within 10 %)"], ["b", "differs (by 47 %)"],
+                                    ["c", "agrees (within 2 σ)"], ["d", "n/a"]])
+    doc.heading(1, "Error against run time")
+    doc.heading(2, "DC simulations")
+    doc.table(["knob", "verdict"], [["x", "reference"],
+                                    ["y", "within its statistical error (0.2 σ)"],
+                                    ["z", "statistical error of Q from 1 seed(s): 7 %"]])
+    doc.heading(1, "Stiff and extreme cases")
+    doc.table(["case", "outcome"], [["p", "converged"], ["q", "converged with warnings: M < 0"],
+                                    ["r", "not_steady"], ["s", "converged"]])
+    doc.heading(1, "Study")
+    doc.table(["question", "answer"],
+              [["?", "yes"], ["?", "no (so it was without the torque too)"]])
+    assert report.verdict_counts(doc) == [
+        ["Fidelity to the paper", "2 agree, 1 differ, 1 n/a"],
+        ["Error against run time: DC simulations", "1 agree"],
+        ["Stiff and extreme cases, outcomes",
+         "2 converged, 1 converged with warnings, 1 not_steady"],
+        ["Study", "1 yes, 1 no"]]
+
+
+def test_a_status_is_named_by_its_flag_meanings():
+    status = xr.DataArray([0, 2], attrs={"flag_values": np.array([0, 1, 2], np.int8),
+                                         "flag_meanings": "converged not_steady failed"})
+    assert [report.status_name(status, c) for c in status.values] == ["converged", "failed"]
+    bare = xr.DataArray([3])
+    assert report.status_name(bare, 3, {3: "bed_concentration_above_cap"}) == \
+        "bed_concentration_above_cap"
+    assert report.status_name(bare, 7) == "status 7"
+
+
+def test_the_headline_numbers_are_the_main_cases():
+    """The fold and Sh_c of the numerical PT, the analytical Sh_c interpolated linearly in St
+    between the table's rows (St = 10 and 1000: 0.02 - 0.01 * 90 / 990 at St = 100), and the
+    DC flux at the profile hold-up whose run is within a factor 1.5 (1.2e-2; none near 1.9e-4)."""
+    nu = xr.Dataset({"fold_hold_up": 0.07, "fold_flux": 0.35, "critical_shields": 0.0125,
+                     "hold_up": ("rebound_vy", [1e-3, 2e-2]), "flux": ("rebound_vy", [0.1, 2.0]),
+                     "stable": ("rebound_vy", [1, 1])},
+                    coords={"rebound_vy": [30.0, 10.0], "profile_hold_up": [1.9e-4, 1.2e-2]},
+                    attrs={"St": 100.0, "Sh": 0.05})
+    critical = xr.Dataset({"St": ("k", [10.0, 1000.0]), "critical_shields": ("k", [0.02, 0.01]),
+                           "status": ("k", [0, 0])})
+    dc = xr.Dataset({"hold_up": ("hold_up_target", [1.25e-2]), "flux": ("hold_up_target", [2.26]),
+                     "flux_err": ("hold_up_target", [0.014]),
+                     "status": ("hold_up_target", [1], {"flag_values": [0, 1],
+                                                        "flag_meanings": "converged not_steady"})},
+                    coords={"hold_up_target": [1.2e-2]})
+    rows = {r[0]: r[1] for r in report._headline(nu, None, critical, dc, "St100_Sh0.05")}
+    assert rows["fold of the numerical PT: largest hold-up M_max"] == "0.07"
+    assert rows["flux Q at the fold"] == "0.35"
+    assert rows["critical Shields number Sh_c (numerical PT)"] == "0.0125; Sh = 4 Sh_c"
+    assert rows["critical Shields number Sh_c (analytical PT, St = 100)"] == report.g(
+        0.02 - 0.01 * 90 / 990, 4)
+    (dc_row,) = [v for k, v in rows.items() if k.startswith("DC flux Q at M = 0.012")]
+    assert dc_row.startswith("2.26 ± 0.014 (not_steady); stable numerical PT ")

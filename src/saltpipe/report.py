@@ -5,15 +5,20 @@ files; every number in the report is read from one of them (the paper's stated n
 from saltpipe/data/paper.yaml and law.nc). The text around the numbers is fixed, and a
 verdict ("agrees", "differs") is computed, never typed.
 
-Sections: error against run time (one work-precision study per solver), stiff and extreme
+Sections: a summary (the verdicts counted, the main case's headline numbers, the total
+cost), error against run time (one work-precision study per solver), stiff and extreme
 cases (one table), the impact shots against LAMMPS (when verification.lammps ran),
-fidelity to the paper (one table), cost of the reproduction (from the benchmark files).
+fidelity to the paper (one table), cost of the reproduction (from the benchmark files), the
+figures of the paper. Every figure carries its caption file's text (workflow/report/*.rst,
+the captions of Snakemake's report too); index.html holds its figures (data URIs), so
+that it reads alone, in Snakemake's report as anywhere.
 
 (Over 500 lines: one function per section of one document, sharing its formatting
 helpers; a split into a package of sections is planned with the report's redesign.)
 """
 from __future__ import annotations
 
+import base64
 import html
 import math
 import os
@@ -27,6 +32,7 @@ import xarray as xr
 import yaml
 
 from . import io
+from .pt.numeric import STATUS_FLAGS as PT_STATUS_FLAGS
 from .timing import parse_compile_time
 
 
@@ -42,6 +48,8 @@ class Table:
 class Document:
     title: str
     blocks: list = field(default_factory=list)
+    #: figure name (the PNG's stem) -> its caption (read_captions)
+    captions: dict = field(default_factory=dict)
 
     def heading(self, level: int, text: str):
         self.blocks.append(("h", level, text))
@@ -52,8 +60,11 @@ class Document:
     def table(self, header, rows, caption: str = ""):
         self.blocks.append(("table", Table(list(header), [list(r) for r in rows], caption)))
 
-    def figure(self, path: str, caption: str):
-        self.blocks.append(("figure", path, caption))
+    def figure(self, path: str):
+        """A figure (path relative to the report's folder) with its caption (captions)."""
+        stem = Path(path).stem
+        self.blocks.append(("figure", path, self.captions.get(
+            stem, f"{stem} (the report was given no caption for it)")))
 
     def markdown(self) -> str:
         out = [f"# {self.title}", ""]
@@ -73,11 +84,20 @@ class Document:
                     out.append("| " + " | ".join(c.replace("|", "\\|") for c in r) + " |")
                 out.append("")
             elif kind == "figure":
-                out += [f"![{block[2]}]({block[1]})", "", f"*{block[2]}*", ""]
+                out += [f"![{Path(block[1]).stem}]({block[1]})", "", f"*{block[2]}*", ""]
         return "\n".join(out)
 
-    def html(self) -> str:
+    def html(self, folder=None) -> str:
+        """The HTML page; with folder (the report's), each figure found there is held in
+        the page as a data URI instead of a link."""
         e = html.escape
+
+        def source(path):
+            found = Path(folder) / path if folder is not None else None
+            if found is None or not found.is_file():
+                return e(path)
+            return "data:image/png;base64," + base64.b64encode(found.read_bytes()).decode()
+
         out = ["<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
                f"<title>{e(self.title)}</title>", "<style>",
                "body{font-family:Georgia,serif;max-width:70em;margin:2em auto;padding:0 1em;"
@@ -105,7 +125,8 @@ class Document:
                     out.append("<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>")
                 out.append("</table>")
             elif kind == "figure":
-                out.append(f"<figure><img src='{e(block[1])}' alt='{e(block[2])}'>"
+                out.append(f"<figure><img src='{source(block[1])}' "
+                           f"alt='{e(Path(block[1]).stem)}'>"
                            f"<figcaption>{e(block[2])}</figcaption></figure>")
         out.append("</body></html>")
         return "\n".join(out)
@@ -131,6 +152,25 @@ def pct(x, digits: int = 2) -> str:
     return "n/a" if not math.isfinite(float(x)) else f"{100 * float(x):+.{digits}g} %"
 
 
+def status_name(variable: xr.DataArray, code, fallback: dict | None = None) -> str:
+    """The name of a status code: from the variable's flag_values and flag_meanings (CF),
+    else from fallback {code: name}, else the code itself."""
+    code = int(code)
+    values, meanings = variable.attrs.get("flag_values"), variable.attrs.get("flag_meanings")
+    if values is not None and meanings is not None:
+        names = dict(zip((int(v) for v in np.atleast_1d(values)), str(meanings).split()))
+        if code in names:
+            return names[code]
+    return (fallback or {}).get(code, f"status {code}")
+
+
+def read_captions(paths) -> dict[str, str]:
+    """{figure name: caption} from the caption files (workflow/report/<name>.rst): one
+    paragraph of plain text each (tests/test_report.py keeps them free of markup, so that
+    docutils, for Snakemake's report, and this report show the same words)."""
+    return {Path(p).stem: " ".join(Path(p).read_text(encoding="utf-8").split()) for p in paths}
+
+
 def paper_claims() -> dict:
     with resources.files(__package__).joinpath("data/paper.yaml").open() as fh:
         return yaml.safe_load(fh)
@@ -151,11 +191,7 @@ def _shot_study(doc: Document, ds: xr.Dataset | None):
     if ds is None:
         doc.para("No impact-shot convergence study in this run.")
         return
-    doc.figure("figures/convergence_impact_shots.png",
-               "Impact shots: discretisation error (contact step n_c, against the reference "
-               "n_c over the same shots) and statistical error (spread over independent "
-               "campaigns of N shots per angle) of e, e_y and the fitted coefficients, against "
-               "wall time; the defaults are dotted.")
+    doc.figure("figures/convergence_impact_shots.png")
     q = [str(x) for x in ds["quantity"].values]
 
     def error_rows(values, default, wall, error):
@@ -246,10 +282,7 @@ def _lammps_section(doc: Document, ds: xr.Dataset):
 
 def _pt_study(doc: Document, ds: xr.Dataset):
     doc.heading(2, "Numerical PT")
-    doc.figure("figures/convergence_pt_numeric.png",
-               "Numerical PT: relative error of M and Q against wall time for collocation "
-               "(solve_bvp tolerance, initial mesh) and shooting (rtol), against the finest "
-               "shooting solution; the default is ringed.")
+    doc.figure("figures/convergence_pt_numeric.png")
     tol, nodes = ds.attrs["default_tolerance"], ds.attrs["default_initial_nodes"]
     rows = []
     for k in range(ds.sizes["setting"]):
@@ -259,7 +292,8 @@ def _pt_study(doc: Document, ds: xr.Dataset):
         rows.append([method + (" (default)" if default else ""), str(ds["member"].values[k]),
                      g(ds["tolerance"].values[k]), str(int(ds["initial_nodes"].values[k])),
                      g(ds["hold_up_error"].values[k], 2), g(ds["flux_error"].values[k], 2),
-                     g(ds["wall_time"].values[k], 2), str(int(ds["status"].values[k]))])
+                     g(ds["wall_time"].values[k], 2),
+                     status_name(ds["status"], ds["status"].values[k], PT_STATUS_FLAGS)])
     doc.table(["method", "member", "tolerance", "initial nodes", "error of M", "error of Q",
                "wall time (s)", "status"], rows,
               "Numerical PT work-precision (results/convergence/pt_numeric.nc); errors are "
@@ -295,10 +329,7 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
         doc.para("No DC work-precision study in this run.")
         return
     a = studies[0].attrs
-    doc.figure("figures/convergence_dc.png",
-               "DC: relative difference of Q, H and L from the reference setting (filled) and "
-               "its statistical error (open) against wall time, one panel per knob; the "
-               "default is ringed.")
+    doc.figure("figures/convergence_dc.png")
     doc.para(f"Each setting is run over independent seeds at St = {g(a['St'])}, Sh = "
              f"{g(a['Sh'])} and M = {g(a['hold_up_target'])} in a reduced domain, every other "
              "setting at its default. A difference from the reference (the last setting of each knob) is a discretisation or "
@@ -321,7 +352,8 @@ def _dc_study(doc: Document, studies: list[xr.Dataset]):
                          pm(ds["jump_length_diff"].values[k], ds["jump_length_diff_err"].values[k], 2),
                          pm(ds["momentum_balance_residual_mean"].values[k],
                             ds["momentum_balance_residual_seed_err"].values[k], 2),
-                         g(ds["n_particles_mean"].values[k]), str(int(ds["status"].values[k]))])
+                         g(ds["n_particles_mean"].values[k]),
+                         status_name(ds["status"], ds["status"].values[k])])
             if is_default:
                 last = k == ds.sizes["setting"] - 1
                 if knob == "seeds":     # statistics, not discretisation
@@ -355,8 +387,6 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
     doc.para("Every case either converges or ends with a status that says why; none stops the "
              "pipeline. Columns: what was tried, how it ended, its error or its key result, "
              "and its cost.")
-    from .dc.run import STATUS_FLAGS
-
     rows = []
     if robustness is not None:
         for k in range(robustness.sizes["case"]):
@@ -389,7 +419,8 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
         rows.append(["numerical PT", f"{case}: the low-w end (w = {g(w[low], 4)})",
                      str(nu["solver_message"].values[low]) or "converged",
                      f"M = {g(nu['hold_up'].values[low], 2)}, H = {g(nu['jump_height'].values[low], 3)}, "
-                     f"status {int(nu['status'].values[low])}", g(nu["wall_time"].values[low], 2)])
+                     f"status {status_name(nu['status'], nu['status'].values[low])}",
+                     g(nu["wall_time"].values[low], 2)])
     sh_c = None
     if critical is not None:
         sh_c = lambda St: float(np.interp(St, critical["St"].values,  # noqa: E731
@@ -417,7 +448,7 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
             under = np.nonzero(~dep & (M < M[k]))[0]
             j = int(under[np.argmax(M[under])]) if under.size else k
             rows.append(["DC", f"{case}: M = {g(dc['hold_up_target'].values[k])} (beyond the "
-                         "deposition threshold)", STATUS_FLAGS.get(int(dc["status"].values[k]), "?"),
+                         "deposition threshold)", status_name(dc["status"], dc["status"].values[k]),
                          f"frozen {g(dc['frozen_fraction'].values[k], 2)}, Q = "
                          f"{pm(dc['flux'].values[k], dc['flux_err'].values[k])}; cost per particle "
                          f"and time unit {g(cost[k] * 1e6, 3)} µs (the run below the threshold, "
@@ -726,11 +757,7 @@ def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None 
     arms = [str(a) for a in ds["fluid_torque"].values]
     arm = {a: ds.sel(fluid_torque=a) for a in arms}
     none, stokes = arm["none"], arm["stokes"]
-    doc.figure("figures/study_fluid_torque.png",
-               "Fluid-torque study: Q, H, L, s(0), the restitution e of the DC bounces at "
-               f"impact angles below {g(angle)}° and their median spin at arrival ω r / ξ_x "
-               "against M, without the torque (eq. 2.13) and with the Stokes torque, beside the "
-               "stable numerical PT.")
+    doc.figure("figures/study_fluid_torque.png")
     doc.para(f"Eq. (2.13) has no fluid torque: a DC particle keeps the spin of its last rebound "
              "through its flight. With dc.fluid_torque = stokes the spin relaxes towards half "
              "the fluid vorticity, dω/dt = −(10/3) C_D (ω + U′/2), at the rate "
@@ -894,33 +921,35 @@ def _study_costs(doc: Document, benchmarks: dict):
                   "still measure each order or difference with its error bar")
 
 
+def _compile_time(jobs) -> tuple[float, int, int]:
+    """(numba compile seconds the jobs' logs report, jobs that compiled for more than
+    0.05 s, jobs with a known compile time)."""
+    known = [j[3] for j in jobs if not math.isnan(j[3])]
+    return sum(known), sum(1 for c in known if c > 0.05), len(known)
+
+
+def total_cost(benchmarks: dict) -> tuple[float, float, int]:
+    """(wall time of every job summed, of which numba compilation, number of jobs)."""
+    jobs = [j for rule in benchmarks.values() for j in rule]
+    return sum(j[1] for j in jobs), _compile_time(jobs)[0], len(jobs)
+
+
 def _cost(doc: Document, benchmarks: dict):
     doc.heading(1, "Cost of the reproduction")
     if not benchmarks:
         doc.para("No benchmark files found.")
         return
     rows = []
-    total, total_compile = 0.0, 0.0
-
-    def compile_cell(jobs):
-        known = [j[3] for j in jobs if not math.isnan(j[3])]
-        if not known:
-            return "", 0.0
-        compiled = sum(1 for c in known if c > 0.05)
-        return f"{g(sum(known), 3)} ({compiled} of {len(jobs)} jobs)", sum(known)
-
     for rule in sorted(benchmarks, key=lambda r: -sum(j[1] for j in benchmarks[r])):
         jobs = benchmarks[rule]
-        s = sum(j[1] for j in jobs)
-        total += s
         slow = max(jobs, key=lambda j: j[1])
-        cell, c = compile_cell(jobs)
-        total_compile += c
-        rows.append([rule, str(len(jobs)), g(s, 3), cell,
+        seconds, compiled, known = _compile_time(jobs)
+        rows.append([rule, str(len(jobs)), g(sum(j[1] for j in jobs), 3),
+                     f"{g(seconds, 3)} ({compiled} of {len(jobs)} jobs)" if known else "",
                      g(slow[1], 3) + (f" ({slow[0]})" if slow[0] else ""),
                      g(max(j[2] for j in jobs), 3)])
-    rows.append(["all", str(sum(len(j) for j in benchmarks.values())), g(total, 3),
-                 g(total_compile, 3), "", ""])
+    total, total_compile, count = total_cost(benchmarks)
+    rows.append(["all", str(count), g(total, 3), g(total_compile, 3), "", ""])
     doc.table(["rule", "jobs", "wall time, sum (s)", "of which numba compilation (s)",
                "slowest job (s)", "max RSS (MB)"], rows,
               "Wall time of every job of the last run of each rule, from Snakemake's benchmark "
@@ -930,6 +959,97 @@ def _cost(doc: Document, benchmarks: dict):
               "not loaded from numba's cache; the jobs that compiled for more than 0.05 s "
               "are counted): part of the job's wall time, never of a stored wall_time")
     _study_costs(doc, benchmarks)
+
+
+# --- summary ------------------------------------------------------------------------------
+#: the first word of a verdict -> how the summary counts it (other verdicts, such as
+#: "reference" or a statistical error, are not checks)
+VERDICT_WORDS = {"agrees": "agree", "within": "agree", "pass": "pass", "differs": "differ",
+                 "FAIL": "fail", "n/a": "n/a", "yes": "yes", "no": "no"}
+
+
+def verdict_counts(doc: Document) -> list[list[str]]:
+    """[section, counts] for every section of doc (its heading, and its subsection's) with a
+    table of verdicts (a column "verdict" or "answer": VERDICT_WORDS) or of outcomes (a
+    column "outcome": the status names, up to a colon), in the order of the sections."""
+    counts: dict[str, dict[str, int]] = {}
+    section = ""
+    for block in doc.blocks:
+        if block[0] == "h":
+            section = block[2] if block[1] == 1 else section.split(": ")[0] + ": " + block[2]
+        if block[0] != "table":
+            continue
+        table = block[1]
+        for column in ("verdict", "answer", "outcome"):
+            if column not in table.header:
+                continue
+            k = table.header.index(column)
+            for row in table.rows:
+                text = row[k].strip()
+                word = (text.split(":")[0] if column == "outcome"
+                        else VERDICT_WORDS.get(text.split(" ")[0] if text else ""))
+                if word:
+                    key = section + ("" if column != "outcome" else ", outcomes")
+                    counts.setdefault(key, {})
+                    counts[key][word] = counts[key].get(word, 0) + 1
+    return [[key, ", ".join(f"{n} {word}" for word, n in found.items())]
+            for key, found in counts.items()]
+
+
+def _headline(nu, analytic, critical, dc, main_case: str) -> list[list[str]]:
+    """The main case's headline numbers: [quantity, value, where it comes from]."""
+    rows = []
+    numeric = f"results/pt_numeric/{main_case}.nc"
+    if nu is not None and nu.sizes.get("rebound_vy", 0):
+        sh_c = float(nu["critical_shields"].values)
+        rows += [["fold of the numerical PT: largest hold-up M_max",
+                  g(nu["fold_hold_up"].values, 4), f"{numeric} fold_hold_up"],
+                 ["flux Q at the fold", g(nu["fold_flux"].values, 4), f"{numeric} fold_flux"],
+                 ["critical Shields number Sh_c (numerical PT)",
+                  f"{g(sh_c, 4)}; Sh = {g(float(nu.attrs['Sh']) / sh_c, 3)} Sh_c",
+                  f"{numeric} critical_shields"]]
+    if analytic is not None and "fold_hold_up" in analytic:
+        rows.append(["fold of the analytical PT: M_max, Q there",
+                     f"{g(analytic['fold_hold_up'].values, 4)}, "
+                     f"{g(analytic['fold_flux'].values, 4)}",
+                     f"results/pt_analytic/{main_case}.nc"])
+    if critical is not None and nu is not None:
+        ok = critical["status"].values == 0
+        St = float(nu.attrs["St"])
+        rows.append([f"critical Shields number Sh_c (analytical PT, St = {g(St)})",
+                     g(np.interp(St, critical["St"].values[ok],
+                                 critical["critical_shields"].values[ok]), 4),
+                     "results/pt_analytic/critical_shields.nc"])
+    if dc is not None and nu is not None and "profile_hold_up" in nu:
+        target = dc["hold_up_target"].values
+        for m in nu["profile_hold_up"].values:
+            k = int(np.argmin(np.abs(np.log(target / m)))) if target.size else None
+            if k is None or abs(np.log(target[k] / m)) > np.log(1.5):
+                continue
+            pt = io.stable_pt_value(nu, "flux", float(dc["hold_up"].values[k]))
+            rows.append([f"DC flux Q at M = {g(target[k])} (a profile hold-up, "
+                         "pt_numeric.profile_hold_ups)",
+                         f"{pm(dc['flux'].values[k], dc['flux_err'].values[k])} "
+                         f"({status_name(dc['status'], dc['status'].values[k])}); stable "
+                         f"numerical PT {g(pt)}", f"results/dc/{main_case}.nc flux"])
+    return rows
+
+
+def _summary(doc: Document, at: int, headline: list, benchmarks: dict):
+    """The summary, inserted at block `at` of doc once the sections are written: the
+    verdicts counted, the main case's headline numbers, the total cost."""
+    summary = Document(doc.title)
+    summary.heading(1, "Summary")
+    summary.table(["section", "verdicts"], verdict_counts(doc),
+                  "The report's checks counted by verdict (each in its section below)")
+    if headline:
+        summary.table(["main case", "value", "from"], headline, "Headline numbers of the main case")
+    if benchmarks:
+        total, compiled, count = total_cost(benchmarks)
+        summary.para(f"Total cost: {count} jobs, {g(total, 3)} s of wall time summed over the "
+                     f"jobs (numba compilation included: {g(compiled, 3)} s of it), from "
+                     "Snakemake's benchmark files.")
+    doc.blocks[at:at] = summary.blocks
 
 
 # --- the whole report ---------------------------------------------------------------------
@@ -943,37 +1063,44 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     dc_studies = [io.open_dataset(p) for p in paths.get("dc_convergence", [])]
     pt_conv = _open(paths.get("pt_convergence"))
     some = law or pt_conv or next(iter(numerics.values()), None)
-    doc = Document("saltpipe: accuracy, cost and robustness report")
+    doc = Document("saltpipe: accuracy, cost and robustness report",
+                   captions=read_captions(paths.get("captions", [])))
     doc.para("Valance & Berzi (J. Fluid Mech. 2022), saltation over rigid bumpy beds in viscous "
              "shearing flows, reproduced by saltpipe. Built from " +
              (_provenance_line(some) if some is not None else "the pipeline's outputs") +
              f"; main case {main_case}. Every number below is read from the pipeline's "
              "netCDF outputs or Snakemake's benchmark files.")
+    summary_at = len(doc.blocks)
+    critical = _open(paths.get("critical_shields"))
+    analytic = _open(paths.get("analytic"))
     doc.heading(1, "Error against run time")
     _shot_study(doc, _open(paths.get("shot_convergence")))
     if pt_conv is not None:
         _pt_study(doc, pt_conv)
     _dc_study(doc, dc_studies)
     _extremes(doc, _open(paths.get("robustness")), _open(paths.get("pt_extremes")), numerics,
-              _open(paths.get("dc_extremes")), dcs, _open(paths.get("critical_shields")))
+              _open(paths.get("dc_extremes")), dcs, critical)
     if paths.get("lammps"):
         _lammps_section(doc, io.open_dataset(paths["lammps"]))
     _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),
               dc_studies, main_case, _open(paths.get("spin_shots")), _open(paths.get("fluid_torque")),
-              _open(paths.get("analytic")))
+              analytic)
     if paths.get("fluid_torque"):
         _fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
-    _cost(doc, read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs")))
+    benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
+    _cost(doc, benchmarks)
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):
-        doc.figure(f"figures/{Path(p).name}", f"{Path(p).stem}: see the paper's caption")
+        doc.figure(f"figures/{Path(p).name}")
+    _summary(doc, summary_at, _headline(numerics.get(main_case), analytic, critical,
+                                        dcs.get(main_case), main_case), benchmarks)
     # write: figures first, then the two pages atomically
     fig_dir = out_dir / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
     for p in list(paths.get("figures", [])) + list(paths.get("paper_figures", [])):
         if Path(p).exists():
             shutil.copyfile(p, fig_dir / Path(p).name)
-    for name, text in (("index.md", doc.markdown()), ("index.html", doc.html())):
+    for name, text in (("index.md", doc.markdown()), ("index.html", doc.html(out_dir))):
         target = out_dir / name
         tmp = target.with_name(f".{name}.tmp{os.getpid()}")
         tmp.write_text(text, encoding="utf-8")

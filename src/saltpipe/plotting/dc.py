@@ -16,7 +16,7 @@ import xarray as xr
 from matplotlib.ticker import NullFormatter
 
 from .. import io
-from . import HOLD_UP_LABEL, TEXT_WIDTH, figure_style, legend_below, panel_label, scaled
+from . import TEXT_WIDTH, figure_style, legend_below, panel_label, scaled
 
 HIGH_COLOR, LOW_COLOR, PT_COLOR = "C0", "C4", "red"
 
