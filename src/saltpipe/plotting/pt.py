@@ -14,7 +14,8 @@ from . import (FLUX_LABEL, HOLD_UP_LABEL, TEXT_WIDTH, figure_style, legend_below
 #: the M axis starts this far below the fold's M (the paper's figures span about three
 #: decades); the family's members closer to the M = 0 end are not drawn
 M_DECADES = 3.0
-#: width of the one-panel figures (3 and 14): two thirds of the text width, as the paper's
+#: width of the one-panel figures (3 and 14): two thirds of the text width, a panel a little
+#: wider than each of a two-panel figure's, with its legend below it
 SINGLE_WIDTH = 2 / 3 * TEXT_WIDTH
 
 
