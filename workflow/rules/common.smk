@@ -156,6 +156,53 @@ def _stability_dc(wc):
 
 
 # the functions of figures.smk
+#: the captions, one .rst per figure and one of the accuracy report: the same text in
+#: Snakemake's report (snakemake --report) and in results/report/index.html (rule report)
+CAPTIONS = Path(workflow.basedir) / "workflow" / "report"
+#: figure -> (category, subcategory) of Snakemake's report: the stage that made it
+FIGURE_GROUPS = {
+    "fig02": ("rebound", "restitution on the bed"),
+    "fig03": ("stability", "flux against hold-up"),
+    "fig14": ("stability", "flux against hold-up"),
+    **{f"fig{nn}": ("PT", "against the hold-up") for nn in ("04", "05", "06")},
+    **{f"fig{nn}": ("PT", "profiles") for nn in ("07", "08")},
+    **{f"fig{nn}": ("PT", "analytical model") for nn in ("12", "13")},
+    **{f"fig{nn}": ("DC", "jump statistics of one run") for nn in ("09", "10", "11")},
+    **{
+        f"convergence_{name}": ("convergence", "work-precision")
+        for name in ("impact_shots", "pt_numeric", "dc")
+    },
+    "study_fluid_torque": ("studies", "fluid torque"),
+}
+
+
+def caption(name):
+    """The caption file of a figure (or of the accuracy report, name accuracy_report)."""
+    return str(CAPTIONS / f"{name}.rst")
+
+
+def figure_files(*names):
+    """The outputs of the figures `names`, each in every FIGURE_FORMATS, the PNG marked for
+    Snakemake's report with its caption and its stage (FIGURE_GROUPS)."""
+    return [
+        marked_png(name) if ext == "png" else f"results/figures/{name}.{ext}"
+        for name in names
+        for ext in FIGURE_FORMATS
+    ]
+
+
+def marked_png(name):
+    """The PNG of figure `name`, marked for Snakemake's report (figure_files)."""
+    category, subcategory = FIGURE_GROUPS[name]
+    # (a line must not start with report(: Snakemake's parser takes it for `report:`)
+    return report(
+        f"results/figures/{name}.png",
+        caption=caption(name),
+        category=category,
+        subcategory=subcategory,
+    )
+
+
 def _with_dc(**inputs):
     """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
     def chosen(wildcards):
@@ -190,4 +237,8 @@ def _report_inputs(wildcards):
     if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
         inputs["fluid_torque"] = FLUID_TORQUE_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
+    inputs["captions"] = [
+        caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]
+    ]
     return inputs

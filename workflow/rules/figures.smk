@@ -1,5 +1,7 @@
 # Figures of the paper, each from the datasets it draws and nothing else.
 
+from pathlib import Path
+
 
 MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
@@ -20,7 +22,7 @@ rule fig02:
         unpack(_with_dc(spin="results/rebound/spin_shots.nc")),
         law=rules.rebound_law.output[0],
     output:
-        expand("results/figures/fig02.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig02"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -35,7 +37,7 @@ rule fig12:
     input:
         trajectory=rules.pt_trajectory.output[0],
     output:
-        expand("results/figures/fig12.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig12"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -50,7 +52,7 @@ rule fig13:
     input:
         table=rules.critical_shields.output[0],
     output:
-        expand("results/figures/fig13.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig13"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -69,7 +71,7 @@ rule fig_pt_main:
         analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_FLUX_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in PT_FLUX_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=PT_FLUX_FIGURES,
@@ -86,7 +88,7 @@ rule fig_pt_profiles:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_PROFILE_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in PT_PROFILE_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=PT_PROFILE_FIGURES,
@@ -103,7 +105,7 @@ rule fig_dc_pdf:
         run=PDF_RUN,
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=DC_PDF_FIGURES, ext=FIGURE_FORMATS),
+        figure_files(*[f"fig{nn}" for nn in DC_PDF_FIGURES]),
     params:
         dpi=config["figures"]["dpi"],
         figures=DC_PDF_FIGURES,
@@ -121,7 +123,7 @@ rule fig14:
         numeric=expand("results/pt_numeric/{case}.nc", case=FIG14_CASES),
         analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
     output:
-        expand("results/figures/fig14.{ext}", ext=FIGURE_FORMATS),
+        figure_files("fig14"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -152,7 +154,7 @@ rule fig_pt_convergence:
     input:
         rules.pt_convergence.output[0],
     output:
-        expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_pt_numeric"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -167,7 +169,7 @@ rule fig_dc_convergence:
     input:
         expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
     output:
-        expand("results/figures/convergence_dc.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_dc"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -182,7 +184,7 @@ rule fig_shot_convergence:
     input:
         rules.shot_convergence.output[0],
     output:
-        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
+        figure_files("convergence_impact_shots"),
     params:
         dpi=config["figures"]["dpi"],
     log:
@@ -197,7 +199,7 @@ rule fig_study_fluid_torque:
     input:
         study=FLUID_TORQUE_STUDY,
     output:
-        expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS),
+        figure_files("study_fluid_torque"),
     params:
         dpi=config["figures"]["dpi"],
     log:

@@ -5,7 +5,11 @@ rule report:
     input:
         unpack(_report_inputs),
     output:
-        html="results/report/index.html",
+        html=report(
+            "results/report/index.html",
+            caption=caption("accuracy_report"),
+            category="accuracy report",
+        ),
         md="results/report/index.md",
     params:
         main_case=MAIN_CASE,

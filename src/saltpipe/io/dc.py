@@ -11,7 +11,7 @@ from ..dc.statistics import STUDY_QUANTITIES as DC_STUDY_QUANTITIES
 from ..pt.stability import stable_branch_value
 from .netcdf import make_dataset, provenance
 from .pt import stable_pt_value
-from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, annotate, register, set_flags
 
 
 # --- DC simulations -------------------------------------------------------------------
@@ -54,7 +54,8 @@ register({
     "moving_hold_up_series": ("rho_p d", "hold-up of the particles not frozen, at each fluid update"),
     "particle_stress_bed_series": (STRESS, "s(0)(t) from the fluid solve at each fluid update"),
     "concentration_bed_series": ("1", "c(0)(t) at each fluid update"),
-    "height": (LENGTH, "height y above the fluid origin (bin centres)"),
+    "series_time": (TIME, "simulated time of the time series (one sample per fluid update)"),
+    "dc_profile_height": (LENGTH, "height y above the fluid origin of the profiles (bin centres)"),
     "dc_profile_fluid_velocity": (VELOCITY, "fluid velocity U(y), time average"),
     "dc_profile_particle_vx": (VELOCITY, "mean horizontal particle velocity xi_x(y) (volume weighted)"),
     "dc_profile_concentration": ("1", "particle volume concentration c(y)"),
@@ -134,7 +135,7 @@ def dc_convergence_dataset(study: dict, knob: str, default: float, St: float, Sh
                                   "seeds, all its runs"})
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -156,7 +157,7 @@ def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
                       config_section, {"comment": "outcome: how the run ended (the status flag)"})
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -166,14 +167,15 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
     from ..dc.run import STATUS_FLAGS
 
     s, m = result["scalars"], result["meta"]
-    data = {name: ((), s[name]) for name in _DC_SCALARS}
+    # hold_up_target a coordinate like the case's: the run's place in its case's grid
+    data = {name: ((), s[name]) for name in _DC_SCALARS if name != "hold_up_target"}
     data.update({name: ((), m[name]) for name in _DC_META})
     series = result["series"]
     for k, name in enumerate(("flux_series", "moving_hold_up_series", "particle_stress_bed_series",
                               "concentration_bed_series"), start=1):
-        data[name] = ("time", series[:, k])
+        data[name] = ("series_time", series[:, k])
     for name in _DC_PROFILES:
-        data["dc_profile_" + name] = ("height", result["profiles"][name])
+        data["dc_profile_" + name] = ("dc_profile_height", result["profiles"][name])
     jumps, bounces = result["jumps"], result["bounces"]
     jump_names = {"end_time": "time", "particle": "particle", "diameter": "diameter",
                   "height": "jump_height", "length": "jump_length", "flight_time": "flight_time",
@@ -186,15 +188,16 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                     **{k: k for k in _PER}}
     for out, key in bounce_names.items():
         data["per_bounce_" + out] = ("bounce", bounces[key])
-    coords = {"time": series[:, 0], "height": result["height"],
-              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size)}
+    coords = {"series_time": series[:, 0], "dc_profile_height": result["height"],
+              "jump": np.arange(jumps["time"].size), "bounce": np.arange(bounces["time"].size),
+              "hold_up_target": s["hold_up_target"]}
     opts = result["options"]
     ds = make_dataset(data, coords, "DC simulation: one run", config_section,
-                      {"St": St, "Sh": Sh, "family_split_height": opts["family_split_height"],
+                      {"family_split_height": opts["family_split_height"],
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
-                       "fluid_torque": opts.get("fluid_torque", "none")})
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+                       "fluid_torque": opts.get("fluid_torque", "none")}, case=(St, Sh))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -204,24 +207,27 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
     runs = sorted(runs, key=lambda r: float(r["hold_up_target"]))
     targets = np.array([float(r["hold_up_target"]) for r in runs])
     names = [n for n in _DC_SCALARS if n != "hold_up_target"] + list(_DC_META)
-    data = {name: ("hold_up_target", np.array([float(r[name]) for r in runs])) for name in names}
-    n_height = max((r.sizes["height"] for r in runs), default=0)
-    height = next((r["height"].values for r in runs if r.sizes["height"] == n_height), np.zeros(0))
+    # (each run's own dtype: status, seed and the counters stay integers)
+    data = {name: ("hold_up_target", np.array([r[name].values for r in runs])) for name in names}
+    n_height = max((r.sizes["dc_profile_height"] for r in runs), default=0)
+    height = next((r["dc_profile_height"].values for r in runs
+                   if r.sizes["dc_profile_height"] == n_height), np.zeros(0))
     for name in _DC_PROFILES:
         table = np.full((len(runs), n_height), np.nan)
         for k, r in enumerate(runs):
             v = r["dc_profile_" + name].values
             table[k, :v.size] = v
-        data["dc_profile_" + name] = (("hold_up_target", "height"), table)
-    attrs = {key: runs[0].attrs[key] for key in ("St", "Sh", "family_split_height", "mode",
+        data["dc_profile_" + name] = (("hold_up_target", "dc_profile_height"), table)
+    attrs = {key: runs[0].attrs[key] for key in ("family_split_height", "mode",
                                                  "coupling", "fluid_origin")} if runs else {}
     if runs:    # (a run file made before the switch existed had no fluid torque)
         attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
-    ds = make_dataset(data, {"hold_up_target": targets, "height": height},
-                      "DC simulations of one case over the hold-up grid", config_section, attrs)
+    ds = make_dataset(data, {"hold_up_target": targets, "dc_profile_height": height},
+                      "DC simulations of one case over the hold-up grid", config_section, attrs,
+                      case=(runs[0].attrs["St"], runs[0].attrs["Sh"]) if runs else None)
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 
@@ -325,13 +331,13 @@ def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr
                              "hold_up_target": targets},
                       "DC runs without and with the Stokes fluid torque on the spin, beside the "
                       "stable numerical PT", config_section,
-                      {"St": St, "Sh": float(first.get("Sh", np.nan)),
-                       "small_impact_angle": SMALL_IMPACT_ANGLE,
+                      {"small_impact_angle": SMALL_IMPACT_ANGLE,
                        "spin_relaxation_rate": SPIN_RATE_PER_DRAG * 18.0 / St,   # C_D = 18/St
-                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""})
+                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""},
+                      case=(St, first["Sh"]) if first else None)
     from ..dc.run import STATUS_FLAGS
 
-    ds["status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import xarray as xr
 
 from .netcdf import make_dataset, provenance
-from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, _status_attrs, annotate, register
+from .variables import LENGTH, RATE, STRESS, TIME, VARIABLES, VELOCITY, annotate, register, set_flags
 
 
 def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
@@ -32,7 +32,7 @@ def shots_dataset(sets, config_section, attrs) -> xr.Dataset:
          "wall_time": ("nominal_angle", np.array([s.wall_time for s in sets]))},
         {"nominal_angle": [s.angle for s in sets], "shot": np.arange(count)},
         "Impact shots on the rigid bumpy bed", config_section, attrs)
-    ds["shot_status"].attrs.update(_status_attrs(STATUS_FLAGS))
+    set_flags(ds, "shot_status", STATUS_FLAGS)
     return ds
 
 
@@ -181,10 +181,10 @@ def sensitivity_dataset(by_speed, by_scenario, fits, scenarios, speeds, angles, 
 def robustness_dataset(rows, steps_per_contact, shots, config_section):
     """Stiff and extreme impact shots, one row per case (results/rebound/robustness.nc)."""
     keys = [k for k in rows[0] if k not in ("case_label", "outcome")]
-    data = {k: ("case", np.array([r[k] for r in rows])) for k in keys}
-    data["case_label"] = ("case", np.array([r["case_label"] for r in rows], dtype=object))
-    data["outcome"] = ("case", np.array([r["outcome"] for r in rows], dtype=object))
-    return make_dataset(data, {"case": np.arange(len(rows))},
+    data = {k: ("extreme_case", np.array([r[k] for r in rows])) for k in keys}
+    data["case_label"] = ("extreme_case", np.array([r["case_label"] for r in rows], dtype=object))
+    data["outcome"] = ("extreme_case", np.array([r["outcome"] for r in rows], dtype=object))
+    return make_dataset(data, {"extreme_case": np.arange(len(rows))},
                         "Impact shots in stiff and extreme cases", config_section,
                         {"steps_per_contact": steps_per_contact, "shots_per_case": shots})
 
