@@ -6,6 +6,7 @@
 #
 # The config is validated with config/schema.yaml before any job is scheduled.
 
+
 # the description at the top of Snakemake's report (snakemake --report report.zip)
 report: "workflow/report/workflow.rst"
 
@@ -18,6 +19,7 @@ include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/verification.smk"
 include: "workflow/rules/report.smk"
+
 
 # Rules that only gather or draw other outputs and take a few seconds run where snakemake
 # runs, not through a cluster's scheduler (--executor slurm): a submission would cost more
@@ -50,8 +52,11 @@ rule all:
         expand("results/pt_numeric/{case}.nc", case=CASES),
         expand("results/stability/{case}.nc", case=CASES),
         "results/convergence/pt_numeric_extremes.nc",
-        expand("results/figures/convergence_{name}.{ext}", ext=FIGURE_FORMATS,
-               name=["pt_numeric", "dc"]),
+        expand(
+            "results/figures/convergence_{name}.{ext}",
+            ext=FIGURE_FORMATS,
+            name=["pt_numeric", "dc"],
+        ),
         "results/convergence/dc_extremes.nc",
         "results/report/index.html",
         "results/convergence/impact_shots.nc",
@@ -63,7 +68,11 @@ rule all:
         *(["results/rebound/spin_shots.nc"] if WITH_DC else []),
         expand("results/dc/{case}.nc", case=DC_CASES),
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS, nn=PAPER_FIGURES),
-        VERIFICATION_TARGETS,   # results/verification/lammps.nc when verification.lammps is on
+        VERIFICATION_TARGETS,  # results/verification/lammps.nc when verification.lammps is on
         # the studies beyond the paper's model, each only when switched on
-        ([FLUID_TORQUE_STUDY] + expand("results/figures/study_fluid_torque.{ext}",
-                                       ext=FIGURE_FORMATS)) if FLUID_TORQUE_ON else [],
+        (
+            [FLUID_TORQUE_STUDY]
+            + expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS)
+        )
+        if FLUID_TORQUE_ON
+        else [],

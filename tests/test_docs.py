@@ -3,6 +3,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from saltpipe.io import variables_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,8 +74,14 @@ def test_the_citation_file_cites_the_paper_and_this_release():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert cff["cff-version"] == "1.2.0" and cff["type"] == "software"
     assert cff["license"] == project["license"] == "MIT"
+    released = subprocess.run(["git", "describe", "--tags", "--abbrev=0", "--match", "v*"],
+                              cwd=ROOT, capture_output=True, text=True)
+    if released.returncode != 0:
+        pytest.skip("no release tag vX.Y.Z in this clone (git fetch --tags): no version to "
+                    "hold CITATION.cff to")
     version = subprocess.run([sys.executable, "-m", "setuptools_scm"], cwd=ROOT, check=True,
                              capture_output=True, text=True).stdout.strip()
+    assert released.stdout.strip() == f"v{Version(version).base_version}"
     assert Version(version).base_version == cff["version"], (
         f"CITATION.cff cites {cff['version']}, this tree's version is {version}: a clone "
         "without the release's tag (git fetch --tags), or a new release to cite")

@@ -63,6 +63,10 @@ def test_pip_install_dot_records_its_version_its_licence_and_the_workflows_commi
     """saltpipe built from a commit after the one checked out here, installed away from git:
     by itself it records the commit it was built from; in a job of this workflow, the
     workflow's commit, and its version that of the installed copy."""
+    if subprocess.run(["git", "describe", "--tags", "--match", "v*"], cwd=ROOT,
+                      capture_output=True).returncode != 0:
+        pytest.skip("no release tag vX.Y.Z in this clone (git fetch --tags): the version "
+                    "from git is then 0.postN, which CITATION.cff cannot hold")
     source = tmp_path / "source"
     git("clone", "--quiet", str(ROOT), str(source))
     git("commit", "--quiet", "--allow-empty", "-m", "a commit after the checked-out one", cwd=source)

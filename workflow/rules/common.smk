@@ -28,18 +28,21 @@ config.update(_validated)
 # the jobs record the commit of this workflow's tree in their outputs (io.netcdf.git_commit),
 # wherever saltpipe is installed: its site-packages copy is in no git tree. Set, not read,
 # hence no envvars: directive; a job, here or on a cluster node, inherits it.
-os.environ.update(SALTPIPE_WORKFLOW_DIR=str(workflow.basedir))   # io.netcdf.WORKFLOW_DIR_VARIABLE
+os.environ.update(SALTPIPE_WORKFLOW_DIR=str(workflow.basedir))  # io.netcdf.WORKFLOW_DIR_VARIABLE
 
 # every job writes under the working directory: say so at once if it cannot (a read-only
 # results/ otherwise ends in an OSError traceback from Snakemake or a job)
 for _folder in (Path.cwd(), Path.cwd() / "results"):
     if _folder.exists() and not os.access(_folder, os.W_OK | os.X_OK):
-        sys.stderr.write(f"saltpipe: {_folder} is not writable: the outputs go there; make it "
-                         "writable or run from another directory (snakemake --directory)\n")
+        sys.stderr.write(
+            f"saltpipe: {_folder} is not writable: the outputs go there; make it "
+            "writable or run from another directory (snakemake --directory)\n"
+        )
         sys.exit(1)
 
 CASES = [c.name for c in cases(config)]
 FIGURE_FORMATS = ["pdf", "png"]
+
 
 wildcard_constraints:
     case="|".join(map(re.escape, CASES)),
@@ -78,19 +81,22 @@ def benchmark_logs():
     config runs, in the order of the rules (the report reads each job's compile time from
     its log)."""
     files = {}
-    for each in workflow.rules:     # (`rule` is a keyword in a Snakefile)
+    for each in workflow.rules:  # (`rule` is a keyword in a Snakefile)
         if each.benchmark is None:
             continue
         named = strip_wildcard_constraints(str(each.benchmark))
         if each.name not in BENCHMARK_JOBS or named != BENCHMARK_JOBS[each.name][0]:
-            raise ValueError(f"the benchmark file of {each.name}: name it with "
-                             f"bench({each.name!r}, ...) (common.smk), for the report")
+            raise ValueError(
+                f"the benchmark file of {each.name}: name it with "
+                f"bench({each.name!r}, ...) (common.smk), for the report"
+            )
         pattern, jobs, when = BENCHMARK_JOBS[each.name]
         log_pattern = strip_wildcard_constraints(str(each.log[0])) if each.log else None
         if when() if callable(when) else when:
             for wildcards in jobs:
                 files[pattern.format(**wildcards)] = (
-                    None if log_pattern is None else log_pattern.format(**wildcards))
+                    None if log_pattern is None else log_pattern.format(**wildcards)
+                )
     return files
 
 
@@ -130,8 +136,12 @@ def _dc_run_config(wc):
     entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
     # (the run's own identity only: its seed derives from the case and M, config.run_seed,
     # so inserting a hold-up changes no other run's params)
-    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": DC_GRID[wc.case][wc.value],
-            "dc": dc_settings(config, entry), **section("contact", "bed")}
+    return {
+        "case": {k: entry[k] for k in ("St", "Sh")},
+        "hold_up": DC_GRID[wc.case][wc.value],
+        "dc": dc_settings(config, entry),
+        **section("contact", "bed"),
+    }
 
 
 def fluid_torque_runs(arm):
@@ -142,9 +152,11 @@ def fluid_torque_runs(arm):
 
 def _fluid_torque_run_config(wc):
     if wc.value not in FLUID_TORQUE_VALUES:
-        raise ValueError(f"M = {wc.value} is not a hold-up of the fluid-torque study "
-                         f"({', '.join(FLUID_TORQUE_VALUES)})")
-    grid = _dc_run_config(wc)      # the grid run's section (seed, settings), torque on
+        raise ValueError(
+            f"M = {wc.value} is not a hold-up of the fluid-torque study "
+            f"({', '.join(FLUID_TORQUE_VALUES)})"
+        )
+    grid = _dc_run_config(wc)  # the grid run's section (seed, settings), torque on
     return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
 
 
@@ -205,8 +217,10 @@ def marked_png(name):
 
 def _with_dc(**inputs):
     """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
+
     def chosen(wildcards):
         return inputs if WITH_DC else {}
+
     return chosen
 
 
@@ -225,8 +239,9 @@ def _report_inputs(wildcards):
         "dc": expand("results/dc/{case}.nc", case=DC_CASES),
         "dc_convergence": expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
         "shot_convergence": "results/convergence/impact_shots.nc",
-        "figures": expand("results/figures/convergence_{name}.png",
-                          name=["impact_shots", "pt_numeric", "dc"]),
+        "figures": expand(
+            "results/figures/convergence_{name}.png", name=["impact_shots", "pt_numeric", "dc"]
+        ),
         "paper_figures": expand("results/figures/fig{nn}.png", nn=PAPER_FIGURES),
     }
     if WITH_DC:
@@ -234,7 +249,7 @@ def _report_inputs(wildcards):
         inputs["spin_shots"] = "results/rebound/spin_shots.nc"
     if config["verification"]["lammps"]:
         inputs["lammps"] = "results/verification/lammps.nc"
-    if FLUID_TORQUE_ON:     # the study and its figure, only when switched on
+    if FLUID_TORQUE_ON:  # the study and its figure, only when switched on
         inputs["fluid_torque"] = FLUID_TORQUE_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it

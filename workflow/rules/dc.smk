@@ -10,17 +10,20 @@ rule dc_run:
         kernels=DC_KERNELS,
     output:
         "results/dc/{case}/M{value}.nc",
-    wildcard_constraints:
-        value=r"[0-9.e+-]+",
-    params:
-        config=_dc_run_config,
-        checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
     log:
         "logs/dc/{case}/M{value}.log",
     benchmark:
-        bench("dc_run", "{case}/M{value}",
-              jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]])
+        bench(
+            "dc_run",
+            "{case}/M{value}",
+            jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]],
+        )
+    wildcard_constraints:
+        value=r"[0-9.e+-]+",
     threads: 1
+    params:
+        config=_dc_run_config,
+        checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
     script:
         "../scripts/dc_run.py"
 
@@ -30,12 +33,12 @@ rule dc_case:
         lambda wc: dc_runs(wc.case),
     output:
         "results/dc/{case}.nc",
-    params:
-        config=lambda wc: {"case": wc.case},
     log:
         "logs/dc/{case}.log",
     benchmark:
         bench("dc_case", "{case}", jobs=[{"case": c} for c in DC_CASES])
+    params:
+        config=lambda wc: {"case": wc.case},
     script:
         "../scripts/dc_case.py"
 
@@ -51,18 +54,20 @@ rule dc_convergence:
         kernels=DC_KERNELS,
     output:
         "results/convergence/dc/{knob}.nc",
-    wildcard_constraints:
-        knob="|".join(DC_KNOBS),
-    params:
-        config={"case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
-                "dc": dc_study_settings(config),
-                "defaults": dc_settings(config, main_case_entry(config)),
-                **section("dc_convergence", "contact", "bed")},
     log:
         "logs/convergence/dc/{knob}.log",
     benchmark:
         bench("dc_convergence", "{knob}", jobs=[{"knob": k} for k in DC_KNOBS])
+    wildcard_constraints:
+        knob="|".join(DC_KNOBS),
     threads: 1
+    params:
+        config={
+            "case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
+            "dc": dc_study_settings(config),
+            "defaults": dc_settings(config, main_case_entry(config)),
+            **section("dc_convergence", "contact", "bed"),
+        },
     script:
         "../scripts/dc_convergence.py"
 
@@ -72,13 +77,13 @@ rule dc_extremes:
         kernels=DC_KERNELS,
     output:
         "results/convergence/dc_extremes.nc",
-    params:
-        config=section("dc", "dc_extremes", "contact", "bed"),
     log:
         "logs/convergence/dc_extremes.log",
     benchmark:
         bench("dc_extremes")
     threads: 1
+    params:
+        config=section("dc", "dc_extremes", "contact", "bed"),
     script:
         "../scripts/dc_extremes.py"
 
@@ -101,17 +106,21 @@ FLUID_TORQUE_STUDY = f"results/studies/fluid_torque/{FLUID_TORQUE_CASE}.nc"
 use rule dc_run as fluid_torque_run with:
     output:
         "results/studies/fluid_torque/{case}/M{value}.nc",
+    log:
+        "logs/studies/fluid_torque/{case}/M{value}.log",
+    benchmark:
+        bench(
+            "fluid_torque_run",
+            "{case}/M{value}",
+            when=FLUID_TORQUE_ON,
+            jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES],
+        )
     wildcard_constraints:
         case=re.escape(FLUID_TORQUE_CASE),
         value=r"[0-9.e+-]+",
     params:
         config=_fluid_torque_run_config,
         checkpoint=lambda wc: f"results/studies/fluid_torque/{wc.case}/M{wc.value}.checkpoint.npz",
-    log:
-        "logs/studies/fluid_torque/{case}/M{value}.log",
-    benchmark:
-        bench("fluid_torque_run", "{case}/M{value}", when=FLUID_TORQUE_ON,
-              jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES])
 
 
 rule fluid_torque_study:
@@ -121,11 +130,11 @@ rule fluid_torque_study:
         numeric=f"results/pt_numeric/{FLUID_TORQUE_CASE}.nc",
     output:
         FLUID_TORQUE_STUDY,
-    params:
-        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
     log:
         f"logs/studies/fluid_torque/{FLUID_TORQUE_CASE}.log",
     benchmark:
         bench("fluid_torque_study", when=FLUID_TORQUE_ON)
+    params:
+        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
     script:
         "../scripts/fluid_torque_study.py"

@@ -1,7 +1,5 @@
 # Figures of the paper, each from the datasets it draws and nothing else.
 
-from pathlib import Path
-
 
 MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
@@ -9,10 +7,10 @@ FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cas
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
 
-PT_FLUX_FIGURES = ["03", "04", "05", "06"]    # rule fig_pt_main: both PT models and DC
-PT_PROFILE_FIGURES = ["07", "08"]              # rule fig_pt_profiles: numerical PT profiles
+PT_FLUX_FIGURES = ["03", "04", "05", "06"]  # rule fig_pt_main: both PT models and DC
+PT_PROFILE_FIGURES = ["07", "08"]  # rule fig_pt_profiles: numerical PT profiles
 PT_MAIN_FIGURES = PT_FLUX_FIGURES + PT_PROFILE_FIGURES
-DC_PDF_FIGURES = ["09", "10", "11"]            # rule fig_dc_pdf
+DC_PDF_FIGURES = ["09", "10", "11"]  # rule fig_dc_pdf
 #: the paper's figures this config draws (`all` and the report): 9-11 only with DC
 PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
 
@@ -23,12 +21,12 @@ rule fig02:
         law=rules.rebound_law.output[0],
     output:
         figure_files("fig02"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig02.log",
     benchmark:
         bench("fig02")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig02.py"
 
@@ -38,12 +36,12 @@ rule fig12:
         trajectory=rules.pt_trajectory.output[0],
     output:
         figure_files("fig12"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig12.log",
     benchmark:
         bench("fig12")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig12.py"
 
@@ -53,12 +51,12 @@ rule fig13:
         table=rules.critical_shields.output[0],
     output:
         figure_files("fig13"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig13.log",
     benchmark:
         bench("fig13")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig13.py"
 
@@ -72,13 +70,13 @@ rule fig_pt_main:
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
         figure_files(*[f"fig{nn}" for nn in PT_FLUX_FIGURES]),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=PT_FLUX_FIGURES,
     log:
         "logs/figures/fig_pt_main.log",
     benchmark:
         bench("fig_pt_main")
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=PT_FLUX_FIGURES,
     script:
         "../scripts/fig_pt_main.py"
 
@@ -89,13 +87,13 @@ rule fig_pt_profiles:
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
         figure_files(*[f"fig{nn}" for nn in PT_PROFILE_FIGURES]),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=PT_PROFILE_FIGURES,
     log:
         "logs/figures/fig_pt_profiles.log",
     benchmark:
         bench("fig_pt_profiles")
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=PT_PROFILE_FIGURES,
     script:
         "../scripts/fig_pt_profiles.py"
 
@@ -106,13 +104,13 @@ rule fig_dc_pdf:
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
         figure_files(*[f"fig{nn}" for nn in DC_PDF_FIGURES]),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=DC_PDF_FIGURES,
     log:
         "logs/figures/fig_dc_pdf.log",
     benchmark:
         bench("fig_dc_pdf", when=WITH_DC)
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=DC_PDF_FIGURES,
     script:
         "../scripts/fig_dc_pdf.py"
 
@@ -124,12 +122,12 @@ rule fig14:
         analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
     output:
         figure_files("fig14"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/fig14.log",
     benchmark:
         bench("fig14")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig14.py"
 
@@ -139,13 +137,15 @@ rule pt_convergence:
         unpack(rebound_law_input),
     output:
         "results/convergence/pt_numeric.nc",
-    params:
-        config={"case": next(c.config for c in cases(config) if c.name == MAIN_CASE),
-                **section("rebound", "pt_convergence")},
     log:
         "logs/convergence/pt_numeric.log",
     benchmark:
         bench("pt_convergence")
+    params:
+        config={
+            "case": next(c.config for c in cases(config) if c.name == MAIN_CASE),
+            **section("rebound", "pt_convergence"),
+        },
     script:
         "../scripts/pt_convergence.py"
 
@@ -155,12 +155,12 @@ rule fig_pt_convergence:
         rules.pt_convergence.output[0],
     output:
         figure_files("convergence_pt_numeric"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/convergence_pt_numeric.log",
     benchmark:
         bench("fig_pt_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_pt_convergence.py"
 
@@ -170,12 +170,12 @@ rule fig_dc_convergence:
         expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
     output:
         figure_files("convergence_dc"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/convergence_dc.log",
     benchmark:
         bench("fig_dc_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_dc_convergence.py"
 
@@ -185,12 +185,12 @@ rule fig_shot_convergence:
         rules.shot_convergence.output[0],
     output:
         figure_files("convergence_impact_shots"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/convergence_impact_shots.log",
     benchmark:
         bench("fig_shot_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_shot_convergence.py"
 
@@ -200,11 +200,11 @@ rule fig_study_fluid_torque:
         study=FLUID_TORQUE_STUDY,
     output:
         figure_files("study_fluid_torque"),
-    params:
-        dpi=config["figures"]["dpi"],
     log:
         "logs/figures/study_fluid_torque.log",
     benchmark:
         bench("fig_study_fluid_torque", when=FLUID_TORQUE_ON)
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_study_fluid_torque.py"

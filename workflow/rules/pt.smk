@@ -7,13 +7,15 @@ rule pt_analytic:
         unpack(rebound_law_input),
     output:
         "results/pt_analytic/{case}.nc",
-    params:
-        config=lambda wc: {"case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
-                           **section("rebound")},
     log:
         "logs/pt_analytic/{case}.log",
     benchmark:
         bench("pt_analytic", "{case}", jobs=[{"case": c} for c in CASES])
+    params:
+        config=lambda wc: {
+            "case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
+            **section("rebound"),
+        },
     script:
         "../scripts/pt_analytic.py"
 
@@ -23,12 +25,12 @@ rule critical_shields:
         unpack(rebound_law_input),
     output:
         "results/pt_analytic/critical_shields.nc",
-    params:
-        config=section("critical_shields", "rebound"),
     log:
         "logs/pt_analytic/critical_shields.log",
     benchmark:
         bench("critical_shields")
+    params:
+        config=section("critical_shields", "rebound"),
     script:
         "../scripts/critical_shields.py"
 
@@ -38,12 +40,12 @@ rule pt_trajectory:
         unpack(rebound_law_input),
     output:
         "results/pt_analytic/trajectory.nc",
-    params:
-        config=section("trajectory", "rebound"),
     log:
         "logs/pt_analytic/trajectory.log",
     benchmark:
         bench("pt_trajectory")
+    params:
+        config=section("trajectory", "rebound"),
     script:
         "../scripts/pt_trajectory.py"
 
@@ -53,13 +55,15 @@ rule pt_numeric:
         unpack(rebound_law_input),
     output:
         "results/pt_numeric/{case}.nc",
-    params:
-        config=lambda wc: {"case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
-                           **section("rebound")},
     log:
         "logs/pt_numeric/{case}.log",
     benchmark:
         bench("pt_numeric", "{case}", jobs=[{"case": c} for c in CASES])
+    params:
+        config=lambda wc: {
+            "case": pt_case_entry(next(c for c in cases(config) if c.name == wc.case)),
+            **section("rebound"),
+        },
     script:
         "../scripts/pt_numeric.py"
 
@@ -71,12 +75,12 @@ rule stability:
         numeric=rules.pt_numeric.output[0],
     output:
         "results/stability/{case}.nc",
-    params:
-        config=lambda wc: {"case": wc.case},
     log:
         "logs/stability/{case}.log",
     benchmark:
         bench("stability", "{case}", jobs=[{"case": c} for c in CASES])
+    params:
+        config=lambda wc: {"case": wc.case},
     script:
         "../scripts/stability.py"
 
@@ -86,11 +90,11 @@ rule pt_extremes:
         unpack(rebound_law_input),
     output:
         "results/convergence/pt_numeric_extremes.nc",
-    params:
-        config=section("rebound", "pt_numeric", "pt_extremes"),
     log:
         "logs/convergence/pt_numeric_extremes.log",
     benchmark:
         bench("pt_extremes")
+    params:
+        config=section("rebound", "pt_numeric", "pt_extremes"),
     script:
         "../scripts/pt_extremes.py"

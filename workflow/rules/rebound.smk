@@ -6,12 +6,12 @@ rule impact_shots:
         kernels=SHOT_KERNELS,
     output:
         "results/rebound/shots.nc",
-    params:
-        config=section("contact", "bed", "impact_shots"),
     log:
         "logs/rebound/impact_shots.log",
     benchmark:
         bench("impact_shots")
+    params:
+        config=section("contact", "bed", "impact_shots"),
     script:
         "../scripts/impact_shots.py"
 
@@ -21,12 +21,12 @@ rule rebound_law:
         shots=rules.impact_shots.output[0],
     output:
         "results/rebound/law.nc",
-    params:
-        config=rebound_fit_section(),
     log:
         "logs/rebound/rebound_law.log",
     benchmark:
         bench("rebound_law")
+    params:
+        config=rebound_fit_section(),
     script:
         "../scripts/rebound_law.py"
 
@@ -36,13 +36,15 @@ rule shot_sensitivity:
         kernels=SHOT_KERNELS,
     output:
         "results/rebound/sensitivity.nc",
-    params:
-        config={**section("contact", "bed", "impact_shots", "impact_shots_sensitivity"),
-                **rebound_fit_section()},
     log:
         "logs/rebound/shot_sensitivity.log",
     benchmark:
         bench("shot_sensitivity")
+    params:
+        config={
+            **section("contact", "bed", "impact_shots", "impact_shots_sensitivity"),
+            **rebound_fit_section(),
+        },
     script:
         "../scripts/shot_sensitivity.py"
 
@@ -52,12 +54,12 @@ rule shot_robustness:
         kernels=SHOT_KERNELS,
     output:
         "results/rebound/robustness.nc",
-    params:
-        config=section("contact", "bed", "impact_shots", "impact_shots_robustness"),
     log:
         "logs/rebound/shot_robustness.log",
     benchmark:
         bench("shot_robustness")
+    params:
+        config=section("contact", "bed", "impact_shots", "impact_shots_robustness"),
     script:
         "../scripts/shot_robustness.py"
 
@@ -67,14 +69,16 @@ rule shot_convergence:
         kernels=SHOT_KERNELS,
     output:
         "results/convergence/impact_shots.nc",
-    params:
-        # the fit's definition of e only: rebound.source and the bootstrap do not matter here
-        config={**section("contact", "bed", "impact_shots", "shot_convergence"),
-                "rebound": {"fit_to": config["rebound"]["fit_to"]}},
     log:
         "logs/convergence/impact_shots.log",
     benchmark:
         bench("shot_convergence")
+    params:
+        # the fit's definition of e only: rebound.source and the bootstrap do not matter here
+        config={
+            **section("contact", "bed", "impact_shots", "shot_convergence"),
+            "rebound": {"fit_to": config["rebound"]["fit_to"]},
+        },
     script:
         "../scripts/shot_convergence.py"
 
@@ -86,12 +90,11 @@ rule spin_shots:
         run=lambda wildcards: PDF_RUN,
     output:
         "results/rebound/spin_shots.nc",
-    params:
-        config={**section("contact", "bed", "impact_shots", "spin_shots"),
-                **rebound_fit_section()},
     log:
         "logs/rebound/spin_shots.log",
     benchmark:
-        bench("spin_shots", when=lambda: WITH_DC)   # WITH_DC: figures.smk
+        bench("spin_shots", when=lambda: WITH_DC)  # WITH_DC: figures.smk
+    params:
+        config={**section("contact", "bed", "impact_shots", "spin_shots"), **rebound_fit_section()},
     script:
         "../scripts/spin_shots.py"

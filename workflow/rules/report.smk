@@ -11,13 +11,13 @@ rule report:
             category="accuracy report",
         ),
         md="results/report/index.md",
+    log:
+        "logs/report.log",
     params:
         main_case=MAIN_CASE,
         # every job's benchmark file, as the rules name them with bench() (common.smk);
         # a function, so that it is read once every rule file is
         benchmarks=lambda wildcards: benchmark_files(),
         benchmark_logs=lambda wildcards: benchmark_logs(),
-    log:
-        "logs/report.log",
     script:
         "../scripts/report.py"

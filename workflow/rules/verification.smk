@@ -10,13 +10,15 @@ rule lammps_verification:
         kernels=SHOT_KERNELS,
     output:
         "results/verification/lammps.nc",
-    params:
-        # the switch itself is not a setting of the check: turning it on and off re-runs nothing
-        config={**section("contact", "bed", "impact_shots"),
-                "verification": {k: v for k, v in config["verification"].items() if k != "lammps"}},
     log:
         "logs/verification/lammps.log",
     benchmark:
         bench("lammps_verification", when=WITH_LAMMPS)
+    params:
+        # the switch itself is not a setting of the check: turning it on and off re-runs nothing
+        config={
+            **section("contact", "bed", "impact_shots"),
+            "verification": {k: v for k, v in config["verification"].items() if k != "lammps"},
+        },
     script:
         "../scripts/lammps_verification.py"
