@@ -105,6 +105,7 @@ def _error(config) -> str:
     (lambda c: c.update(shot_convergence={"repeats": 1}), ["shot_convergence.repeats", "1", ">= 3"]),
     (lambda c: c.update(shot_convergence={"angles": [0, 90]}), ["shot_convergence.angles[0]", "> 0"]),
     (lambda c: c.update(dc={"fluid_torque": "magnus"}), ["dc.fluid_torque", "'magnus'", "none, stokes"]),
+    (lambda c: c.update(dc={"bed_variant": "stripes"}), ["dc.bed_variant", "'stripes'", "inherit, regular, random"]),
     (lambda c: c.update(studies={"fluid_torque": True}),
      ["studies.fluid_torque = true", "cases[0] (St100_Sh0.05) has no dc.hold_ups"]),
     (lambda c: (c.update(studies={"fluid_torque": True, "fluid_torque_hold_ups": [0.02]}),

@@ -704,3 +704,20 @@ def test_fluid_torque_changes_the_run_and_is_checked(bed):
                                                        fluid_torque="stokes"), bed, CONTACT, seed=9)
     assert stokes["scalars"]["flux"] != none["scalars"]["flux"]
     assert stokes["options"]["fluid_torque"] == "stokes"
+
+
+@pytest.mark.parametrize("bed_variant, expected", [("inherit", "random"), ("regular", "regular"),
+                                                   ("random", "random")])
+def test_the_dc_bed_is_the_bed_sections_unless_dc_bed_variant_overrides_it(bed_variant, expected):
+    """stages.dc_bed: dc.bed_variant replaces the bed section's variant, its count,
+    polydispersity and seed kept (the diameters of make_bed with them)."""
+    section = {"bed": {"variant": "random", "count": 12, "polydispersity": 0.2, "seed": 3},
+               "dc": {"bed_variant": bed_variant}}
+    the_bed = stages.dc_bed(section)
+    assert the_bed.variant == expected
+    reference = make_bed(expected, 12, 0.2, 3)
+    np.testing.assert_array_equal(the_bed.radius, reference.radius)
+    if expected == "regular":
+        np.testing.assert_array_equal(the_bed.radius, np.full(12, 0.5))
+    else:
+        assert np.ptp(2 * the_bed.radius) > 0 and np.all(np.abs(2 * the_bed.radius - 1) <= 0.2)

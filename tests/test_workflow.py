@@ -628,3 +628,23 @@ def test_every_figure_and_the_report_are_in_snakemakes_report_with_their_caption
     captions = {p.stem for p in (ROOT / "workflow" / "report").glob("*.rst")}
     assert set(marked) | {"accuracy_report", "workflow"} == captions
     assert 'report: "workflow/report/workflow.rst"' in (ROOT / "Snakefile").read_text()
+
+
+def test_dc_bed_variant_changes_the_dc_runs_params_and_not_the_impact_shots(tmp_path, monkeypatch):
+    """dc.bed_variant is a DC-only override: a random bed under the DC runs re-runs them
+    (their params change) but not the impact shots or the law fitted to them."""
+    from saltpipe.workflow import mock_snakemake
+
+    monkeypatch.chdir(tmp_path)
+    base = yaml.safe_load(CI)
+    random_bed = copy.deepcopy(base)
+    random_bed.setdefault("dc", {})["bed_variant"] = "random"
+    for name, cfg in (("base", base), ("random", random_bed)):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(cfg))
+    run = {"case": "St100_Sh0.05", "value": "0.012"}
+    for rule, wildcards, changes in (("dc_run", run, True), ("fluid_torque_run", run, True),
+                                     ("dc_extremes", {}, True), ("impact_shots", {}, False),
+                                     ("rebound_law", {}, False)):
+        before = mock_snakemake(rule, configfile="base.yaml", **wildcards).params.config
+        after = mock_snakemake(rule, configfile="random.yaml", **wildcards).params.config
+        assert (before != after) == changes, rule

@@ -54,6 +54,14 @@ def bed(config: dict, **changes):
     return bed_from(bed_options(config, **changes))
 
 
+def dc_bed(section: dict):
+    """The bed under the DC runs of a section with "dc" and "bed": the bed section's, its
+    variant replaced by dc.bed_variant unless that is inherit. Only the DC runs take the
+    override: the impact shots, and so the fitted rebound law, keep the bed section's."""
+    variant = section["dc"].get("bed_variant", "inherit")
+    return bed(section) if variant == "inherit" else bed(section, variant=variant)
+
+
 def pt_analytic(section: dict, output, law_path=None) -> int:
     """The analytical PT family of one case: section = {"case": entry, "rebound": ...}.
 
@@ -588,7 +596,8 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     opts = dc_options(section["dc"])
     M = float(section["hold_up"])
     seed = run_seed(int(section["dc"]["seed"]), name, M)
-    result = run_dc(St, Sh, M, opts, bed(section), contact_law(section), seed,
+    the_bed = dc_bed(section)
+    result = run_dc(St, Sh, M, opts, the_bed, contact_law(section), seed,
                     checkpoint=checkpoint, key=io.section_hash(section))
     s, m = result["scalars"], result["meta"]
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
@@ -596,7 +605,7 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
              s["n_particles"], STATUS_FLAGS[m["status"]], s["flux"], s["flux_err"], s["jump_height"],
              s["jump_length"], s["impact_angle"], s["impact_speed"], s["momentum_balance_residual"],
              s["momentum_balance_residual_err"], s["deposition"], m["wall_time"])
-    io.write_netcdf(io.dc_run_dataset(result, flow.St, flow.Sh, section), output)
+    io.write_netcdf(io.dc_run_dataset(result, flow.St, flow.Sh, section, the_bed.variant), output)
     return m["status"]
 
 
@@ -640,7 +649,7 @@ def dc_convergence(section: dict, knob: str, output) -> None:
         log.info("%s: seed %d/%d: Q = %.4g, H = %.3g, L = %.4g, %.2f s", label, done, total,
                  row["flux"], row["jump_height"], row["jump_length"], row["wall_time"])
 
-    result = convergence.knob_study(St, Sh, float(study["hold_up"]), base, bed(section),
+    result = convergence.knob_study(St, Sh, float(study["hold_up"]), base, dc_bed(section),
                                     contact_law(section), knob, study["knobs"][knob],
                                     int(study["seeds"]), int(study["seed"]), progress)
     default = (1.0 if knob == "seeds"   # (each run of a case's M grid is one seed)
@@ -662,7 +671,7 @@ def dc_extremes(section: dict, output) -> None:
     for i, case in enumerate(ext["runs"]):
         contact = contact_law(section, **({"k_n": case["k_n"]} if "k_n" in case else {}))
         result = simulate(float(case["St"]), float(case["Sh"]), float(case["hold_up"]), opts,
-                          bed(section), contact, int(ext["seed"]) + i)
+                          dc_bed(section), contact, int(ext["seed"]) + i)
         s, m = result["scalars"], result["meta"]
         rows.append({"label": case["label"], "St": float(case["St"]), "Sh": float(case["Sh"]),
                      "hold_up_target": float(case["hold_up"]), "k_n": contact.k_n,

@@ -161,9 +161,11 @@ def dc_extremes_dataset(rows, config_section) -> xr.Dataset:
     return ds
 
 
-def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dataset:
+def dc_run_dataset(result: dict, St: float, Sh: float, config_section,
+                   bed_variant: str = "regular") -> xr.Dataset:
     """One DC run (results/dc/<case>/M<value>.nc): steady averages with errors, run
-    metadata, time series, profiles, every jump and bounce of the averaging window."""
+    metadata, time series, profiles, every jump and bounce of the averaging window;
+    bed_variant: that of the bed under the run (dc.bed_variant resolved)."""
     from ..dc.run import STATUS_FLAGS
 
     s, m = result["scalars"], result["meta"]
@@ -196,7 +198,8 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section) -> xr.Dat
                       {"family_split_height": opts["family_split_height"],
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
-                       "fluid_torque": opts.get("fluid_torque", "none")}, case=(St, Sh))
+                       "fluid_torque": opts.get("fluid_torque", "none"),
+                       "bed_variant": bed_variant}, case=(St, Sh))
     set_flags(ds, "status", STATUS_FLAGS)
     return ds
 
@@ -220,8 +223,9 @@ def dc_case_dataset(runs: list[xr.Dataset], config_section) -> xr.Dataset:
         data["dc_profile_" + name] = (("hold_up_target", "dc_profile_height"), table)
     attrs = {key: runs[0].attrs[key] for key in ("family_split_height", "mode",
                                                  "coupling", "fluid_origin")} if runs else {}
-    if runs:    # (a run file made before the switch existed had no fluid torque)
+    if runs:    # (a run file made before a switch existed had no fluid torque, no bed variant)
         attrs["fluid_torque"] = runs[0].attrs.get("fluid_torque", "none")
+        attrs["bed_variant"] = runs[0].attrs.get("bed_variant", "regular")
     ds = make_dataset(data, {"hold_up_target": targets, "dc_profile_height": height},
                       "DC simulations of one case over the hold-up grid", config_section, attrs,
                       case=(runs[0].attrs["St"], runs[0].attrs["Sh"]) if runs else None)
