@@ -101,6 +101,26 @@ def test_law_file_holds_both_fits_the_paper_and_a_consistent_law(dem_files):
     assert [s.angle for s in shots] == [5.0, 30.0, 90.0] and shots[0].status.size == 30
 
 
+def test_law_file_keeps_the_bootstrap_samples_its_errors_are_the_spread_of(dem_files):
+    """rebound_law_samples (sample x coefficient): the tiny config's 5 bootstrap fits; their
+    standard deviation (computed here) is the stored error of each coefficient, each obeys
+    the fit's constraint a - b = a_y - b_y, and rebound_law_from_dataset gives each one."""
+    law_ds = io.open_dataset(dem_files / "law.nc")
+    samples = law_ds["rebound_law_samples"]
+    assert samples.dims == ("sample", "coefficient") and samples.sizes["sample"] == 5
+    assert list(samples["coefficient"].values) == ["a", "b", "a_y", "b_y"]
+    for c in ("a", "b", "a_y", "b_y"):
+        spread = np.std(samples.sel(coefficient=c).values, ddof=1)
+        assert spread == pytest.approx(float(law_ds[c + "_err"]), rel=1e-12)
+    a, b, a_y, b_y = (samples.sel(coefficient=c).values for c in ("a", "b", "a_y", "b_y"))
+    np.testing.assert_allclose(a - b, a_y - b_y, atol=1e-12)
+    assert np.ptp(a) > 0      # (resampled shots: the fits differ)
+    third = io.rebound_law_from_dataset(law_ds, sample=3)
+    assert (third.a, third.b, third.a_y) == (a[3], b[3], a_y[3])
+    with pytest.raises(ValueError, match=r"sample = 5: law.nc holds 5 bootstrap samples"):
+        io.rebound_law_from_dataset(law_ds, sample=5)
+
+
 def test_robustness_rows_say_what_happened(dem_files):
     rob = io.open_dataset(dem_files / "robustness.nc")
     assert rob.sizes["extreme_case"] == 3

@@ -255,7 +255,8 @@ def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
     """Per-angle statistics and the constrained fit of the rebound laws to them, for both
     readings of e (fit to e_vec and to the per-shot mean e), with bootstrap errors:
     the shots of every angle are resampled with replacement `bootstrap` times and the fit
-    repeated. Returns {"angles": per-angle dict, "e_vec": fit, "e": fit}."""
+    repeated. Returns {"angles": per-angle dict, "e_vec": fit, "e": fit}; each fit keeps
+    its bootstrap samples, "bootstrap_samples" of shape (bootstrap, 4): a, b, a_y, b_y."""
     from ..rebound import fit_rebound_law
 
     per_angle = _per_angle(sets)
@@ -282,7 +283,9 @@ def fit_law(sets: list[ShotSet], bootstrap: int, seed: int) -> dict:
             f = fit_rebound_law(sin_theta, resampled[name][:, b], per_angle[name + "_err"],
                                 resampled["e_y"][:, b], per_angle["e_y_err"])
             samples[name].append([f["a"], f["b"], f["a_y"], f["b_y"]])
-        spread = np.std(np.array(samples[name]), axis=0, ddof=1)
+        drawn = np.array(samples[name], dtype=float).reshape(bootstrap, 4)
+        fits[name]["bootstrap_samples"] = drawn    # (bootstrap, coefficient a, b, a_y, b_y)
+        spread = np.std(drawn, axis=0, ddof=1)
         for key, value in zip(("a", "b", "a_y", "b_y"), spread):
             fits[name][key + "_bootstrap_err"] = float(value)
     return {"angles": per_angle, "e_vec": fits["e_vec"], "e": fits["e"]}

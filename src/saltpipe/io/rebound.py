@@ -76,12 +76,25 @@ register({
 })
 
 
+#: the coefficients of the rebound law, in the order of rebound_law_samples
+LAW_COEFFICIENTS = ("a", "b", "a_y", "b_y")
+
+register({
+    "rebound_law_samples": ("1", "bootstrap samples of the fitted rebound-law coefficients "
+                                 "(shots resampled per angle, the constrained fit repeated)"),
+    "sample": ("1", "index of a bootstrap sample of the rebound-law fit"),
+    "coefficient": ("1", "coefficient of the rebound law: a, b (e = a - b sin(theta)), a_y, b_y "
+                         "(e_y = a_y/sqrt(sin(theta)) - b_y)"),
+})
+
+
 def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_mean,
                 config_section, attrs=None, curves=None) -> xr.Dataset:
     """Per-angle restitution, the fitted law and the paper's (results/rebound/law.nc).
 
     a, b, a_y, b_y fit the definition fit_to of e (e_vec or e); alt_* fit the other one.
-    The *_err of the coefficients are bootstrap standard errors.
+    The *_err of the coefficients are bootstrap standard errors, the standard deviations
+    of rebound_law_samples, the bootstrap's fits (sample x coefficient).
     """
     per_angle = result["angles"]
     chosen, other = result[fit_to], result["e" if fit_to == "e_vec" else "e_vec"]
@@ -98,7 +111,10 @@ def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_m
         data["alt_" + c] = ((), other[c])
         data["alt_" + c + "_err"] = ((), other[c + "_bootstrap_err"])
         data["paper_" + c] = ((), getattr(paper_law, c))
-    coords = {"impact_angle": per_angle["impact_angle"]}
+    data["rebound_law_samples"] = (("sample", "coefficient"), chosen["bootstrap_samples"])
+    coords = {"impact_angle": per_angle["impact_angle"],
+              "sample": np.arange(len(chosen["bootstrap_samples"])),
+              "coefficient": np.array(LAW_COEFFICIENTS, dtype=object)}
     if curves is not None:   # {"angle", "e", "e_y", "paper_e", "paper_e_y"}: the laws drawn
         coords["curve_angle"] = curves["angle"]
         for key, name in (("e", "law_e_curve"), ("e_y", "law_e_y_curve"),
@@ -110,11 +126,20 @@ def law_dataset(result: dict, fit_to: str, paper_law, nominal_angles, contacts_m
                                          **(attrs or {})})
 
 
-def rebound_law_from_dataset(ds: xr.Dataset):
-    """The fitted ReboundLaw stored in a law.nc dataset."""
+def rebound_law_from_dataset(ds: xr.Dataset, sample: int | None = None):
+    """The fitted ReboundLaw stored in a law.nc dataset, or its bootstrap sample `sample`
+    (an index of rebound_law_samples)."""
     from ..params import ReboundLaw
 
-    a, b, a_y = (float(ds[k]) for k in ("a", "b", "a_y"))
+    if sample is None:
+        a, b, a_y = (float(ds[k]) for k in ("a", "b", "a_y"))
+    else:
+        count = ds.sizes.get("sample", 0)
+        if not (isinstance(sample, (int, np.integer)) and 0 <= sample < count):
+            raise ValueError(f"sample = {sample!r}: law.nc holds {count} bootstrap samples "
+                             f"(an integer in [0, {count}) is allowed)")
+        drawn = ds["rebound_law_samples"].isel(sample=int(sample))
+        a, b, a_y = (float(drawn.sel(coefficient=k)) for k in ("a", "b", "a_y"))
     # b_y is stored too; recompute it so that the constraint holds to round-off
     return ReboundLaw(a=a, b=b, a_y=a_y, b_y=a_y - a + b, source="fitted")
 
