@@ -8,7 +8,7 @@ import pytest
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from saltpipe import stages
+from saltpipe import io, stages
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.bounce import FLUID_TORQUES
@@ -411,6 +411,15 @@ def test_jump_records_are_consistent(short_run):
     assert np.all(j["jump_length"] > 0)   # the flow carries every jump downstream
 
 
+def test_a_run_and_its_case_file_say_their_case_in_coordinates(short_run, check_case_file):
+    run_ds = check_case_file(io.dc_run_dataset(short_run, ST, SH, {}), "St100_Sh0.05", ST, SH)
+    assert "hold_up_target" in run_ds.coords and run_ds["hold_up_target"].dims == ()
+    assert run_ds["hold_up_target"].item() == 1.2e-2
+    case = check_case_file(io.dc_case_dataset([run_ds], {}), "St100_Sh0.05", ST, SH)
+    assert case["flux"].dims == ("hold_up_target",)
+    assert case["flux"].values.tolist() == [short_run["scalars"]["flux"]]
+
+
 @pytest.fixture(scope="module")
 def resume_reference(bed):
     """An uninterrupted run to resume against, with its options and chunk length."""
@@ -695,3 +704,20 @@ def test_fluid_torque_changes_the_run_and_is_checked(bed):
                                                        fluid_torque="stokes"), bed, CONTACT, seed=9)
     assert stokes["scalars"]["flux"] != none["scalars"]["flux"]
     assert stokes["options"]["fluid_torque"] == "stokes"
+
+
+@pytest.mark.parametrize("bed_variant, expected", [("inherit", "random"), ("regular", "regular"),
+                                                   ("random", "random")])
+def test_the_dc_bed_is_the_bed_sections_unless_dc_bed_variant_overrides_it(bed_variant, expected):
+    """stages.dc_bed: dc.bed_variant replaces the bed section's variant, its count,
+    polydispersity and seed kept (the diameters of make_bed with them)."""
+    section = {"bed": {"variant": "random", "count": 12, "polydispersity": 0.2, "seed": 3},
+               "dc": {"bed_variant": bed_variant}}
+    the_bed = stages.dc_bed(section)
+    assert the_bed.variant == expected
+    reference = make_bed(expected, 12, 0.2, 3)
+    np.testing.assert_array_equal(the_bed.radius, reference.radius)
+    if expected == "regular":
+        np.testing.assert_array_equal(the_bed.radius, np.full(12, 0.5))
+    else:
+        assert np.ptp(2 * the_bed.radius) > 0 and np.all(np.abs(2 * the_bed.radius - 1) <= 0.2)

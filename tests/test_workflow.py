@@ -1,6 +1,7 @@
 """The Snakemake workflow: config errors stop it before any job, a target schedules only
 the rules it needs, and the reduced config runs end to end."""
 import copy
+import json
 import os
 import re
 import shutil
@@ -206,6 +207,57 @@ def test_the_report_alone_needs_every_study_but_no_figure_it_does_not_show(tmp_p
 def test_configfile_is_not_merged_over_the_default_config(tmp_path):
     config = {"cases": [{"St": 100, "Sh": 0.05}]}
     assert scheduled(tmp_path, config=config)["pt_analytic"] == 1
+
+
+#: a Snakefile that prints the config saltpipe.workflow.workflow_config makes of a run's
+#: --configfile and --config (beside it: config/config.yaml, the repository's)
+CONFIG_PROBE = """
+import json
+from saltpipe.workflow import configfiles_given, workflow_config
+print("PROBE", json.dumps({"given": [str(f) for f in configfiles_given(workflow)],
+                           "config": workflow_config(workflow, config)}))
+"""
+
+
+def probe_config(tmp_path, *args):
+    (tmp_path / "config").mkdir(exist_ok=True)
+    shutil.copy(ROOT / "config" / "config.yaml", tmp_path / "config" / "config.yaml")
+    (tmp_path / "Snakefile").write_text(CONFIG_PROBE)
+    run = subprocess.run([SNAKEMAKE, "-n", "-s", str(tmp_path / "Snakefile"), "--directory",
+                          str(tmp_path), *args], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout.split("PROBE ", 1)[1].splitlines()[0])
+
+
+def test_a_configfile_replaces_config_yaml_and_config_values_merge_key_by_key(tmp_path):
+    """The config of a run: Snakemake's documented behaviour would merge a --configfile over
+    a configfile: directive, so saltpipe reads which files were given from Snakemake's
+    internals (saltpipe.workflow.configfiles_given): a release that changes them fails here."""
+    from saltpipe.config import validate
+
+    default = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    alone = probe_config(tmp_path)
+    assert alone == {"given": [], "config": validate(default)}
+
+    # config.yaml's studies.fluid_torque (true, not the default) is kept beside the new key
+    merged = probe_config(tmp_path, "--config", "studies={fluid_torque_hold_ups: [0.0016]}")
+    expected = copy.deepcopy(default)
+    expected["studies"]["fluid_torque_hold_ups"] = [0.0016]
+    assert default["studies"]["fluid_torque"] is True
+    assert merged == {"given": [], "config": validate(expected)}
+
+    own = {"cases": [{"St": 100, "Sh": 0.05}]}
+    (tmp_path / "own.yaml").write_text(yaml.safe_dump(own))
+    replaced = probe_config(tmp_path, "--configfile", str(tmp_path / "own.yaml"))
+    assert replaced == {"given": [str(tmp_path / "own.yaml")], "config": validate(own)}
+    assert replaced["config"]["studies"]["fluid_torque"] is False     # the schema's default
+
+
+def test_a_snakemake_without_the_configfiles_it_was_given_is_named():
+    from saltpipe.workflow import configfiles_given
+
+    with pytest.raises(RuntimeError, match=r"Snakemake \S+ has no workflow.config_settings.configfiles"):
+        configfiles_given(object())
 
 
 @pytest.mark.parametrize("config, expected", [
@@ -542,3 +594,57 @@ def test_long_jobs_log_their_progress_with_the_time_left(monkeypatch, caplog):
             progress(done, 4)
     assert "study: 2/4 done, 2 s so far, ~2 s left" in caplog.text
     assert "study: 4/4 done, 4 s so far, ~0 s left" in caplog.text
+
+
+def test_every_figure_and_the_report_are_in_snakemakes_report_with_their_caption():
+    """Every PNG a rule writes to results/figures/ and the accuracy report are marked with
+    report() (snakemake --report), in a category of the stage that made them, with a caption
+    file of workflow/report/ named after them; every caption file is some output's (besides
+    workflow.rst, the report's description of the workflow, the Snakefile's `report:`)."""
+    from snakemake.io import get_flag_value, is_flagged
+
+    from saltpipe.workflow import _workflow
+
+    stages = {"rebound", "PT", "stability", "DC", "convergence", "studies", "accuracy report"}
+    marked = {}
+    with _workflow(ROOT / "config" / "ci.yaml") as workflow_api:
+        for rule in workflow_api._workflow.rules:
+            for path in rule.output:
+                if rule.name == "all" or not (str(path).startswith("results/figures/") and
+                                              str(path).endswith(".png")
+                                              or str(path) == "results/report/index.html"):
+                    assert not is_flagged(path, "report"), (rule.name, path)
+                    continue
+                assert is_flagged(path, "report"), (rule.name, path)
+                flag = get_flag_value(path, "report")
+                caption = Path(flag.caption.get_path_or_uri(secret_free=True))
+                assert caption.parent == ROOT / "workflow" / "report" and caption.is_file()
+                assert flag.category in stages, (rule.name, flag.category)
+                marked[Path(str(path)).stem] = caption.stem
+    assert marked.pop("index") == "accuracy_report"
+    assert all(name == caption for name, caption in marked.items())
+    figure_rules = {p.stem for p in (ROOT / "workflow" / "scripts").glob("fig*.py")}
+    assert len(marked) >= len(figure_rules)
+    captions = {p.stem for p in (ROOT / "workflow" / "report").glob("*.rst")}
+    assert set(marked) | {"accuracy_report", "workflow"} == captions
+    assert 'report: "workflow/report/workflow.rst"' in (ROOT / "Snakefile").read_text()
+
+
+def test_dc_bed_variant_changes_the_dc_runs_params_and_not_the_impact_shots(tmp_path, monkeypatch):
+    """dc.bed_variant is a DC-only override: a random bed under the DC runs re-runs them
+    (their params change) but not the impact shots or the law fitted to them."""
+    from saltpipe.workflow import mock_snakemake
+
+    monkeypatch.chdir(tmp_path)
+    base = yaml.safe_load(CI)
+    random_bed = copy.deepcopy(base)
+    random_bed.setdefault("dc", {})["bed_variant"] = "random"
+    for name, cfg in (("base", base), ("random", random_bed)):
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(cfg))
+    run = {"case": "St100_Sh0.05", "value": "0.012"}
+    for rule, wildcards, changes in (("dc_run", run, True), ("fluid_torque_run", run, True),
+                                     ("dc_extremes", {}, True), ("impact_shots", {}, False),
+                                     ("rebound_law", {}, False)):
+        before = mock_snakemake(rule, configfile="base.yaml", **wildcards).params.config
+        after = mock_snakemake(rule, configfile="random.yaml", **wildcards).params.config
+        assert (before != after) == changes, rule

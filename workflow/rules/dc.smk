@@ -1,32 +1,8 @@
 # DC simulations (paper 2.3): one job per (case, hold-up), then one dataset per case.
 # A killed run resumes from its checkpoint (results/dc/<case>/M<value>.checkpoint.npz).
 
-from saltpipe.config import dc_settings, number_name
-
-
-def _dc_grid():
-    grid = {}
-    for entry in config["cases"]:
-        name = case_name(entry["St"], entry["Sh"])
-        hold_ups = entry.get("dc", {}).get("hold_ups", [])
-        grid[name] = {number_name(m): float(m) for m in sorted(map(float, hold_ups))}
-    return grid
-
-
 DC_GRID = _dc_grid()
 DC_CASES = [name for name, runs in DC_GRID.items() if runs]
-
-
-def dc_runs(case):
-    return [f"results/dc/{case}/M{value}.nc" for value in DC_GRID.get(case, {})]
-
-
-def _dc_run_config(wc):
-    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
-    # (the run's own identity only: its seed derives from the case and M, config.run_seed,
-    # so inserting a hold-up changes no other run's params)
-    return {"case": {k: entry[k] for k in ("St", "Sh")}, "hold_up": DC_GRID[wc.case][wc.value],
-            "dc": dc_settings(config, entry), **section("contact", "bed")}
 
 
 rule dc_run:
@@ -34,17 +10,20 @@ rule dc_run:
         kernels=DC_KERNELS,
     output:
         "results/dc/{case}/M{value}.nc",
-    wildcard_constraints:
-        value=r"[0-9.e+-]+",
-    params:
-        config=_dc_run_config,
-        checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
     log:
         "logs/dc/{case}/M{value}.log",
     benchmark:
-        bench("dc_run", "{case}/M{value}",
-              jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]])
+        bench(
+            "dc_run",
+            "{case}/M{value}",
+            jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]],
+        )
+    wildcard_constraints:
+        value=r"[0-9.e+-]+",
     threads: 1
+    params:
+        config=_dc_run_config,
+        checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
     script:
         "../scripts/dc_run.py"
 
@@ -54,12 +33,12 @@ rule dc_case:
         lambda wc: dc_runs(wc.case),
     output:
         "results/dc/{case}.nc",
-    params:
-        config=lambda wc: {"case": wc.case},
     log:
         "logs/dc/{case}.log",
     benchmark:
         bench("dc_case", "{case}", jobs=[{"case": c} for c in DC_CASES])
+    params:
+        config=lambda wc: {"case": wc.case},
     script:
         "../scripts/dc_case.py"
 
@@ -75,18 +54,20 @@ rule dc_convergence:
         kernels=DC_KERNELS,
     output:
         "results/convergence/dc/{knob}.nc",
-    wildcard_constraints:
-        knob="|".join(DC_KNOBS),
-    params:
-        config={"case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
-                "dc": dc_study_settings(config),
-                "defaults": dc_settings(config, main_case_entry(config)),
-                **section("dc_convergence", "contact", "bed")},
     log:
         "logs/convergence/dc/{knob}.log",
     benchmark:
         bench("dc_convergence", "{knob}", jobs=[{"knob": k} for k in DC_KNOBS])
+    wildcard_constraints:
+        knob="|".join(DC_KNOBS),
     threads: 1
+    params:
+        config={
+            "case": {k: config["figures"]["main_case"][k] for k in ("St", "Sh")},
+            "dc": dc_study_settings(config),
+            "defaults": dc_settings(config, main_case_entry(config)),
+            **section("dc_convergence", "contact", "bed"),
+        },
     script:
         "../scripts/dc_convergence.py"
 
@@ -96,13 +77,13 @@ rule dc_extremes:
         kernels=DC_KERNELS,
     output:
         "results/convergence/dc_extremes.nc",
-    params:
-        config=section("dc", "dc_extremes", "contact", "bed"),
     log:
         "logs/convergence/dc_extremes.log",
     benchmark:
         bench("dc_extremes")
     threads: 1
+    params:
+        config=section("dc", "dc_extremes", "contact", "bed"),
     script:
         "../scripts/dc_extremes.py"
 
@@ -121,35 +102,25 @@ FLUID_TORQUE_ON = bool(config["studies"]["fluid_torque"]) and bool(FLUID_TORQUE_
 FLUID_TORQUE_STUDY = f"results/studies/fluid_torque/{FLUID_TORQUE_CASE}.nc"
 
 
-def fluid_torque_runs(arm):
-    """The study's run files of one arm: none (the grid's own runs) or stokes."""
-    folder = "results/dc" if arm == "none" else "results/studies/fluid_torque"
-    return [f"{folder}/{FLUID_TORQUE_CASE}/M{v}.nc" for v in FLUID_TORQUE_VALUES]
-
-
-def _fluid_torque_run_config(wc):
-    if wc.value not in FLUID_TORQUE_VALUES:
-        raise ValueError(f"M = {wc.value} is not a hold-up of the fluid-torque study "
-                         f"({', '.join(FLUID_TORQUE_VALUES)})")
-    grid = _dc_run_config(wc)      # the grid run's section (seed, settings), torque on
-    return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
-
-
 # a DC run like dc_run's (its script, its threads), written beside the study
 use rule dc_run as fluid_torque_run with:
     output:
         "results/studies/fluid_torque/{case}/M{value}.nc",
+    log:
+        "logs/studies/fluid_torque/{case}/M{value}.log",
+    benchmark:
+        bench(
+            "fluid_torque_run",
+            "{case}/M{value}",
+            when=FLUID_TORQUE_ON,
+            jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES],
+        )
     wildcard_constraints:
         case=re.escape(FLUID_TORQUE_CASE),
         value=r"[0-9.e+-]+",
     params:
         config=_fluid_torque_run_config,
         checkpoint=lambda wc: f"results/studies/fluid_torque/{wc.case}/M{wc.value}.checkpoint.npz",
-    log:
-        "logs/studies/fluid_torque/{case}/M{value}.log",
-    benchmark:
-        bench("fluid_torque_run", "{case}/M{value}", when=FLUID_TORQUE_ON,
-              jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES])
 
 
 rule fluid_torque_study:
@@ -159,11 +130,11 @@ rule fluid_torque_study:
         numeric=f"results/pt_numeric/{FLUID_TORQUE_CASE}.nc",
     output:
         FLUID_TORQUE_STUDY,
-    params:
-        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
     log:
         f"logs/studies/fluid_torque/{FLUID_TORQUE_CASE}.log",
     benchmark:
         bench("fluid_torque_study", when=FLUID_TORQUE_ON)
+    params:
+        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
     script:
         "../scripts/fluid_torque_study.py"

@@ -7,19 +7,12 @@ FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cas
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 PDF_RUN = f"results/dc/{MAIN_CASE}/M{number_name(config['figures']['pdf_hold_up'])}.nc"
 
-PT_FLUX_FIGURES = ["03", "04", "05", "06"]    # rule fig_pt_main: both PT models and DC
-PT_PROFILE_FIGURES = ["07", "08"]              # rule fig_pt_profiles: numerical PT profiles
+PT_FLUX_FIGURES = ["03", "04", "05", "06"]  # rule fig_pt_main: both PT models and DC
+PT_PROFILE_FIGURES = ["07", "08"]  # rule fig_pt_profiles: numerical PT profiles
 PT_MAIN_FIGURES = PT_FLUX_FIGURES + PT_PROFILE_FIGURES
-DC_PDF_FIGURES = ["09", "10", "11"]            # rule fig_dc_pdf
+DC_PDF_FIGURES = ["09", "10", "11"]  # rule fig_dc_pdf
 #: the paper's figures this config draws (`all` and the report): 9-11 only with DC
 PAPER_FIGURES = ["02", *PT_MAIN_FIGURES, *(DC_PDF_FIGURES if WITH_DC else []), "12", "13", "14"]
-
-
-def _with_dc(**inputs):
-    """Input function: the DC inputs of a figure, only when figures.with_dc is on."""
-    def chosen(wildcards):
-        return inputs if WITH_DC else {}
-    return chosen
 
 
 rule fig02:
@@ -27,13 +20,13 @@ rule fig02:
         unpack(_with_dc(spin="results/rebound/spin_shots.nc")),
         law=rules.rebound_law.output[0],
     output:
-        expand("results/figures/fig02.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("fig02"),
     log:
         "logs/figures/fig02.log",
     benchmark:
         bench("fig02")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig02.py"
 
@@ -42,13 +35,13 @@ rule fig12:
     input:
         trajectory=rules.pt_trajectory.output[0],
     output:
-        expand("results/figures/fig12.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("fig12"),
     log:
         "logs/figures/fig12.log",
     benchmark:
         bench("fig12")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig12.py"
 
@@ -57,13 +50,13 @@ rule fig13:
     input:
         table=rules.critical_shields.output[0],
     output:
-        expand("results/figures/fig13.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("fig13"),
     log:
         "logs/figures/fig13.log",
     benchmark:
         bench("fig13")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig13.py"
 
@@ -76,14 +69,14 @@ rule fig_pt_main:
         analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_FLUX_FIGURES, ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=PT_FLUX_FIGURES,
+        figure_files(*[f"fig{nn}" for nn in PT_FLUX_FIGURES]),
     log:
         "logs/figures/fig_pt_main.log",
     benchmark:
         bench("fig_pt_main")
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=PT_FLUX_FIGURES,
     script:
         "../scripts/fig_pt_main.py"
 
@@ -93,14 +86,14 @@ rule fig_pt_profiles:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=PT_PROFILE_FIGURES, ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=PT_PROFILE_FIGURES,
+        figure_files(*[f"fig{nn}" for nn in PT_PROFILE_FIGURES]),
     log:
         "logs/figures/fig_pt_profiles.log",
     benchmark:
         bench("fig_pt_profiles")
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=PT_PROFILE_FIGURES,
     script:
         "../scripts/fig_pt_profiles.py"
 
@@ -110,14 +103,14 @@ rule fig_dc_pdf:
         run=PDF_RUN,
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
-        expand("results/figures/fig{nn}.{ext}", nn=DC_PDF_FIGURES, ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
-        figures=DC_PDF_FIGURES,
+        figure_files(*[f"fig{nn}" for nn in DC_PDF_FIGURES]),
     log:
         "logs/figures/fig_dc_pdf.log",
     benchmark:
         bench("fig_dc_pdf", when=WITH_DC)
+    params:
+        dpi=config["figures"]["dpi"],
+        figures=DC_PDF_FIGURES,
     script:
         "../scripts/fig_dc_pdf.py"
 
@@ -128,13 +121,13 @@ rule fig14:
         numeric=expand("results/pt_numeric/{case}.nc", case=FIG14_CASES),
         analytic=expand("results/pt_analytic/{case}.nc", case=FIG14_CASES),
     output:
-        expand("results/figures/fig14.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("fig14"),
     log:
         "logs/figures/fig14.log",
     benchmark:
         bench("fig14")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig14.py"
 
@@ -144,13 +137,15 @@ rule pt_convergence:
         unpack(rebound_law_input),
     output:
         "results/convergence/pt_numeric.nc",
-    params:
-        config={"case": next(c.config for c in cases(config) if c.name == MAIN_CASE),
-                **section("rebound", "pt_convergence")},
     log:
         "logs/convergence/pt_numeric.log",
     benchmark:
         bench("pt_convergence")
+    params:
+        config={
+            "case": next(c.config for c in cases(config) if c.name == MAIN_CASE),
+            **section("rebound", "pt_convergence"),
+        },
     script:
         "../scripts/pt_convergence.py"
 
@@ -159,13 +154,13 @@ rule fig_pt_convergence:
     input:
         rules.pt_convergence.output[0],
     output:
-        expand("results/figures/convergence_pt_numeric.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("convergence_pt_numeric"),
     log:
         "logs/figures/convergence_pt_numeric.log",
     benchmark:
         bench("fig_pt_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_pt_convergence.py"
 
@@ -174,13 +169,13 @@ rule fig_dc_convergence:
     input:
         expand("results/convergence/dc/{knob}.nc", knob=DC_KNOBS),
     output:
-        expand("results/figures/convergence_dc.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("convergence_dc"),
     log:
         "logs/figures/convergence_dc.log",
     benchmark:
         bench("fig_dc_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_dc_convergence.py"
 
@@ -189,13 +184,13 @@ rule fig_shot_convergence:
     input:
         rules.shot_convergence.output[0],
     output:
-        expand("results/figures/convergence_impact_shots.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("convergence_impact_shots"),
     log:
         "logs/figures/convergence_impact_shots.log",
     benchmark:
         bench("fig_shot_convergence")
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_shot_convergence.py"
 
@@ -204,12 +199,12 @@ rule fig_study_fluid_torque:
     input:
         study=FLUID_TORQUE_STUDY,
     output:
-        expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS),
-    params:
-        dpi=config["figures"]["dpi"],
+        figure_files("study_fluid_torque"),
     log:
         "logs/figures/study_fluid_torque.log",
     benchmark:
         bench("fig_study_fluid_torque", when=FLUID_TORQUE_ON)
+    params:
+        dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_study_fluid_torque.py"

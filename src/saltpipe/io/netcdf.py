@@ -1,5 +1,6 @@
 """Writing and opening the netCDF files: provenance (saltpipe version, git commit, the
-config section that made a file and its SHA-256), atomic writes.
+config section that made a file and its SHA-256), atomic writes, and what CF 1.10 asks of
+the file itself (a history line, no _FillValue on coordinates, string labels).
 """
 from __future__ import annotations
 
@@ -7,12 +8,14 @@ import hashlib
 import json
 import os
 import subprocess
+from datetime import datetime, timezone
 from pathlib import Path
 
 import xarray as xr
 
-from .. import __version__
-from .variables import annotate
+from .._version import __version__
+from ..config import case_name
+from .variables import annotate, register
 
 
 def section_hash(section) -> str:
@@ -21,17 +24,65 @@ def section_hash(section) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def git_commit() -> str:
-    """The commit of the saltpipe source tree, '+dirty' if it has uncommitted changes."""
-    here = Path(__file__).resolve().parent
+#: set by the workflow (workflow/rules/common.smk) to the folder of its Snakefile, for its jobs
+WORKFLOW_DIR_VARIABLE = "SALTPIPE_WORKFLOW_DIR"
+
+
+def _git(folder, *args) -> str | None:
+    """The output of git in folder; None if git fails there (no work tree, no git)."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                                text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               cwd=here, capture_output=True, text=True, timeout=10).stdout
+        return subprocess.run(["git", *args], cwd=folder, capture_output=True, text=True,
+                              timeout=10, check=True).stdout
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("+dirty" if dirty.strip() else "")
+        return None
+
+
+def _tree_commit(folder) -> str | None:
+    """HEAD of the git work tree holding folder, '+dirty' if a tracked file has uncommitted
+    changes; None outside a work tree."""
+    commit = _git(folder, "rev-parse", "HEAD")
+    changes = _git(folder, "status", "--porcelain", "--untracked-files=no")
+    if commit is None or changes is None:
+        return None
+    return commit.strip() + ("+dirty" if changes.strip() else "")
+
+
+def _built_commit() -> str | None:
+    """The commit saltpipe was built from, '+dirty' if its tree had uncommitted changes, as
+    setuptools-scm recorded it in saltpipe/_build.py; None if it recorded none (built outside
+    git) or saltpipe was never built (a source tree on sys.path)."""
+    try:
+        from .. import _build
+    except ImportError:
+        return None
+    if not _build.commit:
+        return None
+    # from git, setuptools-scm writes 'g' and the hash (git describe's form)
+    commit = _build.commit.removeprefix("g")
+    return commit + ("+dirty" if _build.dirty else "")
+
+
+def git_commit() -> str:
+    """The commit of the code that makes an output, '+dirty' if it had uncommitted changes:
+
+    - in a workflow job, that of the workflow's git tree (WORKFLOW_DIR_VARIABLE): the rules and
+      scripts that ran are there (and the package too, installed with pip install -e);
+    - else that of the package's own tree, if saltpipe is imported from a git checkout;
+    - else the commit saltpipe was built from (pip install . puts it where no git tree is);
+    - else 'unknown'.
+
+    saltpipe_version says which package ran, also when it is not the workflow's commit.
+    """
+    workflow = os.environ.get(WORKFLOW_DIR_VARIABLE)
+    if workflow and (commit := _tree_commit(workflow)):
+        return commit
+    package = Path(__file__).resolve().parents[1]
+    # a package in site-packages may still lie inside some git tree (a venv in a repository):
+    # only a tree that tracks the package's files is its source
+    if (_git(package, "ls-files", "--error-unmatch", "__init__.py") is not None
+            and (commit := _tree_commit(package))):
+        return commit
+    return _built_commit() or "unknown"
 
 
 def provenance(config_section) -> dict:
@@ -47,22 +98,61 @@ def provenance(config_section) -> dict:
     }
 
 
-def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None) -> xr.Dataset:
-    """A Dataset from {name: (dims, values)} with units, long names and provenance."""
+register({"case": ("1", "name of the case, St<St>_Sh<Sh> as in the paths of its files")})
+
+
+def case_coords(St, Sh) -> dict:
+    """The scalar coordinates of a per-case file: the case's name (as in its path), St and
+    Sh. Coordinates, not only attributes, so that the files of a sweep combine along a
+    `case` dimension with St and Sh on it (saltpipe.open_results)."""
+    return {"case": case_name(St, Sh), "St": float(St), "Sh": float(Sh)}
+
+
+def make_dataset(data: dict, coords: dict, title: str, config_section, attrs=None,
+                 case=None) -> xr.Dataset:
+    """A Dataset from {name: (dims, values)} with units, long names and provenance (a
+    comment in attrs is kept: annotate adds to it).
+
+    case: (St, Sh) of a per-case file: its case_coords, and St and Sh also as global
+    attributes (as files had them before the coordinates)."""
+    if case is not None:
+        coords = {**coords, **case_coords(*case)}
+        attrs = {"St": float(case[0]), "Sh": float(case[1]), **(attrs or {})}
     ds = xr.Dataset(data, coords=coords)
-    annotate(ds)
     ds.attrs.update(title=title, **(attrs or {}), **provenance(config_section))
-    return ds
+    return annotate(ds)
+
+
+#: the dimension a string-valued coordinate lies on in a file: CF coordinate variables are
+#: numeric (§1.3), so a string one is stored as a label (§6.1) on a dimension of its own
+LABEL_DIM = "{}_index"
+
+
+def _cf_file_form(ds: xr.Dataset, path: Path) -> tuple[xr.Dataset, dict]:
+    """ds as its file holds it, and the encoding: a line appended to history (CF §2.6.2),
+    string coordinates as labels on LABEL_DIM, and no _FillValue on coordinates (CF §2.5.1:
+    they may not have one; xarray gives float variables a NaN one by default, which data
+    variables keep, so that NaN reads back as missing)."""
+    stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    line = f"{stamp} saltpipe {__version__}: wrote {path}"
+    history = ds.attrs.get("history")
+    out = ds.assign_attrs(history=f"{history}\n{line}" if history else line)
+    labels = {name: LABEL_DIM.format(name) for name in ds.dims
+              if name in ds.coords and ds[name].dtype.kind in "OUS"}
+    out = out.rename_dims(labels)
+    return out, {name: {"_FillValue": None} for name in out.coords}
 
 
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
-    so that a failed write never leaves a half-written file behind."""
+    so that a failed write never leaves a half-written file behind. The file is CF 1.10
+    (_cf_file_form); open_dataset gives ds back, its history line added."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    cf, encoding = _cf_file_form(ds, path)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        cf.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -83,6 +173,11 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def open_dataset(path) -> xr.Dataset:
-    """Open a saltpipe netCDF file fully into memory (the file is closed on return)."""
+    """Open a saltpipe netCDF file fully into memory (the file is closed on return), its
+    string labels back as the coordinates of their dimensions (the inverse of
+    write_netcdf's LABEL_DIM)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+        ds = ds.load()
+    labels = {LABEL_DIM.format(name): name for name in ds.coords
+              if ds[name].dims == (LABEL_DIM.format(name),)}
+    return ds.swap_dims(labels)
