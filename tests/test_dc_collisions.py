@@ -197,7 +197,7 @@ def test_first_contact_in_shear_matches_dense_sampling():
         R = rng.uniform(0.9, 1.1)
         if any(flight.apex_time(p[3], c) <= h for p in (pi, pj)):
             continue                 # a piece has no apex (the kernel's rule)
-        grid = np.linspace(0, h, 20001)
+        grid = np.linspace(0, h, 2001)     # (steps of 1.25e-4; bisection refines below)
 
         def gap(s):
             a = flight.state(s, *pi[:4], c, pi[4], pi[5])
