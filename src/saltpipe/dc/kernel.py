@@ -453,7 +453,9 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
     phase[p] = CONTACT if n_on > 0 else FLIGHT
 
 
-@njit(cache=True)
+# inlined: as a call (with an array argument, U) on the collision-free flight path it cost
+# 6 % of a multirate run (benchmarks/dc.py: 0.126 against 0.119 ms per t.u. at M = 1.2e-2)
+@njit(cache=True, inline="always")
 def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0):
     """(True, u_a, g) if the flight from (x, y, vx, vy) over h is one closed-form step
     (flight.state with U = u_a + g (y' - y)): it neither reaches its apex nor enters the
