@@ -74,6 +74,13 @@ def _error(config) -> str:
     return str(info.value)
 
 
+def _error_after(change) -> str:
+    """The error of the minimal config after change(config)."""
+    config = copy.deepcopy(minimal())
+    change(config)
+    return _error(config)
+
+
 @pytest.mark.parametrize("change, expected", [
     (lambda c: c["cases"][0].update(St=-1), ["cases[0].St", "-1", "> 0"]),
     (lambda c: c["cases"][0].update(Sh=0), ["cases[0].Sh", "0", "> 0"]),
@@ -116,9 +123,7 @@ def _error(config) -> str:
      ["studies.fluid_torque = true", "dc.fluid_torque = none"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
-    config = copy.deepcopy(minimal())
-    change(config)
-    message = _error(config)
+    message = _error_after(change)
     for part in expected:
         assert part in message, message
     assert "Traceback" not in message
@@ -151,9 +156,7 @@ NAN, INF = float("nan"), float("inf")
 ])
 def test_non_finite_and_out_of_range_numbers_are_rejected_before_any_job(change, expected):
     """In-process (no Snakemake subprocess): each gives one clear line naming the key."""
-    config = copy.deepcopy(minimal())
-    change(config)
-    message = _error(config)
+    message = _error_after(change)
     for part in expected:
         assert part in message, message
     assert message.count("\n  - ") == 1, message        # said once, not once per bound
