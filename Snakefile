@@ -31,7 +31,7 @@ localrules:
     critical_shields,
     stability,
     dc_case,
-    fluid_torque_study,
+    switch_study,
     report,
     fig02,
     fig_pt_main,
@@ -44,6 +44,8 @@ localrules:
     fig_dc_convergence,
     fig_shot_convergence,
     fig_study_fluid_torque,
+    fig_study_random_bed,
+    fig_study_collisions,
 
 
 rule all:
@@ -70,9 +72,4 @@ rule all:
         expand("results/figures/fig{nn}.{ext}", ext=FIGURE_FORMATS, nn=PAPER_FIGURES),
         VERIFICATION_TARGETS,  # results/verification/lammps.nc when verification.lammps is on
         # the studies beyond the paper's model, each only when switched on
-        (
-            [FLUID_TORQUE_STUDY]
-            + expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS)
-        )
-        if FLUID_TORQUE_ON
-        else [],
+        [f for study in SWITCH_ON for f in switch_study_outputs(study)],

@@ -160,8 +160,11 @@ dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
     - {label: soft contacts (k_n = 1e5), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+5}
 
 studies:            # beyond the paper's model (results/studies/); every key is in config/schema.yaml
-  fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
-  fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
+  # each re-runs the main case's DC grid (hold_ups: its part; empty: all) with one dc key
+  # switched, beside the grid's own runs; config/studies.yaml turns the others on
+  fluid_torque: {run: true, hold_ups: []}   # dc.fluid_torque = stokes
+  random_bed: {run: false, hold_ups: [1.2e-2, 3.1e-2]}   # dc.bed_variant = random, law kept
+  collisions: {run: false, hold_ups: []}    # dc.collisions = binary
 
 figures:
   dpi: 300

@@ -493,14 +493,44 @@ properties:
     default: {}
     properties:
       fluid_torque:
-        description: "the first case's DC grid (cases[0].dc.hold_ups, with its seeds) re-run with dc.fluid_torque = stokes, beside its ordinary runs (fluid_torque none) and the stable numerical PT: results/studies/fluid_torque/<case>.nc, its figure results/figures/study_fluid_torque.{pdf,png} and a report section; needs dc.fluid_torque = none [-]"
-        type: boolean
-        default: false
-      fluid_torque_hold_ups:
-        description: "the hold-ups of the fluid-torque study, each one of cases[0].dc.hold_ups; empty (the default): the whole grid [rho_p d]"
-        type: array
-        items: {type: number, exclusiveMinimum: 0}
-        default: []
+        description: "The main case's DC grid (or hold_ups of it, with its seeds) re-run with dc.fluid_torque = stokes, beside its own runs (fluid_torque none) and the stable numerical PT: results/studies/fluid_torque/<case>.nc, its figure results/figures/study_fluid_torque.{pdf,png} and a report section; needs dc.fluid_torque = none."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          run: {description: "make the study (all and the report ask for it) [-]", type: boolean, default: false}
+          hold_ups:
+            description: "the hold-ups of the study, each one of the main case's dc.hold_ups; empty (the default): the whole grid [rho_p d]"
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0}
+            default: []
+      random_bed:
+        description: "The main case's DC runs at hold_ups re-run on a random bed (dc.bed_variant = random: the bed section's polydispersity and seed) with the fitted rebound law left as it is, beside the grid's own runs on the regular bed: Q, H, L and the impact-speed PDFs of both jump families on both beds (results/studies/random_bed/<case>.nc, results/figures/study_random_bed.{pdf,png}, a report section); needs the grid on a regular bed and bed.polydispersity > 0."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          run: {description: "make the study (all and the report ask for it) [-]", type: boolean, default: false}
+          hold_ups:
+            description: "the hold-ups of the study, each one of the main case's dc.hold_ups; empty: the whole grid [rho_p d]"
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0}
+            default: [1.2e-2, 3.1e-2]
+      collisions:
+        description: "The main case's DC grid (or hold_ups of it) re-run with binary collisions between moving particles (dc.collisions = binary), beside the grid's own collision-free runs: Q, H, L, the collision rate and the fraction of jumps with a mid-air collision against M, and the M above which collisions change Q by more than two standard errors (results/studies/collisions/<case>.nc, results/figures/study_collisions.{pdf,png}, a report section); needs dc.collisions = none and dc.mode = multirate for the grid."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          run: {description: "make the study (all and the report ask for it) [-]", type: boolean, default: false}
+          hold_ups:
+            description: "the hold-ups of the study, each one of the main case's dc.hold_ups; empty (the default): the whole grid [rho_p d]"
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0}
+            default: []
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object

@@ -194,3 +194,31 @@ def shot_convergence_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("shot_convergence") / "impact_shots.nc"
     stages.shot_convergence(section, path)
     return path
+
+
+@pytest.fixture
+def make_switch_study():
+    """A factory of random-bed and collisions study files (results/studies/<study>/<case>.nc)
+    from fake runs (tests/fakes.py): three hold-ups, the switched arm's flux 20 % higher."""
+    from saltpipe import io
+    from fakes import fake_dc_run, fake_pt
+
+    def switch_study(study):
+        key, labels = {"random_bed": ("bed_variant", ("regular", "random")),
+                       "collisions": ("collisions", ("none", "binary"))}[study]
+        rng = np.random.default_rng(3)
+        arms = {}
+        for i, label in enumerate(labels):
+            speeds = np.concatenate([rng.lognormal(np.log(25), 0.3, 300),
+                                     rng.lognormal(np.log(110), 0.2, 100)]) * (1 + 0.1 * i)
+            families = np.r_[np.zeros(300, int), np.ones(100, int)]
+            arms[label] = [fake_dc_run(m, "none", 100 * m * (1 + 0.2 * i), [2, 3], [1.0, 0.98], -0.9,
+                                       jump_speeds=speeds, jump_families=families,
+                                       attrs={key: label},
+                                       extra={"collision_rate": 0.01 * i * k,
+                                              "collision_jump_fraction": 0.05 * i * k}
+                                       if study == "collisions" and i else None)
+                           for k, m in enumerate((1e-3, 4e-3, 2e-2), start=1)]
+        return io.switch_study_dataset(study, key, arms, fake_pt(), {})
+
+    return switch_study

@@ -141,9 +141,14 @@ def _dataset(writer, request, tmp_path):
     if writer == "dc_stability":
         stability = io.stability_dataset(fixture("analytic"), fixture("numeric"), {})
         return io.dc_stability_variables(stability, io.dc_case_dataset(fixture("dc_runs")[0], {}))
-    if writer == "fluid_torque_study":
+    if writer.startswith("switch_study"):     # (the random bed's has the PDFs and their bins)
         none, stokes = fixture("dc_runs")
-        return io.fluid_torque_study_dataset(none, stokes, fixture("numeric"), {})
+        if writer == "switch_study":
+            return io.switch_study_dataset("fluid_torque", "fluid_torque",
+                                           {"none": none, "stokes": stokes}, fixture("numeric"), {})
+        random = [run.assign_attrs(bed_variant="random") for run in (r.copy() for r in stokes)]
+        return io.switch_study_dataset("random_bed", "bed_variant", {"regular": none, "random": random},
+                                       fixture("numeric"), {})
     if writer == "dc_convergence":
         from test_report import _study
 
@@ -164,7 +169,8 @@ WRITERS = {"shots": "shots_dataset", "law": "law_dataset", "sensitivity": "sensi
            "critical_shields": "critical_shields_dataset", "numeric_family": "numeric_family_dataset",
            "pt_convergence": "pt_convergence_dataset", "pt_extremes": "pt_extremes_dataset",
            "stability": "stability_dataset", "dc_run": "dc_run_dataset", "dc_case": "dc_case_dataset",
-           "dc_stability": "dc_stability_variables", "fluid_torque_study": "fluid_torque_study_dataset",
+           "dc_stability": "dc_stability_variables", "switch_study": "switch_study_dataset",
+           "switch_study_random_bed": "switch_study_dataset",
            "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset"}
 
 

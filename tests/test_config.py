@@ -113,14 +113,32 @@ def _error_after(change) -> str:
     (lambda c: c.update(shot_convergence={"angles": [0, 90]}), ["shot_convergence.angles[0]", "> 0"]),
     (lambda c: c.update(dc={"fluid_torque": "magnus"}), ["dc.fluid_torque", "'magnus'", "none, stokes"]),
     (lambda c: c.update(dc={"bed_variant": "stripes"}), ["dc.bed_variant", "'stripes'", "inherit, regular, random"]),
-    (lambda c: c.update(studies={"fluid_torque": True}),
-     ["studies.fluid_torque = true", "cases[0] (St100_Sh0.05) has no dc.hold_ups"]),
-    (lambda c: (c.update(studies={"fluid_torque": True, "fluid_torque_hold_ups": [0.02]}),
+    (lambda c: c.update(studies={"fluid_torque": {"run": True}}),
+     ["studies.fluid_torque.run = true", "main case (St100_Sh0.05) has no dc.hold_ups"]),
+    (lambda c: (c.update(studies={"fluid_torque": {"run": True, "hold_ups": [0.02]}}),
                 c["cases"][0].update(dc={"hold_ups": [0.012]})),
-     ["studies.fluid_torque_hold_ups", "0.02", "0.012"]),
-    (lambda c: (c.update(studies={"fluid_torque": True}, dc={"fluid_torque": "stokes"}),
+     ["studies.fluid_torque.hold_ups", "0.02", "0.012"]),
+    (lambda c: (c.update(studies={"fluid_torque": {"run": True}}, dc={"fluid_torque": "stokes"}),
                 c["cases"][0].update(dc={"hold_ups": [0.012]})),
-     ["studies.fluid_torque = true", "dc.fluid_torque = none"]),
+     ["studies.fluid_torque.run = true", "dc.fluid_torque = none", "'stokes'"]),
+    # saltpipe 0.2's spelling of the fluid-torque study: said in the new one
+    (lambda c: c.update(studies={"fluid_torque": True, "fluid_torque_hold_ups": [0.012]}),
+     ["studies.fluid_torque, studies.fluid_torque_hold_ups", "spelling of saltpipe 0.2",
+      "studies.fluid_torque: {run: true, hold_ups: [0.012]}"]),
+    (lambda c: (c.update(studies={"collisions": {"run": True}}, dc={"collisions": "binary"}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.collisions.run = true", "dc.collisions = none", "'binary'"]),
+    (lambda c: (c.update(studies={"collisions": {"run": True}}, dc={"mode": "uniform"}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.collisions.run = true", "dc.collisions = binary", "not valid", "multirate"]),
+    (lambda c: (c.update(studies={"random_bed": {"run": True, "hold_ups": [0.012]}},
+                         bed={"variant": "random"}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.random_bed.run = true", "already runs on a random bed", "dc.bed_variant = regular"]),
+    (lambda c: (c.update(studies={"random_bed": {"run": True, "hold_ups": [0.012]}},
+                         bed={"polydispersity": 0}),
+                c["cases"][0].update(dc={"hold_ups": [0.012]})),
+     ["studies.random_bed.run = true", "bed.polydispersity", "must be positive"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     message = _error_after(change)
@@ -248,18 +266,26 @@ def test_schema_entries_carry_descriptions_with_units():
     walk(load_schema(), "")
 
 
-def test_the_fluid_torque_study_reruns_the_first_cases_grid_or_its_chosen_part():
-    from saltpipe.config import fluid_torque_study
+@pytest.mark.parametrize("name", ["fluid_torque", "random_bed", "collisions"])
+def test_a_switch_study_reruns_the_main_cases_grid_or_its_chosen_part(name):
+    from saltpipe.config import SWITCH_STUDIES, switch_run_settings, switch_study
 
     config = copy.deepcopy(minimal())
-    config["cases"][0]["dc"] = {"hold_ups": [3e-2, 1.2e-2, 1.6e-3]}
-    config["studies"] = {"fluid_torque": True}
-    entry, hold_ups = fluid_torque_study(validate(config))
-    assert (entry["St"], entry["Sh"]) == (config["cases"][0]["St"], config["cases"][0]["Sh"])
-    assert hold_ups == [1.6e-3, 1.2e-2, 3e-2]        # the grid's order (its run indices)
-    config["studies"]["fluid_torque_hold_ups"] = ["3e-2", 1.6e-3]
-    assert fluid_torque_study(validate(config))[1] == [1.6e-3, 3e-2]
-    assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": []}
+    config["cases"].insert(0, {"St": 60, "Sh": 0.05, "dc": {"hold_ups": [1e-3]}})
+    config["cases"][1]["dc"] = {"hold_ups": [3e-2, 1.2e-2, 1.6e-3]}
+    config["studies"] = {name: {"run": True, "hold_ups": []}}
+    runs = switch_study(validate(config), name)
+    assert runs.case == "St100_Sh0.05" and runs.on     # figures.main_case, not cases[0]
+    assert runs.hold_ups == (1.6e-3, 1.2e-2, 3e-2)     # the grid's order (its run indices)
+    config["studies"][name]["hold_ups"] = ["3e-2", 1.6e-3]
+    assert switch_study(validate(config), name).hold_ups == (1.6e-3, 3e-2)
+    study = SWITCH_STUDIES[name]
+    assert switch_run_settings(validate(config), name)[study.key] == study.value
+    assert runs.arms[1] == study.value and runs.arms[0] in study.baseline + ("regular",)
+    off = validate(minimal())
+    assert off["studies"][name] == {"run": False, "hold_ups": [] if name != "random_bed"
+                                    else [1.2e-2, 3.1e-2]}
+    assert not switch_study(off, name).on
 
 
 def test_a_runs_seed_comes_from_its_own_identity():

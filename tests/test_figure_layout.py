@@ -99,7 +99,7 @@ def analytic_datasets():
     return traj, table
 
 
-def figures(analytic_datasets, make_torque_study):
+def figures(analytic_datasets, make_torque_study, make_switch_study):
     """name -> a function drawing that figure from the fakes, with their DC parts."""
     numeric, case, run = fake_numeric(), fake_case(), fake_run()
     traj, table = analytic_datasets
@@ -120,30 +120,36 @@ def figures(analytic_datasets, make_torque_study):
         "shot_work_precision": lambda: rebound.shot_work_precision(fake_shot_study()),
         "pt.work_precision": lambda: pt.work_precision(fake_pt_study()),
         "dc.work_precision": lambda: dc.work_precision(fake_dc_studies()),
-        "fluid_torque_study": lambda: studies.fluid_torque_study(make_torque_study()),
+        "switch_study": lambda: studies.switch_study(make_torque_study()),
+        "switch_study.random_bed": lambda: studies.switch_study(make_switch_study("random_bed")),
+        "switch_study.collisions": lambda: studies.switch_study(make_switch_study("collisions")),
     }
 
 
 #: the figures checked (every figure function of saltpipe.plotting: the next test)
 FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
-           "dc.work_precision", "fluid_torque_study"]
+           "dc.work_precision", "switch_study", "switch_study.random_bed",
+           "switch_study.collisions"]
 
 
-def test_every_figure_function_is_checked(analytic_datasets, make_torque_study):
+def test_every_figure_function_is_checked(analytic_datasets, make_torque_study, make_switch_study):
     found = set()
     for module in (analytic, dc, pt, rebound, studies):
         for name in dir(module):
-            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|fluid_torque_study", name):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|switch_study", name):
                 found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
                           else name)
-    assert found == set(FIGURES) == set(figures(analytic_datasets, make_torque_study))
+    # (switch_study is checked on each kind of study: its panels differ)
+    assert found == {name.split(".")[0] if name.startswith("switch_study") else name
+                     for name in FIGURES}
+    assert set(FIGURES) == set(figures(analytic_datasets, make_torque_study, make_switch_study))
 
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_no_legend_over_the_data_nothing_clipped_and_the_column_width(
-        name, analytic_datasets, make_torque_study, tmp_path):
-    fig = figures(analytic_datasets, make_torque_study)[name]()
+        name, analytic_datasets, make_torque_study, make_switch_study, tmp_path):
+    fig = figures(analytic_datasets, make_torque_study, make_switch_study)[name]()
     # drawn at most the column's width (not scaled down in print), with enough pixels there
     # at the full config's dpi: the canvas is the figure (plotting.save)
     dpi = read_yaml(ROOT / "config" / "config.yaml")["figures"]["dpi"]

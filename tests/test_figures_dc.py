@@ -256,9 +256,9 @@ def test_pdf_with_an_empty_family_or_no_jumps(tmp_path):
 
 
 def test_the_fluid_torque_figure_draws_both_arms_and_the_pt(make_torque_study):
-    from saltpipe.plotting.studies import fluid_torque_study
+    from saltpipe.plotting.studies import switch_study
 
-    fig = fluid_torque_study(make_torque_study())
+    fig = switch_study(make_torque_study())
     axes = [ax for ax in fig.axes if ax.get_visible()]
     assert len(axes) == 6
     for ax in axes[:5]:     # Q, H, L, s(0), e: both arms (error bars) and the PT (a line)
@@ -266,4 +266,34 @@ def test_the_fluid_torque_figure_draws_both_arms_and_the_pt(make_torque_study):
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert {"DC, no fluid torque (eq. 2.13)", "DC, Stokes fluid torque",
             "numerical PT, stable"} <= set(labels)
+    plt.close(fig)
+
+
+def test_the_random_bed_figure_draws_both_beds_and_both_families_pdfs(make_switch_study):
+    from saltpipe.plotting.studies import MAX_PDF_PANELS, switch_study
+
+    study = make_switch_study("random_bed")
+    fig = switch_study(study)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    n_pdf = min(study.sizes["hold_up_target"], MAX_PDF_PANELS)
+    assert len(axes) == 3 + n_pdf                   # Q, H, L; one PDF panel per hold-up
+    for ax in axes[:3]:
+        assert len(ax.containers) == 2              # both beds, with error bars
+    for ax in axes[3:]:                             # two families on two beds: four steps
+        assert len(ax.get_lines()) == 4 and ax.get_xscale() == "log"
+    labels = {t.get_text() for t in fig.legends[0].get_texts()}
+    assert {"DC, regular bed", "DC, random bed"} <= labels
+    assert any("random bed" in t and "geq" in t for t in labels)
+    plt.close(fig)
+
+
+def test_the_collisions_figure_draws_the_collision_rate_and_fraction(make_switch_study):
+    from saltpipe.plotting.studies import switch_study
+
+    fig = switch_study(make_switch_study("collisions"))
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(axes) == 6
+    rate = axes[4].containers[1].lines[0].get_ydata()   # the binary arm's markers
+    np.testing.assert_allclose(sorted(rate), [0.01, 0.02, 0.03])
+    assert "collision rate" in axes[4].get_ylabel()
     plt.close(fig)

@@ -9,6 +9,8 @@ from saltpipe import io
 from saltpipe.params import AnalyticFamilyOptions, Flow
 from saltpipe.pt.analytic import analytic_family, critical_shields_table, trajectory
 
+from fakes import fake_dc_run, fake_pt
+
 
 @pytest.fixture
 def datasets(law):
@@ -127,48 +129,15 @@ def test_robustness_rows_say_what_happened(dem_files):
     assert all(str(o).startswith(("converged", "failed")) for o in rob["outcome"].values)
 
 
-# --- the fluid-torque study's dataset ----------------------------------------------------
-def fake_dc_run(hold_up, torque, flux, theta_deg, e_out, spin_ratio, seed=11):
-    """A DC run file's variables as the study reads them: its bounces all at the impact
-    angles theta_deg with speed 10 and rebound speed e_out * 10, arriving with
-    omega r / xi_x = spin_ratio."""
-    theta = np.radians(np.asarray(theta_deg, float))
-    ivx, ivy = 10 * np.cos(theta), -10 * np.sin(theta)
-    d = np.full(theta.size, 1.0)
-    data = {"hold_up_target": ((), hold_up), "hold_up": ((), 1.01 * hold_up),
-            "status": ((), 0), "wall_time": ((), 2.0), "contact_steps": ((), 10),
-            "flight_steps": ((), 20), "deposition": ((), 0), "frozen_fraction": ((), 0.0),
-            "seed": ((), seed), "jump_count": ((), 100),
-            **{f"{q}{s}": ((), v) for q, base in (("flux", flux), ("jump_height", 50.0),
-                                                  ("jump_length", 3000.0), ("impact_angle", 5.0),
-                                                  ("impact_speed", 60.0),
-                                                  ("particle_stress_bed", 1e-3))
-               for s, v in (("", base), ("_err", 0.01 * base))},
-            "per_bounce_impact_vx": ("bounce", ivx), "per_bounce_impact_vy": ("bounce", ivy),
-            "per_bounce_rebound_vx": ("bounce", 10 * np.asarray(e_out) * np.cos(theta)),
-            "per_bounce_rebound_vy": ("bounce", 10 * np.asarray(e_out) * np.sin(theta)),
-            "per_bounce_impact_spin": ("bounce", spin_ratio * ivx / (0.5 * d)),
-            "per_bounce_diameter": ("bounce", d)}
-    return io.make_dataset(data, {"bounce": np.arange(theta.size)}, "DC run", {},
-                           {"St": 100.0, "Sh": 0.05, "fluid_torque": torque})
-
-
-def fake_pt(hold_ups=(1e-4, 1e-3, 1e-2, 6e-2), stable=(1, 1, 1, 0)):
-    m = np.asarray(hold_ups, float)
-    names = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
-             "particle_stress_bed", "e")
-    data = {n: ("rebound_vy", 100.0 * m * (k + 1)) for k, n in enumerate(names)}
-    data.update(hold_up=("rebound_vy", m), stable=("rebound_vy", np.asarray(stable, np.int8)))
-    return xr.Dataset(data, coords={"rebound_vy": np.arange(m.size, dtype=float)[::-1]})
-
-
-def test_fluid_torque_study_dataset_holds_both_arms_and_the_pt(check_case_file):
+# --- the switch studies' dataset (fluid_torque, random_bed, collisions) -----------------------
+def test_switch_study_dataset_holds_both_arms_and_the_pt(check_case_file):
     M = [2e-3, 1e-3, 2e-2]
     none = [fake_dc_run(m, "none", 1.0 + k, [2, 3, 4, 10], [1.0, 0.98, 0.96, 0.5], -0.9)
             for k, m in enumerate(M)]
     stokes = [fake_dc_run(m, "stokes", 0.9 + k, [2, 3, 6], [0.9, 0.88, 0.2], -0.05)
               for k, m in enumerate(M)]
-    ds = io.fluid_torque_study_dataset(none, stokes, fake_pt(), {"case": "St100_Sh0.05"})
+    ds = io.switch_study_dataset("fluid_torque", "fluid_torque", {"none": none, "stokes": stokes},
+                                 fake_pt(), {"case": "St100_Sh0.05"})
     check_case_file(ds, "St100_Sh0.05", 100.0, 0.05)
     assert list(ds["fluid_torque"].values) == ["none", "stokes"]
     np.testing.assert_array_equal(ds["hold_up_target"].values, sorted(M))
@@ -188,18 +157,78 @@ def test_fluid_torque_study_dataset_holds_both_arms_and_the_pt(check_case_file):
     expect = np.interp(np.log(m), np.log([1e-4, 1e-3, 1e-2]), 100 * np.array([1e-4, 1e-3, 1e-2]))
     np.testing.assert_allclose(pt[:2], expect[:2], rtol=1e-12)
     assert np.isnan(pt[2])                       # beyond the last stable member
+    # the flux change and its error: the runs' errors (1 % of Q) in quadrature
+    np.testing.assert_allclose(ds["flux_change"].values, -0.1)
+    np.testing.assert_allclose(ds["flux_change_err"].values,
+                               np.hypot(0.01 * np.array([2.0, 1.0, 3.0]), 0.01 * np.array([1.9, 0.9, 2.9])))
+    assert ds.attrs["spin_relaxation_rate"] > 0 and ds.attrs["switched_key"] == "dc.fluid_torque"
     for name in ds.variables:
         assert ds[name].attrs.get("units") and ds[name].attrs.get("long_name"), name
 
 
-def test_fluid_torque_study_refuses_mismatched_arms():
+def test_a_switch_study_refuses_mismatched_arms():
     none = [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], -1.0)]
     with pytest.raises(ValueError, match="hold-ups"):
-        io.fluid_torque_study_dataset(none, [fake_dc_run(2e-3, "stokes", 1.0, [2], [1.0], 0.0)],
-                                      fake_pt(), {})
+        io.switch_study_dataset("fluid_torque", "fluid_torque",
+                                {"none": none, "stokes": [fake_dc_run(2e-3, "stokes", 1.0, [2], [1.0], 0.0)]},
+                                fake_pt(), {})
     with pytest.raises(ValueError, match="stokes arm was made with fluid_torque = none"):
-        io.fluid_torque_study_dataset(none, [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)],
-                                      fake_pt(), {})
+        io.switch_study_dataset("fluid_torque", "fluid_torque",
+                                {"none": none, "stokes": [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)]},
+                                fake_pt(), {})
+    with pytest.raises(ValueError, match="binary arm was made with collisions = none"):
+        io.switch_study_dataset("collisions", "collisions",
+                                {"none": none, "binary": [fake_dc_run(1e-3, "none", 1.0, [2], [1.0], 0.0)]},
+                                fake_pt(), {})
+
+
+@pytest.mark.parametrize("changed, expected", [
+    ([0, 0, 0], np.nan), ([1, 1, 1], 1e-3), ([0, 1, 1], 2e-3), ([1, 0, 1], 2e-2), ([1, 1, 0], np.nan)])
+def test_the_flux_is_changed_from_the_smallest_m_beyond_which_every_run_differs(changed, expected):
+    """Q switched = Q + 3 sigma (changed) or + 1 sigma (not) of the difference, sigma the
+    runs' errors in quadrature: changed beyond 2 sigma."""
+    M, base, err = [1e-3, 2e-3, 2e-2], 1.0, 0.01
+    shift = [(3.0 if c else 1.0) * np.hypot(err, err) for c in changed]
+    none = [fake_dc_run(m, "none", base, [2], [1.0], 0.0, flux_err=err) for m in M]
+    binary = [fake_dc_run(m, "none", base + d, [2], [1.0], 0.0, flux_err=err,
+                          attrs={"collisions": "binary"},
+                          extra={"collision_rate": 0.1, "collision_jump_fraction": 0.2})
+              for m, d in zip(M, shift)]
+    ds = io.switch_study_dataset("collisions", "collisions", {"none": none, "binary": binary},
+                                 fake_pt(), {})
+    np.testing.assert_array_equal(ds["flux_changed"].values, changed)
+    np.testing.assert_equal(float(ds["flux_changed_from"]), expected)
+    # the collision-free arm has no collisions, by construction; the binary arm its runs'
+    np.testing.assert_array_equal(ds["collision_rate"].sel(collisions="none").values, 0.0)
+    np.testing.assert_array_equal(ds["collision_jump_fraction"].sel(collisions="binary").values, 0.2)
+
+
+def test_the_random_bed_study_holds_the_impact_speed_pdfs_of_both_families():
+    """Jumps at known speeds: each family's PDF integrates to its share of the jumps, peaks
+    in the bin of its most frequent speed, and has the family's mean."""
+    low, high = [20.0, 20.0, 20.0, 25.0], [120.0, 150.0]
+    speeds, families = low + high, [0] * len(low) + [1] * len(high)
+    regular = [fake_dc_run(1e-2, "none", 1.0, [2], [1.0], 0.0, jump_speeds=speeds,
+                           jump_families=families, attrs={"bed_variant": "regular"})]
+    random = [fake_dc_run(1e-2, "none", 1.1, [2], [1.0], 0.0, jump_speeds=[s * 1.1 for s in speeds],
+                          jump_families=families, attrs={"bed_variant": "random"})]
+    ds = io.switch_study_dataset("random_bed", "bed_variant", {"regular": regular, "random": random},
+                                 fake_pt(), {})
+    bounds = ds["impact_speed_bin_bounds"].values
+    widths = bounds[:, 1] - bounds[:, 0]
+    np.testing.assert_allclose(bounds[0, 0], 20.0)                        # the slowest jump
+    assert bounds[-1, 1] >= 165.0 and np.all(widths > 0)                  # the fastest (150 x 1.1)
+    np.testing.assert_allclose(np.log(bounds[:, 1] / bounds[:, 0]), np.log(bounds[0, 1] / 20.0))
+    for arm, scale in (("regular", 1.0), ("random", 1.1)):
+        row = ds.sel(bed_variant=arm).isel(hold_up_target=0)
+        np.testing.assert_allclose((row["impact_speed_pdf_low"].values * widths).sum(), 4 / 6)
+        np.testing.assert_allclose((row["impact_speed_pdf_high"].values * widths).sum(), 2 / 6)
+        np.testing.assert_allclose(float(row["impact_speed_mean_low"]), 21.25 * scale)
+        np.testing.assert_allclose(float(row["impact_speed_mean_high"]), 135.0 * scale)
+        k = int(np.argmax(row["impact_speed_pdf_low"].values))
+        assert bounds[k, 0] <= 20.0 * scale <= bounds[k, 1]                # the three jumps at 20
+        np.testing.assert_allclose(float(row["impact_speed_peak_low"]), np.sqrt(bounds[k, 0] * bounds[k, 1]))
+    assert "collision_rate" not in ds
 
 
 # --- units (CF 1.10: UDUNITS strings) and flags ---------------------------------------------

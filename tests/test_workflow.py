@@ -23,7 +23,9 @@ NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
 DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
 REPORT_RULES = {"report", "dc_extremes", "dc_convergence", "fig_dc_convergence"}
 SHOT_CONVERGENCE_RULES = {"shot_convergence", "fig_shot_convergence"}
-FLUID_TORQUE_RULES = {"fluid_torque_run", "fluid_torque_study", "fig_study_fluid_torque"}
+#: the jobs of the switch studies (studies.fluid_torque, random_bed, collisions)
+SWITCH_RULES = {"study_run", "switch_study", "fig_study_fluid_torque", "fig_study_random_bed",
+                "fig_study_collisions"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -38,7 +40,7 @@ def snakemake(workdir, *args, config=None):
 
 
 #: the rules whose jobs load numba kernels that compile_kernels compiles first, by kernel set
-KERNEL_RULES = {"dc": {"dc_run", "fluid_torque_run", "dc_convergence", "dc_extremes"},
+KERNEL_RULES = {"dc": {"dc_run", "study_run", "dc_convergence", "dc_extremes"},
                 "shots": {"impact_shots", "shot_sensitivity", "shot_robustness",
                           "shot_convergence", "spin_shots", "lammps_verification"}}
 
@@ -47,16 +49,20 @@ def _without_kernels(jobs):
     """jobs without its compile_kernels jobs, after checking that there is one for each
     kernel set the other jobs use, and none else (the other tests count the rest)."""
     needed = sum(1 for rules in KERNEL_RULES.values() if rules & set(jobs))
-    assert jobs.get("compile_kernels", 0) == needed, jobs
+    # (and the kernel of collisions between particles, for a config whose DC runs collide:
+    # the tests of the collisions study count it)
+    extra = (0, 1) if KERNEL_RULES["dc"] & set(jobs) else (0,)
+    assert jobs.get("compile_kernels", 0) - needed in extra, jobs
     return {rule: n for rule, n in jobs.items() if rule != "compile_kernels"}
 
 
-def scheduled(workdir, *targets, config=None):
+def scheduled(workdir, *targets, config=None, kernels=False):
     """Rule -> job count of a forced dry run of targets (independent of existing files),
-    the compile_kernels jobs checked and left out (_without_kernels)."""
+    the compile_kernels jobs checked and left out (_without_kernels; kept with kernels)."""
     run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
     assert run.returncode == 0, run.stderr + run.stdout
-    return _without_kernels(job_stats(run.stdout + run.stderr))
+    jobs = job_stats(run.stdout + run.stderr)
+    return jobs if kernels else _without_kernels(jobs)
 
 
 def job_stats(text):
@@ -189,10 +195,11 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert set(jobs) == ANALYTIC_RULES | NUMERIC_RULES | PT_FIGURES | set(FITTED_LAW_RULES) | {
         "shot_sensitivity", "shot_robustness", "spin_shots", "fig02", "fig12", "fig13",
         "all"} | DC_RULES | \
-        SHOT_CONVERGENCE_RULES | REPORT_RULES | FLUID_TORQUE_RULES
+        SHOT_CONVERGENCE_RULES | REPORT_RULES | {"study_run", "switch_study", "fig_study_fluid_torque"}
     grids = [len(c["dc"]["hold_ups"]) for c in yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["cases"]]
     assert jobs["dc_run"] == sum(grids) and jobs["dc_case"] == n_cases and jobs["fig_dc_pdf"] == 1
-    assert jobs["fluid_torque_run"] == grids[0]     # the study: the first case's whole grid
+    # the fluid-torque study (the main case's whole grid), not random_bed nor collisions
+    assert jobs["study_run"] == grids[0] and jobs["switch_study"] == 1
     knobs = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["dc_convergence"]["knobs"]
     assert jobs["dc_convergence"] == len(knobs) and jobs["report"] == 1
 
@@ -240,17 +247,17 @@ def test_a_configfile_replaces_config_yaml_and_config_values_merge_key_by_key(tm
     assert alone == {"given": [], "config": validate(default)}
 
     # config.yaml's studies.fluid_torque (true, not the default) is kept beside the new key
-    merged = probe_config(tmp_path, "--config", "studies={fluid_torque_hold_ups: [0.0016]}")
+    merged = probe_config(tmp_path, "--config", "studies={fluid_torque: {hold_ups: [0.0016]}}")
     expected = copy.deepcopy(default)
-    expected["studies"]["fluid_torque_hold_ups"] = [0.0016]
-    assert default["studies"]["fluid_torque"] is True
+    expected["studies"]["fluid_torque"]["hold_ups"] = [0.0016]
+    assert default["studies"]["fluid_torque"]["run"] is True
     assert merged == {"given": [], "config": validate(expected)}
 
     own = {"cases": [{"St": 100, "Sh": 0.05}]}
     (tmp_path / "own.yaml").write_text(yaml.safe_dump(own))
     replaced = probe_config(tmp_path, "--configfile", str(tmp_path / "own.yaml"))
     assert replaced == {"given": [str(tmp_path / "own.yaml")], "config": validate(own)}
-    assert replaced["config"]["studies"]["fluid_torque"] is False     # the schema's default
+    assert replaced["config"]["studies"]["fluid_torque"]["run"] is False     # the schema's default
 
 
 def test_a_snakemake_without_the_configfiles_it_was_given_is_named():
@@ -426,24 +433,36 @@ def test_the_lammps_cross_check_runs_only_when_switched_on(tmp_path):
                      config=CI) == {"lammps_verification": 1}
 
 
+@pytest.mark.parametrize("name", ["fluid_torque", "random_bed", "collisions"])
 @pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
-def test_the_fluid_torque_study_is_scheduled_only_when_switched_on(tmp_path, target):
-    """studies.fluid_torque: false schedules none of the study's jobs, neither for `all` nor
+def test_a_switch_study_is_scheduled_only_when_switched_on(tmp_path, target, name):
+    """studies.<name>.run: false schedules none of the study's jobs, neither for `all` nor
     for the report; true schedules one run per hold-up of the study, its dataset and its
-    figure, and no grid run beyond the grid's own."""
-    off = scheduled(tmp_path, *target, "--config", "studies={fluid_torque: false}", config=CI)
-    on = scheduled(tmp_path, *target, "--config", "studies={fluid_torque: true}", config=CI)
-    assert not set(off) & FLUID_TORQUE_RULES
-    study = yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"]
-    assert on["fluid_torque_run"] == len(study) and on["fluid_torque_study"] == 1
-    assert on["fig_study_fluid_torque"] == 1
+    figure, and no grid run beyond the grid's own. (The others off in both.)"""
+    others = ", ".join(f"{o}: {{run: false}}" for o in ("fluid_torque", "random_bed", "collisions")
+                       if o != name)
+    off = scheduled(tmp_path, *target, "--config", f"studies={{{name}: {{run: false}}, {others}}}",
+                    config=CI, kernels=True)
+    on = scheduled(tmp_path, *target, "--config", f"studies={{{name}: {{run: true}}, {others}}}",
+                   config=CI, kernels=True)
+    assert not set(off) & SWITCH_RULES
+    study = yaml.safe_load(CI)["studies"][name]["hold_ups"]
+    assert on["study_run"] == len(study) and on["switch_study"] == 1
+    assert on[f"fig_study_{name}"] == 1 and not set(on) & SWITCH_RULES - {
+        "study_run", "switch_study", f"fig_study_{name}"}
     assert on["dc_run"] == off["dc_run"] and on["pt_numeric"] == off["pt_numeric"]
+    # the kernel of collisions between particles only for the study that collides
+    assert on.get("compile_kernels", 0) - off.get("compile_kernels", 0) == (name == "collisions")
 
 
-def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_path):
-    jobs = scheduled(tmp_path, "results/studies/fluid_torque/St100_Sh0.05.nc", *PAPER_LAW, config=CI)
-    n = len(yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"])
-    assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}
+@pytest.mark.parametrize("name", ["fluid_torque", "random_bed", "collisions"])
+def test_a_switch_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_path, name):
+    jobs = scheduled(tmp_path, f"results/studies/{name}/St100_Sh0.05.nc", *PAPER_LAW, config=CI,
+                     kernels=True)
+    n = len(yaml.safe_load(CI)["studies"][name]["hold_ups"])
+    kernels = 1 + (name == "collisions")
+    assert jobs == {"study_run": n, "dc_run": n, "pt_numeric": 1, "switch_study": 1,
+                    "compile_kernels": kernels}
 
 
 # Scripts run by hand: saltpipe.workflow.mock_snakemake builds the job's `snakemake` object.
@@ -499,7 +518,8 @@ def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
     assert run.log == ["logs/dc/St100_Sh0.05/M0.012.log"] and (tmp_path / "logs" / "dc").is_dir()
     assert run.params.config["hold_up"] == 0.012 and run.params.config["dc"]["fluid_torque"] == "none"
     assert run.config["cases"][0]["St"] == 100 and run.threads == 1
-    torque = mock_snakemake("fluid_torque_run", configfile=ci, case="St100_Sh0.05", value="0.012")
+    torque = mock_snakemake("study_run", configfile=ci, study="fluid_torque", case="St100_Sh0.05",
+                            value="0.012")
     assert torque.params.config["dc"]["fluid_torque"] == "stokes"
     assert torque.params.config["hold_up"] == run.params.config["hold_up"]   # same seed
     assert torque.params.config["dc"]["seed"] == run.params.config["dc"]["seed"]
@@ -513,7 +533,7 @@ def test_mock_snakemake_gives_the_job_snakemake_would(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("switches", [
     {},
-    {"figures": {"with_dc": False}, "studies": {"fluid_torque": False},
+    {"figures": {"with_dc": False}, "studies": {"fluid_torque": {"run": False}},
      "verification": {"lammps": True}},
 ])
 def test_the_report_reads_the_benchmark_file_of_every_job_of_the_workflow(tmp_path, monkeypatch,
@@ -639,10 +659,12 @@ def test_dc_bed_variant_changes_the_dc_runs_params_and_not_the_impact_shots(tmp_
     base = yaml.safe_load(CI)
     random_bed = copy.deepcopy(base)
     random_bed.setdefault("dc", {})["bed_variant"] = "random"
+    random_bed["studies"]["random_bed"]["run"] = False     # (it needs the grid on a regular bed)
     for name, cfg in (("base", base), ("random", random_bed)):
         (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(cfg))
     run = {"case": "St100_Sh0.05", "value": "0.012"}
-    for rule, wildcards, changes in (("dc_run", run, True), ("fluid_torque_run", run, True),
+    study = {**run, "study": "fluid_torque"}
+    for rule, wildcards, changes in (("dc_run", run, True), ("study_run", study, True),
                                      ("dc_extremes", {}, True), ("impact_shots", {}, False),
                                      ("rebound_law", {}, False)):
         before = mock_snakemake(rule, configfile="base.yaml", **wildcards).params.config

@@ -5,6 +5,9 @@ every key its type, range, default and units. :func:`validate` is used by the Sn
 and by anyone calling saltpipe outside Snakemake, so both see the same rules and the same
 messages: a bad config raises :class:`ConfigError` whose text names each offending key,
 its value and what is allowed.
+
+Over 500 lines: the checks across sections (each a few lines, kept beside the validation
+that runs them) and the tables of the studies that the checks read.
 """
 from __future__ import annotations
 
@@ -208,7 +211,7 @@ def _cross_checks(config: dict) -> list[str]:
                 if str(err) != top_level:      # (the top-level problem is said once)
                     problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
-    problems += _fluid_torque_study_checks(config)
+    problems += _switch_study_checks(config)
     try:   # (the law's own check: a - b = a_y - b_y)
         paper_rebound_law(config)
     except ValueError as err:
@@ -238,12 +241,29 @@ def validate(config: dict) -> dict:
     problems += [_describe(e) for e in errors if tuple(e.absolute_path) not in flagged
                  and not any(tuple(e.absolute_path)[:len(p)] == p and len(e.absolute_path) > len(p)
                              for p in too_long)]
+    problems += _old_study_spelling(checked)
     if not problems:
         _fill_defaults(checked, schema)
         problems = _cross_checks(checked)
     if problems:
         raise ConfigError("invalid configuration:\n" + "\n".join(f"  - {p}" for p in problems))
     return checked
+
+
+def _old_study_spelling(config: dict) -> list[str]:
+    """saltpipe 0.2's studies.fluid_torque (a boolean) and studies.fluid_torque_hold_ups,
+    said in the new spelling (each switch study is a section {run, hold_ups})."""
+    studies = config.get("studies")
+    if not isinstance(studies, dict):
+        return []
+    old = [k for k in ("fluid_torque", "fluid_torque_hold_ups")
+           if k in studies and (k != "fluid_torque" or isinstance(studies[k], bool))]
+    if not old:
+        return []
+    run = studies.get("fluid_torque", False)
+    return [f"studies.{', studies.'.join(old)}: the spelling of saltpipe 0.2; write "
+            f"studies.fluid_torque: {{run: {str(run).lower() if isinstance(run, bool) else 'true'}, "
+            f"hold_ups: {studies.get('fluid_torque_hold_ups', [])!r}}}"]
 
 
 def section_defaults() -> dict:
@@ -385,34 +405,99 @@ def _dc_study_checks(config: dict) -> list[str]:
     return problems
 
 
-def fluid_torque_study(config: dict) -> tuple[dict, list[float]]:
-    """The fluid-torque study's runs: the cases entry whose DC grid it re-runs (cases[0])
-    and its hold-ups (studies.fluid_torque_hold_ups, or the whole grid), in the grid's
-    order. (studies.fluid_torque says whether the default build makes it.)"""
-    studies = config.get("studies", {})
-    entry = config["cases"][0]
-    grid = sorted(map(float, entry.get("dc", {}).get("hold_ups", [])))
-    chosen = {number_name(m) for m in studies.get("fluid_torque_hold_ups", [])}
-    return entry, [m for m in grid if not chosen or number_name(m) in chosen]
+@dataclass(frozen=True)
+class SwitchStudy:
+    """A study that re-runs the main case's DC grid (or its part: studies.<name>.hold_ups)
+    with one DC setting switched, dc.<key> = value, beside the grid's own runs (the
+    baseline arm, not re-run: the grid must have dc.<key> in `baseline`), with the grid's
+    seeds. `label` names the baseline arm in the study's dataset (None: the grid's value)."""
+    name: str
+    key: str
+    value: str
+    baseline: tuple[str, ...]
+    label: str | None = None
 
 
-def _fluid_torque_study_checks(config: dict) -> list[str]:
-    studies = config.get("studies", {})
-    if not studies.get("fluid_torque", False):
-        return []
+#: the switch studies, by name (studies.<name>: {run, hold_ups})
+SWITCH_STUDIES = {
+    "fluid_torque": SwitchStudy("fluid_torque", "fluid_torque", "stokes", ("none",)),
+    "random_bed": SwitchStudy("random_bed", "bed_variant", "random", ("inherit", "regular"),
+                              label="regular"),
+    "collisions": SwitchStudy("collisions", "collisions", "binary", ("none",)),
+}
+
+
+@dataclass(frozen=True)
+class SwitchRuns:
+    """The runs of one switch study in a config: its case (None: the main case is not one
+    of the cases), its hold-ups in the grid's order, and whether the build makes it."""
+    study: SwitchStudy
+    case: str | None
+    hold_ups: tuple[float, ...]
+    on: bool
+
+    @property
+    def arms(self) -> tuple[str, str]:
+        """The arms' labels: the baseline's (the grid's value), the switched value."""
+        return (self.study.label or self.study.baseline[0], self.study.value)
+
+
+def switch_study(config: dict, name: str) -> SwitchRuns:
+    """The runs of the switch study `name` (SWITCH_STUDIES): the main case's DC grid, or
+    the hold-ups of studies.<name>.hold_ups in it (empty: the whole grid)."""
+    study = SWITCH_STUDIES[name]
+    settings = config.get("studies", {}).get(name, {})
+    entry = main_case_entry(config)
+    grid = sorted(map(float, (entry or {}).get("dc", {}).get("hold_ups", [])))
+    chosen = {number_name(m) for m in settings.get("hold_ups", [])}
+    hold_ups = tuple(m for m in grid if not chosen or number_name(m) in chosen)
+    case = None if entry is None else case_name(entry["St"], entry["Sh"])
+    return SwitchRuns(study, case, hold_ups, bool(settings.get("run", False)) and bool(hold_ups))
+
+
+def switch_run_settings(config: dict, name: str) -> dict:
+    """The resolved DC settings of the switch study's runs: the main case's, switched."""
+    study = SWITCH_STUDIES[name]
+    return {**dc_settings(config, main_case_entry(config)), study.key: study.value}
+
+
+def _switch_study_checks(config: dict) -> list[str]:
     problems = []
-    entry = config["cases"][0]
-    grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
-    name = case_name(entry["St"], entry["Sh"])
-    if not grid:
-        problems.append(f"studies.fluid_torque = true: cases[0] ({name}) has no dc.hold_ups to re-run")
-    for m in studies.get("fluid_torque_hold_ups", []):
-        if grid and number_name(m) not in grid:
-            problems.append(f"studies.fluid_torque_hold_ups: {m!r} is not one of cases[0].dc.hold_ups "
-                            f"({', '.join(grid)}); the study compares with the grid's own run")
-    if dc_settings(config, entry).get("fluid_torque", "none") != "none":
-        problems.append("studies.fluid_torque = true: needs dc.fluid_torque = none (the study's "
-                        "none arm is the DC grid's own runs)")
+    for name, study in SWITCH_STUDIES.items():
+        settings = config.get("studies", {}).get(name, {})
+        if not settings.get("run", False):
+            continue
+        key = f"studies.{name}"
+        entry = main_case_entry(config)
+        if entry is None:
+            continue     # (said once, for figures.main_case)
+        main = case_name(entry["St"], entry["Sh"])
+        grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
+        if not grid:
+            problems.append(f"{key}.run = true: the main case ({main}) has no dc.hold_ups to re-run")
+        for m in settings.get("hold_ups", []):
+            if grid and number_name(m) not in grid:
+                problems.append(f"{key}.hold_ups: {m!r} is not one of the main case's dc.hold_ups "
+                                f"({', '.join(grid)}); the study compares with the grid's own run")
+        own = dc_settings(config, entry)
+        if own.get(study.key) not in study.baseline:
+            problems.append(f"{key}.run = true: needs dc.{study.key} = {' or '.join(study.baseline)} "
+                            f"for {main} (the study's {study.label or study.baseline[0]} arm is the "
+                            f"DC grid's own runs), not {own.get(study.key)!r}")
+        elif study.key == "bed_variant" and own.get(study.key) == "inherit" \
+                and config["bed"]["variant"] == "random":
+            problems.append(f"{key}.run = true: the DC grid already runs on a random bed "
+                            "(bed.variant = random, dc.bed_variant = inherit); set "
+                            "dc.bed_variant = regular for the grid")
+        if study.key == "bed_variant" and not config["bed"]["polydispersity"] > 0:
+            problems.append(f"{key}.run = true: the random bed takes bed.polydispersity, "
+                            f"{config['bed']['polydispersity']!r}: must be positive, or the "
+                            "random bed is the regular one")
+        try:
+            dc_options(switch_run_settings(config, name)).check()
+        except DCError as err:
+            problems.append(f"{key}.run = true: the switched runs (dc.{study.key} = "
+                            f"{study.value}) are not valid: {err}")
     return problems
 
 
@@ -437,4 +522,5 @@ def bed_options(config: dict, **changes) -> BedOptions:
 __all__ = ["ConfigError", "validate", "load_config", "section_defaults", "cases", "case", "case_name",
            "number_name", "make_case", "paper_rebound_law", "contact_law", "options",
            "shot_options", "bed_options", "numeric_options", "dc_settings", "dc_options",
-           "dc_study_settings", "main_case_entry", "fluid_torque_study"]
+           "dc_study_settings", "main_case_entry", "SWITCH_STUDIES", "SwitchStudy", "SwitchRuns",
+           "switch_study", "switch_run_settings"]

@@ -745,6 +745,107 @@ def _frozen(arm: xr.Dataset, k: int) -> str:
     return text + (" (deposition)" if int(arm["deposition"].values[k]) == 1 else "")
 
 
+def _switch_arms(ds: xr.Dataset) -> tuple[str, list[str], dict]:
+    """(the arm dimension, its labels baseline first, {label: the arm's rows})."""
+    key = next(d for d in ds["hold_up"].dims if d != "hold_up_target")
+    labels = [str(a) for a in ds[key].values]
+    return key, labels, {a: ds.sel({key: a}) for a in labels}
+
+
+def _switch_table(doc: Document, ds: xr.Dataset, labels: list[str], arm: dict, what: str):
+    """Q, H, L of both arms and the stable PT per M, with the flux change and its error."""
+    rows = []
+    for k, m in enumerate(ds["hold_up_target"].values):
+        row = [g(m)]
+        for q in ("flux", "jump_height", "jump_length"):
+            row += [pm(arm[a][q].values[k], arm[a][q + "_err"].values[k]) for a in labels]
+            row.append(g(ds["pt_stable_" + q].values[k]))
+        row.append(pm(ds["flux_change"].values[k], ds["flux_change_err"].values[k])
+                   + (" (changed)" if int(ds["flux_changed"].values[k]) else ""))
+        row += [status_name(arm[a]["status"], arm[a]["status"].values[k]) + _frozen_note(arm[a], k)
+                for a in labels]
+        row += [g(arm[a]["wall_time"].values[k], 2) for a in labels]
+        rows.append(row)
+    doc.table(["M"] + [f"{q} {a}" for q in ("Q", "H", "L") for a in (*labels, "PT")]
+              + ["ΔQ"] + [f"status {a}" for a in labels] + [f"wall time {a} (s)" for a in labels],
+              rows, f"Flux and jump size {what}, the stable PT, the flux change ΔQ = "
+              f"Q_{labels[1]} − Q_{labels[0]} ± its standard error (changed: beyond "
+              f"{g(ds.attrs.get('flux_change_errors', 2))} of them), each run's status and cost")
+
+
+def _frozen_note(arm: xr.Dataset, k: int) -> str:
+    return " (deposition)" if int(arm["deposition"].values[k]) == 1 else ""
+
+
+def _random_bed_section(doc: Document, ds: xr.Dataset):
+    """The random-bed study (results/studies/random_bed/<case>.nc): Q, H, L on both beds
+    and the impact-speed PDFs' two families (peaks, means, the high family's share): do the
+    bimodal PDFs survive a bed of random sizes, as the paper says?"""
+    doc.heading(1, "Study: a random bed under the DC runs")
+    key, labels, arm = _switch_arms(ds)
+    doc.figure("figures/study_random_bed.png")
+    doc.para(f"The paper (section 3.3) says its bimodal PDFs survive a bed of random sizes. The "
+             f"case St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC runs on the "
+             "regular bed (the grid's) and the same runs, with the same seeds, on a random bed "
+             "(dc.bed_variant = random: the bed section's polydispersity), with the rebound law "
+             "of the PT left as it is (fitted on the regular bed).")
+    _switch_table(doc, ds, labels, arm, "on the regular and the random bed")
+    rows, verdicts = [], []
+    split = g(ds.attrs.get("family_split_height", 15))
+    for k, m in enumerate(ds["hold_up_target"].values):
+        row = [g(m)]
+        for a in labels:
+            r = arm[a]
+            row += [g(r["impact_speed_peak_high"].values[k]), g(r["impact_speed_peak_low"].values[k]),
+                    g(r["impact_speed_mean_high"].values[k]), g(r["impact_speed_mean_low"].values[k]),
+                    g(100 * r["high_family_fraction"].values[k], 2) + " %"]
+        rows.append(row)
+        r = arm[labels[1]]
+        both = (np.isfinite(float(r["impact_speed_peak_high"].values[k]))
+                and np.isfinite(float(r["impact_speed_peak_low"].values[k])))
+        apart = both and (float(r["impact_speed_peak_high"].values[k])
+                          > 2 * float(r["impact_speed_peak_low"].values[k]))
+        verdicts.append(f"M = {g(m)}: " + ("two families with peaks a factor "
+                                           f"{g(float(r['impact_speed_peak_high'].values[k]) / float(r['impact_speed_peak_low'].values[k]), 2)} apart"
+                                           if apart else "no two separate peaks"))
+    doc.table(["M"] + [f"{q} {a}" for a in labels for q in
+                       (f"peak H ≥ {split} d", f"peak H < {split} d", "mean H ≥", "mean H <",
+                        "high family")], rows,
+              "Impact speeds of the two jump families (peak: the largest bin of the family's "
+              "PDF, 40 bins uniform in log speed; mean over the family's jumps; the share of "
+              "jumps in the high family), on both beds")
+    doc.para("On the random bed: " + "; ".join(verdicts) + " (two families: both peaks exist and "
+             "the high family's is more than twice the low family's).")
+
+
+def _collisions_section(doc: Document, ds: xr.Dataset):
+    """The collisions study (results/studies/collisions/<case>.nc): Q, H, L without and with
+    binary collisions, the collision rate and the fraction of jumps with one, and the M
+    from which collisions change Q beyond its statistical error."""
+    doc.heading(1, "Study: collisions between moving particles")
+    key, labels, arm = _switch_arms(ds)
+    doc.figure("figures/study_collisions.png")
+    doc.para(f"The paper's DC particles do not interact above the bed. The case "
+             f"St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC grid's runs (none) "
+             "and the same runs, with the same seeds, with binary collisions between moving "
+             "particles (dc.collisions = binary: the contact law of Table 1 for the pair). The "
+             "domain is two-dimensional, as the paper's: every pair is coplanar, so the collision "
+             "rate is that of a monolayer, higher than in a three-dimensional bed.")
+    _switch_table(doc, ds, labels, arm, "without and with collisions")
+    b = arm[labels[1]]
+    rows = [[g(m), g(b["collision_rate"].values[k]),
+             g(100 * b["collision_jump_fraction"].values[k], 2) + " %",
+             g(b["jump_count"].values[k])] for k, m in enumerate(ds["hold_up_target"].values)]
+    doc.table(["M", "collisions per particle and time unit", "jumps with a collision",
+               "jumps in the window"], rows,
+              "Collision statistics of the binary runs (each collision counts for both particles)")
+    start = float(ds["flux_changed_from"])
+    doc.para("Collisions change Q by more than two standard errors of the difference "
+             + (f"from M = {g(start)} on (every larger M of the study too)" if np.isfinite(start)
+                else "at no M of the study from which on every larger M too")
+             + f"; at the M where they do not, |ΔQ| stays within the runs' statistical error.")
+
+
 def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None = None):
     """The fluid-torque study (results/studies/fluid_torque/<case>.nc): a table per M of
     both arms and the stable numerical PT, and computed answers to three questions: does
@@ -904,8 +1005,9 @@ STUDY_SIZES = {
                       "scatter gives each difference its error bar (about 1 % in Q)",
     "dc_extremes": "5 runs in a 512 d domain (fold, twice the fold, near the threshold, stiff, "
                    "soft): each ends with a status",
-    "fluid_torque_run": "the main case's grid again with the torque on: compared run by run "
-                        "with the grid's own runs",
+    "study_run": "the main case's grid (or the study's hold-ups) again with one dc key "
+                 "switched (studies.fluid_torque, random_bed, collisions): compared run by run "
+                 "with the grid's own runs",
     "compile_kernels": "numba compiles the DC and shot kernels once, before the jobs that "
                        "load them",
 }
@@ -1088,6 +1190,10 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
               analytic)
     if paths.get("fluid_torque"):
         _fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
+    if paths.get("random_bed"):
+        _random_bed_section(doc, io.open_dataset(paths["random_bed"]))
+    if paths.get("collisions"):
+        _collisions_section(doc, io.open_dataset(paths["collisions"]))
     benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
     _cost(doc, benchmarks)
     doc.heading(1, "Figures of the paper")

@@ -157,8 +157,11 @@ def configure_logging(logfile=None) -> None:
 
 
 #: the numba kernels compile_kernels warms, by name: (module, what they compute)
-KERNELS = {"dc": ("saltpipe.dc.run", "the DC time loop"),
-           "shots": ("saltpipe.dem.shots", "the impact shots")}
+#: kernels -> (module, its function that compiles them, what they are)
+KERNELS = {"dc": ("saltpipe.dc.run", "compile_kernels", "the DC time loop"),
+           "dc_collisions": ("saltpipe.dc.run", "compile_collision_kernels",
+                             "the DC time loop with collisions between particles"),
+           "shots": ("saltpipe.dem.shots", "compile_kernels", "the impact shots")}
 
 
 def compile_kernels(kernels: str, output) -> None:
@@ -169,9 +172,9 @@ def compile_kernels(kernels: str, output) -> None:
 
     if kernels not in KERNELS:
         raise ValueError(f"kernels = {kernels!r}: allowed are {', '.join(KERNELS)}")
-    module, what = KERNELS[kernels]
+    module, function, what = KERNELS[kernels]
     with timing.Timer() as timer:
-        importlib.import_module(module).compile_kernels()
+        getattr(importlib.import_module(module), function)()
     cached = " (all loaded from numba's cache)" if timer.compile_seconds == 0 else ""
     text = (f"{what} ({module}): {timer.compile_seconds:.2f} s of numba compilation, "
             f"{timer.wall:.2f} s in all{cached}\n")
@@ -615,23 +618,27 @@ def dc_case(section: dict, run_paths, output) -> None:
     io.write_netcdf(io.dc_case_dataset(runs, section), output)
 
 
-def fluid_torque_study(section: dict, none_paths, stokes_paths, numeric_path, output) -> None:
-    """The fluid-torque study of one case (results/studies/fluid_torque/<case>.nc): its DC
-    runs without the torque (the grid's own, results/dc/<case>/M*.nc) and with it
-    (results/studies/fluid_torque/<case>/M*.nc, made by dc_run with dc.fluid_torque =
-    stokes), beside the stable numerical PT (results/pt_numeric/<case>.nc)."""
-    none_runs = [io.open_dataset(p) for p in none_paths]
-    stokes_runs = [io.open_dataset(p) for p in stokes_paths]
-    ds = io.fluid_torque_study_dataset(none_runs, stokes_runs, io.open_dataset(numeric_path),
-                                       section)
+def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, output) -> None:
+    """A switch study of one case (results/studies/<study>/<case>.nc, section = {"study",
+    "case", "hold_ups"}): the case's own grid runs (results/dc/<case>/M*.nc), the same runs
+    with one DC setting switched (results/studies/<study>/<case>/M*.nc, made by study_run),
+    and the stable numerical PT (results/pt_numeric/<case>.nc)."""
+    from .config import SWITCH_STUDIES
+
+    study = SWITCH_STUDIES[section["study"]]
+    baseline = [io.open_dataset(p) for p in baseline_paths]
+    switched = [io.open_dataset(p) for p in switched_paths]
+    label = study.label or (baseline[0].attrs.get(study.key, study.baseline[0]) if baseline
+                            else study.baseline[0])
+    ds = io.switch_study_dataset(study.name, study.key, {label: baseline, study.value: switched},
+                                 io.open_dataset(numeric_path), section)
     for k, m in enumerate(ds["hold_up_target"].values):
         row = ds.isel(hold_up_target=k)
-        log.info("fluid torque, M = %g: Q %.4g -> %.4g (PT %.4g), H %.3g -> %.3g (PT %.3g), "
-                 "L %.4g -> %.4g (PT %.4g), e below 5 deg %.3f -> %.3f, spin at arrival "
-                 "%.2f -> %.2f", m, *row["flux"].values, float(row["pt_stable_flux"]),
+        log.info("%s, M = %g: Q %.4g -> %.4g +- %.2g (PT %.4g), H %.3g -> %.3g (PT %.3g), "
+                 "L %.4g -> %.4g (PT %.4g)", study.name, m, *row["flux"].values,
+                 float(row["flux_change_err"]), float(row["pt_stable_flux"]),
                  *row["jump_height"].values, float(row["pt_stable_jump_height"]),
-                 *row["jump_length"].values, float(row["pt_stable_jump_length"]),
-                 *row["small_angle_e"].values, *row["small_angle_impact_spin"].values)
+                 *row["jump_length"].values, float(row["pt_stable_jump_length"]))
     io.write_netcdf(ds, output)
 
 

@@ -14,7 +14,16 @@ from pathlib import Path
 
 from snakemake.io import strip_wildcard_constraints
 
-from saltpipe.config import ConfigError, case_name, cases, dc_settings, number_name, pt_case_entry
+from saltpipe.config import (
+    SWITCH_STUDIES,
+    ConfigError,
+    case_name,
+    cases,
+    dc_settings,
+    number_name,
+    pt_case_entry,
+    switch_study,
+)
 from saltpipe.workflow import workflow_config
 
 try:
@@ -42,6 +51,17 @@ for _folder in (Path.cwd(), Path.cwd() / "results"):
 
 CASES = [c.name for c in cases(config)]
 FIGURE_FORMATS = ["pdf", "png"]
+
+# the switch studies (studies.fluid_torque, random_bed, collisions; dc.smk): name -> its runs
+SWITCH = {name: switch_study(config, name) for name in SWITCH_STUDIES}
+SWITCH_ON = [name for name, runs in SWITCH.items() if runs.on]
+#: whether some DC job of this config collides particles (dc.collisions = binary in the
+#: dc section, a case's or the collisions study): only then is that kernel compiled
+COLLISIONS_USED = (
+    SWITCH["collisions"].on
+    or config["dc"]["collisions"] == "binary"
+    or any(dc_settings(config, e)["collisions"] == "binary" for e in config["cases"])
+)
 
 
 wildcard_constraints:
@@ -106,6 +126,20 @@ def section(*keys):
     return {k: config[k] for k in keys}
 
 
+def dc_kernels(collide):
+    """The kernels a DC job waits for (kernels.smk): the DC loop's, and with collisions
+    between particles (dc.collisions = binary) that loop's too."""
+    return [DC_KERNELS, COLLISION_KERNELS] if collide else [DC_KERNELS]
+
+
+def _dc_run_kernels(wc):
+    return dc_kernels(_dc_run_config(wc)["dc"]["collisions"] == "binary")
+
+
+def _study_run_kernels(wc):
+    return dc_kernels(_switch_run_config(wc)["dc"]["collisions"] == "binary")
+
+
 def rebound_law_input(wildcards=None):
     """The fitted law when the PT stages take it from the impact shots, else nothing:
     with rebound.source = paper, no DEM runs for them."""
@@ -144,20 +178,41 @@ def _dc_run_config(wc):
     }
 
 
-def fluid_torque_runs(arm):
-    """The study's run files of one arm: none (the grid's own runs) or stokes."""
-    folder = "results/dc" if arm == "none" else "results/studies/fluid_torque"
-    return [f"{folder}/{FLUID_TORQUE_CASE}/M{v}.nc" for v in FLUID_TORQUE_VALUES]
+def switch_study_runs(study, arm):
+    """The run files of one arm of a switch study (SWITCH): baseline (the DC grid's own
+    runs, not re-run) or switched (results/studies/<study>/<case>/M<value>.nc)."""
+    runs = SWITCH[study]
+    folder = "results/dc" if arm == "baseline" else f"results/studies/{study}"
+    return [f"{folder}/{runs.case}/M{number_name(m)}.nc" for m in runs.hold_ups]
 
 
-def _fluid_torque_run_config(wc):
-    if wc.value not in FLUID_TORQUE_VALUES:
+def _switch_study_inputs(wc):
+    return {
+        "baseline": switch_study_runs(wc.study, "baseline"),
+        "switched": switch_study_runs(wc.study, "switched"),
+        "numeric": f"results/pt_numeric/{wc.case}.nc",
+    }
+
+
+def _switch_run_config(wc):
+    """A switched run's params: the grid run's (its seed, its settings), with dc.<key>
+    switched."""
+    runs = SWITCH[wc.study]
+    values = [number_name(m) for m in runs.hold_ups]
+    if wc.case != runs.case or wc.value not in values:
         raise ValueError(
-            f"M = {wc.value} is not a hold-up of the fluid-torque study "
-            f"({', '.join(FLUID_TORQUE_VALUES)})"
+            f"{wc.case} M = {wc.value} is not a run of the {wc.study} study "
+            f"({runs.case}: M = {', '.join(values)})"
         )
-    grid = _dc_run_config(wc)  # the grid run's section (seed, settings), torque on
-    return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
+    grid = _dc_run_config(wc)
+    return {**grid, "dc": {**grid["dc"], runs.study.key: runs.study.value}}
+
+
+def switch_study_outputs(study):
+    """The study's dataset and figure, which `all` and the report ask for when it is on."""
+    return [f"results/studies/{study}/{SWITCH[study].case}.nc"] + [
+        f"results/figures/study_{study}.{ext}" for ext in FIGURE_FORMATS
+    ]
 
 
 # the functions of pt.smk
@@ -185,6 +240,8 @@ FIGURE_GROUPS = {
         for name in ("impact_shots", "pt_numeric", "dc")
     },
     "study_fluid_torque": ("studies", "fluid torque"),
+    "study_random_bed": ("studies", "random bed"),
+    "study_collisions": ("studies", "collisions between particles"),
 }
 
 
@@ -249,9 +306,9 @@ def _report_inputs(wildcards):
         inputs["spin_shots"] = "results/rebound/spin_shots.nc"
     if config["verification"]["lammps"]:
         inputs["lammps"] = "results/verification/lammps.nc"
-    if FLUID_TORQUE_ON:  # the study and its figure, only when switched on
-        inputs["fluid_torque"] = FLUID_TORQUE_STUDY
-        inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    for study in SWITCH_ON:  # each study and its figure, only when switched on
+        inputs[study] = f"results/studies/{study}/{SWITCH[study].case}.nc"
+        inputs["figures"] = inputs["figures"] + [f"results/figures/study_{study}.png"]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
     inputs["captions"] = [
         caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]

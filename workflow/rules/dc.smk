@@ -7,7 +7,7 @@ DC_CASES = [name for name, runs in DC_GRID.items() if runs]
 
 rule dc_run:
     input:
-        kernels=DC_KERNELS,
+        kernels=_dc_run_kernels,
     output:
         "results/dc/{case}/M{value}.nc",
     log:
@@ -51,7 +51,7 @@ DC_KNOBS = list(config["dc_convergence"]["knobs"])
 
 rule dc_convergence:
     input:
-        kernels=DC_KERNELS,
+        kernels=dc_kernels(dc_study_settings(config)["collisions"] == "binary"),
     output:
         "results/convergence/dc/{knob}.nc",
     log:
@@ -74,7 +74,7 @@ rule dc_convergence:
 
 rule dc_extremes:
     input:
-        kernels=DC_KERNELS,
+        kernels=dc_kernels(config["dc"]["collisions"] == "binary"),
     output:
         "results/convergence/dc_extremes.nc",
     log:
@@ -88,53 +88,62 @@ rule dc_extremes:
         "../scripts/dc_extremes.py"
 
 
-# Study: the fluid torque (studies.fluid_torque). The first case's grid (or the study's
-# subset of it) re-run with dc.fluid_torque = stokes, one job per hold-up with the grid's
-# seeds, then one dataset beside the grid's own runs (the none arm, not re-run) and the
-# stable numerical PT. The rules always exist; `all` and the report ask for the study only
-# when studies.fluid_torque is true.
-from saltpipe.config import fluid_torque_study
-
-_TORQUE_ENTRY, _TORQUE_HOLD_UPS = fluid_torque_study(config)
-FLUID_TORQUE_CASE = case_name(_TORQUE_ENTRY["St"], _TORQUE_ENTRY["Sh"])
-FLUID_TORQUE_VALUES = [number_name(m) for m in _TORQUE_HOLD_UPS]
-FLUID_TORQUE_ON = bool(config["studies"]["fluid_torque"]) and bool(FLUID_TORQUE_VALUES)
-FLUID_TORQUE_STUDY = f"results/studies/fluid_torque/{FLUID_TORQUE_CASE}.nc"
+# The switch studies (studies.fluid_torque, random_bed, collisions; saltpipe.config.
+# SWITCH_STUDIES): the main case's grid (or the study's part of it) re-run with one dc key
+# switched, one job per hold-up with the grid's seeds, then one dataset beside the grid's
+# own runs (the baseline arm, not re-run) and the stable numerical PT. The rules always
+# exist; `all` and the report ask for a study only when studies.<name>.run is true.
+# (SWITCH and SWITCH_ON: common.smk)
 
 
 # a DC run like dc_run's (its script, its threads), written beside the study
-use rule dc_run as fluid_torque_run with:
+use rule dc_run as study_run with:
+    input:
+        kernels=_study_run_kernels,
     output:
-        "results/studies/fluid_torque/{case}/M{value}.nc",
+        "results/studies/{study}/{case}/M{value}.nc",
     log:
-        "logs/studies/fluid_torque/{case}/M{value}.log",
+        "logs/studies/{study}/{case}/M{value}.log",
     benchmark:
         bench(
-            "fluid_torque_run",
-            "{case}/M{value}",
-            when=FLUID_TORQUE_ON,
-            jobs=[{"case": FLUID_TORQUE_CASE, "value": v} for v in FLUID_TORQUE_VALUES],
+            "study_run",
+            "{study}/{case}/M{value}",
+            when=bool(SWITCH_ON),
+            jobs=[
+                {"study": s, "case": SWITCH[s].case, "value": number_name(m)}
+                for s in SWITCH_ON
+                for m in SWITCH[s].hold_ups
+            ],
         )
     wildcard_constraints:
-        case=re.escape(FLUID_TORQUE_CASE),
+        study="|".join(SWITCH_STUDIES),
         value=r"[0-9.e+-]+",
     params:
-        config=_fluid_torque_run_config,
-        checkpoint=lambda wc: f"results/studies/fluid_torque/{wc.case}/M{wc.value}.checkpoint.npz",
+        config=_switch_run_config,
+        checkpoint=lambda wc: f"results/studies/{wc.study}/{wc.case}/M{wc.value}.checkpoint.npz",
 
 
-rule fluid_torque_study:
+rule switch_study:
     input:
-        none=fluid_torque_runs("none"),
-        stokes=fluid_torque_runs("stokes"),
-        numeric=f"results/pt_numeric/{FLUID_TORQUE_CASE}.nc",
+        unpack(_switch_study_inputs),
     output:
-        FLUID_TORQUE_STUDY,
+        "results/studies/{study}/{case}.nc",
     log:
-        f"logs/studies/fluid_torque/{FLUID_TORQUE_CASE}.log",
+        "logs/studies/{study}/{case}.log",
     benchmark:
-        bench("fluid_torque_study", when=FLUID_TORQUE_ON)
+        bench(
+            "switch_study",
+            "{study}/{case}",
+            when=bool(SWITCH_ON),
+            jobs=[{"study": s, "case": SWITCH[s].case} for s in SWITCH_ON],
+        )
+    wildcard_constraints:
+        study="|".join(SWITCH_STUDIES),
     params:
-        config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
+        config=lambda wc: {
+            "study": wc.study,
+            "case": wc.case,
+            "hold_ups": [number_name(m) for m in SWITCH[wc.study].hold_ups],
+        },
     script:
-        "../scripts/fluid_torque_study.py"
+        "../scripts/switch_study.py"

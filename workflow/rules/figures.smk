@@ -195,16 +195,40 @@ rule fig_shot_convergence:
         "../scripts/fig_shot_convergence.py"
 
 
+# the switch studies' figures (dc.smk), one rule each: a figure's caption and report
+# entry are its own
 rule fig_study_fluid_torque:
     input:
-        study=FLUID_TORQUE_STUDY,
+        study=f"results/studies/fluid_torque/{SWITCH['fluid_torque'].case}.nc",
     output:
         figure_files("study_fluid_torque"),
     log:
         "logs/figures/study_fluid_torque.log",
     benchmark:
-        bench("fig_study_fluid_torque", when=FLUID_TORQUE_ON)
+        bench("fig_study_fluid_torque", when="fluid_torque" in SWITCH_ON)
     params:
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_study_fluid_torque.py"
+
+
+use rule fig_study_fluid_torque as fig_study_random_bed with:
+    input:
+        study=f"results/studies/random_bed/{SWITCH['random_bed'].case}.nc",
+    output:
+        figure_files("study_random_bed"),
+    log:
+        "logs/figures/study_random_bed.log",
+    benchmark:
+        bench("fig_study_random_bed", when="random_bed" in SWITCH_ON)
+
+
+use rule fig_study_fluid_torque as fig_study_collisions with:
+    input:
+        study=f"results/studies/collisions/{SWITCH['collisions'].case}.nc",
+    output:
+        figure_files("study_collisions"),
+    log:
+        "logs/figures/study_collisions.log",
+    benchmark:
+        bench("fig_study_collisions", when="collisions" in SWITCH_ON)

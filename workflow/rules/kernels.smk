@@ -1,5 +1,7 @@
 # numba's kernels compiled once into its cache before the jobs that use them (which would
-# otherwise each compile them side by side: 20 s for the DC kernel, 12 s for the shots')
+# otherwise each compile them side by side: 20 s for the DC kernel, 12 s for the shots';
+# the DC loop with collisions between particles, 60-80 s, only for a config that collides)
+KERNEL_SETS = ["dc", "shots"] + (["dc_collisions"] if COLLISIONS_USED else [])
 
 
 rule compile_kernels:
@@ -8,9 +10,13 @@ rule compile_kernels:
     log:
         "logs/numba/{kernels}.log",
     benchmark:
-        bench("compile_kernels", "{kernels}", jobs=[{"kernels": k} for k in ("dc", "shots")])
+        bench(
+            "compile_kernels",
+            "{kernels}",
+            jobs=[{"kernels": k} for k in KERNEL_SETS],
+        )
     wildcard_constraints:
-        kernels="dc|shots",
+        kernels="dc|dc_collisions|shots",
     script:
         "../scripts/compile_kernels.py"
 
@@ -19,3 +25,4 @@ rule compile_kernels:
 #: never makes the job out of date (rebuilding the record does not re-run the DC grid)
 DC_KERNELS = ancient("results/numba/dc.txt")
 SHOT_KERNELS = ancient("results/numba/shots.txt")
+COLLISION_KERNELS = ancient("results/numba/dc_collisions.txt")

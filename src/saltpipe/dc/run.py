@@ -239,7 +239,16 @@ def compile_kernels() -> None:
     """Compile the DC kernel (or load it from numba's cache): one advance of no interval
     of a tiny system, with the argument types of every run (the compile_kernels rule runs
     it once, before the DC runs, so that they load it rather than each compile it)."""
-    opts = DCOptions(domain_length=16.0, grid_height=10.0)
+    _compile(DCOptions(domain_length=16.0, grid_height=10.0))
+
+
+def compile_collision_kernels() -> None:
+    """Compile the DC kernel with collisions between particles (dc.collisions = binary; or
+    load it from numba's cache), as compile_kernels: only a build with collisions needs it."""
+    _compile(DCOptions(domain_length=16.0, grid_height=10.0, collisions="binary"))
+
+
+def _compile(opts: DCOptions) -> None:
     tiny = make_bed("regular", 8)
     state = initial_state(1e-2, 100.0, 0.05, opts, tiny, 0)
     advance_state(state, 0, 100.0, 0.05, opts, tiny, ContactLaw())

@@ -291,18 +291,27 @@ def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) 
     get = lambda k: run[f"per_bounce_{k}"].values if f"per_bounce_{k}" in run else None  # noqa: E731
     return small_angle_statistics(get("impact_vx"), get("impact_vy"), get("rebound_vx"),
                                   get("rebound_vy"), get("impact_spin"), get("diameter"), max_angle)
-# --- study: the fluid torque (results/studies/fluid_torque/<case>.nc) ---------------------
-FLUID_TORQUE_ARMS = ("none", "stokes")
-#: DC quantities of the study, each with its _err from the run files
-_TORQUE_STUDY_DC = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+# --- the switch studies (results/studies/<study>/<case>.nc: fluid_torque, random_bed,
+# collisions; saltpipe.config.SWITCH_STUDIES) ------------------------------------------------
+#: DC quantities of a switch study, each with its _err from the run files
+_SWITCH_STUDY_DC = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
                     "particle_stress_bed")
 #: quantities of the stable numerical PT beside them
-_TORQUE_STUDY_PT = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
+_SWITCH_STUDY_PT = ("flux", "jump_height", "jump_length", "impact_angle", "impact_speed",
                     "particle_stress_bed", "e")
+#: bins of the random-bed study's impact-speed PDFs
+IMPACT_SPEED_BINS = 40
+#: a switch changes Q when |Q_switched - Q_baseline| exceeds this many standard errors of
+#: the difference (the errors of the two runs combined in quadrature)
+FLUX_CHANGE_ERRORS = 2.0
 register({
     "fluid_torque": ("1", "fluid torque on the spin of the DC particles: none (eq. 2.13, the "
                           "paper's model) or stokes (the spin relaxes towards half the fluid "
                           "vorticity)"),
+    "bed_variant": ("1", "the bed under the DC runs: regular (equal diameters, the grid's) or "
+                         "random (the bed section's polydispersity); the rebound law is the same"),
+    "collisions": ("1", "collisions between moving DC particles: none (the paper's model) or "
+                        "binary (the contact law of Table 1 for the pair)"),
     "small_angle_e": ("1", f"restitution e = mean |xi+(0)|/|xi-(0)| of the DC bounces with an "
                            f"impact angle below {SMALL_IMPACT_ANGLE:g} deg"),
     "small_angle_e_err": ("1", "standard error of small_angle_e (bounces taken as independent)"),
@@ -313,65 +322,158 @@ register({
                                  f"{SMALL_IMPACT_ANGLE:g} deg in the averaging window"),
     **{f"pt_stable_{name}": (VARIABLES[name][0], f"stable numerical PT at the DC run's hold-up "
                              f"(NaN outside its stable branch): {VARIABLES[name][1]}")
-       for name in _TORQUE_STUDY_PT},
+       for name in _SWITCH_STUDY_PT},
+    "impact_speed_bin": (VELOCITY, "centre of an impact-speed bin (geometric: the bins are "
+                                   "uniform in log |xi-(0)|)"),
+    "impact_speed_bin_bounds": (VELOCITY, "edges of the impact-speed bins"),
+    "impact_speed_pdf_high": ("1/sqrt(g' d)", "PDF of the impact speed |xi-(0)| of the jumps of "
+                              "the high family (H >= family_split_height), normalised with the low "
+                              "family's so that the two sum to the PDF of all jumps"),
+    "impact_speed_pdf_low": ("1/sqrt(g' d)", "PDF of the impact speed |xi-(0)| of the jumps of "
+                             "the low family (H < family_split_height), normalised with the high "
+                             "family's"),
+    "impact_speed_peak_high": (VELOCITY, "impact speed at the largest bin of the high family's PDF"),
+    "impact_speed_peak_low": (VELOCITY, "impact speed at the largest bin of the low family's PDF"),
+    "impact_speed_mean_high": (VELOCITY, "mean impact speed of the high family's jumps"),
+    "impact_speed_mean_low": (VELOCITY, "mean impact speed of the low family's jumps"),
+    "flux_change": (VARIABLES["flux"][0],
+                    "flux of the switched run minus the grid's run at the same hold-up"),
+    "flux_change_err": (VARIABLES["flux"][0], "standard error of flux_change (the two runs' "
+                                              "errors in quadrature)"),
+    "flux_changed": ("1", f"|flux_change| > {FLUX_CHANGE_ERRORS:g} flux_change_err (1) or not (0)"),
+    "flux_changed_from": (VARIABLES["hold_up"][0], "the smallest hold-up of the study from which "
+                          "on the switch changes the flux at every larger hold-up (flux_changed); "
+                          "NaN if it does so at none"),
 })
-
-
-def fluid_torque_study_dataset(none_runs: list[xr.Dataset], stokes_runs: list[xr.Dataset],
-                               numeric: xr.Dataset | None, config_section) -> xr.Dataset:
-    """The fluid-torque study of one case: its DC runs without (the case's own grid runs) and
-    with the Stokes torque, on (fluid_torque, hold_up_target), and the stable numerical PT at
-    the same hold-ups. Each arm's runs must say they were made with that arm's torque."""
-    arms = {"none": sorted(none_runs, key=lambda r: float(r["hold_up_target"])),
-            "stokes": sorted(stokes_runs, key=lambda r: float(r["hold_up_target"]))}
-    targets = np.array([float(r["hold_up_target"]) for r in arms["none"]])
+def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]],
+                         numeric: xr.Dataset | None, config_section) -> xr.Dataset:
+    """A switch study of one case (results/studies/<study>/<case>.nc): its DC runs in two
+    arms, arms = {label: runs}, the baseline (the case's own grid runs) first, then the
+    runs with dc.<key> switched, on (key, hold_up_target), and the stable numerical PT at
+    the same hold-ups. Each arm's runs must say they were made with that arm's setting
+    (the run's attribute `key`), at the same hold-ups. Beside the common quantities:
+    random_bed the impact-speed PDFs of both families, collisions the collision rate and
+    the fraction of jumps with a collision, and every study where the switch changes Q."""
+    labels = list(arms)
+    arms = {a: sorted(runs, key=lambda r: float(r["hold_up_target"])) for a, runs in arms.items()}
+    targets = np.array([float(r["hold_up_target"]) for r in arms[labels[0]]])
     for arm, runs in arms.items():
         got = np.array([float(r["hold_up_target"]) for r in runs])
         if got.shape != targets.shape or not np.array_equal(got, targets):
-            raise ValueError(f"fluid-torque study: the {arm} runs have hold-ups {got.tolist()}, "
-                             f"the none runs {targets.tolist()}")
-        made = {r.attrs.get("fluid_torque", "none") for r in runs}
+            raise ValueError(f"{study} study: the {arm} runs have hold-ups {got.tolist()}, "
+                             f"the {labels[0]} runs {targets.tolist()}")
+        made = {_run_setting(r, key) for r in runs}
         if made - {arm}:
-            raise ValueError(f"fluid-torque study: a run of the {arm} arm was made with "
-                             f"fluid_torque = {', '.join(sorted(made - {arm}))}")
-    dims = ("fluid_torque", "hold_up_target")
+            raise ValueError(f"{study} study: a run of the {arm} arm was made with "
+                             f"{key} = {', '.join(sorted(made - {arm}))}")
+    dims = (key, "hold_up_target")
 
-    def table(fn):
-        return np.array([[fn(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS], dtype=float)
+    def table(fn, kind=float):
+        return np.array([[fn(r) for r in arms[a]] for a in labels], dtype=kind)
 
     data = {}
-    for name in ("hold_up", *[n + s for n in _TORQUE_STUDY_DC for s in ("", "_err")],
-                 "jump_count", "status", "deposition", "frozen_fraction", "wall_time",
-                 "contact_steps", "flight_steps", "seed"):
+    for name in ("hold_up", *[n + s for n in _SWITCH_STUDY_DC for s in ("", "_err")],
+                 "jump_count", "status", "deposition", "frozen_fraction", "high_family_fraction",
+                 "wall_time", "contact_steps", "flight_steps", "seed"):
         data[name] = (dims, table(lambda r, name=name: float(r[name])))
-    small = {a: [small_angle_bounces(r) for r in arms[a]] for a in FLUID_TORQUE_ARMS}
+    small = {a: [small_angle_bounces(r) for r in arms[a]] for a in labels}
     for name in ("small_angle_e", "small_angle_e_err", "small_angle_impact_spin",
                  "small_angle_bounces"):
-        data[name] = (dims, np.array([[row[name] for row in small[a]] for a in FLUID_TORQUE_ARMS],
-                                     dtype=float))
+        data[name] = (dims, np.array([[row[name] for row in small[a]] for a in labels], float))
     for name, kind in (("status", np.int8), ("deposition", np.int8),
                        ("small_angle_bounces", np.int64), ("jump_count", np.int64),
                        ("contact_steps", np.int64), ("flight_steps", np.int64), ("seed", np.int64)):
         data[name] = (dims, data[name][1].astype(kind))
     at = data["hold_up"][1][0]     # (the same particles in both arms: the same seeds)
-    for name in _TORQUE_STUDY_PT:
+    for name in _SWITCH_STUDY_PT:
         data[f"pt_stable_{name}"] = ("hold_up_target", stable_pt_value(numeric, name, at))
+    flux, err = data["flux"][1], data["flux_err"][1]
+    change, change_err = flux[1] - flux[0], np.hypot(err[1], err[0])
+    changed = np.abs(change) > FLUX_CHANGE_ERRORS * change_err
+    data["flux_change"] = ("hold_up_target", change)
+    data["flux_change_err"] = ("hold_up_target", change_err)
+    data["flux_changed"] = ("hold_up_target", changed.astype(np.int8))
+    data["flux_changed_from"] = ((), _changed_from(targets, changed))
+    coords = {key: np.array(labels, dtype=object), "hold_up_target": targets}
+    if study == "collisions":
+        for name in ("collision_rate", "collision_jump_fraction"):   # (none: 0 by construction)
+            data[name] = (dims, table(lambda r, name=name: float(r[name]) if name in r else 0.0))
+    if study == "random_bed":
+        edges = _impact_speed_edges([r for a in labels for r in arms[a]])
+        coords["impact_speed_bin"] = ("impact_speed_bin", np.sqrt(edges[:-1] * edges[1:]),
+                                      {"bounds": "impact_speed_bin_bounds"})
+        data["impact_speed_bin_bounds"] = (("impact_speed_bin", "bounds"),
+                                           np.stack([edges[:-1], edges[1:]], axis=1))
+        families = {a: [_impact_speed_families(r, edges) for r in arms[a]] for a in labels}
+        for name in ("pdf_high", "pdf_low"):
+            data[f"impact_speed_{name}"] = ((*dims, "impact_speed_bin"), np.array(
+                [[row[name] for row in families[a]] for a in labels], float))
+        for name in ("peak_high", "peak_low", "mean_high", "mean_low"):
+            data[f"impact_speed_{name}"] = (dims, np.array(
+                [[row[name] for row in families[a]] for a in labels], float))
     from ..dem.bounce import SPIN_RATE_PER_DRAG
 
-    first = arms["none"][0].attrs if arms["none"] else {}
+    first = arms[labels[0]][0].attrs if arms[labels[0]] else {}
     St = float(first.get("St", np.nan))
-    ds = make_dataset(data, {"fluid_torque": np.array(FLUID_TORQUE_ARMS, dtype=object),
-                             "hold_up_target": targets},
-                      "DC runs without and with the Stokes fluid torque on the spin, beside the "
-                      "stable numerical PT", config_section,
-                      {"small_impact_angle": SMALL_IMPACT_ANGLE,
-                       "spin_relaxation_rate": SPIN_RATE_PER_DRAG * 18.0 / St,   # C_D = 18/St
-                       "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""},
+    attrs = {"study": study, "switched_key": f"dc.{key}", "small_impact_angle": SMALL_IMPACT_ANGLE,
+             "flux_change_errors": FLUX_CHANGE_ERRORS,
+             "family_split_height": float(first.get("family_split_height", np.nan)),
+             "pt_rebound_source": numeric.attrs.get("rebound_source", "") if numeric is not None else ""}
+    if study == "fluid_torque":
+        attrs["spin_relaxation_rate"] = SPIN_RATE_PER_DRAG * 18.0 / St   # C_D = 18/St
+    ds = make_dataset(data, coords, f"DC runs with dc.{key} = {' and '.join(labels)}, beside the "
+                      "stable numerical PT", config_section, attrs,
                       case=(St, first["Sh"]) if first else None)
     from ..dc.run import STATUS_FLAGS
 
     set_flags(ds, "status", STATUS_FLAGS)
     return ds
+
+
+def _run_setting(run: xr.Dataset, key: str) -> str:
+    """The run's dc.<key> as its file says (files from before a switch existed: its default)."""
+    return str(run.attrs.get(key, {"collisions": "none", "bed_variant": "regular",
+                                   "fluid_torque": "none"}.get(key, "")))
+
+
+def _changed_from(hold_ups: np.ndarray, changed: np.ndarray) -> float:
+    """The smallest hold-up from which on `changed` holds at every larger one (NaN: none)."""
+    if changed.size == 0 or not changed[-1]:
+        return float("nan")
+    k = changed.size - 1
+    while k > 0 and changed[k - 1]:
+        k -= 1
+    return float(hold_ups[k])
+
+
+def _impact_speed_edges(runs: list[xr.Dataset], bins: int = IMPACT_SPEED_BINS) -> np.ndarray:
+    """Shared edges, uniform in log speed, over every jump of the runs."""
+    speeds = np.concatenate([np.asarray(r["per_jump_impact_speed"].values, float)
+                             for r in runs if "per_jump_impact_speed" in r] or [np.empty(0)])
+    speeds = speeds[np.isfinite(speeds) & (speeds > 0)]
+    low, high = (speeds.min(), speeds.max()) if speeds.size else (0.1, 10.0)
+    if high <= low * 1.0001:
+        low, high = low / 1.1, high * 1.1
+    return np.geomspace(low, high * (1 + 1e-9), bins + 1)
+
+
+def _impact_speed_families(run: xr.Dataset, edges: np.ndarray) -> dict:
+    """The impact-speed PDFs of the run's two jump families on `edges` (normalised together:
+    they sum to the PDF of all the jumps, as in figure 9), each family's peak (the centre of
+    its largest bin) and mean; NaN for a family without jumps."""
+    speed = np.asarray(run["per_jump_impact_speed"].values, float)
+    family = np.asarray(run["per_jump_family"].values)
+    ok = np.isfinite(speed) & (speed > 0)
+    speed, family = speed[ok], family[ok]
+    centres, widths = np.sqrt(edges[:-1] * edges[1:]), np.diff(edges)
+    out = {}
+    for name, fam in (("high", 1), ("low", 0)):
+        v = speed[family == fam]
+        counts = np.histogram(v, edges)[0].astype(float)
+        out[f"pdf_{name}"] = counts / (max(speed.size, 1) * widths)
+        out[f"peak_{name}"] = float(centres[np.argmax(counts)]) if v.size else float("nan")
+        out[f"mean_{name}"] = float(v.mean()) if v.size else float("nan")
+    return out
 
 
 register({

@@ -22,7 +22,7 @@ RATE = "sqrt(g'/d)"
 #: the paper's scales a registered quantity can be measured in: it is stored as a pure
 #: number (units "1") with the scale in its `scale` attribute
 SCALES = (VELOCITY, LENGTH, TIME, STRESS, RATE, "rho_p d", "rho_p d sqrt(g' d)", "m g'/d",
-          "m sqrt(g'/d)")
+          "m sqrt(g'/d)", "1/sqrt(g' d)")
 #: UDUNITS units a registered quantity can carry as they are (wall times, angles)
 UNITS = ("1", "s", "degree")
 #: the global comment of a file whose variables carry a scale

@@ -1,5 +1,5 @@
 """Figures of the studies beyond the paper's model (results/studies/): one function per
-study, taking its datasets and returning a Figure."""
+kind of study, taking its datasets and returning a Figure."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -10,70 +10,141 @@ from matplotlib.ticker import NullFormatter
 from . import (HOLD_UP_LABEL, FLUX_LABEL, TEXT_WIDTH, decimal_log_ticks, figure_style, legend_below,
                panel_label, scaled)
 
-#: arm of the fluid-torque study -> (label, colour, marker)
-TORQUE_ARMS = {"none": ("DC, no fluid torque (eq. 2.13)", "C1", "s"),
-               "stokes": ("DC, Stokes fluid torque", "C2", "D")}
-PT_COLOR = "C0"
+#: (switched key, arm) -> (label, colour, marker) of a switch study's arm; the baseline arm
+#: (the DC grid's own runs) is the first of each pair
+ARMS = {("fluid_torque", "none"): ("DC, no fluid torque (eq. 2.13)", "C1", "s"),
+        ("fluid_torque", "stokes"): ("DC, Stokes fluid torque", "C2", "D"),
+        ("bed_variant", "regular"): ("DC, regular bed", "C1", "s"),
+        ("bed_variant", "random"): ("DC, random bed", "C2", "D"),
+        ("collisions", "none"): ("DC, no collisions (the paper's model)", "C1", "s"),
+        ("collisions", "binary"): ("DC, binary collisions", "C2", "D")}
+PT_COLOR = "red"
+#: the jump families' colours (as figures 9-11, whose PT is red too)
+HIGH_COLOR, LOW_COLOR = "C0", "C4"
 
-#: panels of the fluid-torque figure: (DC variable, PT variable, axis label, log y)
-_TORQUE_PANELS = (
+#: panels against M: (DC variable, PT variable, axis label, log y)
+_COMMON_PANELS = (
     ("flux", "pt_stable_flux", FLUX_LABEL, True),
     ("jump_height", "pt_stable_jump_height", scaled("H", "length"), False),
     ("jump_length", "pt_stable_jump_length", scaled("L", "length"), True),
-    ("particle_stress_bed", "pt_stable_particle_stress_bed", scaled("s(0)", "stress"), True),
-    ("small_angle_e", "pt_stable_e", None, False),
-    ("small_angle_impact_spin", None, None, False),
 )
+_PANELS = {
+    "fluid_torque": _COMMON_PANELS + (
+        ("particle_stress_bed", "pt_stable_particle_stress_bed", scaled("s(0)", "stress"), True),
+        ("small_angle_e", "pt_stable_e", None, False),
+        ("small_angle_impact_spin", None, None, False)),
+    "collisions": _COMMON_PANELS + (
+        ("particle_stress_bed", "pt_stable_particle_stress_bed", scaled("s(0)", "stress"), True),
+        ("collision_rate", None, r"collision rate $\nu_c \sqrt{d/g'}$", False),
+        ("collision_jump_fraction", None, "jumps with a mid-air collision", False)),
+    "random_bed": _COMMON_PANELS,
+}
+_TITLES = {"fluid_torque": "Fluid torque on the spin", "random_bed": "A random bed under the DC runs",
+           "collisions": "Collisions between moving particles"}
+#: at most this many impact-speed PDF panels (the first hold-ups of the random-bed study)
+MAX_PDF_PANELS = 3
 
 
-def fluid_torque_study(study: xr.Dataset):
-    """The fluid-torque study (results/studies/fluid_torque/<case>.nc) against M: Q, H, L,
-    s(0), the restitution e of the DC bounces at small impact angles and their median spin
-    at arrival omega r / xi_x, for both arms (with their statistical errors) and the stable
-    numerical PT at the same hold-ups (a line; for e, the PT's rebound law at its own
-    impact angle)."""
-    angle = float(study.attrs.get("small_impact_angle", 5.0))
-    labels = {"small_angle_e": rf"$e$, impacts below ${angle:g}^\circ$",
-              "small_angle_impact_spin": rf"$\omega r / \xi_x^-$ at arrival (${angle:g}^\circ$)"}
+def arm_dimension(study: xr.Dataset) -> str:
+    """The dimension of a switch study's arms (the switched dc key)."""
+    return next(d for d in study["hold_up"].dims if d != "hold_up_target")
+
+
+def switch_study(study: xr.Dataset):
+    """A switch study (results/studies/<study>/<case>.nc: fluid_torque, random_bed,
+    collisions) against M, both arms with their statistical errors and the stable numerical
+    PT at the same hold-ups (a line; for e, the PT's rebound law at its own impact angle):
+    Q, H, L, and by study s(0) with, for the fluid torque, the restitution e of the DC bounces
+    at small impact angles and their median spin at arrival omega r / xi_x; for collisions,
+    the collision rate and the fraction of jumps with one; for the random bed, the
+    impact-speed PDFs of both families on both beds, one panel per hold-up."""
+    name = str(study.attrs.get("study", "fluid_torque"))
+    key = arm_dimension(study)
+    panels = _PANELS.get(name, _COMMON_PANELS)
+    targets = study["hold_up_target"].values
+    pdfs = list(range(min(targets.size, MAX_PDF_PANELS))) if "impact_speed_pdf_high" in study else []
+    count = len(panels) + len(pdfs)
+    rows = (count + 1) // 2
     with figure_style():
-        fig, axes = plt.subplots(3, 2, figsize=(TEXT_WIDTH, 6.2))
-        for k, (ax, (name, pt_name, label, logy)) in enumerate(zip(axes.flat, _TORQUE_PANELS)):
-            for i, arm in enumerate(study["fluid_torque"].values):
-                arm = str(arm)
-                text, color, marker = TORQUE_ARMS.get(arm, (arm, f"C{i + 3}", "o"))
-                row = study.sel(fluid_torque=arm)
-                x = row["hold_up"].values.astype(float)
-                y = row[name].values.astype(float)
-                err = (row[name + "_err"].values.astype(float) if name + "_err" in row
-                       else np.zeros(y.size))
-                err = np.where(np.isfinite(err), err, 0.0)
-                keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
-                lower = np.minimum(err, 0.9 * np.abs(y)) if logy else err
-                # the arms side by side: a small shift in M so that the bars do not overlap
-                shift = 1.0 + 0.04 * (i - 0.5)
-                ax.errorbar(x[keep] * shift, y[keep], yerr=(lower[keep], err[keep]), fmt=marker,
-                            color=color, ms=3.5, elinewidth=0.6, capsize=1.5, label=text, zorder=3)
-            if pt_name is not None and pt_name in study:
-                x = study.sel(fluid_torque=str(study["fluid_torque"].values[0]))["hold_up"].values
-                y = study[pt_name].values.astype(float)
-                keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
-                ax.plot(x[keep], y[keep], "-", color=PT_COLOR, lw=1.0, label="numerical PT, stable")
-            if name == "small_angle_impact_spin":
-                ax.axhline(-1.0, color="0.5", ls=":", lw=0.8, label="rolling")
-                ax.axhline(0.0, color="0.5", ls="-", lw=0.5)
-            ax.set(xscale="log", xlabel=HOLD_UP_LABEL, ylabel=label or labels[name])
-            _decade_at_least(ax, study["hold_up"].values)
-            ax.xaxis.set_minor_formatter(NullFormatter())
-            if logy:
-                ax.set_yscale("log")
-                decimal_log_ticks(ax.yaxis)
-            panel_label(ax, "abcdef"[k])
+        fig, axes = plt.subplots(rows, 2, figsize=(TEXT_WIDTH, 2.05 * rows + 0.9), squeeze=False)
+        flat = list(axes.flat)
+        for k, (ax, panel) in enumerate(zip(flat, panels)):
+            _against_hold_up(ax, study, key, *panel)
+            panel_label(ax, "abcdefghij"[k])
+        for j, (ax, index) in enumerate(zip(flat[len(panels):], pdfs)):
+            _impact_speed_pdfs(ax, study, key, index, with_labels=j == 0)
+            panel_label(ax, "abcdefghij"[len(panels) + j])
+        for ax in flat[count:]:
+            ax.set_visible(False)
         legend_below(fig, ncols=2, fontsize=7)
         St, Sh = study.attrs.get("St"), study.attrs.get("Sh")
         if St is not None and Sh is not None:
-            fig.suptitle(f"Fluid torque on the spin: St = {float(St):g}, Sh = {float(Sh):g}",
+            fig.suptitle(f"{_TITLES.get(name, name)}: St = {float(St):g}, Sh = {float(Sh):g}",
                          fontsize=9)
     return fig
+
+
+def _arm_style(key: str, arm: str, i: int):
+    return ARMS.get((key, arm), (f"DC, {key} = {arm}", f"C{i + 3}", "o"))
+
+
+def _against_hold_up(ax, study, key, name, pt_name, label, logy):
+    angle = float(study.attrs.get("small_impact_angle", 5.0))
+    labels = {"small_angle_e": rf"$e$, impacts below ${angle:g}^\circ$",
+              "small_angle_impact_spin": rf"$\omega r / \xi_x^-$ at arrival (${angle:g}^\circ$)"}
+    for i, arm in enumerate(study[key].values):
+        arm = str(arm)
+        text, color, marker = _arm_style(key, arm, i)
+        row = study.sel({key: arm})
+        x = row["hold_up"].values.astype(float)
+        y = row[name].values.astype(float)
+        err = (row[name + "_err"].values.astype(float) if name + "_err" in row
+               else np.zeros(y.size))
+        err = np.where(np.isfinite(err), err, 0.0)
+        keep = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0 if logy else True)
+        lower = np.minimum(err, 0.9 * np.abs(y)) if logy else err
+        # the arms side by side: a small shift in M so that the bars do not overlap
+        shift = 1.0 + 0.04 * (i - 0.5)
+        ax.errorbar(x[keep] * shift, y[keep], yerr=(lower[keep], err[keep]), fmt=marker,
+                    color=color, ms=3.5, elinewidth=0.6, capsize=1.5, label=text, zorder=3)
+    if pt_name is not None and pt_name in study:
+        x = study.sel({key: str(study[key].values[0])})["hold_up"].values
+        y = study[pt_name].values.astype(float)
+        keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
+        # (a study of one hold-up has no line: a short bar there instead)
+        ax.plot(x[keep], y[keep], "-", marker="_" if keep.sum() == 1 else None, ms=9,
+                color=PT_COLOR, lw=1.0, label="numerical PT, stable")
+    if name == "small_angle_impact_spin":
+        ax.axhline(-1.0, color="0.5", ls=":", lw=0.8, label="rolling")
+        ax.axhline(0.0, color="0.5", ls="-", lw=0.5)
+    ax.set(xscale="log", xlabel=HOLD_UP_LABEL, ylabel=label or labels[name])
+    _decade_at_least(ax, study["hold_up"].values)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    if logy:
+        ax.set_yscale("log")
+        decimal_log_ticks(ax.yaxis)
+
+
+def _impact_speed_pdfs(ax, study, key, index, with_labels):
+    """The impact-speed PDFs of both families at one hold-up, each arm a line style
+    (baseline solid, switched dashed), each family a colour."""
+    speed = study["impact_speed_bin"].values
+    split = float(study.attrs.get("family_split_height", 15.0))
+    for i, arm in enumerate(study[key].values):
+        arm = str(arm)
+        row = study.sel({key: arm}).isel(hold_up_target=index)
+        style = "-" if i == 0 else "--"
+        text = _arm_style(key, arm, i)[0].removeprefix("DC, ")
+        for fam, color in (("high", HIGH_COLOR), ("low", LOW_COLOR)):
+            pdf = row[f"impact_speed_pdf_{fam}"].values
+            sign = r"\geq" if fam == "high" else "<"
+            ax.step(speed, pdf, where="mid", color=color, ls=style, lw=1.0,
+                    label=rf"{text}, $H {sign} {split:g}\,d$" if with_labels else None)
+    m = float(study["hold_up"].isel({key: 0, "hold_up_target": index}))
+    ax.set(xscale="log", xlabel=scaled(r"|\xi^-|", "velocity"), ylabel="PDF")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_ylim(bottom=0)
+    ax.set_title(f"$M = {m:.2g}$", loc="right", fontsize=8)
 
 
 def _decade_at_least(ax, hold_ups):
