@@ -44,6 +44,9 @@ localrules:
     fig_dc_convergence,
     fig_shot_convergence,
     fig_study_fluid_torque,
+    threshold_step,
+    threshold_study,
+    fig_study_threshold,
 
 
 rule all:
@@ -75,4 +78,7 @@ rule all:
             + expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS)
         )
         if FLUID_TORQUE_ON
+        else [],
+        ([THRESHOLD_STUDY] + expand("results/figures/study_threshold.{ext}", ext=FIGURE_FORMATS))
+        if THRESHOLD_ON
         else [],

@@ -158,6 +158,13 @@ dc_extremes:        # tiny
 studies:            # tiny: two of the main case's hold-ups with the Stokes fluid torque
   fluid_torque: true
   fluid_torque_hold_ups: [1.6e-3, 1.2e-2]
+  threshold:        # tiny: the ci runs deposit between M = 0.031 and 0.05; at most 5 runs
+    run: true
+    bracket: [0.031, 0.05]
+    tolerance: 0.05
+    seeds: 2
+    max_seeds: 3
+    max_steps: 2
 
 figures:
   dpi: 100

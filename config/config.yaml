@@ -162,6 +162,13 @@ dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
 studies:            # beyond the paper's model (results/studies/); every key is in config/schema.yaml
   fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
   fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
+  threshold:                # the onset of deposition by bisection in M (off: no job)
+    run: false
+    bracket: [0.031, 0.05]  # the grid's last run without and first with deposition
+    tolerance: 0.02         # relative half-width of the final bracket
+    seeds: 3
+    max_seeds: 9
+    max_steps: 8
 
 figures:
   dpi: 300

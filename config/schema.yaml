@@ -501,6 +501,32 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: []
+      threshold:
+        description: "the onset of deposition of one case located by bisection in the hold-up M (DC runs from the grid's initial state, particles at rest, at the bracket's rounded midpoints, each with `seeds` replicates and more up to `max_seeds` while the seed-mean frozen fraction is within two standard errors of dc.deposition_fraction), and the M of the largest flux Q from a quadratic fit in ln M: results/studies/threshold/<case>.nc (the runs: results/studies/threshold/<case>/M<value>_r<replicate>.nc, the steps: step<k>.json), its figure results/figures/study_threshold.{pdf,png} and a report section"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          run: {description: "make the study in the default build and the report: true or false (the default) [-]", type: boolean, default: false}
+          bracket:
+            description: "[lower, upper] hold-ups bracketing the onset of deposition, 0 < lower < upper: the bisection assumes no deposition at lower and deposition at upper (the outcome says when every decision went one way) [rho_p d]"
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number, exclusiveMinimum: 0}
+            default: [0.031, 0.05]
+          tolerance: {description: "relative tolerance: the bisection stops when the bracket's half-width over its midpoint, (upper - lower)/(upper + lower), is at most this; M_c is the midpoint, its error the half-width; at least 1e-4 (the midpoints are rounded to at most six significant figures, their names) [1]", type: number, minimum: 1.0e-4, exclusiveMaximum: 1, default: 0.05}
+          seeds: {description: "replicates (seeds) run at each midpoint first, at least 2 (the standard error needs two) [-]", type: integer, minimum: 2, default: 3}
+          max_seeds: {description: "cap on the replicates at one midpoint: while undecided, `seeds` more are run up to this; at the cap the bisection stops, its outcome undecided; >= seeds [-]", type: integer, minimum: 2, default: 9}
+          max_steps: {description: "most steps (rounds of runs: a new midpoint or more seeds at the same one) of the bisection; it stops there, its outcome max_steps [-]", type: integer, minimum: 1, maximum: 50, default: 8}
+          case:
+            description: "the case (St, Sh) of the study, one of the cases; left out: figures.main_case"
+            type: object
+            additionalProperties: false
+            required: [St, Sh]
+            properties:
+              St: {description: "Stokes number St [1]", type: number, exclusiveMinimum: 0}
+              Sh: {description: "Shields number Sh [1]", type: number, exclusiveMinimum: 0}
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object

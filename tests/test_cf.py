@@ -148,6 +148,10 @@ def _dataset(writer, request, tmp_path):
         from test_report import _study
 
         return _study()
+    if writer == "threshold_study":
+        from test_threshold import threshold_study_file
+
+        return threshold_study_file(tmp_path)[0]
     if writer == "dc_extremes":
         section, stage = _dc_extremes()
         stage(section, tmp_path / "dc_extremes.nc")
@@ -165,7 +169,8 @@ WRITERS = {"shots": "shots_dataset", "law": "law_dataset", "sensitivity": "sensi
            "pt_convergence": "pt_convergence_dataset", "pt_extremes": "pt_extremes_dataset",
            "stability": "stability_dataset", "dc_run": "dc_run_dataset", "dc_case": "dc_case_dataset",
            "dc_stability": "dc_stability_variables", "fluid_torque_study": "fluid_torque_study_dataset",
-           "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset"}
+           "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset",
+           "threshold_study": "threshold_study_dataset"}
 
 
 def test_every_writer_of_saltpipe_io_is_checked():

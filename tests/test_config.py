@@ -121,6 +121,19 @@ def _error_after(change) -> str:
     (lambda c: (c.update(studies={"fluid_torque": True}, dc={"fluid_torque": "stokes"}),
                 c["cases"][0].update(dc={"hold_ups": [0.012]})),
      ["studies.fluid_torque = true", "dc.fluid_torque = none"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0.05, 0.031]}}),
+     ["studies.threshold.bracket", "[0.05, 0.031]", "lower < upper"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0, 0.05]}}),
+     ["studies.threshold.bracket[0]", "0", "> 0"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0.031]}}),
+     ["studies.threshold.bracket", "at least 2"]),
+    (lambda c: c.update(studies={"threshold": {"seeds": 4, "max_seeds": 3}}),
+     ["studies.threshold.max_seeds", "3", "studies.threshold.seeds = 4"]),
+    (lambda c: c.update(studies={"threshold": {"seeds": 1}}), ["studies.threshold.seeds", "1", ">= 2"]),
+    (lambda c: c.update(studies={"threshold": {"tolerance": 0}}),
+     ["studies.threshold.tolerance", "0", ">= 0.0001"]),
+    (lambda c: c.update(studies={"threshold": {"case": {"St": 60, "Sh": 0.05}}}),
+     ["studies.threshold.case", "St60_Sh0.05", "not one of the cases", "St100_Sh0.05"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     message = _error_after(change)
@@ -259,7 +272,10 @@ def test_the_fluid_torque_study_reruns_the_first_cases_grid_or_its_chosen_part()
     assert hold_ups == [1.6e-3, 1.2e-2, 3e-2]        # the grid's order (its run indices)
     config["studies"]["fluid_torque_hold_ups"] = ["3e-2", 1.6e-3]
     assert fluid_torque_study(validate(config))[1] == [1.6e-3, 3e-2]
-    assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": []}
+    assert validate(minimal())["studies"] == {
+        "fluid_torque": False, "fluid_torque_hold_ups": [],
+        "threshold": {"run": False, "bracket": [0.031, 0.05], "tolerance": 0.05, "seeds": 3,
+                      "max_seeds": 9, "max_steps": 8}}
 
 
 def test_a_runs_seed_comes_from_its_own_identity():

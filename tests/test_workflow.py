@@ -12,6 +12,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from saltpipe.config import number_name
+from saltpipe.dc.threshold import round_midpoint
+
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
 ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
@@ -24,6 +27,7 @@ DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
 REPORT_RULES = {"report", "dc_extremes", "dc_convergence", "fig_dc_convergence"}
 SHOT_CONVERGENCE_RULES = {"shot_convergence", "fig_shot_convergence"}
 FLUID_TORQUE_RULES = {"fluid_torque_run", "fluid_torque_study", "fig_study_fluid_torque"}
+THRESHOLD_RULES = {"threshold_run", "threshold_step", "threshold_study", "fig_study_threshold"}
 
 
 def snakemake(workdir, *args, config=None):
@@ -38,7 +42,7 @@ def snakemake(workdir, *args, config=None):
 
 
 #: the rules whose jobs load numba kernels that compile_kernels compiles first, by kernel set
-KERNEL_RULES = {"dc": {"dc_run", "fluid_torque_run", "dc_convergence", "dc_extremes"},
+KERNEL_RULES = {"dc": {"dc_run", "fluid_torque_run", "threshold_run", "dc_convergence", "dc_extremes"},
                 "shots": {"impact_shots", "shot_sensitivity", "shot_robustness",
                           "shot_convergence", "spin_shots", "lammps_verification"}}
 
@@ -342,7 +346,7 @@ def test_switching_the_rebound_source_leaves_the_fit_and_the_shots_be(tmp_path):
     assert "rule rebound_law" in changed.stdout and "rule shot_sensitivity" in changed.stdout
 
 
-RULE_HEADER = re.compile(r"^(?:rule (\w+)|use rule (\w+) as (\w+) with):\s*$", re.M)
+RULE_HEADER = re.compile(r"^(?:(?:rule|checkpoint) (\w+)|use rule (\w+) as (\w+) with):\s*$", re.M)
 
 
 def workflow_rules():
@@ -444,6 +448,42 @@ def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_pa
     jobs = scheduled(tmp_path, "results/studies/fluid_torque/St100_Sh0.05.nc", *PAPER_LAW, config=CI)
     n = len(yaml.safe_load(CI)["studies"]["fluid_torque_hold_ups"])
     assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}
+
+
+THRESHOLD = "results/studies/threshold/St100_Sh0.05.nc"
+
+
+@pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
+def test_the_threshold_study_is_scheduled_only_when_switched_on(tmp_path, target):
+    """studies.threshold.run: false schedules none of the study's jobs, neither for `all`
+    nor for the report; true schedules the first step (a checkpoint) with its runs, the
+    first midpoint's seeds (the later steps are known once it has run), the study and its
+    figure, and no grid run beyond the grid's own."""
+    off = scheduled(tmp_path, *target, "--config", "studies={threshold: {run: false}}", config=CI)
+    study = yaml.safe_load(CI)["studies"]["threshold"]
+    on = scheduled(tmp_path, *target, "--config", f"studies={{threshold: {json.dumps(study)}}}",
+                   config=CI)
+    assert not set(off) & THRESHOLD_RULES
+    assert on["threshold_run"] == study["seeds"] and on["threshold_step"] == 1
+    assert on["threshold_study"] == on["fig_study_threshold"] == 1
+    assert on["dc_run"] == off["dc_run"] and on["pt_numeric"] == off["pt_numeric"]
+
+
+def test_the_default_config_keeps_the_threshold_study_off_and_its_first_runs_are_named(tmp_path):
+    """config.yaml: off. Asked for alone, the study needs the first step's runs at the
+    bracket's rounded midpoint (replicates 0 .. seeds-1), the case's grid and its PT."""
+    assert yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["studies"]["threshold"]["run"] is False
+    run = snakemake(tmp_path, "-n", "--forceall", THRESHOLD, *PAPER_LAW, config=CI)
+    assert run.returncode == 0, run.stderr + run.stdout
+    study = yaml.safe_load(CI)["studies"]["threshold"]
+    first = number_name(round_midpoint(*study["bracket"]))
+    names = set(re.findall(r"results/studies/threshold/St100_Sh0\.05/M([0-9.e+-]+)_r(\d+)\.nc",
+                           run.stdout))
+    assert names == {(first, str(r)) for r in range(study["seeds"])}
+    jobs = _without_kernels(job_stats(run.stdout + run.stderr))
+    grid = len(yaml.safe_load(CI)["cases"][0]["dc"]["hold_ups"])
+    assert jobs == {"threshold_run": study["seeds"], "threshold_step": 1, "threshold_study": 1,
+                    "dc_run": grid, "dc_case": 1, "pt_numeric": 1}
 
 
 # Scripts run by hand: saltpipe.workflow.mock_snakemake builds the job's `snakemake` object.

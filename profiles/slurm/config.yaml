@@ -27,7 +27,8 @@ default-resources:
 # grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
 # benchmarks/out/ of a run of your own config.
 # The Snakefile's localrules (rebound_law, pt_analytic, pt_trajectory, critical_shields,
-# stability, dc_case, fluid_torque_study, report and the figures: 1-5 s each, under 250 MB)
+# stability, dc_case, fluid_torque_study, threshold_step, threshold_study, report and the
+# figures: 1-5 s each, under 250 MB)
 # run where snakemake runs and need no entry here.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
   compile_kernels:      {cpus_per_task: 1, mem_mb: 1000, runtime: 5}    # (22 s for the DC kernel, 12 s for the shots, 300 MB)
@@ -43,6 +44,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   fluid_torque_run:     {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
+  threshold_run:        {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
   lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of
@@ -50,5 +52,6 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
 groups:
   dc_run: dc_runs
   fluid_torque_run: dc_runs
+  threshold_run: dc_runs
 group-components:
   dc_runs: 8

@@ -209,6 +209,7 @@ def _cross_checks(config: dict) -> list[str]:
                     problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
     problems += _fluid_torque_study_checks(config)
+    problems += _threshold_study_checks(config)
     try:   # (the law's own check: a - b = a_y - b_y)
         paper_rebound_law(config)
     except ValueError as err:
@@ -416,6 +417,38 @@ def _fluid_torque_study_checks(config: dict) -> list[str]:
     return problems
 
 
+def threshold_study(config: dict) -> tuple[dict | None, dict]:
+    """The threshold study's case entry (studies.threshold.case, else figures.main_case;
+    None if it is not one of the cases) and its settings (studies.threshold, with the
+    case's dc.deposition_fraction). (studies.threshold.run says whether the default build
+    makes it.)"""
+    study = dict(config.get("studies", {}).get("threshold", {}))
+    chosen = study.get("case") or config["figures"]["main_case"]
+    name = case_name(chosen["St"], chosen["Sh"])
+    entry = next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) == name), None)
+    if entry is not None:
+        study["deposition_fraction"] = float(dc_settings(config, entry)["deposition_fraction"])
+    return entry, study
+
+
+def _threshold_study_checks(config: dict) -> list[str]:
+    study = config.get("studies", {}).get("threshold", {})
+    problems = []
+    lower, upper = study["bracket"]
+    if not lower < upper:
+        problems.append(f"studies.threshold.bracket = {study['bracket']!r}: must be [lower, upper] "
+                        "with lower < upper (hold-ups bracketing the onset of deposition)")
+    if study["max_seeds"] < study["seeds"]:
+        problems.append(f"studies.threshold.max_seeds = {study['max_seeds']!r}: must be >= "
+                        f"studies.threshold.seeds = {study['seeds']!r}")
+    entry, _ = threshold_study(config)
+    if entry is None and study.get("case"):    # (a bad figures.main_case is said above)
+        problems.append(f"studies.threshold.case = {case_name(study['case']['St'], study['case']['Sh'])}"
+                        ": not one of the cases "
+                        f"({', '.join(case_name(e['St'], e['Sh']) for e in config['cases'])})")
+    return problems
+
+
 def dc_options(settings: dict) -> DCOptions:
     """DCOptions from resolved DC settings (seed is not an option of one run)."""
     return options(DCOptions, settings)
@@ -437,4 +470,4 @@ def bed_options(config: dict, **changes) -> BedOptions:
 __all__ = ["ConfigError", "validate", "load_config", "section_defaults", "cases", "case", "case_name",
            "number_name", "make_case", "paper_rebound_law", "contact_law", "options",
            "shot_options", "bed_options", "numeric_options", "dc_settings", "dc_options",
-           "dc_study_settings", "main_case_entry", "fluid_torque_study"]
+           "dc_study_settings", "main_case_entry", "fluid_torque_study", "threshold_study"]

@@ -586,8 +586,10 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
 
 def dc_run(section: dict, output, checkpoint=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "dc": resolved settings,
-    "contact", "bed"}; its seed is config.run_seed of dc.seed, the case and M. Resumes from
-    `checkpoint` if one made with the same section exists. Returns the run's status."""
+    "contact", "bed"}, and optionally "replicate": r (a study's repeated runs, default 0);
+    its seed is config.run_seed of dc.seed, the case, M and r (r = 0: the grid run's seed).
+    Resumes from `checkpoint` if one made with the same section exists. Returns the run's
+    status."""
     from .dc.run import STATUS_FLAGS
     from .params import Flow
 
@@ -595,7 +597,7 @@ def dc_run(section: dict, output, checkpoint=None) -> int:
     name, flow = case_name(St, Sh), Flow(St=St, Sh=Sh)
     opts = dc_options(section["dc"])
     M = float(section["hold_up"])
-    seed = run_seed(int(section["dc"]["seed"]), name, M)
+    seed = run_seed(int(section["dc"]["seed"]), name, M, int(section.get("replicate", 0)))
     the_bed = dc_bed(section)
     result = run_dc(St, Sh, M, opts, the_bed, contact_law(section), seed,
                     checkpoint=checkpoint, key=io.section_hash(section))
@@ -632,6 +634,90 @@ def fluid_torque_study(section: dict, none_paths, stokes_paths, numeric_path, ou
                  *row["jump_height"].values, float(row["pt_stable_jump_height"]),
                  *row["jump_length"].values, float(row["pt_stable_jump_length"]),
                  *row["small_angle_e"].values, *row["small_angle_impact_spin"].values)
+    io.write_netcdf(ds, output)
+
+
+def _threshold_initial(section: dict) -> dict:
+    from .dc import threshold
+
+    study = section["threshold"]
+    return threshold.initial_state(study["bracket"], study["tolerance"], study["seeds"],
+                                   study["max_seeds"], study["max_steps"],
+                                   study["deposition_fraction"])
+
+
+def _read_state(path) -> dict:
+    import json
+
+    return json.loads(Path(path).read_text())
+
+
+def threshold_step(section: dict, state_path, run_paths, output) -> dict:
+    """One step of the threshold study's bisection (results/studies/threshold/<case>/
+    step<k>.json): the state after step k-1 (state_path; None: the initial state of
+    section = {"case", "threshold": studies.threshold with deposition_fraction}), the
+    frozen fractions of the runs it asked for (run_paths, replicates in order), the
+    decision and the state after (dc.threshold.bisection_after), written as JSON."""
+    import json
+
+    from .dc import threshold
+
+    state = _threshold_initial(section) if state_path is None else _read_state(state_path)
+    asked = threshold.runs_of(state)
+    runs = [io.open_dataset(p) for p in run_paths]
+    got = [float(r["hold_up_target"]) for r in runs]
+    if got != [m for m, _ in asked]:
+        raise ValueError(f"threshold step {state['step'] + 1}: runs at M = {got}, the state "
+                         f"asks for {asked}")
+    after = threshold.bisection_after(state, [float(r["frozen_fraction"]) for r in runs])
+    last = after["history"][-1]
+    log.info("threshold step %d: M = %g, %d seeds, frozen fraction %.4g +- %.2g against %g: %s; "
+             "bracket [%g, %g]; %s", last["step"], last["midpoint"], last["seeds"],
+             last["frozen_fraction_mean"], last["frozen_fraction_err"],
+             after["deposition_fraction"], last["decision"], *after["bracket"],
+             after["outcome"] if after["done"] else
+             f"next M = {after['next']['midpoint']:g} with {after['next']['seeds']} seeds")
+    io.write_text_atomic(output, json.dumps(after, indent=1) + "\n")
+    return after
+
+
+def threshold_study(section: dict, step_paths, run_paths, grid_path, numeric_path, output) -> None:
+    """The threshold study of one case (results/studies/threshold/<case>.nc): the last
+    bisection state (the last of step_paths; none: the initial state, already converged),
+    every run made (run_paths), M_c from the final bracket, the M of the largest flux by
+    a quadratic fit through the seed-mean Q(M) of the study's and the grid's runs
+    (grid_path: results/dc/<case>.nc, or None) around the largest, and the PT fold
+    (numeric_path)."""
+    from .dc import threshold
+
+    state = _read_state(step_paths[-1]) if step_paths else _threshold_initial(section)
+    runs = [io.open_dataset(p) for p in run_paths]
+    grid = io.open_dataset(grid_path) if grid_path else None
+    numeric = io.open_dataset(numeric_path) if numeric_path else None
+    table = {name: [float(r[name]) for r in runs]
+             for name in ("hold_up_target", "flux", "flux_err", "frozen_fraction", "deposition")}
+    table["from_grid"] = [0.0] * len(runs)
+    if grid is not None:     # (a grid run at a midpoint is the study's replicate 0 again)
+        keep = [k for k, m in enumerate(grid["hold_up_target"].values)
+                if float(m) not in table["hold_up_target"]]
+        for name in table:
+            table[name] += ([1.0] * len(keep) if name == "from_grid"
+                            else [float(grid[name].values[k]) for k in keep])
+    M = table["hold_up_target"]
+    hold_up, flux, flux_err, count = threshold.seed_means(M, table["flux"], table["flux_err"])
+    _, frozen, frozen_err, _ = threshold.seed_means(M, table["frozen_fraction"], np.zeros(len(M)))
+    _, deposition, _, _ = threshold.seed_means(M, table["deposition"], np.zeros(len(M)))
+    _, from_grid, _, _ = threshold.seed_means(M, table["from_grid"], np.zeros(len(M)))
+    points = {"hold_up": hold_up, "flux": flux, "flux_err": flux_err, "runs": count,
+              "frozen_fraction": frozen, "frozen_fraction_err": frozen_err,
+              "deposition": deposition, "from_grid": from_grid}
+    fit = threshold.quadratic_maximum(hold_up, flux, flux_err)
+    m_c = threshold.critical_hold_up(*state["bracket"])
+    ds = io.threshold_study_dataset(state, runs, grid, numeric, points, fit, m_c, section)
+    log.info("threshold study %s: %s after %d steps, %d runs; M_c = %.4g +- %.2g; largest Q at "
+             "M = %.4g +- %.2g (%s); PT fold M_max = %.4g", section["case"], state["outcome"],
+             state["step"], len(runs), *m_c, fit["hold_up"], fit["hold_up_err"], fit["status"],
+             float(ds["pt_fold_hold_up"]))
     io.write_netcdf(ds, output)
 
 

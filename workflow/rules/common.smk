@@ -7,6 +7,7 @@
 # reproduction, config/config.yaml, is used, with any --config values merged over it
 # (saltpipe.workflow.workflow_config).
 
+import json
 import os
 import re
 import sys
@@ -60,13 +61,16 @@ def bench(rule, job=None, jobs=None, when=True):
     files by rule from this layout).
 
     It also records which jobs this config runs, for the report: `jobs`, the wildcards of each
-    (required with `job`), and `when`, whether the config runs it at all (a bool, or a
+    (required with `job`; or a function of no argument giving them, for jobs known only once
+    a checkpoint has run, called when the report asks), and `when`, whether the config runs it at all (a bool, or a
     function of no argument for a switch set in a later file, called at DAG time).
     """
     if (job is None) != (jobs is None):
         raise ValueError(f"bench({rule!r}): give both the job pattern and the jobs, or neither")
     pattern = f"benchmarks/out/{rule}.tsv" if job is None else f"benchmarks/out/{rule}/{job}.tsv"
-    BENCHMARK_JOBS[rule] = (pattern, [{}] if jobs is None else list(jobs), when)
+    if jobs is not None and not callable(jobs):
+        jobs = list(jobs)
+    BENCHMARK_JOBS[rule] = (pattern, [{}] if jobs is None else jobs, when)
     return pattern
 
 
@@ -93,7 +97,7 @@ def benchmark_logs():
         pattern, jobs, when = BENCHMARK_JOBS[each.name]
         log_pattern = strip_wildcard_constraints(str(each.log[0])) if each.log else None
         if when() if callable(when) else when:
-            for wildcards in jobs:
+            for wildcards in jobs() if callable(jobs) else jobs:
                 files[pattern.format(**wildcards)] = (
                     None if log_pattern is None else log_pattern.format(**wildcards)
                 )
@@ -160,6 +164,91 @@ def _fluid_torque_run_config(wc):
     return {**grid, "dc": {**grid["dc"], "fluid_torque": "stokes"}}
 
 
+def threshold_run_file(hold_up, replicate):
+    """A run file of the threshold study: results/studies/threshold/<case>/M<value>_r<r>.nc."""
+    return f"{THRESHOLD_FOLDER}/M{number_name(hold_up)}_r{int(replicate)}.nc"
+
+
+def threshold_step_file(step):
+    return f"{THRESHOLD_FOLDER}/step{int(step)}.json"
+
+
+def _threshold_state(step):
+    """The bisection's state after `step`: 0, the initial one (from the config, so that a
+    dry run shows the first step's runs); k, the file of checkpoint threshold_step (made
+    first if it is not yet: Snakemake re-evaluates the DAG once it is)."""
+    if step == 0:
+        return THRESHOLD_INITIAL
+    made = checkpoints.threshold_step.get(case=THRESHOLD_CASE, step=str(step)).output[0]
+    return json.loads(Path(made).read_text())
+
+
+def _threshold_step_inputs(wc):
+    """The inputs of step k: the runs that the state after step k-1 asks for, and that
+    state's file (none for k = 1: the initial state is the config's)."""
+    step = int(wc.step)
+    if step > THRESHOLD_SETTINGS["max_steps"]:
+        raise ValueError(f"threshold step {step}: beyond studies.threshold.max_steps")
+    state = _threshold_state(step - 1)
+    inputs = {"runs": [threshold_run_file(m, r) for m, r in threshold_runs_of(state)]}
+    if step > 1:
+        inputs["state"] = threshold_step_file(step - 1)
+    return inputs
+
+
+def _threshold_study_inputs(wc):
+    """Every step's file up to the one that says done and the runs they asked for (each
+    once)."""
+    state, step, steps, runs = THRESHOLD_INITIAL, 0, [], []
+    while not state["done"] and step < THRESHOLD_SETTINGS["max_steps"]:
+        runs += [threshold_run_file(m, r) for m, r in threshold_runs_of(state)]
+        step += 1
+        state = _threshold_state(step)
+        steps.append(threshold_step_file(step))
+    return {"steps": steps, "runs": list(dict.fromkeys(runs))}
+
+
+def _threshold_grid(wc):
+    """The case's DC grid dataset, if it has one (the study compares with its flags)."""
+    return [f"results/dc/{THRESHOLD_CASE}.nc"] if THRESHOLD_CASE in DC_CASES else []
+
+
+def _threshold_made():
+    """(the steps, the runs) of the bisection that the DAG holds now: the initial state's
+    runs and step, then those of every step file already on disk (the report's benchmark
+    files: known as the checkpoints run)."""
+    state, step, steps, runs = THRESHOLD_INITIAL, 0, [], []
+    while not state["done"] and step < THRESHOLD_SETTINGS["max_steps"]:
+        runs += threshold_runs_of(state)
+        step += 1
+        steps.append({"case": THRESHOLD_CASE, "step": str(step)})
+        made = Path(threshold_step_file(step))
+        if not made.exists():
+            break
+        state = json.loads(made.read_text())
+    return steps, [
+        {"case": THRESHOLD_CASE, "value": number_name(m), "replicate": str(r)}
+        for m, r in dict.fromkeys(runs)
+    ]
+
+
+def _threshold_run_config(wc):
+    if number_name(wc.value) != wc.value:
+        raise ValueError(
+            f"M{wc.value}: not a canonical name of a hold-up (config.number_name: "
+            f"M{number_name(wc.value)})"
+        )
+    # the grid run's section at this M (its settings, its initial state: particles at rest)
+    # with the replicate: r = 0 has the grid run's seed (config.run_seed)
+    return {
+        "case": {k: THRESHOLD_ENTRY[k] for k in ("St", "Sh")},
+        "hold_up": float(wc.value),
+        "dc": dc_settings(config, THRESHOLD_ENTRY),
+        **section("contact", "bed"),
+        "replicate": int(wc.replicate),
+    }
+
+
 # the functions of pt.smk
 def _stability_dc(wc):
     """The case's DC dataset, when the case has DC runs: the file then says where each
@@ -185,6 +274,7 @@ FIGURE_GROUPS = {
         for name in ("impact_shots", "pt_numeric", "dc")
     },
     "study_fluid_torque": ("studies", "fluid torque"),
+    "study_threshold": ("studies", "onset of deposition"),
 }
 
 
@@ -252,6 +342,9 @@ def _report_inputs(wildcards):
     if FLUID_TORQUE_ON:  # the study and its figure, only when switched on
         inputs["fluid_torque"] = FLUID_TORQUE_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    if THRESHOLD_ON:
+        inputs["threshold"] = THRESHOLD_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_threshold.png"]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
     inputs["captions"] = [
         caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]

@@ -138,3 +138,90 @@ rule fluid_torque_study:
         config={"case": FLUID_TORQUE_CASE, "hold_ups": FLUID_TORQUE_VALUES},
     script:
         "../scripts/fluid_torque_study.py"
+
+
+# Study: the onset of deposition (studies.threshold). A bisection in M driven by checkpoint
+# threshold_step: step k reads the state after step k-1 (the initial one from the config)
+# and the frozen fractions of the runs it asked for, decides (saltpipe.dc.threshold) and
+# writes the state after, with the next runs; threshold_study asks for step after step
+# until a state says done. Each run is an ordinary DC run file (it resumes, and runs on
+# SLURM, as a grid run); replicate r = 0 has the grid run's seed at the same M.
+from saltpipe.config import threshold_study
+from saltpipe.dc.threshold import initial_state as threshold_initial_state
+from saltpipe.dc.threshold import runs_of as threshold_runs_of
+
+THRESHOLD_ENTRY, _threshold_config = threshold_study(config)
+THRESHOLD_CASE = case_name(THRESHOLD_ENTRY["St"], THRESHOLD_ENTRY["Sh"])
+THRESHOLD_ON = bool(_threshold_config["run"])
+THRESHOLD_SETTINGS = {k: v for k, v in _threshold_config.items() if k not in ("run", "case")}
+THRESHOLD_INITIAL = threshold_initial_state(
+    THRESHOLD_SETTINGS["bracket"],
+    THRESHOLD_SETTINGS["tolerance"],
+    THRESHOLD_SETTINGS["seeds"],
+    THRESHOLD_SETTINGS["max_seeds"],
+    THRESHOLD_SETTINGS["max_steps"],
+    THRESHOLD_SETTINGS["deposition_fraction"],
+)
+THRESHOLD_FOLDER = f"results/studies/threshold/{THRESHOLD_CASE}"
+THRESHOLD_STUDY = f"results/studies/threshold/{THRESHOLD_CASE}.nc"
+
+
+use rule dc_run as threshold_run with:
+    output:
+        "results/studies/threshold/{case}/M{value}_r{replicate}.nc",
+    log:
+        "logs/studies/threshold/{case}/M{value}_r{replicate}.log",
+    benchmark:
+        bench(
+            "threshold_run",
+            "{case}/M{value}_r{replicate}",
+            when=THRESHOLD_ON,
+            jobs=lambda: _threshold_made()[1],
+        )
+    wildcard_constraints:
+        case=re.escape(THRESHOLD_CASE),
+        value=r"[0-9.e+-]+",
+        replicate=r"[0-9]+",
+    params:
+        config=_threshold_run_config,
+        checkpoint=lambda wc: f"{THRESHOLD_FOLDER}/M{wc.value}_r{wc.replicate}.checkpoint.npz",
+
+
+checkpoint threshold_step:
+    input:
+        unpack(_threshold_step_inputs),
+    output:
+        "results/studies/threshold/{case}/step{step}.json",
+    log:
+        "logs/studies/threshold/{case}/step{step}.log",
+    benchmark:
+        bench(
+            "threshold_step",
+            "{case}/step{step}",
+            when=THRESHOLD_ON,
+            jobs=lambda: _threshold_made()[0],
+        )
+    wildcard_constraints:
+        case=re.escape(THRESHOLD_CASE),
+        step=r"[1-9][0-9]*",
+    params:
+        config={"case": THRESHOLD_CASE, "threshold": THRESHOLD_SETTINGS},
+    script:
+        "../scripts/threshold_step.py"
+
+
+rule threshold_study:
+    input:
+        unpack(_threshold_study_inputs),
+        numeric=f"results/pt_numeric/{THRESHOLD_CASE}.nc",
+        grid=_threshold_grid,
+    output:
+        THRESHOLD_STUDY,
+    log:
+        f"logs/studies/threshold/{THRESHOLD_CASE}.log",
+    benchmark:
+        bench("threshold_study", when=THRESHOLD_ON)
+    params:
+        config={"case": THRESHOLD_CASE, "threshold": THRESHOLD_SETTINGS},
+    script:
+        "../scripts/threshold_study.py"

@@ -208,3 +208,18 @@ rule fig_study_fluid_torque:
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_study_fluid_torque.py"
+
+
+rule fig_study_threshold:
+    input:
+        study=THRESHOLD_STUDY,
+    output:
+        figure_files("study_threshold"),
+    log:
+        "logs/figures/study_threshold.log",
+    benchmark:
+        bench("fig_study_threshold", when=THRESHOLD_ON)
+    params:
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/fig_study_threshold.py"

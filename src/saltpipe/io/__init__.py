@@ -20,6 +20,6 @@ from .pt import (  # noqa: F401
 )
 from .checkpoint import RunLocked, load_checkpoint, run_lock, save_checkpoint  # noqa: F401
 from .dc import (  # noqa: F401
-    dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, FLUID_TORQUE_ARMS, fluid_torque_study_dataset,
+    dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, FLUID_TORQUE_ARMS, fluid_torque_study_dataset, threshold_study_dataset,
 )
 from .results import open_results  # noqa: F401

@@ -227,7 +227,10 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section,
                        "fluid_origin": opts["fluid_origin"],
                        "fluid_torque": opts.get("fluid_torque", "none"),
                        "bed_variant": bed_variant,
-                       **({"collisions": "binary"} if "collisions" in result else {})},
+                       **({"collisions": "binary"} if "collisions" in result else {}),
+                       **({"replicate": int(config_section["replicate"])}
+                          if isinstance(config_section, dict) and "replicate" in config_section
+                          else {})},
                       case=(St, Sh))
     set_flags(ds, "status", STATUS_FLAGS)
     return ds
@@ -384,3 +387,120 @@ register({
     "dc_beyond_fold": ("1", "the DC run's hold-up exceeds the numerical PT's M_max (1) or not (0)"),
     "dc_deposition": ("1", "the DC run is in the deposition regime (1) or not (0)"),
 })
+
+
+# --- the threshold study (studies.threshold) ---------------------------------------------
+_THRESHOLD_RUN = ("hold_up", "frozen_fraction", "deposition", "flux", "flux_err", "status",
+                  "wall_time", "seed")
+register({
+    "threshold_run": ("1", "index of a DC run of the threshold study (increasing M, then replicate)"),
+    "bisection_step": ("1", "step k of the bisection (1: the first midpoint's runs)"),
+    "replicate": ("1", "replicate r of a study's DC run at one hold-up: its seed is "
+                       "config.run_seed of dc.seed, the case, M and r (r = 0: the grid run's seed)"),
+    "step_hold_up": ("rho_p d", "bisection step: the bracket's midpoint M where its runs were made "
+                                "(rounded to its canonical name)"),
+    "step_seeds": ("1", "bisection step: runs (replicates 0 .. n-1) at its midpoint"),
+    "step_frozen_fraction": ("1", "bisection step: seed mean of the runs' frozen fraction"),
+    "step_frozen_fraction_err": ("1", "standard error of step_frozen_fraction (seed spread / sqrt(n))"),
+    "step_decision": ("1", "bisection step: the seed mean below or above dc.deposition_fraction by "
+                           "more than two standard errors, or undecided"),
+    "bracket_lower": ("rho_p d", "lower end of the bisection bracket after the step (no deposition)"),
+    "bracket_upper": ("rho_p d", "upper end of the bisection bracket after the step (deposition)"),
+    "critical_hold_up": ("rho_p d", "onset of deposition M_c: the midpoint of the final bracket"),
+    "critical_hold_up_err": ("rho_p d", "error of critical_hold_up: the final bracket's half-width"),
+    "threshold_outcome": ("1", "how the bisection ended (below_bracket/above_bracket: every decision "
+                               "went one way, the onset may lie outside the initial bracket)"),
+    "point_hold_up": ("rho_p d", "a hold-up of the study's or the grid's DC runs"),
+    "point_runs": ("1", "DC runs at point_hold_up"),
+    "point_flux": ("rho_p d sqrt(g' d)", "mean flux Q of the runs at point_hold_up"),
+    "point_flux_err": ("rho_p d sqrt(g' d)", "error of point_flux: the larger of the seed spread's "
+                                             "standard error and the runs' own errors combined"),
+    "point_frozen_fraction": ("1", "mean frozen fraction of the runs at point_hold_up"),
+    "point_frozen_fraction_err": ("1", "standard error of point_frozen_fraction (seed spread / "
+                                       "sqrt(runs); 0 for one run)"),
+    "point_deposition": ("1", "fraction of the runs at point_hold_up flagged as deposition"),
+    "point_from_grid": ("1", "the point is a run of the case's fixed DC grid (1) or of the study (0)"),
+    "point_in_fit": ("1", "the point is one of those of the quadratic fit of Q(M) (1) or not (0)"),
+    "flux_fit_power": ("1", "power of ln M of a coefficient of the quadratic fit"),
+    "flux_fit_coefficient": ("rho_p d sqrt(g' d)", "coefficients c_k of the weighted fit "
+                                                   "Q = c0 + c1 ln M + c2 (ln M)^2 around the largest Q"),
+    "flux_fit_status": ("1", "how the quadratic fit of Q(M) ended"),
+    "largest_flux_hold_up": ("rho_p d", "M of the largest flux: the vertex of the quadratic fit"),
+    "largest_flux_hold_up_err": ("rho_p d", "error of largest_flux_hold_up (the fit's covariance, "
+                                            "propagated linearly)"),
+    "largest_flux": ("rho_p d sqrt(g' d)", "the fitted flux Q at largest_flux_hold_up"),
+    "pt_fold_hold_up": ("rho_p d", "fold hold-up M_max of the case's numerical PT "
+                                   "(results/pt_numeric/<case>.nc fold_hold_up)"),
+})
+
+
+def threshold_study_dataset(state: dict, runs: list[xr.Dataset], grid: xr.Dataset | None,
+                            numeric: xr.Dataset | None, points: dict, fit: dict,
+                            critical: tuple[float, float], config_section) -> xr.Dataset:
+    """The threshold study of one case: every run made (on threshold_run), the bisection's
+    steps (on bisection_step: midpoint, seeds, seed mean and error of the frozen fraction,
+    decision, bracket after), M_c +- error from the final bracket, the points of Q(M) (the
+    study's and the grid's runs, seed means, on flux_point) with the quadratic fit around
+    the largest Q and its vertex, and the PT fold M_max. state: the last bisection state
+    (dc.threshold), points and fit: as dc.threshold.seed_means / quadratic_maximum give
+    them (points a dict of the point_* arrays without the prefix)."""
+    from ..dc.run import STATUS_FLAGS
+    from ..dc.threshold import DECISIONS, DECISION_SIGMAS, FIT_STATUS, OUTCOMES
+
+    runs = sorted(runs, key=lambda r: (float(r["hold_up_target"]), int(r.attrs.get("replicate", 0))))
+    data = {name: ("threshold_run", np.array([r[name].values for r in runs]).reshape(-1))
+            for name in _THRESHOLD_RUN}
+    data["replicate"] = ("threshold_run", np.array([int(r.attrs.get("replicate", 0)) for r in runs],
+                                                   dtype=np.int64))
+    history = state["history"]
+    step = {"step_hold_up": "midpoint", "step_seeds": "seeds",
+            "step_frozen_fraction": "frozen_fraction_mean",
+            "step_frozen_fraction_err": "frozen_fraction_err"}
+    for name, key in step.items():
+        data[name] = ("bisection_step", np.array([h[key] for h in history], dtype=float))
+    data["step_seeds"] = ("bisection_step", data["step_seeds"][1].astype(np.int64))
+    data["step_decision"] = ("bisection_step", np.array([DECISIONS[h["decision"]] for h in history],
+                                                        dtype=np.int8))
+    data["bracket_lower"] = ("bisection_step", np.array([h["bracket"][0] for h in history], float))
+    data["bracket_upper"] = ("bisection_step", np.array([h["bracket"][1] for h in history], float))
+    data["critical_hold_up"] = ((), float(critical[0]))
+    data["critical_hold_up_err"] = ((), float(critical[1]))
+    data["threshold_outcome"] = ((), np.int8(OUTCOMES[state["outcome"]]))
+    for name in ("runs", "flux", "flux_err", "frozen_fraction", "frozen_fraction_err",
+                 "deposition", "from_grid"):
+        data["point_" + name] = ("point_hold_up", np.asarray(points[name]))
+    data["point_in_fit"] = ("point_hold_up", np.asarray(fit["used"], dtype=np.int8))
+    data["point_from_grid"] = ("point_hold_up", data["point_from_grid"][1].astype(np.int8))
+    data["flux_fit_coefficient"] = ("flux_fit_power", np.asarray(fit["coefficients"], float))
+    data["flux_fit_status"] = ((), np.int8(FIT_STATUS[fit["status"]]))
+    data["largest_flux_hold_up"] = ((), float(fit["hold_up"]))
+    data["largest_flux_hold_up_err"] = ((), float(fit["hold_up_err"]))
+    data["largest_flux"] = ((), float(fit["flux"]))
+    fold = (float(numeric["fold_hold_up"]) if numeric is not None and "fold_hold_up" in numeric
+            else np.nan)
+    data["pt_fold_hold_up"] = ((), fold)
+    first = runs[0].attrs if runs else (grid.attrs if grid is not None else {})
+    coords = {"threshold_run": np.arange(len(runs)),
+              "bisection_step": np.arange(1, len(history) + 1),
+              "point_hold_up": np.asarray(points["hold_up"], float),
+              "flux_fit_power": np.arange(3)}
+    ds = make_dataset(
+        data, coords,
+        "Onset of deposition by bisection in M, and the M of the largest flux", config_section,
+        {"initial_state": "every run starts as the grid's: a row of particles at rest near the "
+                          "bed (dc.initial_height, dc.initial_spacing); the deposition regime "
+                          "may depend on the initial state (paper, section 2.3)",
+         "initial_bracket_lower": float(state["initial_bracket"][0]),
+         "initial_bracket_upper": float(state["initial_bracket"][1]),
+         "tolerance": float(state["tolerance"]), "seeds": int(state["seeds"]),
+         "max_seeds": int(state["max_seeds"]), "max_steps": int(state["max_steps"]),
+         "deposition_fraction": float(state["deposition_fraction"]),
+         "decision_sigmas": float(DECISION_SIGMAS),
+         "replicate_seed": "replicate r runs with config.run_seed(dc.seed, case, M, r); r = 0 "
+                           "has the seed of a grid run at the same M"},
+        case=(first["St"], first["Sh"]) if first else None)
+    set_flags(ds, "status", STATUS_FLAGS)
+    set_flags(ds, "step_decision", {v: k for k, v in DECISIONS.items()})
+    set_flags(ds, "threshold_outcome", {v: k for k, v in OUTCOMES.items()})
+    set_flags(ds, "flux_fit_status", {v: k for k, v in FIT_STATUS.items()})
+    return ds

@@ -83,3 +83,68 @@ def _decade_at_least(ax, hold_ups):
     if m.size and m.max() < 10 * m.min():
         mid = np.sqrt(m.min() * m.max())
         ax.set_xlim(mid / 4.0, mid * 4.0)
+
+
+def threshold_study(study: xr.Dataset):
+    """The threshold study (results/studies/threshold/<case>.nc) against M: (a) the frozen
+    fraction, seed mean +- 2 standard errors, at the bisection's midpoints and the grid's
+    hold-ups, with dc.deposition_fraction, the bracket after each step, M_c +- error and the
+    PT fold; (b) Q(M) of the same points with the quadratic fit and the M of the largest Q
+    +- error."""
+    M = study["point_hold_up"].values.astype(float)
+    grid = study["point_from_grid"].values.astype(bool)
+    used = study["point_in_fit"].values.astype(bool)
+    m_c, m_c_err = float(study["critical_hold_up"]), float(study["critical_hold_up_err"])
+    fold = float(study["pt_fold_hold_up"])
+    with figure_style():
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(TEXT_WIDTH, 5.4), sharex=True)
+        phi = study["point_frozen_fraction"].values.astype(float)
+        phi_err = 2.0 * np.nan_to_num(study["point_frozen_fraction_err"].values.astype(float))
+        for mask, marker, color, label in ((~grid, "o", "C3", "threshold study (seed mean ± 2 SE)"),
+                                           (grid, "s", "C1", "fixed DC grid")):
+            top.errorbar(M[mask], phi[mask], yerr=phi_err[mask], fmt=marker, color=color, ms=3.5,
+                         elinewidth=0.7, capsize=1.5, label=label, zorder=3)
+        threshold = float(study.attrs.get("deposition_fraction", np.nan))
+        top.axhline(threshold, color="0.3", ls="--", lw=0.8, label="dc.deposition_fraction")
+        steps = study["bisection_step"].values
+        level = np.linspace(0.95, 0.6, max(len(steps), 1))
+        for k, step in enumerate(steps):
+            lo, hi = float(study["bracket_lower"].values[k]), float(study["bracket_upper"].values[k])
+            top.plot([lo, hi], [level[k]] * 2, "-", color="0.6", lw=2.0,
+                     transform=top.get_xaxis_transform(), label="bracket after each step" if k == 0 else None)
+            top.annotate(str(int(step)), (float(study["step_hold_up"].values[k]), level[k]),
+                         xycoords=("data", "axes fraction"), fontsize=6, ha="center", va="bottom")
+        for ax in (top, bottom):
+            if np.isfinite(m_c):
+                ax.axvspan(m_c - m_c_err, m_c + m_c_err, color="C3", alpha=0.15, lw=0,
+                           label=r"onset $M_c$" if ax is top else None)
+            if np.isfinite(fold):
+                ax.axvline(fold, color=PT_COLOR, ls=":", lw=1.0,
+                           label=r"numerical PT fold $M_\mathrm{max}$" if ax is top else None)
+        top.set(ylabel="frozen fraction of the hold-up")
+        Q = study["point_flux"].values.astype(float)
+        Q_err = np.nan_to_num(study["point_flux_err"].values.astype(float))
+        for mask, marker, color in ((~grid, "o", "C3"), (grid, "s", "C1")):
+            for fit_mask, face in ((used, color), (~used, "none")):
+                pick = mask & fit_mask
+                bottom.errorbar(M[pick], Q[pick], yerr=Q_err[pick], fmt=marker, color=color,
+                                mfc=face, ms=3.5, elinewidth=0.7, capsize=1.5, zorder=3)
+        c = study["flux_fit_coefficient"].values.astype(float)
+        if used.sum() >= 3 and np.all(np.isfinite(c)):
+            x = np.linspace(np.log(M[used].min()), np.log(M[used].max()), 100)
+            bottom.plot(np.exp(x), c[0] + c[1] * x + c[2] * x * x, "-", color="C0", lw=1.0,
+                        label="quadratic fit in ln M")
+        m_q, m_q_err = float(study["largest_flux_hold_up"]), float(study["largest_flux_hold_up_err"])
+        if np.isfinite(m_q):
+            bottom.axvspan(max(m_q - m_q_err, M.min() / 2), m_q + m_q_err, color="C0", alpha=0.15,
+                           lw=0, label="M of the largest Q")
+        bottom.set(xscale="log", xlabel=HOLD_UP_LABEL, ylabel=FLUX_LABEL)
+        _decade_at_least(bottom, M)
+        bottom.xaxis.set_minor_formatter(NullFormatter())
+        panel_label(top, "a")
+        panel_label(bottom, "b")
+        legend_below(fig, ncols=2, fontsize=7)
+        St, Sh = study.attrs.get("St"), study.attrs.get("Sh")
+        if St is not None and Sh is not None:
+            fig.suptitle(f"Onset of deposition: St = {float(St):g}, Sh = {float(Sh):g}", fontsize=9)
+    return fig
