@@ -121,20 +121,31 @@ def figures(analytic_datasets, make_torque_study):
         "pt.work_precision": lambda: pt.work_precision(fake_pt_study()),
         "dc.work_precision": lambda: dc.work_precision(fake_dc_studies()),
         "fluid_torque_study": lambda: studies.fluid_torque_study(make_torque_study()),
+        "threshold_study": lambda: studies.threshold_study(fake_threshold_study()),
     }
+
+
+def fake_threshold_study():
+    """A threshold study made by its stages from tiny run files (test_threshold)."""
+    import tempfile
+
+    from test_threshold import threshold_study_file
+
+    with tempfile.TemporaryDirectory() as folder:
+        return io.open_dataset(threshold_study_file(Path(folder))[0]).load()
 
 
 #: the figures checked (every figure function of saltpipe.plotting: the next test)
 FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
-           "dc.work_precision", "fluid_torque_study"]
+           "dc.work_precision", "fluid_torque_study", "threshold_study"]
 
 
 def test_every_figure_function_is_checked(analytic_datasets, make_torque_study):
     found = set()
     for module in (analytic, dc, pt, rebound, studies):
         for name in dir(module):
-            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|fluid_torque_study", name):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|fluid_torque_study|threshold_study", name):
                 found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
                           else name)
     assert found == set(FIGURES) == set(figures(analytic_datasets, make_torque_study))

@@ -247,3 +247,28 @@ def test_the_threshold_figure_draws_the_studys_file(tmp_path):
     fig = threshold_study(io.open_dataset(threshold_study_file(tmp_path)[0]))
     assert len(fig.axes) == 2 and fig.axes[1].get_xscale() == "log"
     plt.close(fig)
+
+
+def test_the_report_compares_m_c_with_the_pt_fold_and_the_grids_flags(tmp_path):
+    import xarray as xr
+
+    from saltpipe import io, report
+
+    ds = io.open_dataset(threshold_study_file(tmp_path)[0])
+    m_c, err = float(ds["critical_hold_up"]), float(ds["critical_hold_up_err"])
+
+    def section(fold, flags):
+        grid = xr.Dataset({"deposition": ("hold_up_target", flags)},
+                          coords={"hold_up_target": [0.012, 0.031, 0.05]})
+        doc = report.Document("t")
+        report._threshold_section(doc, ds.assign(pt_fold_hold_up=fold), grid)
+        return doc.markdown()
+
+    text = section(0.072, [0, 0, 1])
+    assert f"| onset of deposition M_c | {report.pm(m_c, err)} | bisection: converged |" in text
+    assert f"M_c / M_max = {report.g(m_c / 0.072)}; below the fold" in text
+    assert "the grid brackets the onset in [0.031, 0.05]; M_c agrees with it" in text
+    # a grid flagging deposition from 0.031 on (below M_c - error) disagrees; a fold below
+    # M_c says so
+    text = section(0.02, [0, 1, 1])
+    assert "[0.012, 0.031]; M_c differs from it" in text and "above the fold" in text
