@@ -97,7 +97,7 @@ def threshold_study(study: xr.Dataset):
     m_c, m_c_err = float(study["critical_hold_up"]), float(study["critical_hold_up_err"])
     fold = float(study["pt_fold_hold_up"])
     with figure_style():
-        fig, (top, bottom) = plt.subplots(2, 1, figsize=(TEXT_WIDTH, 5.4), sharex=True)
+        fig, (top, bottom) = plt.subplots(2, 1, figsize=(TEXT_WIDTH, 5.8))
         phi = study["point_frozen_fraction"].values.astype(float)
         phi_err = 2.0 * np.nan_to_num(study["point_frozen_fraction_err"].values.astype(float))
         for mask, marker, color, label in ((~grid, "o", "C3", "threshold study (seed mean ± 2 SE)"),
@@ -112,8 +112,8 @@ def threshold_study(study: xr.Dataset):
             lo, hi = float(study["bracket_lower"].values[k]), float(study["bracket_upper"].values[k])
             top.plot([lo, hi], [level[k]] * 2, "-", color="0.6", lw=2.0,
                      transform=top.get_xaxis_transform(), label="bracket after each step" if k == 0 else None)
-            top.annotate(str(int(step)), (float(study["step_hold_up"].values[k]), level[k]),
-                         xycoords=("data", "axes fraction"), fontsize=6, ha="center", va="bottom")
+            top.annotate(str(int(step)), (hi, level[k]), xytext=(2, 0), textcoords="offset points",
+                         xycoords=("data", "axes fraction"), fontsize=6, ha="left", va="center")
         for ax in (top, bottom):
             if np.isfinite(m_c):
                 ax.axvspan(m_c - m_c_err, m_c + m_c_err, color="C3", alpha=0.15, lw=0,
@@ -121,7 +121,12 @@ def threshold_study(study: xr.Dataset):
             if np.isfinite(fold):
                 ax.axvline(fold, color=PT_COLOR, ls=":", lw=1.0,
                            label=r"numerical PT fold $M_\mathrm{max}$" if ax is top else None)
-        top.set(ylabel="frozen fraction of the hold-up")
+        # (a) over the initial bracket, where the bisection works; (b) over every run
+        lo = float(study.attrs.get("initial_bracket_lower", np.nanmin(M)))
+        hi = float(study.attrs.get("initial_bracket_upper", np.nanmax(M)))
+        top.set(xscale="log", xlim=(lo / 1.15, hi * 1.15), xlabel=HOLD_UP_LABEL,
+                ylabel="frozen fraction of the hold-up")
+        decimal_log_ticks(top.xaxis)
         Q = study["point_flux"].values.astype(float)
         Q_err = np.nan_to_num(study["point_flux_err"].values.astype(float))
         for mask, marker, color in ((~grid, "o", "C3"), (grid, "s", "C1")):
