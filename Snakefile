@@ -46,6 +46,9 @@ localrules:
     fig_study_fluid_torque,
     fig_study_random_bed,
     fig_study_collisions,
+    threshold_step,
+    threshold_study,
+    fig_study_threshold,
 
 
 rule all:
@@ -73,3 +76,6 @@ rule all:
         VERIFICATION_TARGETS,  # results/verification/lammps.nc when verification.lammps is on
         # the studies beyond the paper's model, each only when switched on
         [f for study in SWITCH_ON for f in switch_study_outputs(study)],
+        ([THRESHOLD_STUDY] + expand("results/figures/study_threshold.{ext}", ext=FIGURE_FORMATS))
+        if THRESHOLD_ON
+        else [],

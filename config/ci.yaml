@@ -159,6 +159,13 @@ studies:            # tiny: each at one or two of the main case's hold-ups
   fluid_torque: {run: true, hold_ups: [1.6e-3, 1.2e-2]}
   random_bed: {run: true, hold_ups: [1.2e-2]}
   collisions: {run: true, hold_ups: [1.6e-3, 1.2e-2]}
+  threshold:        # tiny: the ci runs deposit between M = 0.031 and 0.05; at most 5 runs
+    run: true
+    bracket: [0.031, 0.05]
+    tolerance: 0.05
+    seeds: 2
+    max_seeds: 3
+    max_steps: 2
 
 figures:
   dpi: 100

@@ -139,6 +139,19 @@ def _error_after(change) -> str:
                          bed={"polydispersity": 0}),
                 c["cases"][0].update(dc={"hold_ups": [0.012]})),
      ["studies.random_bed.run = true", "bed.polydispersity", "must be positive"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0.05, 0.031]}}),
+     ["studies.threshold.bracket", "[0.05, 0.031]", "lower < upper"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0, 0.05]}}),
+     ["studies.threshold.bracket[0]", "0", "> 0"]),
+    (lambda c: c.update(studies={"threshold": {"bracket": [0.031]}}),
+     ["studies.threshold.bracket", "at least 2"]),
+    (lambda c: c.update(studies={"threshold": {"seeds": 4, "max_seeds": 3}}),
+     ["studies.threshold.max_seeds", "3", "studies.threshold.seeds = 4"]),
+    (lambda c: c.update(studies={"threshold": {"seeds": 1}}), ["studies.threshold.seeds", "1", ">= 2"]),
+    (lambda c: c.update(studies={"threshold": {"tolerance": 0}}),
+     ["studies.threshold.tolerance", "0", ">= 0.0001"]),
+    (lambda c: c.update(studies={"threshold": {"case": {"St": 60, "Sh": 0.05}}}),
+     ["studies.threshold.case", "St60_Sh0.05", "not one of the cases", "St100_Sh0.05"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     message = _error_after(change)

@@ -232,3 +232,18 @@ use rule fig_study_fluid_torque as fig_study_collisions with:
         "logs/figures/study_collisions.log",
     benchmark:
         bench("fig_study_collisions", when="collisions" in SWITCH_ON)
+
+
+rule fig_study_threshold:
+    input:
+        study=THRESHOLD_STUDY,
+    output:
+        figure_files("study_threshold"),
+    log:
+        "logs/figures/study_threshold.log",
+    benchmark:
+        bench("fig_study_threshold", when=THRESHOLD_ON)
+    params:
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/fig_study_threshold.py"
