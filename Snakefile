@@ -44,6 +44,7 @@ localrules:
     fig_dc_convergence,
     fig_shot_convergence,
     fig_study_fluid_torque,
+    fig_study_law_uncertainty,
 
 
 rule all:
@@ -75,4 +76,10 @@ rule all:
             + expand("results/figures/study_fluid_torque.{ext}", ext=FIGURE_FORMATS)
         )
         if FLUID_TORQUE_ON
+        else [],
+        (
+            [LAW_UNCERTAINTY_STUDY]
+            + expand("results/figures/study_law_uncertainty.{ext}", ext=FIGURE_FORMATS)
+        )
+        if LAW_UNCERTAINTY_ON
         else [],

@@ -155,9 +155,11 @@ dc_extremes:        # tiny
     - {label: twice the PT fold (deposition), St: 100, Sh: 0.05, hold_up: 0.14}
     - {label: stiff contacts (k_n = 1e9), St: 100, Sh: 0.05, hold_up: 1.2e-2, k_n: 1.0e+9}
 
-studies:            # tiny: two of the main case's hold-ups with the Stokes fluid torque
-  fluid_torque: true
+studies:            # tiny: two of the main case's hold-ups with the Stokes fluid torque,
+  fluid_torque: true  # and four samples of the rebound law through the PT
   fluid_torque_hold_ups: [1.6e-3, 1.2e-2]
+  law_uncertainty:
+    samples: 4
 
 figures:
   dpi: 100

@@ -162,6 +162,8 @@ dc_extremes:        # DC in stiff and extreme cases (report), reduced domain
 studies:            # beyond the paper's model (results/studies/); every key is in config/schema.yaml
   fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
   fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
+  law_uncertainty:          # the fitted law's bootstrap samples through the main case's PT
+    samples: 0              # 0: off; K: the first K of rebound.bootstrap (~2.5 s each here)
 
 figures:
   dpi: 300

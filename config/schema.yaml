@@ -501,6 +501,18 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         default: []
+      law_uncertainty:
+        description: "The rebound law's statistical uncertainty carried through the PT: the numerical PT family of figures.main_case (at its pt_numeric settings) and the analytical Sh_c(St) (on the St grid of critical_shields) solved for each of the first `samples` bootstrap samples of the fitted law (law.nc rebound_law_samples), beside the fitted and the paper's law: results/studies/law_uncertainty/<case>.nc, its figure results/figures/study_law_uncertainty.{pdf,png}, the bands on figures 3 and 13 and a report section"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          samples:
+            description: "bootstrap samples K of the fitted law to solve, the first K of law.nc (about 5 s each at the full config's pt_numeric settings); 0 (the default) switches the study off; needs rebound.source = fitted and K <= rebound.bootstrap [-]"
+            type: integer
+            minimum: 0
+            maximum: 100000
+            default: 0
   pt_extremes:
     description: Stiff and extreme cases of the numerical PT (results/convergence/pt_numeric_extremes.nc).
     type: object

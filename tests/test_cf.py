@@ -144,6 +144,10 @@ def _dataset(writer, request, tmp_path):
     if writer == "fluid_torque_study":
         none, stokes = fixture("dc_runs")
         return io.fluid_torque_study_dataset(none, stokes, fixture("numeric"), {})
+    if writer == "law_uncertainty":
+        from test_law_uncertainty import fake_law_study
+
+        return fake_law_study()
     if writer == "dc_convergence":
         from test_report import _study
 
@@ -165,7 +169,8 @@ WRITERS = {"shots": "shots_dataset", "law": "law_dataset", "sensitivity": "sensi
            "pt_convergence": "pt_convergence_dataset", "pt_extremes": "pt_extremes_dataset",
            "stability": "stability_dataset", "dc_run": "dc_run_dataset", "dc_case": "dc_case_dataset",
            "dc_stability": "dc_stability_variables", "fluid_torque_study": "fluid_torque_study_dataset",
-           "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset"}
+           "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset",
+           "law_uncertainty": "law_uncertainty_dataset"}
 
 
 def test_every_writer_of_saltpipe_io_is_checked():

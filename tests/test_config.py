@@ -121,6 +121,14 @@ def _error_after(change) -> str:
     (lambda c: (c.update(studies={"fluid_torque": True}, dc={"fluid_torque": "stokes"}),
                 c["cases"][0].update(dc={"hold_ups": [0.012]})),
      ["studies.fluid_torque = true", "dc.fluid_torque = none"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": 4}}, rebound={"source": "paper"}),
+     ["studies.law_uncertainty.samples = 4", "needs rebound.source = fitted"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": 30}}, rebound={"bootstrap": 20}),
+     ["studies.law_uncertainty.samples = 30", "rebound.bootstrap = 20"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": -1}}),
+     ["studies.law_uncertainty.samples", "-1", ">= 0"]),
+    (lambda c: c.update(studies={"law_uncertainty": 4}),
+     ["studies.law_uncertainty", "expected a mapping of keys"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     message = _error_after(change)
@@ -259,7 +267,8 @@ def test_the_fluid_torque_study_reruns_the_first_cases_grid_or_its_chosen_part()
     assert hold_ups == [1.6e-3, 1.2e-2, 3e-2]        # the grid's order (its run indices)
     config["studies"]["fluid_torque_hold_ups"] = ["3e-2", 1.6e-3]
     assert fluid_torque_study(validate(config))[1] == [1.6e-3, 3e-2]
-    assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": []}
+    assert validate(minimal())["studies"] == {"fluid_torque": False, "fluid_torque_hold_ups": [],
+                                              "law_uncertainty": {"samples": 0}}
 
 
 def test_a_runs_seed_comes_from_its_own_identity():

@@ -16,6 +16,7 @@ from saltpipe.config import read_yaml
 from saltpipe.plotting import analytic, dc, pt, rebound, studies
 from saltpipe.pt.analytic import critical_shields_table, trajectory
 from test_figures_dc import fake_case, fake_law, fake_numeric, fake_run, fake_spin
+from test_law_uncertainty import fake_law_study
 from test_report import _study as dc_knob_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -121,20 +122,21 @@ def figures(analytic_datasets, make_torque_study):
         "pt.work_precision": lambda: pt.work_precision(fake_pt_study()),
         "dc.work_precision": lambda: dc.work_precision(fake_dc_studies()),
         "fluid_torque_study": lambda: studies.fluid_torque_study(make_torque_study()),
+        "law_uncertainty_study": lambda: studies.law_uncertainty_study(fake_law_study()),
     }
 
 
 #: the figures checked (every figure function of saltpipe.plotting: the next test)
 FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
-           "dc.work_precision", "fluid_torque_study"]
+           "dc.work_precision", "fluid_torque_study", "law_uncertainty_study"]
 
 
 def test_every_figure_function_is_checked(analytic_datasets, make_torque_study):
     found = set()
     for module in (analytic, dc, pt, rebound, studies):
         for name in dir(module):
-            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|fluid_torque_study", name):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|\w+_study", name):
                 found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
                           else name)
     assert found == set(FIGURES) == set(figures(analytic_datasets, make_torque_study))
@@ -149,6 +151,20 @@ def test_no_legend_over_the_data_nothing_clipped_and_the_column_width(
     dpi = read_yaml(ROOT / "config" / "config.yaml")["figures"]["dpi"]
     assert fig.get_figwidth() <= plotting.TEXT_WIDTH + 1e-9
     assert fig.get_figwidth() * dpi / plotting.TEXT_WIDTH >= MIN_DPI_AT_COLUMN_WIDTH
+    assert layout_problems(fig, tmp_path) == []
+
+
+@pytest.mark.parametrize("name", ["fig03", "fig13"])
+def test_the_rebound_laws_band_of_figures_3_and_13_is_laid_out_too(name, analytic_datasets,
+                                                                     tmp_path):
+    """With the law-uncertainty study on, figures 3 and 13 draw its band (and a legend entry
+    for it): still no legend over the data, nothing clipped."""
+    numeric, study = fake_numeric(), fake_law_study()
+    fig = (pt.fig03(numeric.copy(), numeric, dc=fake_case(), law_uncertainty=study)
+           if name == "fig03" else analytic.fig13(analytic_datasets[1], law_uncertainty=study))
+    labels = [t.get_text() for legend in fig.legends + [a.get_legend() for a in fig.axes]
+              if legend is not None for t in legend.get_texts()]
+    assert any("95 % of 8 fits" in label for label in labels), labels
     assert layout_problems(fig, tmp_path) == []
 
 

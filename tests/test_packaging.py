@@ -99,6 +99,7 @@ def test_pip_install_dot_records_its_version_its_licence_and_the_workflows_commi
     # a job of this workflow, with the installed copy
     config = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
     config["rebound"]["source"] = "paper"     # (no impact shots before the trajectory)
+    config["studies"]["law_uncertainty"]["samples"] = 0     # (it samples the fitted law)
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
     job = subprocess.run([str(Path(sys.executable).with_name("snakemake")),
                           "results/pt_analytic/trajectory.nc", "--cores", "1",

@@ -18,12 +18,17 @@ ANALYTIC_RULES = {"pt_analytic", "critical_shields", "pt_trajectory"}
 NUMERIC_RULES = {"pt_numeric", "stability"}
 PT_FIGURES = {"fig_pt_main", "fig_pt_profiles", "fig14", "pt_convergence", "fig_pt_convergence", "pt_extremes"}
 FITTED_LAW_RULES = {"impact_shots": 1, "rebound_law": 1}
-PAPER_LAW = ("--config", "rebound={source: paper}")
-NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}")
+#: the law-uncertainty study off (config/ci.yaml has it on; it needs the fitted law)
+LAW_STUDY_OFF = "studies={law_uncertainty: {samples: 0}}"
+PAPER_LAW = ("--config", "rebound={source: paper}", LAW_STUDY_OFF)
+NO_DC = ("--config", "rebound={source: paper}", "figures={with_dc: false}", LAW_STUDY_OFF)
 DC_RULES = {"dc_run", "dc_case", "fig_dc_pdf"}
 REPORT_RULES = {"report", "dc_extremes", "dc_convergence", "fig_dc_convergence"}
 SHOT_CONVERGENCE_RULES = {"shot_convergence", "fig_shot_convergence"}
 FLUID_TORQUE_RULES = {"fluid_torque_run", "fluid_torque_study", "fig_study_fluid_torque"}
+LAW_STUDY_RULES = {"law_uncertainty", "fig_study_law_uncertainty"}
+#: the figures that draw the law-uncertainty study's band when it is on (fig_pt_main: 3-6)
+LAW_BAND_FIGURES = ("03", "04", "05", "06", "13")
 
 
 def snakemake(workdir, *args, config=None):
@@ -160,8 +165,10 @@ def test_without_dc_a_figure_runs_no_dc_unless_it_is_a_dc_figure(figure_jobs, nn
 
 @pytest.mark.parametrize("nn", FIGURE_JOBS)
 def test_with_the_fitted_law_a_figure_needs_the_impact_shots_too(figure_jobs, nn):
+    """(config/ci.yaml has the law-uncertainty study on: figures 3-6 and 13 need it too)"""
     always, with_dc = FIGURE_JOBS[nn]
-    assert figure_jobs["fitted"][nn] == {**always, **with_dc, **FITTED_LAW_RULES}
+    band = {"law_uncertainty": 1} if nn in LAW_BAND_FIGURES else {}
+    assert figure_jobs["fitted"][nn] == {**always, **with_dc, **FITTED_LAW_RULES, **band}
 
 
 def test_shot_convergence_figure_needs_only_its_own_shots(tmp_path):
@@ -171,6 +178,8 @@ def test_shot_convergence_figure_needs_only_its_own_shots(tmp_path):
 
 
 def test_figures_12_and_13_never_need_the_numerical_pt_or_dc(figure_jobs):
+    """(With the law-uncertainty study on, figure 13 needs its job, which solves the main
+    case's PT family for each sample itself, but still no pt_numeric job.)"""
     for way in figure_jobs.values():
         for nn in ("12", "13"):
             assert not set(way[nn]) & (NUMERIC_RULES | DC_RULES | {"dc_case"}), way[nn]
@@ -446,6 +455,28 @@ def test_the_fluid_torque_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_pa
     assert jobs == {"fluid_torque_run": n, "dc_run": n, "pt_numeric": 1, "fluid_torque_study": 1}
 
 
+@pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
+def test_the_law_uncertainty_study_is_scheduled_only_when_switched_on(tmp_path, target):
+    """studies.law_uncertainty.samples = 0 schedules none of the study's jobs, for `all` or
+    the report, and figures 3-6 and 13 do not ask for it; samples > 0 schedules its one job
+    (whatever K: the samples are solved in one job) and its figure, and nothing else new."""
+    off = scheduled(tmp_path, *target, "--config", LAW_STUDY_OFF, config=CI)
+    on = scheduled(tmp_path, *target, "--config", "studies={law_uncertainty: {samples: 3}}",
+                   config=CI)
+    assert not set(off) & LAW_STUDY_RULES
+    assert on == {**off, "law_uncertainty": 1, "fig_study_law_uncertainty": 1}
+
+
+def test_figures_3_and_13_ask_for_the_law_uncertainty_study_only_when_it_is_on(tmp_path):
+    targets = ("results/figures/fig03.png", "results/figures/fig13.png")
+    off = scheduled(tmp_path, *targets, "--config", LAW_STUDY_OFF, config=CI)
+    on = scheduled(tmp_path, *targets, config=CI)
+    assert "law_uncertainty" not in off and on == {**off, "law_uncertainty": 1}
+    # the study alone: the fit it samples, and no PT job (it solves its families itself)
+    assert scheduled(tmp_path, "results/studies/law_uncertainty/St100_Sh0.05.nc",
+                     config=CI) == {**FITTED_LAW_RULES, "law_uncertainty": 1}
+
+
 # Scripts run by hand: saltpipe.workflow.mock_snakemake builds the job's `snakemake` object.
 ONE_CASE = {"cases": [{"St": 100, "Sh": 0.05}], "rebound": {"source": "paper"}}
 
@@ -574,6 +605,7 @@ def test_a_rule_that_fails_leaves_its_traceback_in_its_log(tmp_path):
     trajectory has fails, and its log (not only the console) holds the error."""
     config = yaml.safe_load(CI)
     config["rebound"]["source"] = "paper"
+    config["studies"]["law_uncertainty"]["samples"] = 0    # (it needs the fitted law)
     config["trajectory"]["rebound_vy"] = 1e-9
     run = snakemake(tmp_path, "results/pt_analytic/trajectory.nc", config=config)
     assert run.returncode != 0

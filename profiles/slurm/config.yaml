@@ -43,6 +43,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   dc_convergence:       {cpus_per_task: 1, mem_mb: 1000, runtime: 20}   # (49 s, 312 MB)
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   fluid_torque_run:     {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
+  law_uncertainty:      {cpus_per_task: 1, mem_mb: 1000, runtime: 30}   # (32 samples: ~90 s)
   lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
 # Many short jobs go to SLURM together: the DC runs (seconds to a minute each) in batches of

@@ -209,6 +209,7 @@ def _cross_checks(config: dict) -> list[str]:
                     problems.append(f"cases[{i}].dc: {err}")
     problems += _dc_study_checks(config)
     problems += _fluid_torque_study_checks(config)
+    problems += _law_uncertainty_study_checks(config)
     try:   # (the law's own check: a - b = a_y - b_y)
         paper_rebound_law(config)
     except ValueError as err:
@@ -416,6 +417,28 @@ def _fluid_torque_study_checks(config: dict) -> list[str]:
     return problems
 
 
+def law_uncertainty_samples(config: dict) -> int:
+    """The bootstrap samples the law-uncertainty study solves (studies.law_uncertainty.
+    samples): 0 when it is off."""
+    return int(config.get("studies", {}).get("law_uncertainty", {}).get("samples", 0))
+
+
+def _law_uncertainty_study_checks(config: dict) -> list[str]:
+    samples = law_uncertainty_samples(config)
+    if samples == 0:
+        return []
+    problems = []
+    key = f"studies.law_uncertainty.samples = {samples}"
+    if config["rebound"]["source"] != "fitted":
+        problems.append(f"{key}: needs rebound.source = fitted (the samples are the fitted "
+                        f"law's bootstrap; with the paper's law there is none to carry through "
+                        f"the PT); set samples to 0 or rebound.source to fitted")
+    if samples > int(config["rebound"]["bootstrap"]):
+        problems.append(f"{key}: more than the rebound.bootstrap = {config['rebound']['bootstrap']} "
+                        "samples law.nc holds")
+    return problems
+
+
 def dc_options(settings: dict) -> DCOptions:
     """DCOptions from resolved DC settings (seed is not an option of one run)."""
     return options(DCOptions, settings)
@@ -437,4 +460,5 @@ def bed_options(config: dict, **changes) -> BedOptions:
 __all__ = ["ConfigError", "validate", "load_config", "section_defaults", "cases", "case", "case_name",
            "number_name", "make_case", "paper_rebound_law", "contact_law", "options",
            "shot_options", "bed_options", "numeric_options", "dc_settings", "dc_options",
-           "dc_study_settings", "main_case_entry", "fluid_torque_study"]
+           "dc_study_settings", "main_case_entry", "fluid_torque_study",
+           "law_uncertainty_samples"]

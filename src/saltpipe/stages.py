@@ -86,13 +86,18 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
     return family.status
 
 
+def critical_shields_St(cs: dict) -> np.ndarray:
+    """The St grid of Sh_c(St) (figure 13b) of a critical_shields section."""
+    return np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
+
+
 def critical_shields(section: dict, output, law_path=None) -> None:
     """Sh_c(St) and the curves S(0)(w) of figure 13: section = {"critical_shields", "rebound"}."""
     from .pt import analytic
 
     cs = section["critical_shields"]
     law = pt_rebound_law(section, law_path)
-    St = np.geomspace(cs["St_min"], cs["St_max"], cs["count"])
+    St = critical_shields_St(cs)
     w = np.geomspace(cs["curves_rebound_vy_min"], cs["curves_rebound_vy_max"], cs["curves_samples"])
     table = analytic.critical_shields_table(St, law, cs["curves_St"], w)
     failed = int(np.count_nonzero(table["status"]))
@@ -475,6 +480,65 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     io.write_netcdf(io.numeric_family_dataset(family, numeric.family_quantities(family), stability,
                                               cap, by_member, at_hold_up, heights, section), output)
     return family.status
+
+
+#: points of the M grid on which the law-uncertainty study compares the stable branch's Q,
+#: spaced in log M over the three decades below the least M_max of its laws (figure 3's span)
+LAW_BAND_POINTS, LAW_BAND_DECADES = 41, 3.0
+
+
+def law_uncertainty(section: dict, law_path, output) -> None:
+    """The rebound law's statistical uncertainty through the PT of one case
+    (results/studies/law_uncertainty/<case>.nc): section = {"case": entry, "rebound",
+    "critical_shields", "studies": {"law_uncertainty": {"samples": K}}}. The case's
+    numerical PT family (at its pt_numeric settings, without the stability and cap checks)
+    and the analytical Sh_c on the St grid of critical_shields, for the first K bootstrap
+    samples of the fitted law in law_path, for the fitted law and for the paper's."""
+    from .pt import law_uncertainty as study
+
+    case = make_case(section["case"], {})
+    count = int(section["studies"]["law_uncertainty"]["samples"])
+    fits = io.open_dataset(law_path)
+    laws = [io.rebound_law_from_dataset(fits, sample=k) for k in range(count)]
+    # (sorted, once each: a CF coordinate is strictly monotonic)
+    hold_ups = sorted({float(m) for m in case.config["pt_numeric"]["profile_hold_ups"]})
+    St = critical_shields_St(section["critical_shields"])
+    options = case.numeric()
+
+    def solve(law):
+        return study.law_solution(case.flow, law, options, hold_ups, St)
+
+    references = {"fitted": solve(io.rebound_law_from_dataset(fits)),
+                  "paper": solve(paper_rebound_law(section))}
+    progress = _progress_log(f"{case.name}: rebound-law samples")
+    samples = []
+    for k, law in enumerate(laws):
+        samples.append(solve(law))
+        progress(k + 1, count)
+    # (up to the least M_max of all the laws, so that every family reaches the whole grid)
+    tops = [s["fold_hold_up"] for s in (*samples, *references.values())]
+    top = float(np.nanmin(tops)) if np.any(np.isfinite(tops)) else np.nan
+    band = (np.geomspace(top * 10 ** -LAW_BAND_DECADES, top, LAW_BAND_POINTS) if np.isfinite(top)
+            else np.empty(0))
+    for solution in (*samples, *references.values()):
+        solution["branch_flux"] = study.branch_flux(solution, band)
+    ds = io.law_uncertainty_dataset(samples, references,
+                                    [[law.a, law.b, law.a_y, law.b_y] for law in laws], hold_ups,
+                                    band, St, (case.flow.St, case.flow.Sh), section)
+    failed = ds.attrs["samples_failed"]
+    if failed:
+        log.warning("%s: the PT family failed for %d of %d rebound-law samples (status)",
+                    case.name, failed, count)
+    log.info("%s: M_max %.5g (fitted), %.5g (paper), samples %.5g +- %.2g (95 %%: %.5g to %.5g); "
+             "Sh_c St^2 at St = %g: %.5g (fitted), %.5g (paper), samples +- %.2g; %.1f s per sample",
+             case.name, float(ds["fitted_fold_hold_up"]), float(ds["paper_fold_hold_up"]),
+             float(ds["fold_hold_up"].mean()), float(ds["fold_hold_up_std"]),
+             float(ds["fold_hold_up_q025"]), float(ds["fold_hold_up_q975"]), case.flow.St,
+             float(ds["fitted_case_critical_shields"]) * case.flow.St ** 2,
+             float(ds["paper_case_critical_shields"]) * case.flow.St ** 2,
+             float(ds["case_critical_shields_std"]) * case.flow.St ** 2,
+             float(ds["wall_time"].mean()) if count else np.nan)
+    io.write_netcdf(ds, output)
 
 
 def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) -> None:

@@ -41,6 +41,7 @@ for _folder in (Path.cwd(), Path.cwd() / "results"):
         sys.exit(1)
 
 CASES = [c.name for c in cases(config)]
+MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIGURE_FORMATS = ["pdf", "png"]
 
 
@@ -185,6 +186,7 @@ FIGURE_GROUPS = {
         for name in ("impact_shots", "pt_numeric", "dc")
     },
     "study_fluid_torque": ("studies", "fluid torque"),
+    "study_law_uncertainty": ("studies", "rebound-law uncertainty"),
 }
 
 
@@ -213,6 +215,12 @@ def marked_png(name):
         category=category,
         subcategory=subcategory,
     )
+
+
+def _with_law_uncertainty(wildcards):
+    """Input function: the law-uncertainty study of a figure that draws its band (figures 3
+    and 13), only when the study is on; off, the figure is drawn as without it."""
+    return {"law_uncertainty": LAW_UNCERTAINTY_STUDY} if LAW_UNCERTAINTY_ON else {}
 
 
 def _with_dc(**inputs):
@@ -252,6 +260,9 @@ def _report_inputs(wildcards):
     if FLUID_TORQUE_ON:  # the study and its figure, only when switched on
         inputs["fluid_torque"] = FLUID_TORQUE_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_fluid_torque.png"]
+    if LAW_UNCERTAINTY_ON:
+        inputs["law_uncertainty"] = LAW_UNCERTAINTY_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_law_uncertainty.png"]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
     inputs["captions"] = [
         caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]

@@ -1,7 +1,6 @@
 # Figures of the paper, each from the datasets it draws and nothing else.
 
 
-MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cases"]]
 # figures draw the DC runs when asked to and the main case has a DC grid
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
@@ -48,6 +47,7 @@ rule fig12:
 
 rule fig13:
     input:
+        unpack(_with_law_uncertainty),
         table=rules.critical_shields.output[0],
     output:
         figure_files("fig13"),
@@ -66,6 +66,7 @@ rule fig13:
 rule fig_pt_main:
     input:
         unpack(_with_dc(dc=f"results/dc/{MAIN_CASE}.nc")),
+        unpack(_with_law_uncertainty),
         analytic=f"results/pt_analytic/{MAIN_CASE}.nc",
         numeric=f"results/pt_numeric/{MAIN_CASE}.nc",
     output:
@@ -208,3 +209,18 @@ rule fig_study_fluid_torque:
         dpi=config["figures"]["dpi"],
     script:
         "../scripts/fig_study_fluid_torque.py"
+
+
+rule fig_study_law_uncertainty:
+    input:
+        study=LAW_UNCERTAINTY_STUDY,
+    output:
+        figure_files("study_law_uncertainty"),
+    log:
+        "logs/figures/study_law_uncertainty.log",
+    benchmark:
+        bench("fig_study_law_uncertainty", when=LAW_UNCERTAINTY_ON)
+    params:
+        dpi=config["figures"]["dpi"],
+    script:
+        "../scripts/fig_study_law_uncertainty.py"

@@ -98,3 +98,33 @@ rule pt_extremes:
         config=section("rebound", "pt_numeric", "pt_extremes"),
     script:
         "../scripts/pt_extremes.py"
+
+
+# Study: the rebound law's uncertainty (studies.law_uncertainty). The main case's numerical
+# PT family and the analytical Sh_c(St) solved for the first `samples` bootstrap samples of
+# the fitted law, and for the fitted and the paper's law, in one job (about 5 s a sample at
+# the full config's settings). The rule always exists; `all`, the report and figures 3 and
+# 13 ask for it only when samples > 0.
+from saltpipe.config import law_uncertainty_samples
+
+LAW_UNCERTAINTY_ON = law_uncertainty_samples(config) > 0
+LAW_UNCERTAINTY_STUDY = f"results/studies/law_uncertainty/{MAIN_CASE}.nc"
+
+
+rule law_uncertainty:
+    input:
+        law="results/rebound/law.nc",
+    output:
+        LAW_UNCERTAINTY_STUDY,
+    log:
+        f"logs/studies/law_uncertainty/{MAIN_CASE}.log",
+    benchmark:
+        bench("law_uncertainty", when=LAW_UNCERTAINTY_ON)
+    params:
+        config={
+            "case": pt_case_entry(next(c for c in cases(config) if c.name == MAIN_CASE)),
+            **section("rebound", "critical_shields"),
+            "studies": {"law_uncertainty": config["studies"]["law_uncertainty"]},
+        },
+    script:
+        "../scripts/law_uncertainty.py"

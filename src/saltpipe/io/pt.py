@@ -256,3 +256,83 @@ def stable_pt_value(numeric: xr.Dataset, name: str, hold_up):
         return out if out.ndim else float(out)
     stable = numeric["stable"].values == 1 if "stable" in numeric else np.ones(numeric.sizes["rebound_vy"], bool)
     return stable_branch_value(numeric["hold_up"].values, numeric[name].values, stable, hold_up)
+
+
+# --- study: the rebound law's uncertainty (results/studies/law_uncertainty/<case>.nc) ----
+#: per-law quantities of the study -> their dimensions beside `sample`
+LAW_UNCERTAINTY_QUANTITIES = {
+    "fold_hold_up": (), "fold_flux": (), "fold_rebound_vy": (),
+    "flux_at_hold_up": ("compared_hold_up",), "branch_flux": ("band_hold_up",),
+    "critical_shields": ("threshold_St",), "case_critical_shields": (),
+}
+#: the laws solved beside the samples: rebound.source's fit and rebound.paper
+LAW_UNCERTAINTY_REFERENCES = {"fitted": "with the fitted rebound law (law.nc a, b, a_y, b_y)",
+                              "paper": "with the paper's rebound law (rebound.paper)"}
+register({
+    "compared_hold_up": ("rho_p d", "hold-up M (pt_numeric.profile_hold_ups) at which the flux "
+                                    "of the branch above the fold is compared across rebound laws"),
+    "band_hold_up": ("rho_p d", "hold-up M of the grid on which the flux of the branch above "
+                                "the fold is compared across rebound laws"),
+    "threshold_St": ("1", "Stokes number St of the analytical Sh_c(St) (critical_shields' grid)"),
+    "flux_at_hold_up": ("rho_p d sqrt(g' d)", "flux Q of the numerical PT's branch above the "
+                                              "fold (stable) at the hold-up, solved there"),
+    "branch_flux": ("rho_p d sqrt(g' d)", "flux Q of the numerical PT's branch above the fold "
+                                          "(stable) at the hold-up, interpolated in log M between "
+                                          "its members (NaN beyond them or M_max)"),
+    "case_critical_shields": (STRESS, "critical Shields number Sh_c of the analytical PT at the "
+                                      "case's St"),
+})
+for _name in LAW_UNCERTAINTY_QUANTITIES:
+    _units, _meaning = VARIABLES[_name]
+    register({f"{_name}_std": (_units, f"standard deviation over the rebound law's bootstrap "
+                                       f"samples of: {_meaning}"),
+              f"{_name}_q025": (_units, f"2.5 % quantile over the rebound law's bootstrap samples "
+                                        f"of: {_meaning}"),
+              f"{_name}_q975": (_units, f"97.5 % quantile over the rebound law's bootstrap "
+                                        f"samples of: {_meaning}"),
+              **{f"{law}_{_name}": (_units, f"{_meaning}, {words}")
+                 for law, words in LAW_UNCERTAINTY_REFERENCES.items()}})
+register({f"{law}_{name}": (VARIABLES[name][0], f"{VARIABLES[name][1]}, {words}")
+          for law, words in LAW_UNCERTAINTY_REFERENCES.items() for name in ("status", "wall_time")})
+
+
+def law_uncertainty_dataset(samples: list[dict], references: dict, coefficients, hold_ups,
+                            band_hold_ups, St_values, case, config_section) -> xr.Dataset:
+    """The rebound law's uncertainty through the PT of one case: pt.law_uncertainty.
+    law_solution of each bootstrap sample (on `sample`, with its coefficients (K, 4) as
+    rebound_law_samples), of the laws of LAW_UNCERTAINTY_REFERENCES (fitted_*, paper_*),
+    and the spread over the samples whose family converged (*_std, *_q025, *_q975).
+    case: (St, Sh)."""
+    from ..pt.law_uncertainty import SPREAD_QUANTILES, spread
+    from ..pt.numeric import STATUS_CONVERGED, STATUS_FLAGS
+    from .rebound import LAW_COEFFICIENTS
+
+    status = np.array([s["status"] for s in samples], np.int8)
+    data = {"status": ("sample", status),
+            "wall_time": ("sample", np.array([s["wall_time"] for s in samples], float)),
+            "rebound_law_samples": (("sample", "coefficient"),
+                                    np.asarray(coefficients, float).reshape(len(samples), 4))}
+    for name, dims in LAW_UNCERTAINTY_QUANTITIES.items():
+        shape = tuple({"compared_hold_up": len(hold_ups), "band_hold_up": len(band_hold_ups),
+                       "threshold_St": len(St_values)}[d] for d in dims)
+        values = np.array([s[name] for s in samples], float).reshape((len(samples), *shape))
+        data[name] = (("sample", *dims), values)
+        for key, value in spread(values[status == STATUS_CONVERGED]).items():
+            data[f"{name}_{key}"] = (dims, value)
+        for law, solution in references.items():
+            data[f"{law}_{name}"] = (dims, np.asarray(solution[name], float))
+    for law, solution in references.items():
+        data[f"{law}_status"] = ((), np.int8(solution["status"]))
+        data[f"{law}_wall_time"] = ((), float(solution["wall_time"]))
+    ds = make_dataset(data, {"sample": np.arange(len(samples)), "compared_hold_up":
+                             np.asarray(hold_ups, float), "band_hold_up": np.asarray(band_hold_ups, float),
+                             "threshold_St": np.asarray(St_values, float),
+                             "coefficient": np.array(LAW_COEFFICIENTS, dtype=object)},
+                      f"The rebound law's statistical uncertainty through the PT, St = {case[0]:g}, "
+                      f"Sh = {case[1]:g}", config_section,
+                      {"samples": len(samples),
+                       "samples_failed": int(np.count_nonzero(status != STATUS_CONVERGED)),
+                       "spread_quantiles": list(SPREAD_QUANTILES)}, case=case)
+    for name in ("status", *(f"{law}_status" for law in references)):
+        set_flags(ds, name, STATUS_FLAGS)
+    return ds

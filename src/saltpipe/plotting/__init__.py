@@ -82,6 +82,18 @@ def legend_below(fig, axes=None, **options):
     return fig.legend(handles, labels, loc="outside lower center", **options)
 
 
+def law_band(ax, study, x, name: str, scale=1.0, color: str = "C0"):
+    """The rebound law's band of the quantity `name` of the law-uncertainty study (results/
+    studies/law_uncertainty/<case>.nc) on ax: shaded between its 2.5 and 97.5 % quantiles
+    over the law's bootstrap samples (times scale), at x, where both are known."""
+    low, high = (np.asarray(study[f"{name}_{q}"].values, float) * scale for q in ("q025", "q975"))
+    x = np.asarray(x, float)
+    keep = np.isfinite(x) & np.isfinite(low) & np.isfinite(high)
+    if keep.any():
+        ax.fill_between(x[keep], low[keep], high[keep], color=color, alpha=0.3, lw=0, zorder=1,
+                        label=f"rebound law: 95 % of {int(study.sizes['sample'])} fits")
+
+
 def save(fig, paths, dpi: int = 300):
     """Save fig to each path (format from the suffix), writing atomically. The canvas is the
     figure (no tight bounding box: a figure keeps the width it was drawn at, TEXT_WIDTH for

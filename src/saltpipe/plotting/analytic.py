@@ -5,7 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from . import TEXT_WIDTH, figure_style, panel_label, scaled
+from . import TEXT_WIDTH, figure_style, law_band, legend_below, panel_label, scaled
 
 
 def fig12(trajectory: xr.Dataset):
@@ -29,8 +29,10 @@ def fig12(trajectory: xr.Dataset):
     return fig
 
 
-def fig13(table: xr.Dataset):
-    """Figure 13: (a) S(0) against w for the St of the curves; (b) Sh_c against St."""
+def fig13(table: xr.Dataset, law_uncertainty: xr.Dataset | None = None):
+    """Figure 13: (a) S(0) against w for the St of the curves; (b) Sh_c against St, with the
+    rebound law's band when the law-uncertainty study (results/studies/law_uncertainty/
+    <case>.nc) is given."""
     with figure_style():
         fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.4))
         w = table["curve_rebound_vy"].values
@@ -49,8 +51,13 @@ def fig13(table: xr.Dataset):
                  ylabel=scaled("S(0)", "stress"),
                  ylim=(0.5 * finite.min() if finite.size else None, top))
         ok = table["status"] == 0
+        if law_uncertainty is not None:
+            law_band(ax_b, law_uncertainty, law_uncertainty["threshold_St"].values,
+                     "critical_shields")
         ax_b.plot(table["St"][ok], table["critical_shields"][ok], "k-")
         ax_b.set(xscale="log", yscale="log", xlabel="St", ylabel=r"$Sh_c$")
         panel_label(ax_a, "a")
         panel_label(ax_b, "b")
+        if law_uncertainty is not None:
+            legend_below(fig, [ax_b])
     return fig

@@ -7,8 +7,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from . import (FLUX_LABEL, HOLD_UP_LABEL, TEXT_WIDTH, figure_style, legend_below, panel_label,
-               scaled)
+from . import (FLUX_LABEL, HOLD_UP_LABEL, TEXT_WIDTH, figure_style, law_band, legend_below,
+               panel_label, scaled)
 
 
 #: the M axis starts this far below the fold's M (the paper's figures span about three
@@ -92,13 +92,26 @@ def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
     return fig
 
 
-def fig03(analytic: xr.Dataset, numeric: xr.Dataset, dc: xr.Dataset | None = None):
+def fig03(analytic: xr.Dataset, numeric: xr.Dataset, dc: xr.Dataset | None = None,
+          law_uncertainty: xr.Dataset | None = None):
     """Figure 3: Q against M (St = 100, Sh = 0.05 in the paper); with the DC case dataset
-    dc, its means as squares against the simulated hold-up."""
+    dc, its means as squares against the simulated hold-up; with the law-uncertainty study
+    (results/studies/law_uncertainty/<case>.nc), the rebound law's band on the numerical
+    PT's stable branch and the 95 % range of M_max at the fold's Q."""
     with figure_style():
         fig, ax = plt.subplots(figsize=(SINGLE_WIDTH, 3.4))
         _against_hold_up(ax, analytic, numeric, "flux", FLUX_LABEL,
                          m_min=_hold_up_floor(numeric, dc))
+        if law_uncertainty is not None:
+            study = law_uncertainty
+            law_band(ax, study, study["band_hold_up"].values, "branch_flux")
+            fold = float(study["fitted_fold_hold_up"])
+            low, high = (float(study[f"fold_hold_up_{q}"]) for q in ("q025", "q975"))
+            if np.isfinite([fold, low, high]).all():
+                ax.errorbar([fold], [float(study["fitted_fold_flux"])],
+                            xerr=[[max(fold - low, 0.0)], [max(high - fold, 0.0)]], fmt="none",
+                            ecolor="C0", elinewidth=1.0, capsize=2.5, zorder=2,
+                            label=r"$M_{max}$: 95 % of the fits")
         if dc is not None:
             _dc_against_hold_up(ax, dc, "flux")
         ax.set_yscale("log")

@@ -7,8 +7,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.ticker import NullFormatter
 
-from . import (HOLD_UP_LABEL, FLUX_LABEL, TEXT_WIDTH, decimal_log_ticks, figure_style, legend_below,
-               panel_label, scaled)
+from . import (HOLD_UP_LABEL, FLUX_LABEL, TEXT_WIDTH, decimal_log_ticks, figure_style, law_band,
+               legend_below, panel_label, scaled)
 
 #: arm of the fluid-torque study -> (label, colour, marker)
 TORQUE_ARMS = {"none": ("DC, no fluid torque (eq. 2.13)", "C1", "s"),
@@ -83,3 +83,48 @@ def _decade_at_least(ax, hold_ups):
     if m.size and m.max() < 10 * m.min():
         mid = np.sqrt(m.min() * m.max())
         ax.set_xlim(mid / 4.0, mid * 4.0)
+
+
+#: the laws of the law-uncertainty study beside its samples -> (label, marker, colour)
+LAWS = {"fitted": ("fitted law", "*", "k"), "paper": ("paper's law", "D", "C3")}
+
+
+def law_uncertainty_study(study: xr.Dataset):
+    """The law-uncertainty study (results/studies/law_uncertainty/<case>.nc), one point per
+    bootstrap sample of the rebound law, the fitted law and the paper's: (a) the numerical
+    PT's fold, Q there against M_max, the samples' 95 % range of M_max shaded; (b) M_max
+    against the analytical Sh_c St^2 at the case's St (the same at every St), the samples'
+    95 % range of Sh_c St^2 shaded."""
+    St = float(study.attrs.get("St", np.nan))
+    scale = St ** 2
+    with figure_style():
+        fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 2.9))
+        ok = study["status"].values == 0
+        fold = study["fold_hold_up"].values[ok]
+        for ax, x, name, factor, what in (
+                (ax_a, fold, "fold_hold_up", 1.0, r"$M_{max}$"),
+                (ax_b, study["case_critical_shields"].values[ok] * scale, "case_critical_shields",
+                 scale, r"$Sh_c\,\mathrm{St}^2$")):
+            ax.axvspan(float(study[f"{name}_q025"]) * factor, float(study[f"{name}_q975"]) * factor,
+                       color=PT_COLOR, alpha=0.15, lw=0, label=f"95 % of the fits: {what}")
+            y = study["fold_flux"].values[ok] if ax is ax_a else fold
+            ax.plot(x, y, "o", color=PT_COLOR, ms=3, alpha=0.7, label="bootstrap fits of the law")
+        for law, (label, marker, color) in LAWS.items():
+            fold_law = float(study[f"{law}_fold_hold_up"])
+            ax_a.plot([fold_law], [float(study[f"{law}_fold_flux"])], marker, color=color, ms=6,
+                      label=label, zorder=3)
+            ax_b.plot([float(study[f"{law}_case_critical_shields"]) * scale], [fold_law], marker,
+                      color=color, ms=6, label=label, zorder=3)
+        ax_a.set(xlabel=scaled(r"M_{max}", "hold_up"), ylabel=scaled("Q", "flux") + " at the fold")
+        ax_b.set(xlabel=rf"analytical $Sh_c\,\mathrm{{St}}^2$ (St = {St:g})",
+                 ylabel=scaled(r"M_{max}", "hold_up"))
+        for ax in (ax_a, ax_b):
+            ax.ticklabel_format(axis="both", style="sci", scilimits=(-2, 4))
+            ax.margins(0.12)
+        panel_label(ax_a, "a")
+        panel_label(ax_b, "b")
+        legend_below(fig, ncols=3, fontsize=7)
+        fig.suptitle(f"Rebound-law uncertainty: St = {St:g}, Sh = "
+                     f"{float(study.attrs.get('Sh', np.nan)):g}, {int(study.sizes['sample'])} "
+                     "bootstrap fits", fontsize=9)
+    return fig
