@@ -123,7 +123,11 @@ rule law_uncertainty:
     params:
         config={
             "case": pt_case_entry(next(c for c in cases(config) if c.name == MAIN_CASE)),
-            **section("rebound", "critical_shields"),
+            **section("rebound"),
+            # (the St grid only: the curves of figure 13a are not the study's)
+            "critical_shields": {
+                k: config["critical_shields"][k] for k in ("St_min", "St_max", "count")
+            },
             "studies": {"law_uncertainty": config["studies"]["law_uncertainty"]},
         },
     script:
