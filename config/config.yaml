@@ -163,7 +163,7 @@ studies:            # beyond the paper's model (results/studies/); every key is 
   fluid_torque: true        # the first case's DC grid re-run with dc.fluid_torque = stokes
   fluid_torque_hold_ups: [] # empty: the whole grid of cases[0]
   law_uncertainty:          # the fitted law's bootstrap samples through the main case's PT
-    samples: 0              # 0: off; K: the first K of rebound.bootstrap (~2.5 s each here)
+    samples: 0              # 0: off; K: the first K of rebound.bootstrap (~3 s of CPU each here)
 
 figures:
   dpi: 300

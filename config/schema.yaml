@@ -508,7 +508,7 @@ properties:
         default: {}
         properties:
           samples:
-            description: "bootstrap samples K of the fitted law to solve, the first K of law.nc (about 5 s each at the full config's pt_numeric settings); 0 (the default) switches the study off; needs rebound.source = fitted and K <= rebound.bootstrap [-]"
+            description: "bootstrap samples K of the fitted law to solve, the first K of law.nc (about 3 s of CPU each at the full config's pt_numeric settings); 0 (the default) switches the study off; needs rebound.source = fitted and K <= rebound.bootstrap [-]"
             type: integer
             minimum: 0
             maximum: 100000

@@ -102,7 +102,7 @@ rule pt_extremes:
 
 # Study: the rebound law's uncertainty (studies.law_uncertainty). The main case's numerical
 # PT family and the analytical Sh_c(St) solved for the first `samples` bootstrap samples of
-# the fitted law, and for the fitted and the paper's law, in one job (about 5 s a sample at
+# the fitted law, and for the fitted and the paper's law, in one job (about 3 s of CPU a sample at
 # the full config's settings). The rule always exists; `all`, the report and figures 3 and
 # 13 ask for it only when samples > 0.
 from saltpipe.config import law_uncertainty_samples
