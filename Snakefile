@@ -49,6 +49,7 @@ localrules:
     threshold_step,
     threshold_study,
     fig_study_threshold,
+    fig_study_law_uncertainty,
 
 
 rule all:
@@ -78,4 +79,10 @@ rule all:
         [f for study in SWITCH_ON for f in switch_study_outputs(study)],
         ([THRESHOLD_STUDY] + expand("results/figures/study_threshold.{ext}", ext=FIGURE_FORMATS))
         if THRESHOLD_ON
+        else [],
+        (
+            [LAW_UNCERTAINTY_STUDY]
+            + expand("results/figures/study_law_uncertainty.{ext}", ext=FIGURE_FORMATS)
+        )
+        if LAW_UNCERTAINTY_ON
         else [],

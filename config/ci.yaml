@@ -166,6 +166,8 @@ studies:            # tiny: each at one or two of the main case's hold-ups
     seeds: 2
     max_seeds: 3
     max_steps: 2
+  law_uncertainty:  # four samples of the rebound law through the PT
+    samples: 4
 
 figures:
   dpi: 100

@@ -172,6 +172,8 @@ studies:            # beyond the paper's model (results/studies/); every key is 
     seeds: 3
     max_seeds: 9
     max_steps: 8
+  law_uncertainty:          # the fitted law's bootstrap samples through the main case's PT
+    samples: 0              # 0: off; K: the first K of rebound.bootstrap (~3 s of CPU each here)
 
 figures:
   dpi: 300

@@ -149,6 +149,10 @@ def _dataset(writer, request, tmp_path):
         random = [run.assign_attrs(bed_variant="random") for run in (r.copy() for r in stokes)]
         return io.switch_study_dataset("random_bed", "bed_variant", {"regular": none, "random": random},
                                        fixture("numeric"), {})
+    if writer == "law_uncertainty":
+        from test_law_uncertainty import fake_law_study
+
+        return fake_law_study()
     if writer == "dc_convergence":
         from test_report import _study
 
@@ -176,7 +180,7 @@ WRITERS = {"shots": "shots_dataset", "law": "law_dataset", "sensitivity": "sensi
            "dc_stability": "dc_stability_variables", "switch_study": "switch_study_dataset",
            "switch_study_random_bed": "switch_study_dataset",
            "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset",
-           "threshold_study": "threshold_study_dataset"}
+           "threshold_study": "threshold_study_dataset", "law_uncertainty": "law_uncertainty_dataset"}
 
 
 def test_every_writer_of_saltpipe_io_is_checked():

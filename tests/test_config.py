@@ -152,6 +152,14 @@ def _error_after(change) -> str:
      ["studies.threshold.tolerance", "0", ">= 0.0001"]),
     (lambda c: c.update(studies={"threshold": {"case": {"St": 60, "Sh": 0.05}}}),
      ["studies.threshold.case", "St60_Sh0.05", "not one of the cases", "St100_Sh0.05"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": 4}}, rebound={"source": "paper"}),
+     ["studies.law_uncertainty.samples = 4", "needs rebound.source = fitted"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": 30}}, rebound={"bootstrap": 20}),
+     ["studies.law_uncertainty.samples = 30", "rebound.bootstrap = 20"]),
+    (lambda c: c.update(studies={"law_uncertainty": {"samples": -1}}),
+     ["studies.law_uncertainty.samples", "-1", ">= 0"]),
+    (lambda c: c.update(studies={"law_uncertainty": 4}),
+     ["studies.law_uncertainty", "expected a mapping of keys"]),
 ])
 def test_bad_configs_are_rejected_with_the_key_the_value_and_what_is_allowed(change, expected):
     message = _error_after(change)

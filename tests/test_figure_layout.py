@@ -16,6 +16,7 @@ from saltpipe.config import read_yaml
 from saltpipe.plotting import analytic, dc, pt, rebound, studies
 from saltpipe.pt.analytic import critical_shields_table, trajectory
 from test_figures_dc import fake_case, fake_law, fake_numeric, fake_run, fake_spin
+from test_law_uncertainty import fake_law_study
 from test_report import _study as dc_knob_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -124,6 +125,7 @@ def figures(analytic_datasets, make_torque_study, make_switch_study):
         "switch_study.random_bed": lambda: studies.switch_study(make_switch_study("random_bed")),
         "switch_study.collisions": lambda: studies.switch_study(make_switch_study("collisions")),
         "threshold_study": lambda: studies.threshold_study(fake_threshold_study()),
+        "law_uncertainty_study": lambda: studies.law_uncertainty_study(fake_law_study()),
     }
 
 
@@ -141,14 +143,14 @@ def fake_threshold_study():
 FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
            "dc.work_precision", "switch_study", "switch_study.random_bed",
-           "switch_study.collisions", "threshold_study"]
+           "switch_study.collisions", "threshold_study", "law_uncertainty_study"]
 
 
 def test_every_figure_function_is_checked(analytic_datasets, make_torque_study, make_switch_study):
     found = set()
     for module in (analytic, dc, pt, rebound, studies):
         for name in dir(module):
-            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|switch_study|threshold_study", name):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|switch_study|\w+_study", name):
                 found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
                           else name)
     # (switch_study is checked on each kind of study: its panels differ)
@@ -166,6 +168,20 @@ def test_no_legend_over_the_data_nothing_clipped_and_the_column_width(
     dpi = read_yaml(ROOT / "config" / "config.yaml")["figures"]["dpi"]
     assert fig.get_figwidth() <= plotting.TEXT_WIDTH + 1e-9
     assert fig.get_figwidth() * dpi / plotting.TEXT_WIDTH >= MIN_DPI_AT_COLUMN_WIDTH
+    assert layout_problems(fig, tmp_path) == []
+
+
+@pytest.mark.parametrize("name", ["fig03", "fig13"])
+def test_the_rebound_laws_band_of_figures_3_and_13_is_laid_out_too(name, analytic_datasets,
+                                                                     tmp_path):
+    """With the law-uncertainty study on, figures 3 and 13 draw its band (and a legend entry
+    for it): still no legend over the data, nothing clipped."""
+    numeric, study = fake_numeric(), fake_law_study()
+    fig = (pt.fig03(numeric.copy(), numeric, dc=fake_case(), law_uncertainty=study)
+           if name == "fig03" else analytic.fig13(analytic_datasets[1], law_uncertainty=study))
+    labels = [t.get_text() for legend in fig.legends + [a.get_legend() for a in fig.axes]
+              if legend is not None for t in legend.get_texts()]
+    assert any("95 % of 8 fits" in label for label in labels), labels
     assert layout_problems(fig, tmp_path) == []
 
 

@@ -51,6 +51,7 @@ for _folder in (Path.cwd(), Path.cwd() / "results"):
         sys.exit(1)
 
 CASES = [c.name for c in cases(config)]
+MAIN_CASE = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
 FIGURE_FORMATS = ["pdf", "png"]
 
 # the switch studies (studies.fluid_torque, random_bed, collisions; dc.smk): name -> its runs
@@ -336,6 +337,7 @@ FIGURE_GROUPS = {
     "study_random_bed": ("studies", "random bed"),
     "study_collisions": ("studies", "collisions between particles"),
     "study_threshold": ("studies", "onset of deposition"),
+    "study_law_uncertainty": ("studies", "rebound-law uncertainty"),
 }
 
 
@@ -364,6 +366,12 @@ def marked_png(name):
         category=category,
         subcategory=subcategory,
     )
+
+
+def _with_law_uncertainty(wildcards):
+    """Input function: the law-uncertainty study of a figure that draws its band (figures 3
+    and 13), only when the study is on; off, the figure is drawn as without it."""
+    return {"law_uncertainty": LAW_UNCERTAINTY_STUDY} if LAW_UNCERTAINTY_ON else {}
 
 
 def _with_dc(**inputs):
@@ -406,6 +414,9 @@ def _report_inputs(wildcards):
     if THRESHOLD_ON:
         inputs["threshold"] = THRESHOLD_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_threshold.png"]
+    if LAW_UNCERTAINTY_ON:
+        inputs["law_uncertainty"] = LAW_UNCERTAINTY_STUDY
+        inputs["figures"] = inputs["figures"] + ["results/figures/study_law_uncertainty.png"]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
     inputs["captions"] = [
         caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]
