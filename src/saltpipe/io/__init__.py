@@ -1,7 +1,7 @@
 """Results as xarray Datasets in netCDF (``from saltpipe import io``).
 
 variables: the one table of names, units and long names; netcdf: writing, opening,
-provenance; rebound, pt, dc: the dataset builders of each model, which name and write
+provenance; rebound, pt, dc, studies: the dataset builders of each model and study, which name and write
 what the solvers computed (they compute no physics); results: a sweep's per-case files
 read back as one object (open_results).
 """
@@ -20,6 +20,7 @@ from .pt import (  # noqa: F401
 )
 from .checkpoint import RunLocked, load_checkpoint, run_lock, save_checkpoint  # noqa: F401
 from .dc import (  # noqa: F401
-    dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces, switch_study_dataset, threshold_study_dataset,
+    dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, SMALL_IMPACT_ANGLE, small_angle_bounces,
 )
+from .studies import switch_study_dataset, threshold_study_dataset  # noqa: F401
 from .results import open_results  # noqa: F401
