@@ -11,8 +11,8 @@ with --paired, paired multi-particle runs of both modes (small domain, same seed
 their flux, mean impact angle and speed, and restitution statistics and statistical errors;
 with --collisions, the cost of dc.collisions = binary at M = 3.1e-2 against none (runs
 alternated, medians of repeats) and its collision counts, over the first 200 time units
-(later the collisions launch particles far above the layer and the binary run does not
-settle: docs/numerics.md).
+(later the collisions launch particles far above the layer, and the binary run runs away:
+docs/numerics.md).
 
 Targets (issue 5): a 3000-time-unit run at M = 1.2e-2 (about 120 particles) under 10 s;
 a speed-up over uniform stepping >= 100 (aim 300); the whole DC sweep under 5 minutes.

@@ -250,6 +250,17 @@ def test_the_pair_sweep_finds_the_brute_force_pairs_across_the_seam():
                     brute.add((i, j))
         assert found == brute
         assert any(hi[i] > period for i, _ in brute)     # pairs across the seam were tested
+        # with y-extents too (a tenth not searched: empty extents): those that overlap
+        y_lo = rng.uniform(0, 20, n)
+        y_hi = y_lo + rng.uniform(0.5, 3.0, n)
+        off = rng.random(n) < 0.1
+        y_lo[off], y_hi[off] = np.inf, -np.inf
+        count = collisions.candidate_pairs_2d(order, lo, hi, y_lo, y_hi, period, pairs)
+        found_2d = {tuple(sorted(p)) for p in pairs[:count]}
+        assert len(found_2d) == count
+        assert found_2d == {(i, j) for i, j in brute
+                            if y_lo[i] <= y_hi[j] and y_lo[j] <= y_hi[i]}
+        assert 0 < count < len(brute)
 
 
 def _short_options(**changes):
@@ -375,3 +386,117 @@ def test_a_binary_run_writes_its_collision_outputs_with_units(tmp_path):
     _, none = _short_run_digest(collisions="none")
     plain = io.dc_run_dataset(none, 100.0, 0.05, {})
     assert "collisions" not in plain.attrs and "per_jump_collisions" not in plain
+
+
+def test_a_fast_collision_in_shear_gains_no_energy():
+    """Two spheres meeting at a relative speed of ~400 (a sphere at the top of the layer, U
+    ~ 500, hitting a slow one) in a shear flow with drag: the contact lasts t_c = pi /
+    omega_d of the pair (~35 steps of the bed contact's dt: n_c / sqrt(2) for equal
+    spheres), short against the drag time 1 / C_D, so the kinetic energy of the relative
+    motion (with the spins' energy) can only fall: e_n < 1 and friction dissipates; the
+    drag's work over t_c is bounded here by C_D t_c times the energies."""
+    r_i, r_j = 0.5, 0.5
+    R = r_i + r_j
+    angle = 0.4
+    si = np.array([0.0, 100.0, 450.0, -20.0, 0.0])
+    sj = np.array([R * math.cos(angle), 100.0 - R * math.sin(angle), 50.0, 30.0, 0.0])
+    m, inertia = 1.0, 0.1
+    m_eff = 0.5
+
+    def relative_energy(a, b):
+        dv = a[2:4] - b[2:4]
+        return 0.5 * m_eff * dv @ dv + 0.5 * inertia * (a[4] ** 2 + b[4] ** 2)
+
+    before = relative_energy(si, sj)
+    dt = _dt(50)
+    status, elapsed, steps, _, _ = collisions.pair_contact(
+        si, sj, r_i, r_j, LAW, dt, 1.0, 1.0, C_D, 500.0, 5.0, 300.0, 5.0)
+    assert status == collisions.PAIR_SEPARATED
+    t_c = collisions.pair_contact_time(r_i, r_j, LAW)
+    assert t_c == pytest.approx(_dt(1) / math.sqrt(2.0), rel=0.05)
+    assert elapsed == pytest.approx(t_c, rel=0.05) and 30 <= steps <= 40
+    assert C_D * elapsed < 1e-3
+    after = relative_energy(si, sj)
+    assert after < before * (1.0 + 2.0 * C_D * elapsed)
+    # the normal part keeps e_n^2 of its energy at most (friction takes more)
+    assert after < before
+
+
+def test_a_run_whose_particles_leave_the_fluid_grid_is_flagged_runaway():
+    """A grid of 12 d under jumps that reach ~100 d (M = 3.1e-2, 256 d, none): a particle
+    rises above it within the first chunk, and the run ends there flagged runaway instead
+    of running to max_time."""
+    out = run.simulate(100.0, 0.05, 3.1e-2, _short_options(grid_height=12.0), make_bed("regular", 64),
+                       CONTACT, seed=7)
+    assert run.STATUS_FLAGS[out["meta"]["status"]] == "runaway"
+    assert out["meta"]["end_time"] <= 2 * 12.5 + 1e-9
+    assert math.isnan(out["scalars"]["flux"])
+    normal = run.simulate(100.0, 0.05, 3.1e-2, _short_options(max_time=75.0, averaging_time=25.0),
+                          make_bed("regular", 64), CONTACT, seed=7)
+    assert run.STATUS_FLAGS[normal["meta"]["status"]] != "runaway"
+
+
+def _apex_pieces(x, y, vx, vy, u, g, h, c):
+    """The two pieces of a flight that reaches its apex within [0, h] (the kernel's split:
+    the second starts at the apex with vy = 0, in the profile's chord about its height)."""
+    t_apex = flight.apex_time(vy, c)
+    assert 0 < t_apex < h
+    pcs = np.zeros((collisions.MAX_PIECES, collisions.N_PIECE))
+    pcs[0, :6] = x, y, vx, vy, u, g
+    pcs[0, collisions.P_S0], pcs[0, collisions.P_S1] = 0.0, t_apex
+    xa, ya, vxa, _ = flight.state(t_apex, x, y, vx, vy, c, u, g)
+    pcs[1, :6] = xa, ya, vxa, 0.0, u + g * (ya - y), g
+    pcs[1, collisions.P_S0], pcs[1, collisions.P_S1] = t_apex, h
+    return pcs
+
+
+def _position(pcs, n, s, c):
+    k = 0 if n == 1 or s <= pcs[0, collisions.P_S1] else 1
+    p = pcs[k]
+    return np.array(flight.state(s - p[collisions.P_S0], *p[:4], c, p[4], p[5])[:2])
+
+
+def test_a_contact_after_an_apex_within_the_interval_is_found():
+    """Sphere i reaches its apex a third into the interval and is hit after it by j (one
+    piece): the search over the pieces' windows gives the contact at the first sign change
+    of |D|^2 - R^2 along the two-piece flight, found here on a grid and by bisection; and
+    it falls in i's second piece."""
+    h, c, R = 0.25, C_D, 1.0
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(100):
+        vy = rng.uniform(0.03, 0.2)                # apex at ~ vy: inside [0, h]
+        if not 0.02 < flight.apex_time(vy, c) < h - 0.02:
+            continue
+        pi = _apex_pieces(0.0, 10.0, rng.uniform(0, 3), vy, 2.0, 0.3, h, c)
+        pj = np.zeros((collisions.MAX_PIECES, collisions.N_PIECE))
+        pj[0, :6] = (rng.uniform(-6, -2), 10.0 + rng.uniform(-1, 1), rng.uniform(10, 30),
+                     rng.uniform(-1, 1), 2.0, 0.3)
+        pj[0, collisions.P_S0], pj[0, collisions.P_S1] = 0.0, h
+        grid = np.linspace(0, h, 2001)
+
+        def gap(s):
+            d = _position(pi, 2, s, c) - _position(pj, 1, s, c)
+            return d @ d - R * R
+
+        f = np.array([gap(s) for s in grid])
+        if f[0] <= 0:
+            continue
+        bi = np.array([collisions.flight_bounds(p, p[collisions.P_S1] - p[collisions.P_S0], c)
+                       for p in pi])
+        bj = np.array([collisions.flight_bounds(pj[0], h, c), np.zeros(collisions.N_BOUNDS)])
+        s, ki, kj = collisions.pieces_first_contact(pi, 2, bi, pj, 1, bj, 0.0, R, c,
+                                                    np.empty((2, collisions.N_PIECE)),
+                                                    np.empty((collisions.MIN_WINDOW_LEVEL + 2, 8)))
+        inside = np.nonzero(f <= 0)[0]
+        if inside.size == 0:
+            assert s == -1.0 or gap(s) <= 1e-9
+            continue
+        lo, hi = grid[inside[0] - 1], grid[inside[0]]
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if gap(mid) <= 0 else (mid, hi)
+        assert s == pytest.approx(hi, abs=1e-9)
+        assert ki == (0 if s <= pi[0, collisions.P_S1] else 1) and kj == 0
+        checked += ki == 1
+    assert checked > 5

@@ -6,13 +6,17 @@ in d, times in sqrt(d/g'), masses in that of a unit sphere, m = d^3, I = m d^2 /
 
 Within a fluid interval [t, t + h] a particle in free flight above the bed's reach that
 reaches no apex follows one closed-form flight (flight.state with the interval's chord
-u_a, g of the frozen profile): its "piece". Collisions are searched between pieces:
+u_a, g of the frozen profile): its "piece"; one whose interval is split by its apex has
+two (MAX_PIECES), the last ended where it enters the bed's reach (kernel._flight_pieces).
+Collisions are searched between pieces, in the windows where both particles are in one
+(pieces_first_contact):
 
 - pairs: the x-extent each piece can sweep (from its velocity bounds, below) plus its
   radius, sorted along x (an insertion sort of the previous interval's order: nearly
   sorted, O(N)); a sweep finds the pairs whose extents overlap, periodic in x with the
   domain length (the seam: extents near the end of the domain are compared with those at
-  its start shifted by one period), then their y-extents are compared;
+  its start shifted by one period), and their y-extents are compared in the same sweep
+  (candidate_pairs_2d; each piece's bounds are computed once per interval);
 - first contact: the pair distance D(s) = P_i(s) - P_j(s) (nearest periodic image) mixes
   exponentials and polynomials. On a window [a, b] it departs from its chord by at most
   A (b - a)^2 / 8, where A >= |D''| (bound_pair_acceleration): if the chord's distance to
@@ -80,9 +84,15 @@ PAIR_SEPARATED, PAIR_TIME_LIMIT, PAIR_ENDURING = 0, 1, 2
 #: for ~1 time unit, 5e4 steps, blind to the bed); the spheres then go on without the
 #: pair force (counted: CC_ENDURING)
 ENDURING_CONTACT_TIMES = 20.0
-#: piece columns (the state at the interval start and the chord of the frozen profile)
-P_X, P_Y, P_VX, P_VY, P_U, P_G = range(6)
-N_PIECE = 6
+#: piece columns: the state at the piece's start, the chord of the frozen profile, the
+#: spin at the start, and the piece's start and end times within the interval
+P_X, P_Y, P_VX, P_VY, P_U, P_G, P_W, P_S0, P_S1 = range(9)
+N_PIECE = 9
+#: pieces of one particle in one interval: its flight from the interval start up to its
+#: apex, then from the apex to the interval's end or to where it enters the bed's reach
+MAX_PIECES = 2
+#: columns of flight_bounds
+N_BOUNDS = 10
 #: windows stop halving at h / 2^MIN_WINDOW_LEVEL, or where their bend bound A w^2 / 8 is
 #: below GRAZE_DEPTH R (module docstring); a pair search gives up after WINDOW_BUDGET windows
 MIN_WINDOW_LEVEL = 40
@@ -182,15 +192,24 @@ def first_contact(pi, pj, shift, R, h, c, A):
     window rule of the module docstring; a window is also cleared when f = |D|^2 - R^2 is
     positive at its start and provably rising through it: f'/2 = D.D' >= D(a).D'(a) -
     w ((|D'(a)| + A w)^2 + |D|max A)."""
-    dx0, dy0, _, _ = _relative(0.0, pi, pj, shift, c)
+    return first_contact_in(pi, pj, shift, R, h, c, A, np.empty((MIN_WINDOW_LEVEL + 2, 8)))
+
+
+@njit(cache=True)
+def first_contact_in(pi, pj, shift, R, h, c, A, stack):
+    """first_contact with its window stack given (rows of a, b, D(a), D'(a), D(b);
+    MIN_WINDOW_LEVEL + 2 of them): D is evaluated once per window end, a halving costs one
+    evaluation at the midpoint."""
+    dx0, dy0, dvx0, dvy0 = _relative(0.0, pi, pj, shift, c)
     if dx0 * dx0 + dy0 * dy0 <= R * R:
         return 0.0
     # windows stop halving where the bend bound is below GRAZE_DEPTH (or at h / 2^40)
     w_min = max(h * 2.0 ** -MIN_WINDOW_LEVEL, math.sqrt(8.0 * GRAZE_DEPTH * R / max(A, 1e-300)))
     # a stack of windows (a, b), processed left first
-    stack_a = np.empty(MIN_WINDOW_LEVEL + 2)
-    stack_b = np.empty(MIN_WINDOW_LEVEL + 2)
-    stack_a[0], stack_b[0] = 0.0, h
+    hx, hy, _, _ = _relative(h, pi, pj, shift, c)
+    stack[0, 0], stack[0, 1] = 0.0, h
+    stack[0, 2], stack[0, 3], stack[0, 4], stack[0, 5] = dx0, dy0, dvx0, dvy0
+    stack[0, 6], stack[0, 7] = hx, hy
     n = 1
     windows = 0
     while n > 0:
@@ -198,9 +217,9 @@ def first_contact(pi, pj, shift, R, h, c, A):
         if windows > WINDOW_BUDGET:
             return -2.0
         n -= 1
-        a, b = stack_a[n], stack_b[n]
-        ax, ay, avx, avy = _relative(a, pi, pj, shift, c)
-        bx, by, _, _ = _relative(b, pi, pj, shift, c)
+        a, b = stack[n, 0], stack[n, 1]
+        ax, ay, avx, avy = stack[n, 2], stack[n, 3], stack[n, 4], stack[n, 5]
+        bx, by = stack[n, 6], stack[n, 7]
         w = b - a
         bend = 0.125 * A * w * w
         dist, lam = _chord_distance(ax, ay, bx, by)
@@ -225,8 +244,15 @@ def first_contact(pi, pj, shift, R, h, c, A):
             if speed > 0.0 and speed * speed > reach * A:    # f convex: one root
                 return _root(pi, pj, shift, c, R, a, b)
         mid = a + 0.5 * w
-        stack_a[n], stack_b[n] = mid, b
-        stack_a[n + 1], stack_b[n + 1] = a, mid
+        mx, my, mvx, mvy = _relative(mid, pi, pj, shift, c)
+        # the right half below the left, which is processed first
+        stack[n, 0], stack[n, 1] = mid, b
+        stack[n, 2], stack[n, 3], stack[n, 4], stack[n, 5] = mx, my, mvx, mvy
+        stack[n, 6], stack[n, 7] = bx, by
+        m = n + 1
+        stack[m, 0], stack[m, 1] = a, mid
+        stack[m, 2], stack[m, 3], stack[m, 4], stack[m, 5] = ax, ay, avx, avy
+        stack[m, 6], stack[m, 7] = mx, my
         n += 2
     return -1.0
 
@@ -362,6 +388,78 @@ def sort_order(order, key):
             order[m + 1] = order[m]
             m -= 1
         order[m + 1] = p
+
+
+@njit(cache=True)
+def _rebased(piece, s, c, out):
+    """The piece's flight from s on (s from its start) as a piece of its own, in out: the
+    state at s and the same linear profile U = u + g (y' - y0) about the new start."""
+    x, y, vx, vy = flight.state(s, piece[P_X], piece[P_Y], piece[P_VX], piece[P_VY], c,
+                                piece[P_U], piece[P_G])
+    out[P_X], out[P_Y], out[P_VX], out[P_VY] = x, y, vx, vy
+    out[P_U] = piece[P_U] + piece[P_G] * (y - piece[P_Y])
+    out[P_G] = piece[P_G]
+    return out
+
+
+@njit(cache=True)
+def pieces_first_contact(pi, ni, bi, pj, nj, bj, shift, R, c, scratch, stack):
+    """First contact of particles i and j over their pieces (pi: (MAX_PIECES, N_PIECE), ni
+    of them, contiguous in time from the interval start; bi their flight_bounds; the same
+    for j, shifted by shift in x): the windows where a piece of each is in flight, in time
+    order, each searched by first_contact (a piece that starts before the window is rebased
+    to its start; the whole pieces' bounds bound |D''| in it). Returns (s, ki, kj): s from
+    the interval start as first_contact gives it (0: overlapping at the start; -1: no
+    contact; -2: a window's budget ran out), ki, kj the pieces it falls in. scratch: (2,
+    N_PIECE); stack: first_contact_in's."""
+    ki, kj = 0, 0
+    unresolved = False
+    while ki < ni and kj < nj:
+        a = max(pi[ki, P_S0], pj[kj, P_S0])
+        b = min(pi[ki, P_S1], pj[kj, P_S1])
+        if b > a:
+            qi = pi[ki] if pi[ki, P_S0] == a else _rebased(pi[ki], a - pi[ki, P_S0], c, scratch[0])
+            qj = pj[kj] if pj[kj, P_S0] == a else _rebased(pj[kj], a - pj[kj, P_S0], c, scratch[1])
+            s = first_contact_in(qi, qj, shift, R, b - a, c,
+                                 bound_pair_acceleration(bi[ki], bj[kj], c), stack)
+            if s >= 0.0:
+                return a + s, ki, kj
+            if s == -2.0:
+                unresolved = True
+        if pi[ki, P_S1] <= pj[kj, P_S1]:
+            ki += 1
+        else:
+            kj += 1
+    return (-2.0 if unresolved else -1.0), -1, -1
+
+
+@njit(cache=True)
+def candidate_pairs_2d(order, lo, hi, y_lo, y_hi, period, pairs):
+    """candidate_pairs with a y test: of the pairs whose x-extents overlap (on the circle),
+    those whose y-extents [y_lo, y_hi] overlap too (an extent with y_lo > y_hi, e.g. +inf,
+    -inf: a particle that is not searched, never pairs). Writes up to pairs.shape[0] pairs;
+    returns how many there were."""
+    n = order.shape[0]
+    count = 0
+    for k in range(n):
+        i = order[k]
+        if y_lo[i] > y_hi[i]:
+            continue
+        for step in range(1, n):
+            m = k + step
+            shift = 0.0
+            if m >= n:
+                m -= n
+                shift = period
+            j = order[m]
+            if lo[j] + shift > hi[i]:
+                break
+            if y_lo[j] > y_hi[i] or y_lo[i] > y_hi[j]:
+                continue
+            if count < pairs.shape[0]:
+                pairs[count, 0], pairs[count, 1] = i, j
+            count += 1
+    return count
 
 
 @njit(cache=True)

@@ -617,21 +617,30 @@ def _hand_to_bed(p, t, pos, vel, spin, radius, phase, active, n_active, bx, by, 
     return True
 
 
-#: what _advance_colliding does with a particle in an interval
-_DONE, _GENERAL, _PIECE = 0, 1, 2
+#: what _advance_colliding does with a particle in an interval: nothing (stalled, or frozen
+#: and held), a general advance, the closed form of its one piece, or a general advance
+#: after its pieces (up to collisions.MAX_PIECES, split at the apex or where it enters the
+#: bed's reach) were searched
+_DONE, _GENERAL, _PIECE, _PIECES = 0, 1, 2, 3
 
 
 @njit(cache=True)
-def _collide(i, j, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, active,
+def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, active,
              n_active, book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps, c_d,
              U, dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters, recording,
              fluid_torque, log, n_log, cc, partner, todo, t_from, impulse):
-    """The pair contact of particles i and j, whose pieces touch at t + s (s = 0: a contact
-    the last interval's end cut, resumed from the particles' states): both advance through
-    it (collisions.pair_contact) and leave their pieces; the rest of their interval is a
-    general advance from its end. A contact the interval's end cuts leaves them partners."""
-    si = _piece_state(i, s, 0.0, pieces, pos, vel, spin, c_d, fluid_torque)
-    sj = _piece_state(j, s, shift, pieces, pos, vel, spin, c_d, fluid_torque)
+    """The pair contact of particles i and j, whose pieces ki, kj touch at t + s (s = 0: a
+    contact the last interval's end cut, resumed from the particles' states): both advance
+    through it (collisions.pair_contact) and leave their pieces; the rest of their interval
+    is a general advance from its end. A contact the interval's end cuts leaves them
+    partners. A piece after the apex has the apex recorded first."""
+    if s > 0.0:
+        for q, k in ((i, ki), (j, kj)):
+            if k > 0:    # (pieces after the first start at the apex)
+                _on_apex(q, t + pieces[q, k, collisions.P_S0], pieces[q, k, collisions.P_Y],
+                         radius[q], book, flags, bounces, n_bounces, counters, recording)
+    si = _piece_state(i, ki, s, 0.0, pieces, pos, vel, spin, c_d, fluid_torque)
+    sj = _piece_state(j, kj, s, shift, pieces, pos, vel, spin, c_d, fluid_torque)
     vy_i, vy_j = si[3], sj[3]
     dx, dy = si[0] - sj[0], si[1] - sj[1]
     v_n = ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
@@ -670,18 +679,20 @@ def _collide(i, j, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, ac
 
 
 @njit(cache=True)
-def _piece_state(q, s, shift, pieces, pos, vel, spin, c_d, fluid_torque):
-    """(x + shift, y, vx, vy, w) of particle q at time s into the interval: its piece's
-    state, or (s = 0) the state it holds."""
+def _piece_state(q, k, s, shift, pieces, pos, vel, spin, c_d, fluid_torque):
+    """(x + shift, y, vx, vy, w) of particle q at time s into the interval: that of its
+    piece k, or (s = 0) the state it holds."""
     st = np.empty(5)
     st[0], st[1], st[2], st[3], st[4] = pos[q, 0], pos[q, 1], vel[q, 0], vel[q, 1], spin[q]
     if s > 0.0:
-        pc = pieces[q]
-        st[0], st[1], st[2], st[3] = flight.state(s, pc[collisions.P_X], pc[collisions.P_Y],
+        pc = pieces[q, k]
+        ds = s - pc[collisions.P_S0]
+        st[0], st[1], st[2], st[3] = flight.state(ds, pc[collisions.P_X], pc[collisions.P_Y],
                                                   pc[collisions.P_VX], pc[collisions.P_VY],
                                                   c_d, pc[collisions.P_U], pc[collisions.P_G])
         if fluid_torque != FLUID_TORQUE_NONE:
-            st[4] = flight.spin(s, spin[q], SPIN_RATE_PER_DRAG * c_d, pc[collisions.P_G])
+            st[4] = flight.spin(ds, pc[collisions.P_W], SPIN_RATE_PER_DRAG * c_d,
+                                pc[collisions.P_G])
     st[0] += shift
     return st
 
@@ -705,32 +716,86 @@ def _after_contact(q, st, vy0, dv, t_c, pos, vel, spin, radius, phase, active, n
 
 
 @njit(cache=True)
+def _flight_pieces(pc, t, t_end, x, y, vx, vy, w, y_reach, flight_step, c_d, U, dz, St,
+                   Sh, z0, fluid_torque):
+    """The pieces (into pc, rows of collisions.N_PIECE) of a particle in flight above the
+    bed's reach (centre height y_reach) at t, whose interval is not one closed-form step:
+    _advance_multirate's flight steps from t (the same operations), up to the apex and from
+    there, each ended where it enters the bed's reach, the last one there; at most
+    collisions.MAX_PIECES. Returns how many."""
+    n = 0
+    tt = t
+    while tt < t_end - 1e-12 and n < pc.shape[0] and y > y_reach:
+        h = min(flight_step, t_end - tt)
+        t_apex = flight.apex_time(vy, c_d)
+        at_apex = t_apex <= h
+        if at_apex:
+            h = t_apex
+        enters = False
+        if vy < 0.0:
+            y_h, _ = flight.vertical(h, y, vy, c_d)
+            if y_h < y_reach:
+                h_in = flight.time_to_height(y, vy, c_d, y_reach, h) + 1e-9
+                if h_in < h:
+                    h = h_in
+                    at_apex = False
+                    enters = True
+        y1, _ = flight.vertical(h, y, vy, c_d)
+        u_a, g_a = fluid.velocity(y - z0, U, dz, St, Sh)
+        if abs(y1 - y) > 1e-9:
+            u_b, _ = fluid.velocity(y1 - z0, U, dz, St, Sh)
+            g = (u_b - u_a) / (y1 - y)
+        else:
+            g = g_a
+        row = pc[n]
+        row[collisions.P_X], row[collisions.P_Y] = x, y
+        row[collisions.P_VX], row[collisions.P_VY] = vx, vy
+        row[collisions.P_U], row[collisions.P_G], row[collisions.P_W] = u_a, g, w
+        row[collisions.P_S0], row[collisions.P_S1] = tt - t, tt + h - t
+        n += 1
+        if enters or y1 <= y_reach:
+            break
+        x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+        if fluid_torque != FLUID_TORQUE_NONE:
+            w = flight.spin(h, w, SPIN_RATE_PER_DRAG * c_d, g)
+        tt += h
+        if at_apex:
+            vy = 0.0
+    return n
+
+
+@njit(cache=True)
 def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase, active, n_active,
                        book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps,
                        flight_step, c_d, U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps,
                        bounces, n_bounces, counters, recording, acc, fluid_torque, domain,
-                       log, n_log, cc, partner, order, work, todo):
+                       log, n_log, cc, partner, order, work, todo, pieces, bounds, n_pieces,
+                       pairs, events, event_pairs, scratch, stack):
     """One fluid interval [t, t_end] of the multi-rate mode with binary collisions
-    (collisions.py): the particles in a single flight piece over the interval
-    (_single_flight) are searched for pairs that touch, their contacts integrated in the
-    order of their times; every other particle, and the rest of the interval of those that
-    collided, advance as without collisions. With no contact found, every operation is that
-    of advance's collision-free loop, in the same order. domain: the period in x of the
-    particles' domain; order: the particles sorted by the start of their x-extent at the
-    last interval (updated); work (n, 11) and todo (n,): scratch."""
+    (collisions.py): the particles in flight above the bed's reach at the interval's start
+    are cut into pieces of closed-form flight (one over the interval, _single_flight, or,
+    split at the apex, up to collisions.MAX_PIECES, the last ended where it enters the
+    bed's reach: _flight_pieces); the pairs whose swept extents overlap in x and y are
+    searched for a first contact, and the contacts integrated in the order of their times;
+    every other particle, and the rest of the interval of those that collided, advance as
+    without collisions. With no contact found, every operation is that of advance's
+    collision-free loop, in the same order. domain: the period in x of the particles'
+    domain; order: the particles sorted by the start of their x-extent at the last interval
+    (updated); the rest is scratch: work (n, 7), todo (n,), pieces (n, MAX_PIECES,
+    N_PIECE), bounds (n, MAX_PIECES, N_BOUNDS), n_pieces (n,), pairs (cap, 2), events (cap,
+    2), event_pairs (cap, 4), scratch (2, N_PIECE), stack (first_contact_in's): a larger
+    pairs buffer, when one interval needs it, is allocated for that interval."""
     n_p = pos.shape[0]
     h = t_end - t
-    pieces = work[:, :collisions.N_PIECE]
-    lo, hi = work[:, 6], work[:, 7]
-    t_from, impulse, vx0 = work[:, 8], work[:, 9], work[:, 10]
-    width = 0.0
+    lo, hi, y_lo, y_hi = work[:, 0], work[:, 1], work[:, 2], work[:, 3]
+    t_from, impulse, vx0 = work[:, 4], work[:, 5], work[:, 6]
     for p in range(n_p):
         todo[p] = _GENERAL
         t_from[p] = t
         impulse[p] = 0.0
         vx0[p] = vel[p, 0]
         r = radius[p]
-        x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
+        n_pieces[p] = 0
         if phase[p] == STALLED:
             todo[p] = _DONE
         elif phase[p] == FROZEN:
@@ -742,81 +807,99 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                 phase[p] = CONTACT
                 counters[C_RELEASE] += 1
         elif phase[p] == FLIGHT and dt_fluid <= flight_step:
-            single, u_a, g = _single_flight(pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], h,
-                                            y_reach_bed + r, c_d, U, dz, St, Sh, z0)
+            x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
+            single, u_a, g = _single_flight(x, y, vx, vy, h, y_reach_bed + r, c_d, U, dz,
+                                            St, Sh, z0)
+            pc = pieces[p]
             if single:
                 todo[p] = _PIECE
-                pc = pieces[p]
-                pc[collisions.P_X], pc[collisions.P_Y] = pos[p, 0], pos[p, 1]
-                pc[collisions.P_VX], pc[collisions.P_VY] = vel[p, 0], vel[p, 1]
-                pc[collisions.P_U], pc[collisions.P_G] = u_a, g
-                b = collisions.flight_bounds(pc, h, c_d)
-                x_lo, x_hi = b[6] - r, b[7] + r
+                row = pc[0]
+                row[collisions.P_X], row[collisions.P_Y] = x, y
+                row[collisions.P_VX], row[collisions.P_VY] = vx, vy
+                row[collisions.P_U], row[collisions.P_G] = u_a, g
+                row[collisions.P_W], row[collisions.P_S0], row[collisions.P_S1] = spin[p], 0.0, h
+                n_pieces[p] = 1
+            elif (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
+                  and math.isfinite(vy) and abs(vx) < 1e5):
+                n_pieces[p] = _flight_pieces(pc, t, t_end, x, y, vx, vy, spin[p],
+                                             y_reach_bed + r, flight_step, c_d, U, dz, St,
+                                             Sh, z0, fluid_torque)
+                if n_pieces[p] > 0:
+                    todo[p] = _PIECES
+        x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
+        y_lo[p], y_hi[p] = math.inf, -math.inf     # (not searched: pairs with no one)
+        if n_pieces[p] > 0:
+            x_lo, x_hi = math.inf, -math.inf
+            for k in range(n_pieces[p]):
+                row = pieces[p, k]
+                b = collisions.flight_bounds(row, row[collisions.P_S1] - row[collisions.P_S0], c_d)
+                for c in range(collisions.N_BOUNDS):
+                    bounds[p, k, c] = b[c]
+                x_lo, x_hi = min(x_lo, b[6] - r), max(x_hi, b[7] + r)
+                y_lo[p], y_hi[p] = min(y_lo[p], b[8] - r), max(y_hi[p], b[9] + r)
+            if not x_hi - x_lo < 0.5 * domain:   # (sweeps half the domain: not searched)
+                y_lo[p], y_hi[p] = math.inf, -math.inf
+                x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
         lo[p] = x_lo - domain * math.floor(x_lo / domain)
         hi[p] = lo[p] + (x_hi - x_lo)
-        width = max(width, x_hi - x_lo)
     # contacts the last interval's end cut go on first, from the states they hold
     for p in range(n_p):
         q = partner[p]
         if q > p and (todo[p] == _DONE or todo[q] == _DONE):   # (one was taken out)
             partner[p], partner[q] = -1, -1
         elif q > p:
-            _collide(p, q, 0.0, domain * round((pos[p, 0] - pos[q, 0]) / domain), t, t_end,
-                     pieces, pos, vel, spin, radius, phase, active, n_active, book, flags, bx,
-                     by, br, period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0,
-                     jumps, n_jumps, bounces, n_bounces, counters, recording, fluid_torque,
-                     log, n_log, cc, partner, todo, t_from, impulse)
-    if width < 0.5 * domain:
-        collisions.sort_order(order, lo)
-        cap = 8 * n_p + 64
-        pairs = np.empty((cap, 2), dtype=np.int64)
-        count = collisions.candidate_pairs(order, lo, hi, domain, pairs)
-        if count > cap:
-            pairs = np.empty((count, 2), dtype=np.int64)
-            collisions.candidate_pairs(order, lo, hi, domain, pairs)
-        ev_s = np.empty(count)
-        ev_i = np.empty(count, dtype=np.int64)
-        ev_j = np.empty(count, dtype=np.int64)
-        ev_shift = np.empty(count)
-        n_ev = 0
-        for k in range(count):
-            i, j = pairs[k, 0], pairs[k, 1]
-            if todo[i] != _PIECE or todo[j] != _PIECE:
-                continue
-            bi = collisions.flight_bounds(pieces[i], h, c_d)
-            bj = collisions.flight_bounds(pieces[j], h, c_d)
-            R = radius[i] + radius[j]
-            if bi[8] > bj[9] + R or bj[8] > bi[9] + R:
-                continue
-            cc[collisions.CC_PAIRS] += 1
-            shift = domain * round((pos[i, 0] - pos[j, 0]) / domain)
-            s = collisions.first_contact(pieces[i], pieces[j], shift, R, h, c_d,
-                                         collisions.bound_pair_acceleration(bi, bj, c_d))
-            if s == 0.0:
-                # overlapping already, and no cut contact: they met while one of them was
-                # not in a piece; a contact started at that overlap would be violent and
-                # wrong, so the pair is left to pass (and counted)
-                cc[collisions.CC_MISSED] += 1
-            elif s > 0.0:
-                ev_s[n_ev], ev_i[n_ev], ev_j[n_ev], ev_shift[n_ev] = s, i, j, shift
-                n_ev += 1
-            elif s == -2.0:
-                cc[collisions.CC_UNRESOLVED] += 1
-        # contacts in the order of their times; a particle that has collided has left its
-        # piece, and its later contacts in this interval are not searched
-        while True:
-            best = -1
-            for e in range(n_ev):
-                if (todo[ev_i[e]] == _PIECE and todo[ev_j[e]] == _PIECE
-                        and (best < 0 or ev_s[e] < ev_s[best])):
-                    best = e
-            if best < 0:
-                break
-            _collide(ev_i[best], ev_j[best], ev_s[best], ev_shift[best], t, t_end, pieces, pos,
-                     vel, spin, radius, phase, active, n_active, book, flags, bx, by, br,
-                     period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0, jumps,
-                     n_jumps, bounces, n_bounces, counters, recording, fluid_torque, log,
-                     n_log, cc, partner, todo, t_from, impulse)
+            _collide(p, q, 0, 0, 0.0, domain * round((pos[p, 0] - pos[q, 0]) / domain), t,
+                     t_end, pieces, pos, vel, spin, radius, phase, active, n_active, book,
+                     flags, bx, by, br, period, y_reach_bed, law, dt, max_steps, c_d, U, dz,
+                     St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters, recording,
+                     fluid_torque, log, n_log, cc, partner, todo, t_from, impulse)
+    for p in range(n_p):
+        if todo[p] == _GENERAL:     # (a resumed contact took it out of its pieces)
+            y_lo[p], y_hi[p] = math.inf, -math.inf
+    collisions.sort_order(order, lo)
+    count = collisions.candidate_pairs_2d(order, lo, hi, y_lo, y_hi, domain, pairs)
+    if count > pairs.shape[0]:
+        pairs = np.empty((count, 2), dtype=np.int64)
+        events = np.empty((count, 2))
+        event_pairs = np.empty((count, 4), dtype=np.int64)
+        collisions.candidate_pairs_2d(order, lo, hi, y_lo, y_hi, domain, pairs)
+    n_ev = 0
+    for k in range(count):
+        i, j = pairs[k, 0], pairs[k, 1]
+        cc[collisions.CC_PAIRS] += 1
+        shift = domain * round((pos[i, 0] - pos[j, 0]) / domain)
+        s, ki, kj = collisions.pieces_first_contact(
+            pieces[i], n_pieces[i], bounds[i], pieces[j], n_pieces[j], bounds[j], shift,
+            radius[i] + radius[j], c_d, scratch, stack)
+        if s == 0.0:
+            # overlapping already, and no cut contact: they met while one of them was not
+            # in a piece; a contact started at that overlap would be violent and wrong, so
+            # the pair is left to pass (and counted)
+            cc[collisions.CC_MISSED] += 1
+        elif s > 0.0:
+            events[n_ev, 0], events[n_ev, 1] = s, shift
+            event_pairs[n_ev, 0], event_pairs[n_ev, 1] = i, j
+            event_pairs[n_ev, 2], event_pairs[n_ev, 3] = ki, kj
+            n_ev += 1
+        elif s == -2.0:
+            cc[collisions.CC_UNRESOLVED] += 1
+    # contacts in the order of their times; a particle that has collided has left its
+    # pieces, and its later contacts in this interval are not searched
+    while True:
+        best = -1
+        for e in range(n_ev):
+            i, j = event_pairs[e, 0], event_pairs[e, 1]
+            if (todo[i] >= _PIECE and todo[j] >= _PIECE
+                    and (best < 0 or events[e, 0] < events[best, 0])):
+                best = e
+        if best < 0:
+            break
+        _collide(event_pairs[best, 0], event_pairs[best, 1], event_pairs[best, 2],
+                 event_pairs[best, 3], events[best, 0], events[best, 1], t, t_end, pieces,
+                 pos, vel, spin, radius, phase, active, n_active, book, flags, bx, by, br,
+                 period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0, jumps,
+                 n_jumps, bounces, n_bounces, counters, recording, fluid_torque, log, n_log,
+                 cc, partner, todo, t_from, impulse)
     # every particle to the interval's end, in the collision-free loop's order
     acc_p = np.zeros(1)
     for p in range(n_p):
@@ -827,7 +910,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                 acc[A_CONTACT] -= volume[p] * c_d * u_f * dt_fluid
             continue
         if todo[p] == _PIECE:
-            pc = pieces[p]
+            pc = pieces[p, 0]
             counters[C_FLIGHT_STEPS] += 1
             x, y, vx, vy = flight.state(h, pc[collisions.P_X], pc[collisions.P_Y],
                                         pc[collisions.P_VX], pc[collisions.P_VY], c_d,
@@ -871,7 +954,9 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     (rows of collisions.N_LOG), n_collisions (1,), collision_counters (collisions.N_CC)
     and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each interval's particles then advance by _advance_colliding, periodic in x
     over the domain's length area (width 1). Left out (None), the branch is pruned when
-    numba compiles: the collision-free kernel is what it was.
+    numba compiles: the collision-free kernel is what it was. With collisions, the call ends
+    after the first interval at whose start a particle is above the fluid grid (counted in
+    C_ABOVE_GRID: the run has run away, run.runaway).
     Returns the time reached.
     """
     n_p = pos.shape[0]
@@ -901,8 +986,17 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     pend_u, pend_t = 0.0, 0.0
     if collision_log is not None:
         order = np.arange(n_p)
-        work = np.empty((n_p, 11))
+        work = np.empty((n_p, 7))
         todo = np.empty(n_p, dtype=np.int64)
+        pieces = np.empty((n_p, collisions.MAX_PIECES, collisions.N_PIECE))
+        bounds = np.empty((n_p, collisions.MAX_PIECES, collisions.N_BOUNDS))
+        n_pieces = np.empty(n_p, dtype=np.int64)
+        cap = 8 * n_p + 64
+        pairs = np.empty((cap, 2), dtype=np.int64)
+        events = np.empty((cap, 2))
+        event_pairs = np.empty((cap, 4), dtype=np.int64)
+        scratch = np.empty((2, collisions.N_PIECE))
+        stack = np.empty((collisions.MIN_WINDOW_LEVEL + 2, 8))
     for it in range(n_intervals):
         # 1. moments and fluid
         snap[:, :extent] = 0.0
@@ -970,8 +1064,13 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                                freeze_speed, jumps, n_jumps, bounces, n_bounces, counters,
                                recording, acc, fluid_torque, area, collision_log,
                                n_collisions, collision_counters, collision_partner, order,
-                               work, todo)
+                               work, todo, pieces, bounds, n_pieces, pairs, events,
+                               event_pairs, scratch, stack)
             t = t_end
+            if counters[C_ABOVE_GRID] > 0:
+                # a particle above the fluid grid: the run has run away (run.runaway), and
+                # within a few intervals the fluid solve diverges; the call ends here
+                break
             continue
         for p in range(n_p):
             if phase[p] == STALLED:

@@ -42,8 +42,11 @@ log = logging.getLogger("saltpipe.dc")
 STATUS_CONVERGED = 0
 STATUS_NOT_STEADY = 1
 STATUS_FAILED = 2
+#: a particle rose above the fluid grid (dc.grid_height above the fluid origin), where the
+#: model's U is its unbounded linear extension: the run is ended there (runaway())
+STATUS_RUNAWAY = 3
 STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
-                STATUS_FAILED: "failed_stalled_particles"}
+                STATUS_FAILED: "failed_stalled_particles", STATUS_RUNAWAY: "runaway"}
 
 
 def particle_count(hold_up: float, opts: DCOptions) -> int:
@@ -182,6 +185,23 @@ def _steady(flux: np.ndarray, t: float, opts: DCOptions) -> bool:
     return diff <= opts.steady_tolerance * scale or diff <= 2.0 * se
 
 
+def runaway(state: State, opts: DCOptions, bed: Bed) -> float:
+    """The height above the fluid origin of the highest particle if a particle is, or was
+    at a fluid update (kernel.C_ABOVE_GRID), above the fluid grid (dc.grid_height); else 0.
+    Above the grid U is the linear extension St Sh z of the undisturbed flow, which grows
+    without bound: a particle launched there (with dc.collisions = binary, by a collision
+    at a relative speed of hundreds at the top of the saltation layer) is accelerated
+    further and launches others; once one is above the grid the fluid solve diverges
+    within a few fluid intervals (U ~ 1e8 and more) and every particle stalls
+    (docs/numerics.md). Stalled particles count: they keep the position they stalled at."""
+    z0 = bed.top if opts.fluid_origin == "top" else float(np.mean(bed.y))
+    z = state.pos[:, 1] - z0
+    top = float(np.nanmax(z)) if np.any(np.isfinite(z)) else math.inf
+    if state.counters[kernel.C_ABOVE_GRID] > 0 or top > opts.grid_height:
+        return top
+    return 0.0
+
+
 def _grow(state: State) -> None:
     for name, count in (("jumps", "n_jumps"), ("bounces", "n_bounces"),
                         ("collision_log", "n_collisions")):
@@ -228,7 +248,9 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque],
             *binary)
     state.wall_time += timer.seconds
-    state.series = np.concatenate([state.series, series])
+    # (a binary run that ran away ends its call early: kernel.advance)
+    done = int(round(state.t / opts.fluid_interval)) - k0
+    state.series = np.concatenate([state.series, series[:done]])
     if state.recording and n_intervals > 0:   # (the compiling warm-up adds no block)
         delta = np.concatenate([[state.t], state.acc - acc_before])
         state.blocks = np.concatenate([state.blocks, delta[None, :]])
@@ -271,6 +293,16 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
         if state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9:
             break
         advance_state(state, per_chunk, St, Sh, opts, bed, contact)
+        height = runaway(state, opts, bed)
+        if height > 0.0:
+            state.status = STATUS_RUNAWAY
+            log.error("M = %g: a particle at %.0f d above the fluid origin, above the fluid "
+                      "grid (dc.grid_height = %g) at t = %g: the run has run away (no steady "
+                      "state; see docs/numerics.md) and is ended, flagged runaway", hold_up,
+                      height, opts.grid_height, state.t)
+            if on_chunk is not None:
+                on_chunk(state)
+            break
         if not state.recording:
             steady = _steady(state.series[:, 1], state.t, opts)
             late = state.t >= opts.max_time - opts.averaging_time - 1e-9
@@ -346,7 +378,8 @@ def collision_results(state: State, jumps: dict, n_blocks: int, block_time: floa
                     n_blocks - 1)
     per_block = np.bincount(which, minlength=n_blocks)[:n_blocks] * 2.0 / (n * block_time)
     counts = collisions_per_jump(jumps, log)
-    return {"collision_rate": 2.0 * log.shape[0] / (n * state.acc[kernel.A_TIME]),
+    T = state.acc[kernel.A_TIME]
+    return {"collision_rate": 2.0 * log.shape[0] / (n * T) if T > 0 else math.nan,
             "collision_rate_err": _block_error(per_block),
             "collision_jump_fraction": float((counts > 0).mean()) if counts.size else float("nan"),
             "per_jump_collisions": counts}
@@ -365,6 +398,8 @@ def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, are
     """Steady averages with block errors, time series, profiles, jumps and run metadata."""
     K = kernel
     T = state.acc[K.A_TIME]
+    if not T > 0:      # (a run that ran away before its averaging window: no averages)
+        T = math.nan
     per_chunk = int(round(opts.block_time / opts.fluid_interval))
     rec = state.series[state.series[:, 0] >= state.t_record - 1e-9]
     blocks = rec[: rec.shape[0] // per_chunk * per_chunk].reshape(-1, per_chunk, 5).mean(axis=1)
@@ -417,7 +452,7 @@ def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, are
                     "fluid_velocity": ps[2, :top] / T, "fluid_stress": ps[3, :top] / T}
     profiles["particle_stress"] = Sh - profiles["fluid_stress"]
     c = state.counters
-    if c[K.C_STALLS] > 0:
+    if c[K.C_STALLS] > 0 and state.status != STATUS_RUNAWAY:
         state.status = STATUS_FAILED
         log.error("%d particle-intervals stalled (a particle taken out of the run): the run is "
                   "flagged failed (see the README, DC simulations)", int(c[K.C_STALLS]))
