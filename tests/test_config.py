@@ -17,10 +17,25 @@ def minimal():
             "figures": {"main_case": {"St": 100, "Sh": 0.05}, "fig14_cases": [{"St": 100, "Sh": 0.05}]}}
 
 
-@pytest.mark.parametrize("name", ["config.yaml", "ci.yaml"])
+@pytest.mark.parametrize("name", ["config.yaml", "ci.yaml", "studies.yaml"])
 def test_shipped_configs_are_valid(name):
     config = load_config(ROOT / "config" / name)
     assert cases(config)
+
+
+def test_the_studies_config_is_the_reproduction_with_every_study_on():
+    """config/studies.yaml = config/config.yaml but for `studies`, where every study is on
+    (the reproduction's outputs are the same files; issue 17)."""
+    from saltpipe.config import SWITCH_STUDIES
+
+    full = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    studies = yaml.safe_load((ROOT / "config" / "studies.yaml").read_text())
+    assert {k: v for k, v in studies.items() if k != "studies"} == \
+        {k: v for k, v in full.items() if k != "studies"}
+    on = validate(studies)["studies"]
+    assert all(on[name]["run"] for name in [*SWITCH_STUDIES, "threshold"])
+    assert on["law_uncertainty"]["samples"] == 32
+    assert set(on) == set(load_schema()["properties"]["studies"]["properties"])
 
 
 def test_ci_config_is_complete_on_its_own():

@@ -217,6 +217,18 @@ def test_default_run_uses_config_yaml_and_builds_every_case(tmp_path):
     assert jobs["dc_convergence"] == len(knobs) and jobs["report"] == 1
 
 
+def test_the_studies_config_builds_every_study_beside_the_reproduction(tmp_path):
+    """config/studies.yaml: the reproduction's jobs and every study's (issue 17)."""
+    text = (ROOT / "config" / "studies.yaml").read_text()
+    jobs = scheduled(tmp_path, config=text, kernels=True)
+    assert {"study_run", "switch_study", "threshold_run", "threshold_step", "law_uncertainty",
+            "fig_study_fluid_torque", "fig_study_random_bed", "fig_study_collisions",
+            "fig_study_threshold", "fig_study_law_uncertainty"} <= set(jobs)
+    grid = len(yaml.safe_load(text)["cases"][0]["dc"]["hold_ups"])
+    assert jobs["study_run"] == 2 * grid + 2      # fluid torque and collisions: the grid; random bed: 2
+    assert jobs["switch_study"] == 3 and jobs["compile_kernels"] == 3   # (dc, shots, collisions)
+
+
 def test_the_report_alone_needs_every_study_but_no_figure_it_does_not_show(tmp_path):
     jobs = scheduled(tmp_path, "results/report/index.html", config=CI)
     assert jobs["report"] == 1 and jobs["dc_extremes"] == 1 and jobs["fig_dc_convergence"] == 1
