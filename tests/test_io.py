@@ -214,7 +214,8 @@ def test_the_random_bed_study_holds_the_impact_speed_pdfs_of_both_families():
                           jump_families=families, attrs={"bed_variant": "random"})]
     ds = io.switch_study_dataset("random_bed", "bed_variant", {"regular": regular, "random": random},
                                  fake_pt(), {})
-    bounds = ds["impact_speed_bin_bounds"].values
+    edges = ds["impact_speed_edge"].values
+    bounds = np.stack([edges[:-1], edges[1:]], axis=1)
     widths = bounds[:, 1] - bounds[:, 0]
     np.testing.assert_allclose(bounds[0, 0], 20.0)                        # the slowest jump
     assert bounds[-1, 1] >= 165.0 and np.all(widths > 0)                  # the fastest (150 x 1.1)

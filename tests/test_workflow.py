@@ -458,26 +458,36 @@ def test_the_lammps_cross_check_runs_only_when_switched_on(tmp_path):
                      config=CI) == {"lammps_verification": 1}
 
 
-@pytest.mark.parametrize("name", ["fluid_torque", "random_bed", "collisions"])
+#: every study of the schema off, for --config (config/ci.yaml runs each at a tiny size)
+ALL_STUDIES_OFF = ("studies={fluid_torque: {run: false}, random_bed: {run: false}, "
+                   "collisions: {run: false}, threshold: {run: false}, "
+                   "law_uncertainty: {samples: 0}}")
+
+
 @pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
-def test_a_switch_study_is_scheduled_only_when_switched_on(tmp_path, target, name):
-    """studies.<name>.run: false schedules none of the study's jobs, neither for `all` nor
-    for the report; true schedules one run per hold-up of the study, its dataset and its
-    figure, and no grid run beyond the grid's own. (The others off in both.)"""
-    others = ", ".join(f"{o}: {{run: false}}" for o in ("fluid_torque", "random_bed", "collisions")
-                       if o != name)
-    off = scheduled(tmp_path, *target, "--config", f"studies={{{name}: {{run: false}}, {others}}}",
-                    config=CI, kernels=True)
-    on = scheduled(tmp_path, *target, "--config", f"studies={{{name}: {{run: true}}, {others}}}",
-                   config=CI, kernels=True)
-    assert not set(off) & SWITCH_RULES
-    study = yaml.safe_load(CI)["studies"][name]["hold_ups"]
-    assert on["study_run"] == len(study) and on["switch_study"] == 1
-    assert on[f"fig_study_{name}"] == 1 and not set(on) & SWITCH_RULES - {
-        "study_run", "switch_study", f"fig_study_{name}"}
-    assert on["dc_run"] == off["dc_run"] and on["pt_numeric"] == off["pt_numeric"]
-    # the kernel of collisions between particles only for the study that collides
-    assert on.get("compile_kernels", 0) - off.get("compile_kernels", 0) == (name == "collisions")
+def test_each_study_is_scheduled_only_when_switched_on(tmp_path, target):
+    """Every study off schedules none of the studies' jobs, neither for `all` nor for the
+    report; config/ci.yaml's (every study on, at a tiny size) schedules exactly each
+    study's own: one run per hold-up of each switch study, its dataset and its figure (the
+    collision kernel for the collisions study); the threshold study's first step (a
+    checkpoint) with the first midpoint's seeds (the later steps are known once it has run),
+    its dataset and figure; the law study's one job (whatever K) and its figure; and no grid
+    run or PT job beyond the grid's own."""
+    off = scheduled(tmp_path, *target, "--config", ALL_STUDIES_OFF, config=CI, kernels=True)
+    on = scheduled(tmp_path, *target, config=CI, kernels=True)
+    studies = yaml.safe_load(CI)["studies"]
+    assert not set(off) & (SWITCH_RULES | THRESHOLD_RULES | LAW_STUDY_RULES)
+    switch = ("fluid_torque", "random_bed", "collisions")
+    assert all(studies[name]["run"] for name in switch) and studies["threshold"]["run"]
+    assert on["study_run"] == sum(len(studies[name]["hold_ups"]) for name in switch)
+    assert on["switch_study"] == len(switch)
+    assert all(on[f"fig_study_{name}"] == 1 for name in (*switch, "threshold", "law_uncertainty"))
+    assert on["threshold_run"] == studies["threshold"]["seeds"] and on["threshold_step"] == 1
+    assert on["threshold_study"] == on["law_uncertainty"] == 1
+    assert on["compile_kernels"] - off["compile_kernels"] == 1       # (the collision kernel)
+    new = SWITCH_RULES | THRESHOLD_RULES | LAW_STUDY_RULES | {"compile_kernels"}
+    assert {k: v for k, v in on.items() if k not in new} == \
+        {k: v for k, v in off.items() if k not in new}             # the grid and PT as before
 
 
 @pytest.mark.parametrize("name", ["fluid_torque", "random_bed", "collisions"])
@@ -491,22 +501,6 @@ def test_a_switch_study_alone_needs_its_runs_the_grids_and_the_pt(tmp_path, name
 
 
 THRESHOLD = "results/studies/threshold/St100_Sh0.05.nc"
-
-
-@pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
-def test_the_threshold_study_is_scheduled_only_when_switched_on(tmp_path, target):
-    """studies.threshold.run: false schedules none of the study's jobs, neither for `all`
-    nor for the report; true schedules the first step (a checkpoint) with its runs, the
-    first midpoint's seeds (the later steps are known once it has run), the study and its
-    figure, and no grid run beyond the grid's own."""
-    off = scheduled(tmp_path, *target, "--config", "studies={threshold: {run: false}}", config=CI)
-    study = yaml.safe_load(CI)["studies"]["threshold"]
-    on = scheduled(tmp_path, *target, "--config", f"studies={{threshold: {json.dumps(study)}}}",
-                   config=CI)
-    assert not set(off) & THRESHOLD_RULES
-    assert on["threshold_run"] == study["seeds"] and on["threshold_step"] == 1
-    assert on["threshold_study"] == on["fig_study_threshold"] == 1
-    assert on["dc_run"] == off["dc_run"] and on["pt_numeric"] == off["pt_numeric"]
 
 
 def test_the_default_config_keeps_the_threshold_study_off_and_its_first_runs_are_named(tmp_path):
@@ -524,18 +518,6 @@ def test_the_default_config_keeps_the_threshold_study_off_and_its_first_runs_are
     grid = len(yaml.safe_load(CI)["cases"][0]["dc"]["hold_ups"])
     assert jobs == {"threshold_run": study["seeds"], "threshold_step": 1, "threshold_study": 1,
                     "dc_run": grid, "dc_case": 1, "pt_numeric": 1}
-
-
-@pytest.mark.parametrize("target", [(), ("results/report/index.html",)])
-def test_the_law_uncertainty_study_is_scheduled_only_when_switched_on(tmp_path, target):
-    """studies.law_uncertainty.samples = 0 schedules none of the study's jobs, for `all` or
-    the report, and figures 3-6 and 13 do not ask for it; samples > 0 schedules its one job
-    (whatever K: the samples are solved in one job) and its figure, and nothing else new."""
-    off = scheduled(tmp_path, *target, "--config", LAW_STUDY_OFF, config=CI)
-    on = scheduled(tmp_path, *target, "--config", "studies={law_uncertainty: {samples: 3}}",
-                   config=CI)
-    assert not set(off) & LAW_STUDY_RULES
-    assert on == {**off, "law_uncertainty": 1, "fig_study_law_uncertainty": 1}
 
 
 def test_figures_3_and_13_ask_for_the_law_uncertainty_study_only_when_it_is_on(tmp_path):

@@ -47,7 +47,8 @@ register({
        for name in _SWITCH_STUDY_PT},
     "impact_speed_bin": (VELOCITY, "centre of an impact-speed bin (geometric: the bins are "
                                    "uniform in log |xi-(0)|)"),
-    "impact_speed_bin_bounds": (VELOCITY, "edges of the impact-speed bins"),
+    "impact_speed_edge": (VELOCITY, "edges of the impact-speed bins (bin k between edges k "
+                                    "and k + 1)"),
     "impact_speed_pdf_high": ("1/sqrt(g' d)", "PDF of the impact speed |xi-(0)| of the jumps of "
                               "the high family (H >= family_split_height), normalised with the low "
                               "family's so that the two sum to the PDF of all jumps"),
@@ -122,10 +123,8 @@ def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]]
             data[name] = (dims, table(lambda r, name=name: float(r[name]) if name in r else 0.0))
     if study == "random_bed":
         edges = _impact_speed_edges([r for a in labels for r in arms[a]])
-        coords["impact_speed_bin"] = ("impact_speed_bin", np.sqrt(edges[:-1] * edges[1:]),
-                                      {"bounds": "impact_speed_bin_bounds"})
-        data["impact_speed_bin_bounds"] = (("impact_speed_bin", "bounds"),
-                                           np.stack([edges[:-1], edges[1:]], axis=1))
+        coords["impact_speed_bin"] = ("impact_speed_bin", np.sqrt(edges[:-1] * edges[1:]))
+        coords["impact_speed_edge"] = ("impact_speed_edge", edges)
         families = {a: [_impact_speed_families(r, edges) for r in arms[a]] for a in labels}
         for name in ("pdf_high", "pdf_low"):
             data[f"impact_speed_{name}"] = ((*dims, "impact_speed_bin"), np.array(
