@@ -2,6 +2,7 @@
 #
 #   snakemake --cores 2                              # the paper's reproduction (config/config.yaml)
 #   snakemake --cores 2 --configfile config/ci.yaml  # the reduced config, complete on its own
+#   snakemake --cores 2 --configfile config/studies.yaml   # + every study beyond the paper
 #   snakemake --cores 2 --config 'verification={lammps: true}'   # + the LAMMPS cross-check
 #
 # The config is validated with config/schema.yaml before any job is scheduled.

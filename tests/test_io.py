@@ -183,12 +183,15 @@ def test_a_switch_study_refuses_mismatched_arms():
 
 
 @pytest.mark.parametrize("changed, expected", [
-    ([0, 0, 0], np.nan), ([1, 1, 1], 1e-3), ([0, 1, 1], 2e-3), ([1, 0, 1], 2e-2), ([1, 1, 0], np.nan)])
+    ([0, 0, 0], np.nan), ([1, 1, 1], 1e-3), ([0, 1, 1], 2e-3), ([1, 0, 1], 2e-2), ([1, 1, 0], np.nan),
+    ([0, 1, "lost"], 2e-3), (["lost", 0, "lost"], 2e-2)])
 def test_the_flux_is_changed_from_the_smallest_m_beyond_which_every_run_differs(changed, expected):
     """Q switched = Q + 3 sigma (changed) or + 1 sigma (not) of the difference, sigma the
-    runs' errors in quadrature: changed beyond 2 sigma."""
+    runs' errors in quadrature: changed beyond 2 sigma; "lost": the switched run has no
+    steady flux (NaN, e.g. a runaway), a change too."""
     M, base, err = [1e-3, 2e-3, 2e-2], 1.0, 0.01
-    shift = [(3.0 if c else 1.0) * np.hypot(err, err) for c in changed]
+    shift = [np.nan if c == "lost" else (3.0 if c else 1.0) * np.hypot(err, err) for c in changed]
+    changed = [1 if c == "lost" else c for c in changed]
     none = [fake_dc_run(m, "none", base, [2], [1.0], 0.0, flux_err=err) for m in M]
     binary = [fake_dc_run(m, "none", base + d, [2], [1.0], 0.0, flux_err=err,
                           attrs={"collisions": "binary"},

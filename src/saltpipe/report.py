@@ -840,10 +840,19 @@ def _collisions_section(doc: Document, ds: xr.Dataset):
                "jumps in the window"], rows,
               "Collision statistics of the binary runs (each collision counts for both particles)")
     start = float(ds["flux_changed_from"])
-    doc.para("Collisions change Q by more than two standard errors of the difference "
+    lost = [g(m) for m, q in zip(ds["hold_up_target"].values, b["flux"].values) if not np.isfinite(q)]
+    runaway = [g(m) for m, code in zip(ds["hold_up_target"].values, b["status"].values)
+               if status_name(b["status"], code) == "runaway"]
+    doc.para("Collisions change Q by more than two standard errors of the difference, or leave "
+             "no steady state, "
              + (f"from M = {g(start)} on (every larger M of the study too)" if np.isfinite(start)
                 else "at no M of the study from which on every larger M too")
-             + f"; at the M where they do not, |ΔQ| stays within the runs' statistical error.")
+             + "; at the M where they do not, |ΔQ| stays within the runs' statistical error. "
+             + (f"Runs with collisions flagged runaway (a particle launched above the fluid grid, "
+                f"dc.grid_height, where the unbounded linear U accelerates it further): M = "
+                f"{', '.join(runaway)}" + (f"; without a steady flux at all: M = {', '.join(lost)}"
+                                           if lost else "") + "." if runaway else
+                "No run with collisions ran away."))
 
 
 def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None = None):

@@ -63,7 +63,8 @@ register({
                     "flux of the switched run minus the grid's run at the same hold-up"),
     "flux_change_err": (VARIABLES["flux"][0], "standard error of flux_change (the two runs' "
                                               "errors in quadrature)"),
-    "flux_changed": ("1", f"|flux_change| > {FLUX_CHANGE_ERRORS:g} flux_change_err (1) or not (0)"),
+    "flux_changed": ("1", f"|flux_change| > {FLUX_CHANGE_ERRORS:g} flux_change_err, or the switched "
+                          "run has no steady flux where the grid's has one (1), or not (0)"),
     "flux_changed_from": (VARIABLES["hold_up"][0], "the smallest hold-up of the study from which "
                           "on the switch changes the flux at every larger hold-up (flux_changed); "
                           "NaN if it does so at none"),
@@ -111,8 +112,13 @@ def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]]
     for name in _SWITCH_STUDY_PT:
         data[f"pt_stable_{name}"] = ("hold_up_target", stable_pt_value(numeric, name, at))
     flux, err = data["flux"][1], data["flux_err"][1]
-    change, change_err = flux[1] - flux[0], np.hypot(err[1], err[0])
-    changed = np.abs(change) > FLUX_CHANGE_ERRORS * change_err
+    change = flux[1] - flux[0]
+    change_err = np.where(np.isfinite(change), np.hypot(err[1], err[0]), np.nan)
+    # (a switched run without a steady flux where the grid's has one, e.g. a runaway, is
+    # changed too: the switch took the steady state away)
+    with np.errstate(invalid="ignore"):
+        changed = (np.abs(change) > FLUX_CHANGE_ERRORS * change_err) \
+            | (~np.isfinite(flux[1]) & np.isfinite(flux[0]))
     data["flux_change"] = ("hold_up_target", change)
     data["flux_change_err"] = ("hold_up_target", change_err)
     data["flux_changed"] = ("hold_up_target", changed.astype(np.int8))
