@@ -158,7 +158,7 @@ dc_extremes:        # tiny
 studies:            # tiny: each at one or two of the main case's hold-ups
   fluid_torque: {run: true, hold_ups: [1.6e-3, 1.2e-2]}
   random_bed: {run: true, hold_ups: [1.2e-2]}
-  collisions: {run: true, hold_ups: [1.6e-3, 1.2e-2]}
+  collisions: {run: true, hold_ups: [1.6e-3, 1.2e-2], grid_height: 20000}
   threshold:        # tiny: the ci runs deposit between M = 0.031 and 0.05; at most 5 runs
     run: true
     bracket: [0.031, 0.05]

@@ -531,6 +531,12 @@ properties:
             uniqueItems: true
             items: {type: number, exclusiveMinimum: 0}
             default: []
+          grid_height:
+            description: "top of the fluid grid of the runs with collisions (dc.grid_height of the grid's runs is kept): collisions at the top of the layer launch particles to thousands of d (at M = 1.2e-2: the fluid grid of 2000 d is left at t = 640 and the run is flagged runaway; with 20000 it converges); at most 1e5 [d]"
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1.0e+5
+            default: 20000
       threshold:
         description: "the onset of deposition of one case located by bisection in the hold-up M (DC runs from the grid's initial state, particles at rest, at the bracket's rounded midpoints, each with `seeds` replicates and more up to `max_seeds` while the seed-mean frozen fraction is within two standard errors of dc.deposition_fraction), and the M of the largest flux Q from a quadratic fit in ln M: results/studies/threshold/<case>.nc (the runs: results/studies/threshold/<case>/M<value>_r<replicate>.nc, the steps: step<k>.json), its figure results/figures/study_threshold.{pdf,png} and a report section"
         type: object

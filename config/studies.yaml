@@ -167,7 +167,7 @@ studies:            # beyond the paper's model (results/studies/); every key is 
   # switched, beside the grid's own runs
   fluid_torque: {run: true, hold_ups: []}   # dc.fluid_torque = stokes
   random_bed: {run: true, hold_ups: [1.2e-2, 3.1e-2]}   # dc.bed_variant = random, law kept
-  collisions: {run: true, hold_ups: []}     # dc.collisions = binary
+  collisions: {run: true, hold_ups: [], grid_height: 20000}    # dc.collisions = binary
   threshold:                # the onset of deposition by bisection in M
     run: true
     bracket: [0.031, 0.05]  # the grid's last run without and first with deposition

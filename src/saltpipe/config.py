@@ -418,6 +418,9 @@ class SwitchStudy:
     value: str
     baseline: tuple[str, ...]
     label: str | None = None
+    #: numerical dc settings the study's section sets for its switched runs only (not
+    #: physics: where no particle reaches them they change no result)
+    numerics: tuple[str, ...] = ()
 
 
 #: the switch studies, by name (studies.<name>: {run, hold_ups})
@@ -425,7 +428,10 @@ SWITCH_STUDIES = {
     "fluid_torque": SwitchStudy("fluid_torque", "fluid_torque", "stokes", ("none",)),
     "random_bed": SwitchStudy("random_bed", "bed_variant", "random", ("inherit", "regular"),
                               label="regular"),
-    "collisions": SwitchStudy("collisions", "collisions", "binary", ("none",)),
+    # (collisions knock particles far above the layer: the fluid grid of the switched runs
+    # reaches studies.collisions.grid_height, the grid runs' stays dc.grid_height)
+    "collisions": SwitchStudy("collisions", "collisions", "binary", ("none",),
+                              numerics=("grid_height",)),
 }
 
 
@@ -437,6 +443,9 @@ class SwitchRuns:
     case: str | None
     hold_ups: tuple[float, ...]
     on: bool
+    #: the dc settings of the switched runs that differ from the grid's: {key: value} and
+    #: the study's numerics
+    switched: dict
 
     @property
     def arms(self) -> tuple[str, str]:
@@ -454,13 +463,14 @@ def switch_study(config: dict, name: str) -> SwitchRuns:
     chosen = {number_name(m) for m in settings.get("hold_ups", [])}
     hold_ups = tuple(m for m in grid if not chosen or number_name(m) in chosen)
     case = None if entry is None else case_name(entry["St"], entry["Sh"])
-    return SwitchRuns(study, case, hold_ups, bool(settings.get("run", False)) and bool(hold_ups))
+    switched = {study.key: study.value, **{k: settings[k] for k in study.numerics if k in settings}}
+    return SwitchRuns(study, case, hold_ups, bool(settings.get("run", False)) and bool(hold_ups),
+                      switched)
 
 
 def switch_run_settings(config: dict, name: str) -> dict:
     """The resolved DC settings of the switch study's runs: the main case's, switched."""
-    study = SWITCH_STUDIES[name]
-    return {**dc_settings(config, main_case_entry(config)), study.key: study.value}
+    return {**dc_settings(config, main_case_entry(config)), **switch_study(config, name).switched}
 
 
 def _switch_study_checks(config: dict) -> list[str]:

@@ -828,7 +828,8 @@ def _collisions_section(doc: Document, ds: xr.Dataset):
     doc.para(f"The paper's DC particles do not interact above the bed. The case "
              f"St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC grid's runs (none) "
              "and the same runs, with the same seeds, with binary collisions between moving "
-             "particles (dc.collisions = binary: the contact law of Table 1 for the pair). The "
+             "particles (dc.collisions = binary: the contact law of Table 1 for the pair; "
+             f"{ds.attrs.get('switched_settings', 'dc.collisions = binary')}). The "
              "domain is two-dimensional, as the paper's: every pair is coplanar, so the collision "
              "rate is that of a monolayer, higher than in a three-dimensional bed.")
     _switch_table(doc, ds, labels, arm, "without and with collisions")

@@ -698,6 +698,9 @@ def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, ou
                             else study.baseline[0])
     ds = io.switch_study_dataset(study.name, study.key, {label: baseline, study.value: switched},
                                  io.open_dataset(numeric_path), section)
+    # (what the switched runs changed: the key, and a study's numerics such as grid_height)
+    ds.attrs["switched_settings"] = ", ".join(
+        f"dc.{k} = {v}" for k, v in section.get("switched", {study.key: study.value}).items())
     for k, m in enumerate(ds["hold_up_target"].values):
         row = ds.isel(hold_up_target=k)
         log.info("%s, M = %g: Q %.4g -> %.4g +- %.2g (PT %.4g), H %.3g -> %.3g (PT %.3g), "

@@ -214,7 +214,7 @@ def _switch_run_config(wc):
             f"({runs.case}: M = {', '.join(values)})"
         )
     grid = _dc_run_config(wc)
-    return {**grid, "dc": {**grid["dc"], runs.study.key: runs.study.value}}
+    return {**grid, "dc": {**grid["dc"], **runs.switched}}
 
 
 def switch_study_outputs(study):

@@ -144,6 +144,7 @@ rule switch_study:
             "study": wc.study,
             "case": wc.case,
             "hold_ups": [number_name(m) for m in SWITCH[wc.study].hold_ups],
+            "switched": SWITCH[wc.study].switched,
         },
     script:
         "../scripts/switch_study.py"
