@@ -183,6 +183,15 @@ def test_first_contact_of_a_grazing_pass_in_uniform_flow(miss):
         assert 0.1 < s < 0.125
 
 
+def _bisected_first_contact(gap, lo, hi):
+    """The first contact of a pair by plain bisection of its gap(s) between lo (apart) and
+    hi (touching): the independent reference of the contact searches."""
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if gap(mid) <= 0 else (mid, hi)
+    return hi
+
+
 def test_first_contact_in_shear_matches_dense_sampling():
     """Random pieces in a sheared profile (no closed form): the first contact agrees with
     the first sign change of |D|^2 - R^2 on a fine grid, refined by bisection here."""
@@ -214,10 +223,7 @@ def test_first_contact_in_shear_matches_dense_sampling():
         if inside.size == 0:
             assert s == -1.0 or gap(s) <= 0   # (a graze between grid points may be found)
             continue
-        lo, hi = grid[inside[0] - 1], grid[inside[0]]
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (lo, mid) if gap(mid) <= 0 else (mid, hi)
+        hi = _bisected_first_contact(gap, grid[inside[0] - 1], grid[inside[0]])
         assert s == pytest.approx(hi, abs=1e-10)
         found += 1
     assert found > 20
@@ -238,7 +244,9 @@ def test_the_pair_sweep_finds_the_brute_force_pairs_across_the_seam():
         collisions.sort_order(order, lo)
         assert np.all(np.diff(lo[order]) >= 0)
         pairs = np.empty((20 * n, 2), dtype=np.int64)
-        count = collisions.candidate_pairs(order, lo, hi, period, pairs)
+        unbounded_lo, unbounded_hi = np.full(n, -np.inf), np.full(n, np.inf)   # (x alone)
+        count = collisions.candidate_pairs_2d(order, lo, hi, unbounded_lo, unbounded_hi,
+                                              period, pairs)
         found = {tuple(sorted(p)) for p in pairs[:count]}
         assert len(found) == count                       # each pair once
         brute = set()
@@ -492,10 +500,7 @@ def test_a_contact_after_an_apex_within_the_interval_is_found():
         if inside.size == 0:
             assert s == -1.0 or gap(s) <= 1e-9
             continue
-        lo, hi = grid[inside[0] - 1], grid[inside[0]]
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (lo, mid) if gap(mid) <= 0 else (mid, hi)
+        hi = _bisected_first_contact(gap, grid[inside[0] - 1], grid[inside[0]])
         assert s == pytest.approx(hi, abs=1e-9)
         assert ki == (0 if s <= pi[0, collisions.P_S1] else 1) and kj == 0
         checked += ki == 1

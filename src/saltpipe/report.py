@@ -745,11 +745,11 @@ def _frozen(arm: xr.Dataset, k: int) -> str:
     return text + (" (deposition)" if int(arm["deposition"].values[k]) == 1 else "")
 
 
-def _switch_arms(ds: xr.Dataset) -> tuple[str, list[str], dict]:
-    """(the arm dimension, its labels baseline first, {label: the arm's rows})."""
+def _switch_arms(ds: xr.Dataset) -> tuple[list[str], dict]:
+    """A switch study's arms: (their labels, baseline first; {label: the arm's rows})."""
     key = next(d for d in ds["hold_up"].dims if d != "hold_up_target")
     labels = [str(a) for a in ds[key].values]
-    return key, labels, {a: ds.sel({key: a}) for a in labels}
+    return labels, {a: ds.sel({key: a}) for a in labels}
 
 
 def _switch_table(doc: Document, ds: xr.Dataset, labels: list[str], arm: dict, what: str):
@@ -782,10 +782,10 @@ def _random_bed_section(doc: Document, ds: xr.Dataset):
     and the impact-speed PDFs' two families (peaks, means, the high family's share): do the
     bimodal PDFs survive a bed of random sizes, as the paper says?"""
     doc.heading(1, "Study: a random bed under the DC runs")
-    key, labels, arm = _switch_arms(ds)
+    labels, arm = _switch_arms(ds)
     doc.figure("figures/study_random_bed.png")
     doc.para(f"The paper (section 3.3) says its bimodal PDFs survive a bed of random sizes. The "
-             f"case St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC runs on the "
+             f"case {case_label(ds)}: its DC runs on the "
              "regular bed (the grid's) and the same runs, with the same seeds, on a random bed "
              "(dc.bed_variant = random: the bed section's polydispersity), with the rebound law "
              "of the PT left as it is (fitted on the regular bed).")
@@ -800,14 +800,10 @@ def _random_bed_section(doc: Document, ds: xr.Dataset):
                     g(r["impact_speed_mean_high"].values[k]), g(r["impact_speed_mean_low"].values[k]),
                     g(100 * r["high_family_fraction"].values[k], 2) + " %"]
         rows.append(row)
-        r = arm[labels[1]]
-        both = (np.isfinite(float(r["impact_speed_peak_high"].values[k]))
-                and np.isfinite(float(r["impact_speed_peak_low"].values[k])))
-        apart = both and (float(r["impact_speed_peak_high"].values[k])
-                          > 2 * float(r["impact_speed_peak_low"].values[k]))
-        verdicts.append(f"M = {g(m)}: " + ("two families with peaks a factor "
-                                           f"{g(float(r['impact_speed_peak_high'].values[k]) / float(r['impact_speed_peak_low'].values[k]), 2)} apart"
-                                           if apart else "no two separate peaks"))
+        high, low = (float(arm[labels[1]][f"impact_speed_peak_{f}"].values[k]) for f in ("high", "low"))
+        # (NaN, a family without jumps, fails the test)
+        verdicts.append(f"M = {g(m)}: " + (f"two families with peaks a factor {g(high / low, 2)} apart"
+                                           if high > 2 * low else "no two separate peaks"))
     doc.table(["M"] + [f"{q} {a}" for a in labels for q in
                        (f"peak H ≥ {split} d", f"peak H < {split} d", "mean H ≥", "mean H <",
                         "high family")], rows,
@@ -823,10 +819,10 @@ def _collisions_section(doc: Document, ds: xr.Dataset):
     binary collisions, the collision rate and the fraction of jumps with one, and the M
     from which collisions change Q beyond its statistical error."""
     doc.heading(1, "Study: collisions between moving particles")
-    key, labels, arm = _switch_arms(ds)
+    labels, arm = _switch_arms(ds)
     doc.figure("figures/study_collisions.png")
     doc.para(f"The paper's DC particles do not interact above the bed. The case "
-             f"St = {g(ds.attrs.get('St'))}, Sh = {g(ds.attrs.get('Sh'))}: its DC grid's runs (none) "
+             f"{case_label(ds)}: its DC grid's runs (none) "
              "and the same runs, with the same seeds, with binary collisions between moving "
              "particles (dc.collisions = binary: the contact law of Table 1 for the pair; "
              f"{ds.attrs.get('switched_settings', 'dc.collisions = binary')}). The "

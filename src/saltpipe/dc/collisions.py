@@ -435,7 +435,10 @@ def pieces_first_contact(pi, ni, bi, pj, nj, bj, shift, R, c, scratch, stack):
 
 @njit(cache=True)
 def candidate_pairs_2d(order, lo, hi, y_lo, y_hi, period, pairs):
-    """candidate_pairs with a y test: of the pairs whose x-extents overlap (on the circle),
+    """Pairs (i, j) whose x-extents [lo, hi] overlap on the circle of length period (lo
+    wrapped into [0, period), hi = lo + width, width < period / 2; order sorts lo: each
+    extent is compared with those that start after it, past the seam shifted by one
+    period), with a y test: of the pairs whose x-extents overlap,
     those whose y-extents [y_lo, y_hi] overlap too (an extent with y_lo > y_hi, e.g. +inf,
     -inf: a particle that is not searched, never pairs). Writes up to pairs.shape[0] pairs;
     returns how many there were."""
@@ -456,31 +459,6 @@ def candidate_pairs_2d(order, lo, hi, y_lo, y_hi, period, pairs):
                 break
             if y_lo[j] > y_hi[i] or y_lo[i] > y_hi[j]:
                 continue
-            if count < pairs.shape[0]:
-                pairs[count, 0], pairs[count, 1] = i, j
-            count += 1
-    return count
-
-
-@njit(cache=True)
-def candidate_pairs(order, lo, hi, period, pairs):
-    """Pairs (i, j) whose x-extents [lo, hi] overlap on the circle of length period (lo
-    wrapped into [0, period), hi = lo + width, width < period / 2; order sorts lo): each
-    extent is compared with those that start after it, past the seam shifted by one period.
-    Writes up to pairs.shape[0] pairs; returns how many there were."""
-    n = order.shape[0]
-    count = 0
-    for k in range(n):
-        i = order[k]
-        for step in range(1, n):
-            m = k + step
-            shift = 0.0
-            if m >= n:
-                m -= n
-                shift = period
-            j = order[m]
-            if lo[j] + shift > hi[i]:
-                break
             if count < pairs.shape[0]:
                 pairs[count, 0], pairs[count, 1] = i, j
             count += 1

@@ -69,6 +69,8 @@ register({
                           "on the switch changes the flux at every larger hold-up (flux_changed); "
                           "NaN if it does so at none"),
 })
+
+
 def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]],
                          numeric: xr.Dataset | None, config_section) -> xr.Dataset:
     """A switch study of one case (results/studies/<study>/<case>.nc): its DC runs in two
@@ -92,8 +94,8 @@ def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]]
                              f"{key} = {', '.join(sorted(made - {arm}))}")
     dims = (key, "hold_up_target")
 
-    def table(fn, kind=float):
-        return np.array([[fn(r) for r in arms[a]] for a in labels], dtype=kind)
+    def table(fn):
+        return np.array([[fn(r) for r in arms[a]] for a in labels], dtype=float)
 
     data = {}
     for name in ("hold_up", *[n + s for n in _SWITCH_STUDY_DC for s in ("", "_err")],
@@ -132,12 +134,9 @@ def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]]
         coords["impact_speed_bin"] = ("impact_speed_bin", np.sqrt(edges[:-1] * edges[1:]))
         coords["impact_speed_edge"] = ("impact_speed_edge", edges)
         families = {a: [_impact_speed_families(r, edges) for r in arms[a]] for a in labels}
-        for name in ("pdf_high", "pdf_low"):
-            data[f"impact_speed_{name}"] = ((*dims, "impact_speed_bin"), np.array(
-                [[row[name] for row in families[a]] for a in labels], float))
-        for name in ("peak_high", "peak_low", "mean_high", "mean_low"):
-            data[f"impact_speed_{name}"] = (dims, np.array(
-                [[row[name] for row in families[a]] for a in labels], float))
+        for name in ("pdf_high", "pdf_low", "peak_high", "peak_low", "mean_high", "mean_low"):
+            values = np.array([[row[name] for row in families[a]] for a in labels], float)
+            data[f"impact_speed_{name}"] = ((*dims, "impact_speed_bin")[:values.ndim], values)
     from ..dem.bounce import SPIN_RATE_PER_DRAG
 
     first = arms[labels[0]][0].attrs if arms[labels[0]] else {}
