@@ -21,6 +21,8 @@ from saltpipe.dem.shots import restitution_statistics, run_shots
 from saltpipe.params import PAPER_REBOUND_LAW, ContactLaw, Flow, ShotOptions
 from saltpipe.pt import analytic, numeric
 
+import cpu_pins
+
 #: name -> (value, relative tolerance). Deterministic solvers: round-off-level tolerances;
 #: the DC run is chaotic, so a change of round-off order in its kernel moves it by more.
 PINNED = {
@@ -31,8 +33,17 @@ PINNED = {
     "critical_shields_St2": (149.1584363205514, 1e-9),
     # e_vec of 500 shots at 30 deg, speed 20, seed stream (2022, 0), regular bed of 256
     "shots_e_vec_30": (0.8160152966587338, 1e-9),
-    # a short DC run: M = 1.2e-2, 512 d, averaging 300, seed 2022
-    "dc_flux": (2.2342661067884335, 1e-6),
+    # a short DC run: M = 1.2e-2, 512 d, averaging 300, seed 2022 (per CPU: DC_FLUX)
+    "dc_flux": (None, 1e-6),
+}
+
+#: the DC run is chaotic: a last bit rounded otherwise by another instruction set moves its
+#: flux by its statistical error (4 % here), so its pin is per instruction-set family
+#: (tests/cpu_pins.py): one made on an AVX-512 machine, one on an AVX2-only one; both
+#: hold at main 43994e9
+DC_FLUX = {
+    frozenset({"avx2", "avx512f", "fma"}): 2.2342661067884335,
+    frozenset({"avx2", "fma"}): 2.321278584166504,
 }
 
 
@@ -62,11 +73,14 @@ def values():
 @pytest.mark.parametrize("name", PINNED)
 def test_pinned_value(values, name):
     value, rtol = PINNED[name]
+    if name == "dc_flux":
+        value = cpu_pins.pinned(DC_FLUX, "the DC run's flux")
     assert values[name] == pytest.approx(value, rel=rtol), (
         f"{name} moved: {values[name]!r} against the pinned {value!r}; if on purpose, "
         "regenerate (python tests/test_regression.py) and say why in the commit")
 
 
 if __name__ == "__main__":
+    print("CPU flags:", sorted(cpu_pins.cpu_flags()))
     for key, val in current().items():
         print(f"    {key!r}: ({float(val)!r}, {PINNED[key][1]:g}),")
