@@ -4,7 +4,6 @@ brute-force searches and dense sampling done here, or from the build before the 
 existed; not from the code under test."""
 import hashlib
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +12,8 @@ from saltpipe.dc import collisions, flight, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.contact import contact_time
 from saltpipe.params import ContactLaw, DCError, DCOptions
+
+import cpu_pins
 
 CONTACT = ContactLaw(k_n=1e7, gamma_n=181.8, gamma_t=181.8, mu=0.5)
 LAW = CONTACT.kernel_array()
@@ -135,8 +136,12 @@ def test_an_oblique_collision_conserves_angular_momentum_about_a_fixed_point():
     assert abs(after - before) < 1e-13 * (abs(before) + 10.0)
 
 
-def _piece(x, y, vx, vy, u=0.0, g=0.0):
-    return np.array([x, y, vx, vy, u, g])
+def _piece(x, y, vx, vy, u=0.0, g=0.0, h=0.25, c=C_D):
+    """A piece over [0, h] (collisions.P_* columns), its end state set by end_piece."""
+    row = np.zeros(collisions.N_PIECE)
+    row[:6] = x, y, vx, vy, u, g
+    row[collisions.P_S0], row[collisions.P_S1] = 0.0, h
+    return collisions.end_piece(row, c)
 
 
 def _straight_first_contact(pi, pj, R, c):
@@ -166,6 +171,7 @@ def test_first_contact_of_a_grazing_pass_in_uniform_flow(miss):
     # put j where the path's closest point comes at mid-interval
     tau_mid = -math.expm1(-c * h / 2) / c
     pj[0] = 20.0 * tau_mid
+    collisions.end_piece(pj, c)
     bi = collisions.flight_bounds(pi, h, c)
     bj = collisions.flight_bounds(pj, h, c)
     A = collisions.bound_pair_acceleration(bi, bj, c)
@@ -296,37 +302,27 @@ def _short_run_digest(**changes):
     return digest.hexdigest(), out
 
 
-#: _short_run_digest() of main at d0b24fb, before dc.collisions (regenerate only from a
-#: build without the switch: this pins that `none` is that build, bit for bit)
-_NONE_DIGEST = "4498217885f551fa1102fd515dab0c63ac4091c565fbf54d86e2b5647fd90535"
-
-
-#: the instruction sets of the machine that made the pin: numpy's and libm's vectorised or
-#: FMA paths may round a last bit otherwise, so elsewhere the pin does not apply
-_PIN_CPU_FLAGS = {"avx2", "avx512f", "fma"}
-
-
-def _cpu_flags() -> set:
-    try:
-        text = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        return set()
-    line = next((ln for ln in text.splitlines() if ln.startswith("flags")), "")
-    return set(line.split(":", 1)[-1].split()) & {"avx2", "avx512f", "fma"}
+#: _short_run_digest() of main at d0b24fb, before dc.collisions, per instruction-set family
+#: (tests/cpu_pins.py; regenerate only from a build without the switch: this pins that
+#: `none` is that build, bit for bit)
+_NONE_DIGESTS = {
+    frozenset({"avx2", "avx512f", "fma"}):
+        "4498217885f551fa1102fd515dab0c63ac4091c565fbf54d86e2b5647fd90535",
+    frozenset({"avx2", "fma"}):
+        "7f5ccfb844801e19b91e8541bcce647d78343203c0e8c49f887a31f30c9cb4e7",
+}
 
 
 def test_collisions_none_is_bit_identical_to_the_build_before_the_switch():
-    if _cpu_flags() != _PIN_CPU_FLAGS:
-        pytest.skip(f"the pin was made on a CPU with {sorted(_PIN_CPU_FLAGS)}; this one has "
-                    f"{sorted(_cpu_flags())}: its last bits may differ")
+    expected = cpu_pins.pinned(_NONE_DIGESTS, "the collision-free run's digest")
     digest, out = _short_run_digest(collisions="none")
-    assert digest == _NONE_DIGEST
+    assert digest == expected
     assert "collisions" not in out and "collisions" not in out["jumps"]
 
 
 def test_binary_collisions_change_the_run_and_are_counted():
     digest, out = _short_run_digest(collisions="binary")
-    assert digest != _NONE_DIGEST
+    assert digest not in _NONE_DIGESTS.values()
     c = out["collisions"]
     assert c["collisions_located"] > 10
     assert out["meta"]["stalls"] == 0
@@ -455,6 +451,8 @@ def _apex_pieces(x, y, vx, vy, u, g, h, c):
     xa, ya, vxa, _ = flight.state(t_apex, x, y, vx, vy, c, u, g)
     pcs[1, :6] = xa, ya, vxa, 0.0, u + g * (ya - y), g
     pcs[1, collisions.P_S0], pcs[1, collisions.P_S1] = t_apex, h
+    for row in pcs:
+        collisions.end_piece(row, c)
     return pcs
 
 
@@ -481,6 +479,7 @@ def test_a_contact_after_an_apex_within_the_interval_is_found():
         pj[0, :6] = (rng.uniform(-6, -2), 10.0 + rng.uniform(-1, 1), rng.uniform(10, 30),
                      rng.uniform(-1, 1), 2.0, 0.3)
         pj[0, collisions.P_S0], pj[0, collisions.P_S1] = 0.0, h
+        collisions.end_piece(pj[0], c)
         grid = np.linspace(0, h, 2001)
 
         def gap(s):
@@ -505,3 +504,29 @@ def test_a_contact_after_an_apex_within_the_interval_is_found():
         assert ki == (0 if s <= pi[0, collisions.P_S1] else 1) and kj == 0
         checked += ki == 1
     assert checked > 5
+
+
+def test_flight_bounds_contain_the_sampled_flight():
+    """The bounds of a piece (from its start and its end state, end_piece) hold every state
+    along it, sampled densely with flight.state itself: x, y, vx, vy and U(y)."""
+    rng = np.random.default_rng(8)
+    h, c = 0.25, C_D
+    checked = 0
+    for _ in range(200):
+        u, g = rng.uniform(-5, 50), rng.uniform(-1, 5)
+        row = _piece(rng.uniform(-100, 100), rng.uniform(2, 500), rng.uniform(-30, 300),
+                     rng.uniform(-60, 60), u=u, g=g, h=h)
+        if flight.apex_time(row[3], c) <= h:
+            continue                 # (a piece has no apex)
+        b = collisions.flight_bounds(row, h, c)
+        s = np.linspace(0, h, 401)
+        x, y, vx, vy = (np.array(v) for v in zip(*(flight.state(t, *row[:4], c, u, g) for t in s)))
+        tol = 1e-9 * (1 + np.abs(b))
+        assert np.all(vx >= b[0] - tol[0]) and np.all(vx <= b[1] + tol[1])
+        assert np.all(vy >= b[2] - tol[2]) and np.all(vy <= b[3] + tol[3])
+        U = u + g * (y - row[1])
+        assert np.all(U >= b[4] - tol[4]) and np.all(U <= b[5] + tol[5])
+        assert np.all(x >= b[6] - tol[6]) and np.all(x <= b[7] + tol[7])
+        assert np.all(y >= b[8] - tol[8]) and np.all(y <= b[9] + tol[9])
+        checked += 1
+    assert checked > 100

@@ -85,9 +85,11 @@ PAIR_SEPARATED, PAIR_TIME_LIMIT, PAIR_ENDURING = 0, 1, 2
 #: pair force (counted: CC_ENDURING)
 ENDURING_CONTACT_TIMES = 20.0
 #: piece columns: the state at the piece's start, the chord of the frozen profile, the
-#: spin at the start, and the piece's start and end times within the interval
-P_X, P_Y, P_VX, P_VY, P_U, P_G, P_W, P_S0, P_S1 = range(9)
-N_PIECE = 9
+#: spin at the start, the piece's start and end times within the interval, and the state
+#: at its end (end_piece: computed once per interval for the bounds, every pair's search
+#: and the particle's own advance)
+P_X, P_Y, P_VX, P_VY, P_U, P_G, P_W, P_S0, P_S1, P_X1, P_Y1, P_VX1, P_VY1 = range(13)
+N_PIECE = 13
 #: pieces of one particle in one interval: its flight from the interval start up to its
 #: apex, then from the apex to the interval's end or to where it enters the bed's reach
 MAX_PIECES = 2
@@ -102,20 +104,34 @@ _NEWTON_ITERATIONS = 100
 
 
 @njit(cache=True)
+def end_piece(piece, c):
+    """Set the piece's end state (P_X1, P_Y1, P_VX1, P_VY1): its flight over its length
+    P_S1 - P_S0. Returns the piece."""
+    x, y, vx, vy = flight.state(piece[P_S1] - piece[P_S0], piece[P_X], piece[P_Y],
+                                piece[P_VX], piece[P_VY], c, piece[P_U], piece[P_G])
+    piece[P_X1], piece[P_Y1], piece[P_VX1], piece[P_VY1] = x, y, vx, vy
+    return piece
+
+
+@njit(cache=True)
 def flight_bounds(piece, h, c):
-    """Bounds over [0, h] of one piece: (vx_lo, vx_hi, vy_lo, vy_hi, u_lo, u_hi, x_lo, x_hi,
-    y_lo, y_hi). y is monotone (no apex in a piece), so vy lies between its end values
-    and the fluid velocity U(y(s)) = u + g (y(s) - y0) between its end values; vx relaxes
-    towards U (dvx/ds = c (U - vx)), so it stays between min(vx0, U_lo) and max(vx0, U_hi);
-    x then lies within x0 + s [vx_lo, vx_hi]."""
-    y0, vy0 = piece[P_Y], piece[P_VY]
-    y1, vy1 = flight.vertical(h, y0, vy0, c)
-    u0 = piece[P_U]
-    u1 = u0 + piece[P_G] * (y1 - y0)
+    """Bounds over [0, h] of one piece (h = P_S1 - P_S0, its end state set: end_piece):
+    (vx_lo, vx_hi, vy_lo, vy_hi, u_lo, u_hi, x_lo, x_hi, y_lo, y_hi). y is monotone (no
+    apex in a piece), so vy lies between its end values and the fluid velocity
+    U(y(s)) = u + g (y(s) - y0) between its end values; vx relaxes towards U
+    (dvx/ds = c (U - vx)), so it stays between min(vx0, U_lo) and max(vx0, U_hi); x then
+    lies within x0 + s [vx_lo, vx_hi]."""
+    return bounds_of(piece[P_X], piece[P_Y], piece[P_VX], piece[P_VY], piece[P_U],
+                     piece[P_G], piece[P_Y1], piece[P_VY1], h)
+
+
+@njit(cache=True, inline="always")
+def bounds_of(x0, y0, vx0, vy0, u0, g, y1, vy1, h):
+    """flight_bounds of the piece that starts at (x0, y0, vx0, vy0) in U = u0 + g (y - y0)
+    and ends, h later, at height y1 with vertical velocity vy1."""
+    u1 = u0 + g * (y1 - y0)
     u_lo, u_hi = min(u0, u1), max(u0, u1)
-    vx0 = piece[P_VX]
     vx_lo, vx_hi = min(vx0, u_lo), max(vx0, u_hi)
-    x0 = piece[P_X]
     return (vx_lo, vx_hi, min(vy0, vy1), max(vy0, vy1), u_lo, u_hi,
             x0 + h * min(vx_lo, 0.0), x0 + h * max(vx_hi, 0.0), min(y0, y1), max(y0, y1))
 
@@ -200,13 +216,22 @@ def first_contact_in(pi, pj, shift, R, h, c, A, stack):
     """first_contact with its window stack given (rows of a, b, D(a), D'(a), D(b);
     MIN_WINDOW_LEVEL + 2 of them): D is evaluated once per window end, a halving costs one
     evaluation at the midpoint."""
-    dx0, dy0, dvx0, dvy0 = _relative(0.0, pi, pj, shift, c)
+    dx0, dy0, dvx0, dvy0 = pi[P_X] - pj[P_X] - shift, pi[P_Y] - pj[P_Y], \
+        pi[P_VX] - pj[P_VX], pi[P_VY] - pj[P_VY]
+    hx, hy, _, _ = _relative(h, pi, pj, shift, c)
+    return first_contact_from(pi, pj, shift, R, h, c, A, stack, dx0, dy0, dvx0, dvy0, hx, hy)
+
+
+@njit(cache=True)
+def first_contact_from(pi, pj, shift, R, h, c, A, stack, dx0, dy0, dvx0, dvy0, hx, hy):
+    """first_contact_in given D(0), D'(0) (dx0, dy0, dvx0, dvy0) and D(h) (hx, hy): the
+    pieces' own start and end states, computed once per interval (end_piece), not once
+    per pair."""
     if dx0 * dx0 + dy0 * dy0 <= R * R:
         return 0.0
     # windows stop halving where the bend bound is below GRAZE_DEPTH (or at h / 2^40)
     w_min = max(h * 2.0 ** -MIN_WINDOW_LEVEL, math.sqrt(8.0 * GRAZE_DEPTH * R / max(A, 1e-300)))
     # a stack of windows (a, b), processed left first
-    hx, hy, _, _ = _relative(h, pi, pj, shift, c)
     stack[0, 0], stack[0, 1] = 0.0, h
     stack[0, 2], stack[0, 3], stack[0, 4], stack[0, 5] = dx0, dy0, dvx0, dvy0
     stack[0, 6], stack[0, 7] = hx, hy
@@ -420,8 +445,18 @@ def pieces_first_contact(pi, ni, bi, pj, nj, bj, shift, R, c, scratch, stack):
         if b > a:
             qi = pi[ki] if pi[ki, P_S0] == a else _rebased(pi[ki], a - pi[ki, P_S0], c, scratch[0])
             qj = pj[kj] if pj[kj, P_S0] == a else _rebased(pj[kj], a - pj[kj, P_S0], c, scratch[1])
-            s = first_contact_in(qi, qj, shift, R, b - a, c,
-                                 bound_pair_acceleration(bi[ki], bj[kj], c), stack)
+            # D at the window's end: from the pieces' end states where the window is the
+            # whole of both pieces (the common case: one piece each over the interval)
+            if (pi[ki, P_S0] == a and pi[ki, P_S1] == b and pj[kj, P_S0] == a
+                    and pj[kj, P_S1] == b):
+                hx = pi[ki, P_X1] - pj[kj, P_X1] - shift
+                hy = pi[ki, P_Y1] - pj[kj, P_Y1]
+            else:
+                hx, hy, _, _ = _relative(b - a, qi, qj, shift, c)
+            s = first_contact_from(qi, qj, shift, R, b - a, c,
+                                   bound_pair_acceleration(bi[ki], bj[kj], c), stack,
+                                   qi[P_X] - qj[P_X] - shift, qi[P_Y] - qj[P_Y],
+                                   qi[P_VX] - qj[P_VX], qi[P_VY] - qj[P_VY], hx, hy)
             if s >= 0.0:
                 return a + s, ki, kj
             if s == -2.0:
@@ -441,25 +476,32 @@ def candidate_pairs_2d(order, lo, hi, y_lo, y_hi, period, pairs):
     period), with a y test: of the pairs whose x-extents overlap,
     those whose y-extents [y_lo, y_hi] overlap too (an extent with y_lo > y_hi, e.g. +inf,
     -inf: a particle that is not searched, never pairs). Writes up to pairs.shape[0] pairs;
-    returns how many there were."""
+    returns how many there were. (The searched extents are first gathered in order into
+    contiguous arrays: the sweep then reads them in sequence and skips the rest.)"""
     n = order.shape[0]
-    count = 0
+    ids = np.empty(n, dtype=np.int64)
+    ext = np.empty((n, 4))
+    m = 0
     for k in range(n):
         i = order[k]
-        if y_lo[i] > y_hi[i]:
-            continue
-        for step in range(1, n):
-            m = k + step
+        if y_lo[i] <= y_hi[i]:
+            ids[m] = i
+            ext[m, 0], ext[m, 1], ext[m, 2], ext[m, 3] = lo[i], hi[i], y_lo[i], y_hi[i]
+            m += 1
+    count = 0
+    for k in range(m):
+        x_end, yl, yh = ext[k, 1], ext[k, 2], ext[k, 3]
+        for step in range(1, m):
+            q = k + step
             shift = 0.0
-            if m >= n:
-                m -= n
+            if q >= m:
+                q -= m
                 shift = period
-            j = order[m]
-            if lo[j] + shift > hi[i]:
+            if ext[q, 0] + shift > x_end:
                 break
-            if y_lo[j] > y_hi[i] or y_lo[i] > y_hi[j]:
+            if ext[q, 2] > yh or yl > ext[q, 3]:
                 continue
             if count < pairs.shape[0]:
-                pairs[count, 0], pairs[count, 1] = i, j
+                pairs[count, 0], pairs[count, 1] = ids[k], ids[q]
             count += 1
     return count

@@ -764,6 +764,26 @@ def _flight_pieces(pc, t, t_end, x, y, vx, vy, w, y_reach, flight_step, c_d, U, 
     return n
 
 
+@njit(cache=True, inline="always")
+def _set_piece(pieces, p, k, x, y, vx, vy, u, g, w, s0, s1, x1, y1, vx1, vy1):
+    """Piece k of particle p (collisions.P_* columns), its end state given."""
+    pieces[p, k, collisions.P_X], pieces[p, k, collisions.P_Y] = x, y
+    pieces[p, k, collisions.P_VX], pieces[p, k, collisions.P_VY] = vx, vy
+    pieces[p, k, collisions.P_U], pieces[p, k, collisions.P_G] = u, g
+    pieces[p, k, collisions.P_W] = w
+    pieces[p, k, collisions.P_S0], pieces[p, k, collisions.P_S1] = s0, s1
+    pieces[p, k, collisions.P_X1], pieces[p, k, collisions.P_Y1] = x1, y1
+    pieces[p, k, collisions.P_VX1], pieces[p, k, collisions.P_VY1] = vx1, vy1
+
+
+@njit(cache=True, inline="always")
+def _set_bounds(bounds, p, k, b):
+    """bounds[p, k] = b (collisions.flight_bounds' tuple), element by element."""
+    bounds[p, k, 0], bounds[p, k, 1], bounds[p, k, 2], bounds[p, k, 3] = b[0], b[1], b[2], b[3]
+    bounds[p, k, 4], bounds[p, k, 5], bounds[p, k, 6], bounds[p, k, 7] = b[4], b[5], b[6], b[7]
+    bounds[p, k, 8], bounds[p, k, 9] = b[8], b[9]
+
+
 @njit(cache=True)
 def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase, active, n_active,
                        book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps,
@@ -810,20 +830,23 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
             x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
             single, u_a, g = _single_flight(x, y, vx, vy, h, y_reach_bed + r, c_d, U, dz,
                                             St, Sh, z0)
-            pc = pieces[p]
             if single:
+                # (indexed, not through row views: this loop runs for every particle)
                 todo[p] = _PIECE
-                row = pc[0]
-                row[collisions.P_X], row[collisions.P_Y] = x, y
-                row[collisions.P_VX], row[collisions.P_VY] = vx, vy
-                row[collisions.P_U], row[collisions.P_G] = u_a, g
-                row[collisions.P_W], row[collisions.P_S0], row[collisions.P_S1] = spin[p], 0.0, h
+                x1, y1, vx1, vy1 = flight.state(h, x, y, vx, vy, c_d, u_a, g)
+                _set_piece(pieces, p, 0, x, y, vx, vy, u_a, g, spin[p], 0.0, h, x1, y1, vx1,
+                           vy1)
+                _set_bounds(bounds, p, 0, collisions.bounds_of(x, y, vx, vy, u_a, g, y1, vy1, h))
                 n_pieces[p] = 1
             elif (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
                   and math.isfinite(vy) and abs(vx) < 1e5):
-                n_pieces[p] = _flight_pieces(pc, t, t_end, x, y, vx, vy, spin[p],
+                n_pieces[p] = _flight_pieces(pieces[p], t, t_end, x, y, vx, vy, spin[p],
                                              y_reach_bed + r, flight_step, c_d, U, dz, St,
                                              Sh, z0, fluid_torque)
+                for k in range(n_pieces[p]):
+                    row = collisions.end_piece(pieces[p, k], c_d)
+                    _set_bounds(bounds, p, k, collisions.flight_bounds(
+                        row, row[collisions.P_S1] - row[collisions.P_S0], c_d))
                 if n_pieces[p] > 0:
                     todo[p] = _PIECES
         x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
@@ -831,12 +854,9 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
         if n_pieces[p] > 0:
             x_lo, x_hi = math.inf, -math.inf
             for k in range(n_pieces[p]):
-                row = pieces[p, k]
-                b = collisions.flight_bounds(row, row[collisions.P_S1] - row[collisions.P_S0], c_d)
-                for c in range(collisions.N_BOUNDS):
-                    bounds[p, k, c] = b[c]
-                x_lo, x_hi = min(x_lo, b[6] - r), max(x_hi, b[7] + r)
-                y_lo[p], y_hi[p] = min(y_lo[p], b[8] - r), max(y_hi[p], b[9] + r)
+                x_lo, x_hi = min(x_lo, bounds[p, k, 6] - r), max(x_hi, bounds[p, k, 7] + r)
+                y_lo[p] = min(y_lo[p], bounds[p, k, 8] - r)
+                y_hi[p] = max(y_hi[p], bounds[p, k, 9] + r)
             if not x_hi - x_lo < 0.5 * domain:   # (sweeps half the domain: not searched)
                 y_lo[p], y_hi[p] = math.inf, -math.inf
                 x_lo, x_hi = pos[p, 0] - r, pos[p, 0] + r
@@ -910,13 +930,13 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                 acc[A_CONTACT] -= volume[p] * c_d * u_f * dt_fluid
             continue
         if todo[p] == _PIECE:
-            pc = pieces[p, 0]
+            # (its end state: flight.state over h, end_piece)
             counters[C_FLIGHT_STEPS] += 1
-            x, y, vx, vy = flight.state(h, pc[collisions.P_X], pc[collisions.P_Y],
-                                        pc[collisions.P_VX], pc[collisions.P_VY], c_d,
-                                        pc[collisions.P_U], pc[collisions.P_G])
+            x, y = pieces[p, 0, collisions.P_X1], pieces[p, 0, collisions.P_Y1]
+            vx, vy = pieces[p, 0, collisions.P_VX1], pieces[p, 0, collisions.P_VY1]
             if fluid_torque != FLUID_TORQUE_NONE:
-                spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d, pc[collisions.P_G])
+                spin[p] = flight.spin(h, spin[p], SPIN_RATE_PER_DRAG * c_d,
+                                      pieces[p, 0, collisions.P_G])
             pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1] = x, y, vx, vy
             if recording:
                 acc[A_DRAG] += volume[p] * (vx - vx0[p])
