@@ -1,7 +1,7 @@
 """Benchmark of the DC simulations (St = 100, Sh = 0.05, full config's dc section).
 
     python benchmarks/dc.py [--repeats 3] [--time 3000] [--uniform-time 10] [--paired]
-                            [--collisions] [--collision-time 200]
+                            [--collisions [--collision-time 200] [--steady] [--only-collisions]]
 
 Prints, for M = 1.6e-3, 1.2e-2 and 3.1e-2: wall time per simulated time unit and
 particle-steps per second of the multi-rate mode (medians of repeats, one core); the
@@ -9,14 +9,17 @@ speed-up over the uniform mode (a plain velocity-Verlet loop at the same n_c: wh
 general DEM code does) at equal simulated time from the same state;
 with --paired, paired multi-particle runs of both modes (small domain, same seed) with
 their flux, mean impact angle and speed, and restitution statistics and statistical errors;
-with --collisions, the cost of dc.collisions = binary at M = 3.1e-2 against none (runs
-alternated, medians of repeats) and its collision counts, over the first 200 time units
-(later the collisions launch particles far above the layer, and the binary run runs away:
-docs/numerics.md).
+with --collisions, the cost of dc.collisions = count (the search alone, at the collision-free
+dynamics) and binary at M = 3.1e-2 against none (runs alternated, medians of repeats) with
+their step and collision counts, over the first 200 time units (later the collisions launch
+particles far above the layer, and on this grid the binary run runs away: docs/numerics.md);
+with --steady too, per time unit in each one's steady state on the collisions study's
+20000 d grid, with the share of the fluid solve; --only-collisions skips the rest.
 
 Targets (issue 5): a 3000-time-unit run at M = 1.2e-2 (about 120 particles) under 10 s;
 a speed-up over uniform stepping >= 100 (aim 300); the whole DC sweep under 5 minutes.
-Issue 17: collisions on cost at most 1.5x the collision-free run at M = 3.1e-2.
+Issue 17: collisions on cost at most 1.5x the collision-free run at M = 3.1e-2 (the search
+machinery, count against none; docs/numerics.md for what binary's physics adds).
 """
 from __future__ import annotations
 
@@ -64,6 +67,11 @@ def main():
                         help="cost of dc.collisions = binary against none at M = 3.1e-2")
     parser.add_argument("--collision-time", type=float, default=200.0,
                         help="simulated time of the collision cost comparison")
+    parser.add_argument("--steady", action="store_true",
+                        help="with --collisions: also the cost per time unit in the steady "
+                             "states on the collisions study's grid (about a minute)")
+    parser.add_argument("--only-collisions", action="store_true",
+                        help="with --collisions: skip the other measurements")
     args = parser.parse_args()
     config = load_config(os.path.join(os.path.dirname(__file__), "..", "config", "config.yaml"))
     entry = next(c for c in config["cases"] if (c["St"], c["Sh"]) == (ST, SH))
@@ -72,6 +80,9 @@ def main():
     print(f"DC benchmark, St = {ST:g}, Sh = {SH:g}, domain {opts.domain_length:g} d, "
           f"fluid interval {opts.fluid_interval:g}, flight step {opts.flight_step:g}, "
           f"n_c = {opts.steps_per_contact}")
+    if args.only_collisions:
+        collision_cost(opts, the_bed, contact, args.repeats, args.collision_time, args.steady)
+        return
     print(f"{'M':>8} {'N':>5} {'wall (s)':>9} {'s per t.u.':>11} {'particle-steps/s':>17} "
           f"{'contact':>9} {'flight':>9} {'flux':>8}")
     for M in (1.6e-3, 1.2e-2, 3.1e-2):
@@ -109,7 +120,7 @@ def main():
     if args.paired:
         paired(opts, the_bed, contact)
     if args.collisions:
-        collision_cost(opts, the_bed, contact, args.repeats, args.collision_time)
+        collision_cost(opts, the_bed, contact, args.repeats, args.collision_time, args.steady)
 
 
 def _copy(state):
@@ -117,25 +128,82 @@ def _copy(state):
     return copy.deepcopy(state)
 
 
-def collision_cost(opts, the_bed, contact, repeats, T):
-    """Wall time of dc.collisions = binary over none at M = 3.1e-2, same seed, the two
-    alternated so that a load on the machine falls on both."""
+def collision_cost(opts, the_bed, contact, repeats, T, steady):
+    """The cost of dc.collisions at M = 3.1e-2 against none, same seed, runs alternated
+    so that a load on the machine falls on all: count (the collision-free motion, its
+    contacts located and logged: the search machinery alone, at the same dynamics) and
+    binary (the contacts resolved: the machinery and the physics they change). With
+    steady, also per time unit in the steady states on the collisions study's 20000 d grid,
+    with the share of the fluid solve over the column the particles occupy."""
     M = 3.1e-2
-    walls = {"none": [], "binary": []}
+    switches = ("none", "count", "binary")
+    walls = {k: [] for k in switches}
     states = {}
     for _ in range(repeats):
-        for switch in walls:
+        for switch in switches:
             states[switch] = timed_run(replace(opts, collisions=switch), the_bed, contact, M, T)
             walls[switch].append(states[switch].wall_time)
-    off, on = (statistics.median(walls[k]) for k in ("none", "binary"))
-    cc = states["binary"].collision_counters
-    n = states["binary"].volume.size
-    print(f"collisions at M = {M:g} ({n} particles, {T:g} time units): none {off:.3f} s, "
-          f"binary {on:.3f} s (medians of {repeats}: none {', '.join(f'{w:.3f}' for w in walls['none'])}; "
-          f"binary {', '.join(f'{w:.3f}' for w in walls['binary'])}), cost ratio {on / off:.2f} "
-          f"(target <= 1.5); {cc[collisions.CC_LOCATED]} collisions located "
-          f"({2 * cc[collisions.CC_LOCATED] / (n * T):.3g} per particle and time unit), "
-          f"{cc[collisions.CC_MISSED]} pair-intervals missed, {cc[collisions.CC_PAIRS]} pairs compared")
+    med = {k: statistics.median(v) for k, v in walls.items()}
+    n = states["none"].volume.size
+    print(f"collisions at M = {M:g} ({n} particles, t = 0-{T:g} from the row start; medians "
+          f"of {repeats}, alternated):")
+    print(f"{'collisions':>10} {'wall (s)':>9} {'x none':>7} {'contact steps':>14} "
+          f"{'flight steps':>13} {'pair steps':>11} {'located':>8} {'missed':>7} {'compared':>9}")
+    for k in switches:
+        st, c = states[k], states[k].counters
+        cc = st.collision_counters
+        print(f"{k:>10} {med[k]:9.3f} {med[k] / med['none']:7.2f} {c[kernel.C_CONTACT_STEPS]:14d} "
+              f"{c[kernel.C_FLIGHT_STEPS]:13d} {cc[collisions.CC_STEPS]:11d} "
+              f"{cc[collisions.CC_LOCATED]:8d} {cc[collisions.CC_MISSED]:7d} {cc[collisions.CC_PAIRS]:9d}")
+    print(f"  search machinery (count / none, same dynamics): {med['count'] / med['none']:.2f}x "
+          f"(target <= 1.5); whole run (binary / none): {med['binary'] / med['none']:.2f}x; "
+          f"count locates {2 * states['count'].collision_counters[collisions.CC_LOCATED] / (n * T):.3g} "
+          f"contacts per particle and time unit in the collision-free motion")
+    if steady:
+        steady_cost(opts, the_bed, contact, M, repeats)
+
+
+def steady_cost(opts, the_bed, contact, M, repeats, grid_height=20000.0, spin_up=2400.0,
+                span=200.0):
+    """Wall time per time unit of none and binary, each from its own state at t = spin_up
+    (past the steady-state onset of both: 700 and 2300 at seed 1) on the collisions study's
+    grid, over span; and the part of it that the fluid solve alone takes over the column
+    the particles occupy (fluid.solve timed on the moments of the end state, per interval)."""
+    import copy
+    from saltpipe.dc import fluid
+    tall = replace(opts, grid_height=grid_height)
+    per = int(round(span / opts.fluid_interval))
+    print(f"steady states on the {grid_height:g} d grid (from t = {spin_up:g}, {span:g} time "
+          f"units; minima of {repeats}):")
+    rates = {}
+    for switch in ("none", "binary"):
+        o = replace(tall, collisions=switch)
+        base = timed_run(o, the_bed, contact, M, spin_up, seed=1)
+        walls = []
+        for _ in range(repeats):
+            s = copy.deepcopy(base)
+            s.wall_time = 0.0
+            c0 = s.counters.copy()
+            run.advance_state(s, per, ST, SH, o, the_bed, contact)
+            walls.append(s.wall_time)
+        d = s.counters - c0
+        z0 = the_bed.top if o.fluid_origin == "top" else float(np.mean(the_bed.y))
+        z = s.pos[:, 1] - z0
+        m = int(min(z.max() / o.bin_height + 1, o.grid_height / o.bin_height))
+        moments = np.zeros((4, m))
+        fluid.deposit(moments, z, s.vel[:, 0], s.volume, o.bin_height, s.U[:m + 1], ST, SH)
+        U, S = s.U[:m + 1].copy(), s.S[:m + 1].copy()
+        args = (moments, 18.0 / ST, o.domain_length, ST, SH, o.bin_height, U, S)
+        fluid.solve(*args)
+        t0 = time.perf_counter()
+        for _ in range(per):
+            fluid.solve(*args)
+        solve = time.perf_counter() - t0
+        rates[switch] = min(walls) / span
+        print(f"{switch:>10} {min(walls) / span * 1e3:7.3f} ms per t.u.; fluid solve over "
+              f"{m} bins (top particle at {z.max():.0f} d) {solve / span * 1e3:7.3f} ms per t.u.; "
+              f"contact steps {d[kernel.C_CONTACT_STEPS]}, flight steps {d[kernel.C_FLIGHT_STEPS]}")
+    print(f"  binary / none per time unit: {rates['binary'] / rates['none']:.2f}x")
 
 
 def paired(opts, the_bed, contact):

@@ -351,6 +351,39 @@ def test_binary_with_no_contact_is_the_collision_free_run():
     np.testing.assert_array_equal(a["series"], b["series"])
 
 
+def test_count_moves_as_none_and_counts_the_contacts_it_passes_through():
+    """dc.collisions = count: every output but the collision counts is the collision-free
+    run's, bit for bit (the same short run as the pinned digest, compared here on one
+    machine), and the contacts are located (the binary run of the same seed, whose first
+    collision comes before any trajectory differs, locates that one at the same time) but
+    none is resolved: no pair-contact step, no contact resumed."""
+    none_digest, _ = _short_run_digest(collisions="none")
+    count_digest, counted = _short_run_digest(collisions="count")
+    assert count_digest == none_digest
+    c = counted["collisions"]
+    assert c["collisions_located"] > 10
+    assert c["collision_steps"] == 0 and c["collisions_resumed"] == 0
+    assert c["collisions_enduring_cut"] == 0 and c["collision_bed_handoffs"] == 0
+    counts = counted["jumps"]["collisions"]
+    assert counts.size == counted["jumps"]["time"].size and counts.max() >= 1
+    assert 0 < c["collision_rate"] < 1
+
+    def first_contact(collisions):
+        state = run.initial_state(3.1e-2, 100.0, 0.05, _short_options(collisions=collisions),
+                                  make_bed("regular", 64), 7)
+        while state.n_collisions[0] == 0 and state.t < 150:
+            run.advance_state(state, 4, 100.0, 0.05, _short_options(collisions=collisions),
+                              make_bed("regular", 64), CONTACT)
+        return state.collision_log[0]
+
+    first_count, first_binary = first_contact("count"), first_contact("binary")
+    assert first_count[collisions.L_T] == first_binary[collisions.L_T]
+    assert first_count[[collisions.L_I, collisions.L_J]].tolist() == \
+        first_binary[[collisions.L_I, collisions.L_J]].tolist()
+    assert first_count[collisions.L_DURATION] == 0 < first_binary[collisions.L_DURATION]
+    assert first_count[collisions.L_VN] == first_binary[collisions.L_VN] < 0
+
+
 def test_collisions_per_jump_count_the_jumps_window():
     """Collisions of a jump's particle in (take-off, landing]; each collision counts for
     both its particles."""
@@ -365,8 +398,9 @@ def test_collisions_per_jump_count_the_jumps_window():
 
 
 @pytest.mark.parametrize("changes, words", [
-    (dict(collisions="ternary"), ["dc.collisions", "'ternary'", "none, binary"]),
+    (dict(collisions="ternary"), ["dc.collisions", "'ternary'", "none, binary, count"]),
     (dict(collisions="binary", mode="uniform"), ["dc.collisions = binary", "dc.mode = 'uniform'"]),
+    (dict(collisions="count", mode="uniform"), ["dc.collisions = count", "dc.mode = 'uniform'"]),
     (dict(collisions="binary", fluid_interval=0.5, flight_step=0.25, block_time=12.5),
      ["dc.collisions = binary", "dc.fluid_interval = 0.5", "dc.flight_step = 0.25"]),
 ])
@@ -383,6 +417,8 @@ def test_a_binary_run_writes_its_collision_outputs_with_units(tmp_path):
     _, out = _short_run_digest(collisions="binary")
     ds = io.dc_run_dataset(out, 100.0, 0.05, {})
     assert ds.attrs["collisions"] == "binary"
+    _, counted = _short_run_digest(collisions="count")
+    assert io.dc_run_dataset(counted, 100.0, 0.05, {}).attrs["collisions"] == "count"
     assert ds["per_jump_collisions"].sizes["jump"] == out["jumps"]["time"].size
     for name in ("collision_rate", "collision_jump_fraction", "per_jump_collisions",
                  "collisions_located"):

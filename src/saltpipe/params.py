@@ -33,8 +33,10 @@ _PT_ANALYTIC, _PT_NUMERIC = _schema_defaults("pt_analytic"), _schema_defaults("p
 _DC, _BED = _schema_defaults("dc"), _schema_defaults("bed")
 #: the fluid torque on a DC particle's spin: none (eq. 2.13) or stokes (kernel codes in dc)
 FLUID_TORQUES = ("none", "stokes")
-#: collisions between moving DC particles: none (the paper) or binary (codes in dc.collisions)
-COLLISIONS = ("none", "binary")
+#: collisions between moving DC particles: none (the paper), binary (they collide) or count
+#: (the paper's collision-free motion, the contacts it passes through located and counted);
+#: codes in dc.collisions
+COLLISIONS = ("none", "binary", "count")
 
 #: Drag coefficient times St: C_D = 18 / St (Stokes drag per unit particle mass).
 STOKES_DRAG_FACTOR = 18.0
@@ -252,7 +254,7 @@ class DCOptions:
     mode: str = _DC["mode"]            # or "uniform" (the fine-step reference)
     coupling: str = _DC["coupling"]          # or "one_way": the undisturbed profile, no solve
     fluid_torque: str = _DC["fluid_torque"]         # or "stokes": spin relaxes to half the vorticity
-    collisions: str = _DC["collisions"]             # or "binary": moving spheres collide
+    collisions: str = _DC["collisions"]             # "binary": moving spheres collide; "count"
     freeze_speed: float = _DC["freeze_speed"]
     deposition_fraction: float = _DC["deposition_fraction"]
     family_split_height: float = _DC["family_split_height"]
@@ -295,11 +297,12 @@ class DCOptions:
         if self.collisions not in COLLISIONS:
             raise DCError(f"dc.collisions = {self.collisions!r}: allowed values: "
                           + ", ".join(COLLISIONS))
-        if self.collisions == "binary" and self.mode != "multirate":
-            raise DCError(f"dc.collisions = binary with dc.mode = {self.mode!r}: collisions "
-                          "are searched between the closed-form flights of dc.mode = multirate")
-        if self.collisions == "binary" and self.fluid_interval > self.flight_step:
-            raise DCError(f"dc.collisions = binary with dc.fluid_interval = "
+        if self.collisions != "none" and self.mode != "multirate":
+            raise DCError(f"dc.collisions = {self.collisions} with dc.mode = {self.mode!r}: "
+                          "collisions are searched between the closed-form flights of "
+                          "dc.mode = multirate")
+        if self.collisions != "none" and self.fluid_interval > self.flight_step:
+            raise DCError(f"dc.collisions = {self.collisions} with dc.fluid_interval = "
                           f"{self.fluid_interval:g} > dc.flight_step = {self.flight_step:g}: "
                           "collisions are searched between flights of one step per fluid "
                           "interval, so fluid_interval must be at most flight_step")

@@ -57,12 +57,13 @@ FIGURE_FORMATS = ["pdf", "png"]
 # the switch studies (studies.fluid_torque, random_bed, collisions; dc.smk): name -> its runs
 SWITCH = {name: switch_study(config, name) for name in SWITCH_STUDIES}
 SWITCH_ON = [name for name, runs in SWITCH.items() if runs.on]
-#: whether some DC job of this config collides particles (dc.collisions = binary in the
-#: dc section, a case's or the collisions study): only then is that kernel compiled
+#: whether some DC job of this config searches for collisions between particles
+#: (dc.collisions = binary or count in the dc section, a case's or the collisions study):
+#: only then is that kernel compiled
 COLLISIONS_USED = (
     SWITCH["collisions"].on
-    or config["dc"]["collisions"] == "binary"
-    or any(dc_settings(config, e)["collisions"] == "binary" for e in config["cases"])
+    or config["dc"]["collisions"] != "none"
+    or any(dc_settings(config, e)["collisions"] != "none" for e in config["cases"])
 )
 
 
@@ -133,20 +134,20 @@ def section(*keys):
 
 def dc_kernels(collide):
     """The kernels a DC job waits for (kernels.smk): the DC loop's, and with collisions
-    between particles (dc.collisions = binary) that loop's too."""
+    between particles (dc.collisions = binary or count) that loop's too."""
     return [DC_KERNELS, COLLISION_KERNELS] if collide else [DC_KERNELS]
 
 
 def _dc_run_kernels(wc):
-    return dc_kernels(_dc_run_config(wc)["dc"]["collisions"] == "binary")
+    return dc_kernels(_dc_run_config(wc)["dc"]["collisions"] != "none")
 
 
 def _study_run_kernels(wc):
-    return dc_kernels(_switch_run_config(wc)["dc"]["collisions"] == "binary")
+    return dc_kernels(_switch_run_config(wc)["dc"]["collisions"] != "none")
 
 
 def _threshold_run_kernels(wc):
-    return dc_kernels(_threshold_run_config(wc)["dc"]["collisions"] == "binary")
+    return dc_kernels(_threshold_run_config(wc)["dc"]["collisions"] != "none")
 
 
 def rebound_law_input(wildcards=None):

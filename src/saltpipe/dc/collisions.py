@@ -58,9 +58,10 @@ from . import flight
 
 _install_compile_clock()   # numba's compile time is measured apart (saltpipe.timing)
 
-#: dc.collisions: none (the paper) or binary
-COLLISIONS_NONE, COLLISIONS_BINARY = 0, 1
-COLLISIONS = {"none": COLLISIONS_NONE, "binary": COLLISIONS_BINARY}
+#: dc.collisions: none (the paper), binary, or count (the contacts located and logged, not
+#: resolved: the spheres pass through each other and move as with none)
+COLLISIONS_NONE, COLLISIONS_BINARY, COLLISIONS_COUNT = 0, 1, 2
+COLLISIONS = {"none": COLLISIONS_NONE, "binary": COLLISIONS_BINARY, "count": COLLISIONS_COUNT}
 
 #: columns of the collision log (one row per collision, times absolute)
 L_T, L_I, L_J, L_Y, L_VN, L_DURATION = range(6)

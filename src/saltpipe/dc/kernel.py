@@ -656,15 +656,7 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
         cc[collisions.CC_ENDURING] += 1
     t_c = t + s + elapsed
     if s > 0.0:
-        cc[collisions.CC_LOCATED] += 1
-        k = n_log[0]
-        if k < log.shape[0]:
-            log[k, collisions.L_T], log[k, collisions.L_I], log[k, collisions.L_J] = t + s, i, j
-            log[k, collisions.L_Y] = 0.5 * (si[1] + sj[1])
-            log[k, collisions.L_VN], log[k, collisions.L_DURATION] = v_n, elapsed
-            n_log[0] = k + 1
-        else:
-            cc[collisions.CC_DROPPED] += 1
+        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), v_n, elapsed)
     else:
         cc[collisions.CC_RESUMED] += 1
     cut = status == collisions.PAIR_TIME_LIMIT
@@ -676,6 +668,37 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
     _after_contact(j, sj, vy_j, imp_j, t_c, pos, vel, spin, radius, phase, active, n_active,
                    book, flags, bx, by, br, period, y_reach_bed, jumps, n_jumps, bounces,
                    n_bounces, counters, recording, cc, todo, t_from, impulse)
+
+
+@njit(cache=True)
+def _log_contact(log, n_log, cc, t, i, j, y, v_n, duration):
+    """Count a located contact and log it (collisions.L_* columns; counted as dropped when
+    the log is full)."""
+    cc[collisions.CC_LOCATED] += 1
+    k = n_log[0]
+    if k < log.shape[0]:
+        log[k, collisions.L_T], log[k, collisions.L_I], log[k, collisions.L_J] = t, i, j
+        log[k, collisions.L_Y], log[k, collisions.L_VN], log[k, collisions.L_DURATION] = \
+            y, v_n, duration
+        n_log[0] = k + 1
+    else:
+        cc[collisions.CC_DROPPED] += 1
+
+
+@njit(cache=True)
+def _count_contacts(n_ev, events, event_pairs, t, pieces, pos, vel, spin, c_d, fluid_torque,
+                    log, n_log, cc):
+    """dc.collisions = count: the interval's located contacts logged (duration 0) and
+    counted, none resolved: the spheres pass through each other."""
+    for e in range(n_ev):
+        i, j, s = event_pairs[e, 0], event_pairs[e, 1], events[e, 0]
+        si = _piece_state(i, event_pairs[e, 2], s, 0.0, pieces, pos, vel, spin, c_d,
+                          fluid_torque)
+        sj = _piece_state(j, event_pairs[e, 3], s, events[e, 1], pieces, pos, vel, spin, c_d,
+                          fluid_torque)
+        dx, dy = si[0] - sj[0], si[1] - sj[1]
+        v_n = ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
+        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), v_n, 0.0)
 
 
 @njit(cache=True)
@@ -790,7 +813,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                        flight_step, c_d, U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps,
                        bounces, n_bounces, counters, recording, acc, fluid_torque, domain,
                        log, n_log, cc, partner, order, work, todo, pieces, bounds, n_pieces,
-                       pairs, events, event_pairs, scratch, stack):
+                       pairs, events, event_pairs, scratch, stack, resolve):
     """One fluid interval [t, t_end] of the multi-rate mode with binary collisions
     (collisions.py): the particles in flight above the bed's reach at the interval's start
     are cut into pieces of closed-form flight (one over the interval, _single_flight, or,
@@ -804,7 +827,10 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
     (updated); the rest is scratch: work (n, 7), todo (n,), pieces (n, MAX_PIECES,
     N_PIECE), bounds (n, MAX_PIECES, N_BOUNDS), n_pieces (n,), pairs (cap, 2), events (cap,
     2), event_pairs (cap, 4), scratch (2, N_PIECE), stack (first_contact_in's): a larger
-    pairs buffer, when one interval needs it, is allocated for that interval."""
+    pairs buffer, when one interval needs it, is allocated for that interval. resolve:
+    False for dc.collisions = count (the contacts logged, not resolved: every particle
+    moves as without collisions; a pair found overlapping at an interval start, which
+    then includes one passing through, is counted as with binary)."""
     n_p = pos.shape[0]
     h = t_end - t
     lo, hi, y_lo, y_hi = work[:, 0], work[:, 1], work[:, 2], work[:, 3]
@@ -903,6 +929,10 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
             n_ev += 1
         elif s == -2.0:
             cc[collisions.CC_UNRESOLVED] += 1
+    if not resolve:
+        _count_contacts(n_ev, events, event_pairs, t, pieces, pos, vel, spin, c_d,
+                        fluid_torque, log, n_log, cc)
+        n_ev = 0
     # contacts in the order of their times; a particle that has collided has left its
     # pieces, and its later contacts in this interval are not searched
     while True:
@@ -959,7 +989,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
             profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer,
             fluid_torque=FLUID_TORQUE_NONE, collision_log=None, n_collisions=None,
-            collision_counters=None, collision_partner=None):
+            collision_counters=None, collision_partner=None, collision_resolve=True):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
     every time is an integer multiple of dt_fluid, so chunking does not change a result).
 
@@ -972,8 +1002,10 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     FLUID_TORQUE_NONE (eq. 2.13, the default) or FLUID_TORQUE_STOKES (module docstring).
     Binary collisions (multi-rate mode; dc.collisions = binary) are on when collision_log
     (rows of collisions.N_LOG), n_collisions (1,), collision_counters (collisions.N_CC)
-    and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each interval's particles then advance by _advance_colliding, periodic in x
-    over the domain's length area (width 1). Left out (None), the branch is pruned when
+    and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each
+    interval's particles then advance by _advance_colliding, periodic in x over the
+    domain's length area (width 1); with collision_resolve False (dc.collisions = count)
+    the contacts are located and logged but not resolved. Left out (None), the branch is pruned when
     numba compiles: the collision-free kernel is what it was. With collisions, the call ends
     after the first interval at whose start a particle is above the fluid grid (counted in
     C_ABOVE_GRID: the run has run away, run.runaway).
@@ -1085,7 +1117,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                                recording, acc, fluid_torque, area, collision_log,
                                n_collisions, collision_counters, collision_partner, order,
                                work, todo, pieces, bounds, n_pieces, pairs, events,
-                               event_pairs, scratch, stack)
+                               event_pairs, scratch, stack, collision_resolve)
             t = t_end
             if counters[C_ABOVE_GRID] > 0:
                 # a particle above the fluid grid: the run has run away (run.runaway), and

@@ -126,7 +126,7 @@ def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Be
         n_jumps=np.zeros(1, dtype=np.int64), bounces=np.zeros((cap, kernel.N_BOUNCE)),
         n_bounces=np.zeros(1, dtype=np.int64), counters=np.zeros(kernel.N_COUNTERS, dtype=np.int64),
         series=np.zeros((0, 5)), blocks=np.zeros((0, kernel.N_ACC + 1)),
-        collision_log=np.zeros((cap if opts.collisions == "binary" else 0, collisions.N_LOG)),
+        collision_log=np.zeros((cap if opts.collisions != "none" else 0, collisions.N_LOG)),
         n_collisions=np.zeros(1, dtype=np.int64),
         collision_counters=np.zeros(collisions.N_CC, dtype=np.int64),
         collision_partner=np.full(n, -1, dtype=np.int64))
@@ -232,7 +232,8 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
     k0 = int(round(state.t / opts.fluid_interval))
     # (left out with collisions none: the kernel compiles without the collision branch)
     binary = ((state.collision_log, state.n_collisions, state.collision_counters,
-               state.collision_partner) if opts.collisions == "binary" else ())
+               state.collision_partner, opts.collisions == "binary")
+              if opts.collisions != "none" else ())
     with Timer() as timer:
         state.t = kernel.advance(
             n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
@@ -377,7 +378,7 @@ def collisions_per_jump(jumps: dict, log: np.ndarray) -> np.ndarray:
 
 
 def collision_results(state: State, jumps: dict, n_blocks: int, block_time: float) -> dict:
-    """The collision statistics of the averaging window (dc.collisions = binary): the
+    """The collision statistics of the averaging window (dc.collisions = binary or count): the
     collision rate per particle and time unit (2 per collision), with its block error, the
     fraction of jumps with a mid-air collision, and each jump's count."""
     log = state.collision_log[:state.n_collisions[0]]
@@ -476,7 +477,7 @@ def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, are
     out = {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,
            "height": (np.arange(top) + 0.5) * dz, "jumps": jumps, "bounces": bounce_table(state),
            "options": asdict(opts)}
-    if opts.collisions == "binary":
+    if opts.collisions != "none":
         collided = collision_results(state, jumps, nb, opts.block_time)
         jumps["collisions"] = collided.pop("per_jump_collisions")
         cc = state.collision_counters

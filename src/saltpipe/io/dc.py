@@ -96,7 +96,8 @@ _DC_META = ("wall_time", "seed", "status", "contact_steps", "flight_steps", "fin
             "fluid_updates", "dropped_records", "freezes", "releases", "above_grid_samples", "stalls",
             "steady_time", "end_time", "averaging_time", "contact_time_step")
 _DC_PROFILES = ("fluid_velocity", "particle_vx", "concentration", "particle_stress", "fluid_stress")
-#: the collision outputs of a run with dc.collisions = binary (none: no such variables)
+#: the collision outputs of a run with dc.collisions = binary or count (none: no such
+#: variables; count: the contacts the collision-free motion passes through)
 register({
     "collision_rate": (RATE, "collisions per particle and time unit in the averaging window "
                              "(each collision counts for both its particles)"),
@@ -209,7 +210,7 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section,
                   "family": "family", **{k: k for k in _PER}}
     for out, key in jump_names.items():
         data["per_jump_" + out] = ("jump", jumps[key])
-    if "collisions" in result:     # dc.collisions = binary
+    if "collisions" in result:     # dc.collisions = binary or count
         data.update({name: ((), value) for name, value in result["collisions"].items()})
         data["per_jump_collisions"] = ("jump", jumps["collisions"])
     bounce_names = {"time": "time", "particle": "particle", "diameter": "diameter",
@@ -226,7 +227,7 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section,
                        "fluid_origin": opts["fluid_origin"],
                        "fluid_torque": opts.get("fluid_torque", "none"),
                        "bed_variant": bed_variant,
-                       **({"collisions": "binary"} if "collisions" in result else {}),
+                       **({"collisions": opts["collisions"]} if "collisions" in result else {}),
                        **({"replicate": int(config_section["replicate"])}
                           if isinstance(config_section, dict) and "replicate" in config_section
                           else {})},
