@@ -211,9 +211,10 @@ def test_the_random_bed_study_holds_the_impact_speed_pdfs_of_both_families():
     in the bin of its most frequent speed, and has the family's mean."""
     low, high = [20.0, 20.0, 20.0, 25.0], [120.0, 150.0]
     speeds, families = low + high, [0] * len(low) + [1] * len(high)
-    regular = [fake_dc_run(1e-2, "none", 1.0, [2], [1.0], 0.0, jump_speeds=speeds,
+    regular = [fake_dc_run(1e-2, "none", 1.0, [2, 4], [1.0, 1.0], 0.0, jump_speeds=speeds,
                            jump_families=families, attrs={"bed_variant": "regular"})]
-    random = [fake_dc_run(1e-2, "none", 1.1, [2], [1.0], 0.0, jump_speeds=[s * 1.1 for s in speeds],
+    random = [fake_dc_run(1e-2, "none", 1.1, [2, 4], [1.5, 1.5], 0.0,
+                          jump_speeds=[s * 1.1 for s in speeds],
                           jump_families=families, attrs={"bed_variant": "random"})]
     ds = io.switch_study_dataset("random_bed", "bed_variant", {"regular": regular, "random": random},
                                  fake_pt(), {})
@@ -232,6 +233,13 @@ def test_the_random_bed_study_holds_the_impact_speed_pdfs_of_both_families():
         k = int(np.argmax(row["impact_speed_pdf_low"].values))
         assert bounds[k, 0] <= 20.0 * scale <= bounds[k, 1]                # the three jumps at 20
         np.testing.assert_allclose(float(row["impact_speed_peak_low"]), np.sqrt(bounds[k, 0] * bounds[k, 1]))
+    # each bounce's rebound is e_out times its impact, mirrored: e_y = e_out (1 regular,
+    # 1.5 random), exactly, with no scatter; the mean impact angle is the bounces' mean
+    rows = {arm: ds.sel(bed_variant=arm).isel(hold_up_target=0) for arm in ("regular", "random")}
+    np.testing.assert_allclose(float(rows["regular"]["bounce_e_y"]), 1.0)
+    np.testing.assert_allclose(float(rows["random"]["bounce_e_y"]), 1.5)
+    np.testing.assert_allclose(float(rows["random"]["bounce_e_y_err"]), 0.0, atol=1e-12)
+    np.testing.assert_allclose(float(rows["random"]["bounce_impact_angle"]), 3.0)
     assert "collision_rate" not in ds
 
 

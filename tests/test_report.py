@@ -282,3 +282,19 @@ def test_the_headline_numbers_are_the_main_cases():
         0.02 - 0.01 * 90 / 990, 4)
     (dc_row,) = [v for k, v in rows.items() if k.startswith("DC flux Q at M = 0.012")]
     assert dc_row.startswith("2.26 ± 0.014 (not_steady); stable numerical PT ")
+
+
+def test_the_random_bed_section_gives_the_beds_vertical_restitution_as_the_cause():
+    """Fake runs whose bounces rebound with e_out = 1 (regular bed) and 1.4 (random): the
+    section says e_y on each bed (mirrored bounces: e_y = e_out, exactly) and the change."""
+    from fakes import fake_dc_run, fake_pt
+
+    arms = {bed: [fake_dc_run(m, "none", 100 * m * scale, [2, 4], [e_out, e_out], 0.0,
+                              attrs={"bed_variant": bed}) for m in (4e-3, 2e-2)]
+            for bed, e_out, scale in (("regular", 1.0, 1.0), ("random", 1.4, 1.3))}
+    ds = io.switch_study_dataset("random_bed", "bed_variant", arms, fake_pt(), {})
+    doc = report.Document("t")
+    report._random_bed_section(doc, ds)
+    text = doc.markdown()
+    assert "M = 0.004: e_y = 1.4 ± 0 on the random bed against 1 ± 0 on the regular (40 %)" in text
+    assert "at mean impact angles of 3 and 3 deg" in text

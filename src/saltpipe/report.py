@@ -812,6 +812,25 @@ def _random_bed_section(doc: Document, ds: xr.Dataset):
               "jumps in the high family), on both beds")
     doc.para("On the random bed: " + "; ".join(verdicts) + " (two families: both peaks exist and "
              "the high family's is more than twice the low family's).")
+    if "bounce_e_y" in ds:
+        base, other = arm[labels[0]], arm[labels[1]]
+        parts = []
+        for k, m in enumerate(ds["hold_up_target"].values):
+            e0, e1 = (float(r["bounce_e_y"].values[k]) for r in (base, other))
+            parts.append(
+                f"M = {g(m)}: e_y = {g(e1)} ± {g(other['bounce_e_y_err'].values[k], 2)} on the "
+                f"{labels[1]} bed against {g(e0)} ± {g(base['bounce_e_y_err'].values[k], 2)} on the "
+                f"{labels[0]} ({g(100 * (e1 / e0 - 1), 2)} %), at mean impact angles of "
+                f"{g(other['bounce_impact_angle'].values[k])} and "
+                f"{g(base['bounce_impact_angle'].values[k])} deg; H "
+                f"{g(base['jump_height'].values[k])} → {g(other['jump_height'].values[k])} d, Q "
+                f"{g(base['flux'].values[k])} → {g(other['flux'].values[k])}")
+        doc.para("Where Q and H differ, the cause is the bed's own rebound: a DC run bounces on "
+                 "its bed's spheres (the Table 1 contacts), not through the law fitted on the "
+                 "regular bed, and on the random bed the larger spheres stand up to "
+                 "polydispersity × d above their neighbours and send grazing impacts up more "
+                 "steeply. The vertical restitution of the runs' bounces (mean ξ+_y over mean "
+                 "|ξ-_y|, every impact angle): " + "; ".join(parts) + ".")
 
 
 def _collisions_section(doc: Document, ds: xr.Dataset):

@@ -170,14 +170,16 @@ def restitution_statistics(impact, rebound, status, impact_varies: bool = False)
     grad = np.array([mx, my]) / norm
     vy_in = vin[:, 1].mean()
     psi = np.degrees(np.arctan2(vout[:, 1], vout[:, 0]))
-    e_vec_err = math.sqrt(grad @ cov @ grad) / mean_in
+    # (max: a quadratic form of a covariance with no scatter can round below zero)
+    e_vec_err = math.sqrt(max(grad @ cov @ grad, 0.0)) / mean_in
     e_y_err = vout[:, 1].std(ddof=1) / math.sqrt(n) / abs(vy_in)
     if impact_varies:
         sample = np.stack([vout[:, 0], vout[:, 1], speed_in, vin[:, 1]])
         full = np.cov(sample) / n
         g_vec = np.array([mx / (norm * mean_in), my / (norm * mean_in), -norm / mean_in**2, 0.0])
         g_y = np.array([0.0, -1.0 / vy_in, 0.0, my / vy_in**2])
-        e_vec_err, e_y_err = math.sqrt(g_vec @ full @ g_vec), math.sqrt(g_y @ full @ g_y)
+        e_vec_err = math.sqrt(max(g_vec @ full @ g_vec, 0.0))
+        e_y_err = math.sqrt(max(g_y @ full @ g_y, 0.0))
     return {
         "impact_angle": float(np.degrees(np.mean(np.arctan2(-vin[:, 1], vin[:, 0])))),
         "impact_speed": float(mean_in),

@@ -294,6 +294,21 @@ def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) 
     get = lambda k: run[f"per_bounce_{k}"].values if f"per_bounce_{k}" in run else None  # noqa: E731
     return small_angle_statistics(get("impact_vx"), get("impact_vy"), get("rebound_vx"),
                                   get("rebound_vy"), get("impact_spin"), get("diameter"), max_angle)
+def bounce_restitution(run: xr.Dataset) -> dict:
+    """The vertical restitution of one DC run dataset's bounces (every impact angle):
+    e_y = mean xi+_y / mean |xi-_y| with its standard error (impacts and rebounds both
+    scatter: the delta method of dem.shots.restitution_statistics) and their mean impact
+    angle (degrees)."""
+    from ..dem.shots import STATUS_OK, restitution_statistics
+
+    impact = np.stack([run["per_bounce_impact_vx"].values, run["per_bounce_impact_vy"].values], 1)
+    rebound = np.stack([run["per_bounce_rebound_vx"].values, run["per_bounce_rebound_vy"].values], 1)
+    stats = restitution_statistics(impact, rebound, np.full(len(impact), STATUS_OK),
+                                   impact_varies=True)
+    return {"bounce_e_y": stats["e_y"], "bounce_e_y_err": stats["e_y_err"],
+            "bounce_impact_angle": stats["impact_angle"]}
+
+
 register({
     "dc_run": ("1", "index of a DC run of the case (increasing hold-up)"),
     "dc_hold_up": ("rho_p d", "hold-up of a DC run"),

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .dc import SMALL_IMPACT_ANGLE, small_angle_bounces
+from .dc import SMALL_IMPACT_ANGLE, bounce_restitution, small_angle_bounces
 from .netcdf import make_dataset
 from .pt import stable_pt_value
 from .variables import VARIABLES, VELOCITY, register, set_flags
@@ -59,6 +59,12 @@ register({
     "impact_speed_peak_low": (VELOCITY, "impact speed at the largest bin of the low family's PDF"),
     "impact_speed_mean_high": (VELOCITY, "mean impact speed of the high family's jumps"),
     "impact_speed_mean_low": (VELOCITY, "mean impact speed of the low family's jumps"),
+    "bounce_e_y": ("1", "vertical restitution e_y = mean xi+_y / mean |xi-_y| of the DC run's "
+                        "bounces in the averaging window (every impact angle)"),
+    "bounce_e_y_err": ("1", "standard error of bounce_e_y (delta method; bounces taken as "
+                            "independent)"),
+    "bounce_impact_angle": (VARIABLES["impact_angle"][0],
+                            "mean impact angle of the DC run's bounces in the averaging window"),
     "flux_change": (VARIABLES["flux"][0],
                     "flux of the switched run minus the grid's run at the same hold-up"),
     "flux_change_err": (VARIABLES["flux"][0], "standard error of flux_change (the two runs' "
@@ -137,6 +143,10 @@ def switch_study_dataset(study: str, key: str, arms: dict[str, list[xr.Dataset]]
         for name in ("pdf_high", "pdf_low", "peak_high", "peak_low", "mean_high", "mean_low"):
             values = np.array([[row[name] for row in families[a]] for a in labels], float)
             data[f"impact_speed_{name}"] = ((*dims, "impact_speed_bin")[:values.ndim], values)
+        # (the bed's own rebound: the DC runs' contacts, not the law fitted on the regular bed)
+        bounces = {a: [bounce_restitution(r) for r in arms[a]] for a in labels}
+        for name in ("bounce_e_y", "bounce_e_y_err", "bounce_impact_angle"):
+            data[name] = (dims, np.array([[row[name] for row in bounces[a]] for a in labels], float))
     from ..dem.bounce import SPIN_RATE_PER_DRAG
 
     first = arms[labels[0]][0].attrs if arms[labels[0]] else {}
