@@ -14,7 +14,8 @@ dynamics) and binary at M = 3.1e-2 against none (runs alternated, medians of rep
 their step and collision counts, over the first 200 time units (later the collisions launch
 particles far above the layer, and on this grid the binary run runs away: docs/numerics.md);
 with --steady too, per time unit in each one's steady state on the collisions study's
-20000 d grid, with the share of the fluid solve; --only-collisions skips the rest.
+20000 d grid (binary also with dc.fluid_solve = sparse), with the share of the fluid solve;
+--only-collisions skips the rest.
 
 Targets (issue 5): a 3000-time-unit run at M = 1.2e-2 (about 120 particles) under 10 s;
 a speed-up over uniform stepping >= 100 (aim 300); the whole DC sweep under 5 minutes.
@@ -166,27 +167,36 @@ def collision_cost(opts, the_bed, contact, repeats, T, steady):
 def steady_cost(opts, the_bed, contact, M, repeats, grid_height=20000.0, spin_up=2400.0,
                 span=200.0):
     """Wall time per time unit of none and binary, each from its own state at t = spin_up
-    (past the steady-state onset of both: 700 and 2300 at seed 1) on the collisions study's
-    grid, over span; and the part of it that the fluid solve alone takes over the column
-    the particles occupy (fluid.solve timed on the moments of the end state, per interval)."""
+    (past the steady-state onset of both: 700 and 1800-2300 at seed 1) on the collisions
+    study's grid, over span, alternated (minima of repeats); binary also with
+    dc.fluid_solve = sparse (the collisions study's) from the same state; and the part
+    the fluid solve alone takes over the column the particles occupy (the solve timed on
+    the moments of the end state, per interval)."""
     import copy
     from saltpipe.dc import fluid
     tall = replace(opts, grid_height=grid_height)
     per = int(round(span / opts.fluid_interval))
-    print(f"steady states on the {grid_height:g} d grid (from t = {spin_up:g}, {span:g} time "
-          f"units; minima of {repeats}):")
-    rates = {}
-    for switch in ("none", "binary"):
-        o = replace(tall, collisions=switch)
-        base = timed_run(o, the_bed, contact, M, spin_up, seed=1)
-        walls = []
-        for _ in range(repeats):
-            s = copy.deepcopy(base)
+    variants = {"none": replace(tall, collisions="none"),
+                "binary": replace(tall, collisions="binary"),
+                "binary sparse": replace(tall, collisions="binary", fluid_solve="sparse")}
+    bases = {k: timed_run(variants[k], the_bed, contact, M, spin_up, seed=1)
+             for k in ("none", "binary")}
+    walls = {k: [] for k in variants}
+    ends = {}
+    for _ in range(repeats):
+        for label, o in variants.items():
+            s = copy.deepcopy(bases[o.collisions])
             s.wall_time = 0.0
             c0 = s.counters.copy()
+            run.advance_state(s, 0, ST, SH, o, the_bed, contact)     # (compiled)
             run.advance_state(s, per, ST, SH, o, the_bed, contact)
-            walls.append(s.wall_time)
-        d = s.counters - c0
+            walls[label].append(s.wall_time)
+            ends[label] = (s, s.counters - c0)
+    print(f"steady states on the {grid_height:g} d grid (from t = {spin_up:g}, {span:g} time "
+          f"units; minima of {repeats}, alternated):")
+    rates = {}
+    for label, o in variants.items():
+        s, d = ends[label]
         z0 = the_bed.top if o.fluid_origin == "top" else float(np.mean(the_bed.y))
         z = s.pos[:, 1] - z0
         m = int(min(z.max() / o.bin_height + 1, o.grid_height / o.bin_height))
@@ -194,16 +204,20 @@ def steady_cost(opts, the_bed, contact, M, repeats, grid_height=20000.0, spin_up
         fluid.deposit(moments, z, s.vel[:, 0], s.volume, o.bin_height, s.U[:m + 1], ST, SH)
         U, S = s.U[:m + 1].copy(), s.S[:m + 1].copy()
         args = (moments, 18.0 / ST, o.domain_length, ST, SH, o.bin_height, U, S)
-        fluid.solve(*args)
+        solver = fluid.solve_sparse if o.fluid_solve == "sparse" else fluid.solve
+        solver(*args)
         t0 = time.perf_counter()
         for _ in range(per):
-            fluid.solve(*args)
-        solve = time.perf_counter() - t0
-        rates[switch] = min(walls) / span
-        print(f"{switch:>10} {min(walls) / span * 1e3:7.3f} ms per t.u.; fluid solve over "
-              f"{m} bins (top particle at {z.max():.0f} d) {solve / span * 1e3:7.3f} ms per t.u.; "
-              f"contact steps {d[kernel.C_CONTACT_STEPS]}, flight steps {d[kernel.C_FLIGHT_STEPS]}")
-    print(f"  binary / none per time unit: {rates['binary'] / rates['none']:.2f}x")
+            solver(*args)
+        solve_time = time.perf_counter() - t0
+        rates[label] = min(walls[label]) / span
+        print(f"{label:>13} {rates[label] * 1e3:7.3f} ms per t.u.; fluid solve over {m} bins "
+              f"(top particle at {z.max():.0f} d at the end) {solve_time / span * 1e3:7.3f} ms "
+              f"per t.u.; contact steps {d[kernel.C_CONTACT_STEPS]}, flight steps "
+              f"{d[kernel.C_FLIGHT_STEPS]}")
+    print(f"  binary / none per time unit: {rates['binary'] / rates['none']:.2f}x; with "
+          f"dc.fluid_solve = sparse (the collisions study's): "
+          f"{rates['binary sparse'] / rates['none']:.2f}x")
 
 
 def paired(opts, the_bed, contact):

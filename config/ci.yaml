@@ -120,6 +120,7 @@ dc:                 # a short sweep: small domain, short windows
   mode: multirate
   coupling: two_way
   fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
+  fluid_solve: full       # or sparse: empty bins in closed form (the same to round-off)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 100
@@ -158,7 +159,7 @@ dc_extremes:        # tiny
 studies:            # tiny: each at one or two of the main case's hold-ups
   fluid_torque: {run: true, hold_ups: [1.6e-3, 1.2e-2]}
   random_bed: {run: true, hold_ups: [1.2e-2]}
-  collisions: {run: true, hold_ups: [1.6e-3, 1.2e-2], grid_height: 20000}
+  collisions: {run: true, hold_ups: [1.6e-3, 1.2e-2], grid_height: 20000, fluid_solve: sparse}
   threshold:        # tiny: the ci runs deposit between M = 0.031 and 0.05; at most 5 runs
     run: true
     bracket: [0.031, 0.05]

@@ -121,6 +121,7 @@ dc:                 # DC simulations (paper 2.3); every key is in config/schema.
   mode: multirate
   coupling: two_way
   fluid_torque: none      # or stokes: spin relaxes to half the vorticity (eq. 2.13 has none)
+  fluid_solve: full       # or sparse: empty bins in closed form (the same to round-off)
   freeze_speed: 0.01
   family_split_height: 15
   transient_min: 200
@@ -164,7 +165,7 @@ studies:            # beyond the paper's model (results/studies/); every key is 
   # switched, beside the grid's own runs; config/studies.yaml turns the others on
   fluid_torque: {run: true, hold_ups: []}   # dc.fluid_torque = stokes
   random_bed: {run: false, hold_ups: [1.2e-2, 3.1e-2]}   # dc.bed_variant = random, law kept
-  collisions: {run: false, hold_ups: [], grid_height: 20000}   # dc.collisions = binary
+  collisions: {run: false, hold_ups: [], grid_height: 20000, fluid_solve: sparse}   # dc.collisions = binary
   threshold:                # the onset of deposition by bisection in M (off: no job)
     run: false
     bracket: [0.031, 0.05]  # the grid's last run without and first with deposition

@@ -537,6 +537,10 @@ properties:
             exclusiveMinimum: 0
             maximum: 1.0e+5
             default: 20000
+          fluid_solve:
+            description: "dc.fluid_solve of the runs with collisions (the grid's runs keep theirs): sparse (the default) solves their tall column, with particles thousands of d up and few bins occupied, at a cost by occupied bins (5x less per solve at 12000 bins); full, the grid's solve [-]"
+            enum: [full, sparse]
+            default: sparse
       threshold:
         description: "the onset of deposition of one case located by bisection in the hold-up M (DC runs from the grid's initial state, particles at rest, at the bracket's rounded midpoints, each with `seeds` replicates and more up to `max_seeds` while the seed-mean frozen fraction is within two standard errors of dc.deposition_fraction), and the M of the largest flux Q from a quadratic fit in ln M: results/studies/threshold/<case>.nc (the runs: results/studies/threshold/<case>/M<value>_r<replicate>.nc, the steps: step<k>.json), its figure results/figures/study_threshold.{pdf,png} and a report section"
         type: object
@@ -639,6 +643,7 @@ properties:
       mode: {description: "multirate (closed-form flight, event-located contacts) or uniform (fine step everywhere: the reference) [-]", enum: [multirate, uniform], default: multirate}
       coupling: {description: "two_way (the fluid responds to the particles) or one_way (undisturbed profile U = St Sh y) [-]", enum: [two_way, one_way], default: two_way}
       fluid_torque: {description: "fluid torque on the particles' spin: none (eq. 2.13, the paper's model: a particle keeps its spin through its flight) or stokes (the Stokes torque relaxes the spin towards half the fluid vorticity, dw/dt = -(10/3) C_D (w + U'/2), at the rate 60/St [sqrt(g'/d)]; its reaction on the fluid is neglected) [-]", enum: [none, stokes], default: none}
+      fluid_solve: {description: "how the fluid is solved each fluid interval: full (the tridiagonal system over every bin up to the highest particle, the default) or sparse (the stretches of empty bins eliminated in closed form, S constant and U linear across them: the same solution to round-off, a cost by occupied bins rather than by the column's height; for tall, thinly occupied columns such as the collisions study's; its last bits differ from full's, and a collision-free run with it compiles its own kernel on first use) [-]", enum: [full, sparse], default: full}
       collisions: {description: "collisions between moving particles: none (the paper's model: particles interact only through the fluid) or binary (two spheres in flight that meet collide with the contact law of Table 1, the pair's effective mass m_i m_j / (m_i + m_j); or count (the paper's collision-free motion, with the contacts it passes through located and counted as binary would find them: the collision outputs of binary, no change of any other output); binary and count need mode multirate and fluid_interval <= flight_step; see src/saltpipe/dc/collisions.py) [-]", enum: [none, binary, count], default: none}
       bed_variant: {description: "the bed under the DC runs: inherit (the bed section's variant, the default), regular (equal diameters) or random (the bed section's polydispersity); a DC-only override: the impact shots and the fitted rebound law keep the bed section's bed, so the law is left as it is [-]", enum: [inherit, regular, random], default: inherit}
       freeze_speed: {description: "a particle in a pocket slower than this, held by the pocket against the drag, is frozen; 0: never [sqrt(g'd)]", type: number, minimum: 0, default: 0.01}

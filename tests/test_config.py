@@ -318,14 +318,18 @@ def test_a_switch_study_reruns_the_main_cases_grid_or_its_chosen_part(name):
     study = SWITCH_STUDIES[name]
     assert switch_run_settings(validate(config), name)[study.key] == study.value
     assert runs.arms[1] == study.value and runs.arms[0] in study.baseline + ("regular",)
-    # the switched runs' own numerics: the collisions' taller fluid grid, nothing else's
+    # the switched runs' own numerics: the collisions' taller fluid grid and its sparse
+    # solve, nothing else's
     grid_height = validate(config)["dc"]["grid_height"]
     assert switch_run_settings(validate(config), name)["grid_height"] == (
         20000 if name == "collisions" else grid_height)
+    assert switch_run_settings(validate(config), name)["fluid_solve"] == (
+        "sparse" if name == "collisions" else "full")
     off = validate(minimal())
     assert off["studies"][name] == {"run": False, "hold_ups": [] if name != "random_bed"
                                     else [1.2e-2, 3.1e-2],
-                                    **({"grid_height": 20000} if name == "collisions" else {})}
+                                    **({"grid_height": 20000, "fluid_solve": "sparse"}
+                                       if name == "collisions" else {})}
     assert not switch_study(off, name).on
 
 

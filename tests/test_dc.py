@@ -163,16 +163,21 @@ def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed):
         assert abs(t_hit - t_ref) < 1e-9, angle_deg
 
 
-def test_fluid_profile_from_a_manufactured_force():
+SOLVES = {"full": fluid.solve, "sparse": fluid.solve_sparse}
+
+
+@pytest.mark.parametrize("solve", SOLVES)
+def test_fluid_profile_from_a_manufactured_force(solve):
     """A uniform drag density f on 0 < z < Z, independent of U (b only): S = Sh - f (Z - z)
-    below Z, U = St (Sh z - f (Z z - z^2 / 2)); the trapezoidal rule is exact for it."""
+    below Z, U = St (Sh z - f (Z z - z^2 / 2)); the trapezoidal rule is exact for it (the
+    sparse solve: the 20 empty bins above Z in closed form)."""
     n, dz, area = 40, 0.5, 100.0
     Z, f = 10.0, 0.02
     moments = np.zeros((4, n))
     # G_k = -(C_D / area) b_k = f dz on bins below Z
     moments[fluid.B, : int(Z / dz)] = -f * dz * area / C_D
     U, S = np.zeros(n + 1), np.zeros(n + 1)
-    total = fluid.solve(moments, C_D, area, ST, SH, dz, U, S)
+    total = SOLVES[solve](moments, C_D, area, ST, SH, dz, U, S)
     z = np.arange(n + 1) * dz
     S_exact = np.where(z < Z, SH - f * (Z - z), SH)
     U_exact = ST * np.where(z < Z, SH * z - f * (Z * z - z**2 / 2), SH * z - f * Z**2 / 2)
@@ -181,16 +186,21 @@ def test_fluid_profile_from_a_manufactured_force():
     assert total == pytest.approx(f * Z, rel=1e-12)
 
 
-def test_fluid_solve_satisfies_its_equations_with_implicit_drag():
+@pytest.mark.parametrize("solve", SOLVES)
+@pytest.mark.parametrize("empty", [(), (0, 1, 2), (5, 6, 7, 8, 9, 10, 20, 28, 29)])
+def test_fluid_solve_satisfies_its_equations_with_implicit_drag(solve, empty):
     """With drag depending on U (a0, a1 > 0), the tridiagonal solve satisfies (2.15) and
-    the trapezoidal (2.16) exactly: checked against a dense solve built here."""
+    the trapezoidal (2.16) exactly: checked against a dense solve built here, with some
+    bins empty (the sparse solve's closed-form stretches, at the bottom, inside and at the
+    top)."""
     rng = np.random.default_rng(3)
     n, dz, area = 30, 0.5, 200.0
     m = np.zeros((4, n))
     m[fluid.A0], m[fluid.A1] = rng.uniform(0, 3, n), rng.uniform(0, 3, n)
     m[fluid.B] = rng.uniform(-10, 60, n)
+    m[:, list(empty)] = 0.0
     U, S = np.zeros(n + 1), np.zeros(n + 1)
-    fluid.solve(m, C_D, area, ST, SH, dz, U, S)
+    SOLVES[solve](m, C_D, area, ST, SH, dz, U, S)
     kappa = C_D / area
     # unknowns U_1..U_n: U_{i+1} - U_i = St dz (S_i + S_{i+1}) / 2, S_i = Sh - sum_{k>=i} G_k
     A = np.zeros((n, n))
@@ -236,10 +246,39 @@ def test_fluid_solved_below_the_highest_particle_is_the_full_solve():
         assert total2 == pytest.approx(total, rel=1e-9)
 
 
-def test_kernel_profile_is_the_full_solve_of_its_moments(bed):
+def test_the_sparse_solve_is_the_full_solve_on_a_tall_thin_column():
+    """300 occupied bins of 12000 (the collisions study's column: most particles in the
+    layer, a few thousands of d up): the sparse solve gives the full solve's U and S to
+    the round-off of the full elimination; with no empty bin it is the same operations,
+    bit for bit."""
+    rng = np.random.default_rng(6)
+    n, dz, area = 12000, 0.5, 5120.0
+    m = np.zeros((4, n))
+    for k in np.concatenate([rng.integers(0, 300, 250), rng.integers(300, n, 50), [n - 1]]):
+        m[:, k] += rng.uniform(0, 2), rng.uniform(0, 2), rng.uniform(-10, 400), 1.0
+    U, S, U2, S2 = (np.full(n + 1, np.nan) for _ in range(4))
+    total = fluid.solve(m, C_D, area, ST, SH, dz, U, S)
+    total2 = fluid.solve_sparse(m, C_D, area, ST, SH, dz, U2, S2)
+    np.testing.assert_allclose(U2, U, rtol=1e-11, atol=1e-12 * U[-1])
+    np.testing.assert_allclose(S2, S, rtol=0, atol=1e-10 * SH)
+    assert total2 == pytest.approx(total, rel=1e-10)
+    dense = m[:, :300].copy()
+    dense[:3] += 1.0
+    for a, b in ((U, U2), (S, S2)):
+        a[:], b[:] = np.nan, np.nan
+    fluid.solve(dense, C_D, area, ST, SH, dz, U[:301], S[:301])
+    fluid.solve_sparse(dense, C_D, area, ST, SH, dz, U2[:301], S2[:301])
+    np.testing.assert_array_equal(U2[:301], U[:301])
+    np.testing.assert_array_equal(S2[:301], S[:301])
+
+
+@pytest.mark.parametrize("changes", [{}, {"collisions": "count", "fluid_solve": "sparse"}])
+def test_kernel_profile_is_the_full_solve_of_its_moments(bed, changes):
     """After a kernel call (which solves only below the highest particle), U and S on the
-    whole grid are the full-grid solve of the moments it used."""
-    opts = _short_options(averaging_time=50.0, max_time=100.0)
+    whole grid are the full-grid solve of the moments it used, also with dc.fluid_solve =
+    sparse (in the collision kernel, which takes it as an argument; a collision-free run
+    with it compiles a kernel of its own)."""
+    opts = _short_options(averaging_time=50.0, max_time=100.0, **changes)
     state = run.initial_state(1.2e-2, ST, SH, opts, bed, 5)
     for _ in range(3):
         run.advance_state(state, 100, ST, SH, opts, bed, CONTACT)

@@ -419,7 +419,8 @@ class SwitchStudy:
     baseline: tuple[str, ...]
     label: str | None = None
     #: numerical dc settings the study's section sets for its switched runs only (not
-    #: physics: where no particle reaches them they change no result)
+    #: physics: a grid's height changes no result where no particle reaches it, a fluid
+    #: solve the same solution to round-off)
     numerics: tuple[str, ...] = ()
 
 
@@ -429,9 +430,10 @@ SWITCH_STUDIES = {
     "random_bed": SwitchStudy("random_bed", "bed_variant", "random", ("inherit", "regular"),
                               label="regular"),
     # (collisions knock particles far above the layer: the fluid grid of the switched runs
-    # reaches studies.collisions.grid_height, the grid runs' stays dc.grid_height)
+    # reaches studies.collisions.grid_height, the grid runs' stays dc.grid_height, and is
+    # solved by studies.collisions.fluid_solve)
     "collisions": SwitchStudy("collisions", "collisions", "binary", ("none",),
-                              numerics=("grid_height",)),
+                              numerics=("grid_height", "fluid_solve")),
 }
 
 

@@ -33,6 +33,9 @@ _PT_ANALYTIC, _PT_NUMERIC = _schema_defaults("pt_analytic"), _schema_defaults("p
 _DC, _BED = _schema_defaults("dc"), _schema_defaults("bed")
 #: the fluid torque on a DC particle's spin: none (eq. 2.13) or stokes (kernel codes in dc)
 FLUID_TORQUES = ("none", "stokes")
+#: how the DC fluid is solved: full (the tridiagonal system over every bin up to the highest
+#: particle) or sparse (its empty stretches eliminated in closed form: dc.fluid.solve_sparse)
+FLUID_SOLVES = ("full", "sparse")
 #: collisions between moving DC particles: none (the paper), binary (they collide) or count
 #: (the paper's collision-free motion, the contacts it passes through located and counted);
 #: codes in dc.collisions
@@ -254,6 +257,7 @@ class DCOptions:
     mode: str = _DC["mode"]            # or "uniform" (the fine-step reference)
     coupling: str = _DC["coupling"]          # or "one_way": the undisturbed profile, no solve
     fluid_torque: str = _DC["fluid_torque"]         # or "stokes": spin relaxes to half the vorticity
+    fluid_solve: str = _DC["fluid_solve"]           # or "sparse": empty bins in closed form
     collisions: str = _DC["collisions"]             # "binary": moving spheres collide; "count"
     freeze_speed: float = _DC["freeze_speed"]
     deposition_fraction: float = _DC["deposition_fraction"]
@@ -294,6 +298,9 @@ class DCOptions:
         if self.fluid_torque not in FLUID_TORQUES:
             raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
                           + ", ".join(FLUID_TORQUES))
+        if self.fluid_solve not in FLUID_SOLVES:
+            raise DCError(f"dc.fluid_solve = {self.fluid_solve!r}: allowed values: "
+                          + ", ".join(FLUID_SOLVES))
         if self.collisions not in COLLISIONS:
             raise DCError(f"dc.collisions = {self.collisions!r}: allowed values: "
                           + ", ".join(COLLISIONS))

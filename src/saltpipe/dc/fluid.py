@@ -118,6 +118,85 @@ def solve(moments, c_d, area, St, Sh, dz, U, S):
 
 
 @njit(cache=True)
+def solve_sparse(moments, c_d, area, St, Sh, dz, U, S):
+    """solve() with the empty stretches of the grid eliminated in closed form
+    (dc.fluid_solve = sparse): across bins with no drag moments (a0 = a1 = b = 0) S is
+    constant and U linear, so only the nodes next to a bin with moments (and the top node)
+    are unknowns. The row of such a node whose neighbour lies inside an empty stretch
+    takes that neighbour on the chord from the node to the stretch's far end, which is
+    what the full system's rows inside the stretch say; the reduced tridiagonal system
+    is solved by the Thomas algorithm, U is filled in linearly and S follows as in
+    solve(). The same solution to round-off (the same operations where no bin is empty),
+    at a cost by occupied bins rather than by the column's height: ~4 ns per bin against
+    ~22 for solve() on a 12000-bin column holding 300 particles (docs/numerics.md)."""
+    n = moments.shape[1]
+    kappa = c_d / area
+    beta = 0.5 * St * dz * kappa
+    # the unknown nodes: next to a bin with moments, and the top node (U_0 = 0 is known)
+    active = np.zeros(n + 1, dtype=np.bool_)
+    for k in range(n):
+        if moments[A0, k] != 0.0 or moments[A1, k] != 0.0 or moments[B, k] != 0.0:
+            active[k] = True
+            active[k + 1] = True
+    active[n] = True
+    nodes = np.empty(n, dtype=np.int64)
+    K = 0
+    for i in range(1, n + 1):
+        if active[i]:
+            nodes[K] = i
+            K += 1
+    lower, diag, upper, rhs = np.empty(K), np.empty(K), np.empty(K), np.empty(K)
+    for r in range(K):
+        i = nodes[r]
+        if i < n:       # the rows of solve(), interior nodes ...
+            a0m, a1m, bm = moments[A0, i - 1], moments[A1, i - 1], moments[B, i - 1]
+            a0, a1, b = moments[A0, i], moments[A1, i], moments[B, i]
+            lo = 1.0 - beta * a0m
+            d = -2.0 - beta * (a0 + a1m)
+            up = 1.0 - beta * a1
+            rr = -beta * (b + bm)
+            nxt = nodes[r + 1]
+            if nxt > i + 1:     # bin i empty: U_i+1 on the chord from U_i to U_nxt
+                w = 1.0 / (nxt - i)
+                d += up * (1.0 - w)
+                up *= w
+        else:           # ... and the top node's
+            a0, a1, b = moments[A0, n - 1], moments[A1, n - 1], moments[B, n - 1]
+            lo = -1.0 + beta * a0
+            d = 1.0 + beta * a1
+            up = 0.0
+            rr = St * dz * Sh + beta * b
+        prev = nodes[r - 1] if r > 0 else 0
+        if prev < i - 1:        # bin i-1 empty: U_i-1 on the chord from U_prev to U_i
+            w = 1.0 / (i - prev)
+            d += lo * (1.0 - w)
+            lo *= w
+        lower[r], diag[r], upper[r], rhs[r] = lo, d, up, rr
+    for r in range(1, K):
+        m = lower[r] / diag[r - 1]
+        diag[r] -= m * upper[r - 1]
+        rhs[r] -= m * rhs[r - 1]
+    U[0] = 0.0
+    U[nodes[K - 1]] = rhs[K - 1] / diag[K - 1]
+    for r in range(K - 2, -1, -1):
+        U[nodes[r]] = (rhs[r] - upper[r] * U[nodes[r + 1]]) / diag[r]
+    prev = 0
+    for r in range(K):      # U linear across the empty stretches
+        i = nodes[r]
+        if i - prev > 1:
+            u0, du = U[prev], (U[i] - U[prev]) / (i - prev)
+            for q in range(1, i - prev):
+                U[prev + q] = u0 + du * q
+        prev = i
+    S[n] = Sh
+    total = 0.0
+    for k in range(n - 1, -1, -1):
+        total += kappa * (moments[A0, k] * U[k] + moments[A1, k] * U[k + 1] - moments[B, k])
+        S[k] = Sh - total
+    return total
+
+
+@njit(cache=True)
 def solve_to(m, moments, c_d, area, St, Sh, dz, U, S):
     """solve() when the bins from bin m up hold no particles (zero moments): only the bins
     below m are solved; above node m, S = Sh and U is linear with slope St Sh in closed

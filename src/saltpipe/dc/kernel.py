@@ -989,7 +989,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
             profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer,
             fluid_torque=FLUID_TORQUE_NONE, collision_log=None, n_collisions=None,
-            collision_counters=None, collision_partner=None, collision_resolve=True):
+            collision_counters=None, collision_partner=None, collision_resolve=True,
+            fluid_skip_empty=None):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
     every time is an integer multiple of dt_fluid, so chunking does not change a result).
 
@@ -1005,7 +1006,10 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each
     interval's particles then advance by _advance_colliding, periodic in x over the
     domain's length area (width 1); with collision_resolve False (dc.collisions = count)
-    the contacts are located and logged but not resolved. Left out (None), the branch is pruned when
+    the contacts are located and logged but not resolved. fluid_skip_empty True
+    (dc.fluid_solve = sparse): the fluid is solved by fluid.solve_sparse (given as a bool
+    by every call with collisions, one compiled kernel for both; left out, the collision-free
+    kernel is what it was). Left out (None), the branch is pruned when
     numba compiles: the collision-free kernel is what it was. With collisions, the call ends
     after the first interval at whose start a particle is above the fluid grid (counted in
     C_ABOVE_GRID: the run has run away, run.runaway).
@@ -1069,7 +1073,16 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             m = max(m_new, 1)
         counters[C_FLUID] += 1
         if two_way:
-            s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
+            s0 = 0.0
+            if fluid_skip_empty is not None:
+                if fluid_skip_empty:
+                    s0 = fluid.solve_sparse(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1],
+                                            S[:m + 1])
+                else:
+                    s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1],
+                                     S[:m + 1])
+            else:
+                s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
         else:
             s0 = 0.0
         flux, moving, low = 0.0, 0.0, 0.0

@@ -231,9 +231,11 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
     acc_before = state.acc.copy()
     k0 = int(round(state.t / opts.fluid_interval))
     # (left out with collisions none: the kernel compiles without the collision branch)
+    sparse = opts.fluid_solve == "sparse"
     binary = ((state.collision_log, state.n_collisions, state.collision_counters,
-               state.collision_partner, opts.collisions == "binary")
-              if opts.collisions != "none" else ())
+               state.collision_partner, opts.collisions == "binary", sparse)
+              if opts.collisions != "none" else (None, None, None, None, True, True) if sparse
+              else ())
     with Timer() as timer:
         state.t = kernel.advance(
             n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,

@@ -226,6 +226,7 @@ def dc_run_dataset(result: dict, St: float, Sh: float, config_section,
                        "mode": opts["mode"], "coupling": opts["coupling"],
                        "fluid_origin": opts["fluid_origin"],
                        "fluid_torque": opts.get("fluid_torque", "none"),
+                       "fluid_solve": opts.get("fluid_solve", "full"),
                        "bed_variant": bed_variant,
                        **({"collisions": opts["collisions"]} if "collisions" in result else {}),
                        **({"replicate": int(config_section["replicate"])}
