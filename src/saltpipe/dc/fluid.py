@@ -109,6 +109,14 @@ def solve(moments, c_d, area, St, Sh, dz, U, S):
         sol[r] = (rhs[r] - upper[r] * sol[r + 1]) / diag[r]
     U[0] = 0.0
     U[1:] = sol
+    return stress(moments, kappa, Sh, U, S)
+
+
+@njit(cache=True, inline="always")
+def stress(moments, kappa, Sh, U, S):
+    """S at the nodes from U (2.15), S_n = Sh and S_k = Sh - sum_{j >= k} G_j, in place;
+    returns sum_k G_k."""
+    n = moments.shape[1]
     S[n] = Sh
     total = 0.0
     for k in range(n - 1, -1, -1):
@@ -188,12 +196,7 @@ def solve_sparse(moments, c_d, area, St, Sh, dz, U, S):
             for q in range(1, i - prev):
                 U[prev + q] = u0 + du * q
         prev = i
-    S[n] = Sh
-    total = 0.0
-    for k in range(n - 1, -1, -1):
-        total += kappa * (moments[A0, k] * U[k] + moments[A1, k] * U[k + 1] - moments[B, k])
-        S[k] = Sh - total
-    return total
+    return stress(moments, kappa, Sh, U, S)
 
 
 @njit(cache=True)
