@@ -272,6 +272,19 @@ def test_the_sparse_solve_is_the_full_solve_on_a_tall_thin_column():
     np.testing.assert_array_equal(S2[:301], S[:301])
 
 
+def test_a_collision_free_run_with_the_sparse_solve_follows_the_full_solves(bed):
+    """dc.fluid_solve = sparse without collisions (its own kernel): over 2 time units from
+    the same state the profile and the particles are the full solve's to round-off."""
+    states = {}
+    for solve in ("full", "sparse"):
+        opts = _short_options(fluid_solve=solve)
+        states[solve] = run.initial_state(3.1e-2, ST, SH, opts, bed, 7)
+        run.advance_state(states[solve], 8, ST, SH, opts, bed, CONTACT)
+    full, sparse = states["full"], states["sparse"]
+    np.testing.assert_allclose(sparse.U, full.U, rtol=0, atol=1e-11 * full.U.max())
+    np.testing.assert_allclose(sparse.pos, full.pos, rtol=0, atol=1e-9)
+
+
 @pytest.mark.parametrize("changes", [{}, {"collisions": "count", "fluid_solve": "sparse"}])
 def test_kernel_profile_is_the_full_solve_of_its_moments(bed, changes):
     """After a kernel call (which solves only below the highest particle), U and S on the
