@@ -166,6 +166,8 @@ def configure_logging(logfile=None) -> None:
 KERNELS = {"dc": ("saltpipe.dc.run", "compile_kernels", "the DC time loop"),
            "dc_collisions": ("saltpipe.dc.run", "compile_collision_kernels",
                              "the DC time loop with collisions between particles"),
+           "dc_sparse": ("saltpipe.dc.run", "compile_sparse_kernels",
+                         "the collision-free DC time loop with the sparse fluid solve"),
            "shots": ("saltpipe.dem.shots", "compile_kernels", "the impact shots")}
 
 

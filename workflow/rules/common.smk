@@ -59,11 +59,22 @@ SWITCH = {name: switch_study(config, name) for name in SWITCH_STUDIES}
 SWITCH_ON = [name for name, runs in SWITCH.items() if runs.on]
 #: whether some DC job of this config searches for collisions between particles
 #: (dc.collisions = binary or count in the dc section, a case's or the collisions study):
-#: only then is that kernel compiled
+#: only then is that kernel compiled; and whether one is collision-free with the sparse
+#: fluid solve (dc.fluid_solve = sparse), which has a kernel of its own too
 COLLISIONS_USED = (
     SWITCH["collisions"].on
     or config["dc"]["collisions"] != "none"
     or any(dc_settings(config, e)["collisions"] != "none" for e in config["cases"])
+)
+
+
+def _sparse_free(dc):
+    """A collision-free DC loop with the sparse fluid solve (a kernel of its own)."""
+    return dc["collisions"] == "none" and dc.get("fluid_solve", "full") == "sparse"
+
+
+SPARSE_USED = _sparse_free(config["dc"]) or any(
+    _sparse_free(dc_settings(config, e)) for e in config["cases"]
 )
 
 
@@ -132,22 +143,25 @@ def section(*keys):
     return {k: config[k] for k in keys}
 
 
-def dc_kernels(collide):
-    """The kernels a DC job waits for (kernels.smk): the DC loop's, and with collisions
-    between particles (dc.collisions = binary or count) that loop's too."""
-    return [DC_KERNELS, COLLISION_KERNELS] if collide else [DC_KERNELS]
+def dc_kernels(dc):
+    """The kernels a DC job with the resolved dc settings `dc` waits for (kernels.smk): the
+    DC loop's; with collisions between particles (dc.collisions = binary or count) that
+    loop's too; collision-free with dc.fluid_solve = sparse, that loop's."""
+    if dc["collisions"] != "none":
+        return [DC_KERNELS, COLLISION_KERNELS]
+    return [DC_KERNELS, SPARSE_KERNELS] if _sparse_free(dc) else [DC_KERNELS]
 
 
 def _dc_run_kernels(wc):
-    return dc_kernels(_dc_run_config(wc)["dc"]["collisions"] != "none")
+    return dc_kernels(_dc_run_config(wc)["dc"])
 
 
 def _study_run_kernels(wc):
-    return dc_kernels(_switch_run_config(wc)["dc"]["collisions"] != "none")
+    return dc_kernels(_switch_run_config(wc)["dc"])
 
 
 def _threshold_run_kernels(wc):
-    return dc_kernels(_threshold_run_config(wc)["dc"]["collisions"] != "none")
+    return dc_kernels(_threshold_run_config(wc)["dc"])
 
 
 def rebound_law_input(wildcards=None):

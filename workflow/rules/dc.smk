@@ -51,7 +51,7 @@ DC_KNOBS = list(config["dc_convergence"]["knobs"])
 
 rule dc_convergence:
     input:
-        kernels=dc_kernels(dc_study_settings(config)["collisions"] == "binary"),
+        kernels=dc_kernels(dc_study_settings(config)),
     output:
         "results/convergence/dc/{knob}.nc",
     log:
@@ -74,7 +74,7 @@ rule dc_convergence:
 
 rule dc_extremes:
     input:
-        kernels=dc_kernels(config["dc"]["collisions"] == "binary"),
+        kernels=dc_kernels(config["dc"]),
     output:
         "results/convergence/dc_extremes.nc",
     log:

@@ -1,7 +1,12 @@
 # numba's kernels compiled once into its cache before the jobs that use them (which would
 # otherwise each compile them side by side: 20 s for the DC kernel, 12 s for the shots';
-# the DC loop with collisions between particles, 60-80 s, only for a config that collides)
-KERNEL_SETS = ["dc", "shots"] + (["dc_collisions"] if COLLISIONS_USED else [])
+# the DC loop with collisions between particles, 60-80 s, only for a config that collides;
+# the collision-free loop with the sparse fluid solve, ~12 s, only for a config that uses it)
+KERNEL_SETS = (
+    ["dc", "shots"]
+    + (["dc_collisions"] if COLLISIONS_USED else [])
+    + (["dc_sparse"] if SPARSE_USED else [])
+)
 
 
 rule compile_kernels:
@@ -16,7 +21,7 @@ rule compile_kernels:
             jobs=[{"kernels": k} for k in KERNEL_SETS],
         )
     wildcard_constraints:
-        kernels="dc|dc_collisions|shots",
+        kernels="dc|dc_collisions|dc_sparse|shots",
     script:
         "../scripts/compile_kernels.py"
 
@@ -26,3 +31,4 @@ rule compile_kernels:
 DC_KERNELS = ancient("results/numba/dc.txt")
 SHOT_KERNELS = ancient("results/numba/shots.txt")
 COLLISION_KERNELS = ancient("results/numba/dc_collisions.txt")
+SPARSE_KERNELS = ancient("results/numba/dc_sparse.txt")

@@ -278,6 +278,13 @@ def compile_collision_kernels() -> None:
     _compile(DCOptions(domain_length=16.0, grid_height=10.0, collisions="binary"))
 
 
+def compile_sparse_kernels() -> None:
+    """Compile the collision-free DC kernel with dc.fluid_solve = sparse (or load it from
+    numba's cache), as compile_kernels: only a build with such runs needs it (the collision
+    kernel takes the fluid solve as an argument)."""
+    _compile(DCOptions(domain_length=16.0, grid_height=10.0, fluid_solve="sparse"))
+
+
 def _compile(opts: DCOptions) -> None:
     tiny = make_bed("regular", 8)
     state = initial_state(1e-2, 100.0, 0.05, opts, tiny, 0)
