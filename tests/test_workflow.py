@@ -505,12 +505,11 @@ def test_a_collision_free_run_with_the_sparse_solve_waits_for_its_own_kernel(tmp
     compiled first only for a config that uses it."""
     target = "results/dc/St100_Sh0.05/M0.012.nc"
     full = scheduled(tmp_path, target, *PAPER_LAW, config=CI, kernels=True)
-    sparse = scheduled(tmp_path, target, *PAPER_LAW, "dc={fluid_solve: sparse}", config=CI,
-                       kernels=True)
     assert full == {"dc_run": 1, "compile_kernels": 1}
-    assert sparse == {"dc_run": 1, "compile_kernels": 2}
     run = snakemake(tmp_path, "-n", "--forceall", target, *PAPER_LAW, "dc={fluid_solve: sparse}",
                     config=CI)
+    assert run.returncode == 0, run.stderr + run.stdout
+    assert job_stats(run.stdout + run.stderr) == {"dc_run": 1, "compile_kernels": 2}
     assert "results/numba/dc_sparse.txt" in run.stdout
 
 
