@@ -642,8 +642,7 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
     si = _piece_state(i, ki, s, 0.0, pieces, pos, vel, spin, c_d, fluid_torque)
     sj = _piece_state(j, kj, s, shift, pieces, pos, vel, spin, c_d, fluid_torque)
     vy_i, vy_j = si[3], sj[3]
-    dx, dy = si[0] - sj[0], si[1] - sj[1]
-    v_n = ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
+    v_n = _normal_speed(si, sj)
     u_i, g_i = fluid.velocity(si[1] - z0, U, dz, St, Sh)
     u_j, g_j = fluid.velocity(sj[1] - z0, U, dz, St, Sh)
     status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
@@ -696,9 +695,16 @@ def _count_contacts(n_ev, events, event_pairs, t, pieces, pos, vel, spin, c_d, f
                           fluid_torque)
         sj = _piece_state(j, event_pairs[e, 3], s, events[e, 1], pieces, pos, vel, spin, c_d,
                           fluid_torque)
-        dx, dy = si[0] - sj[0], si[1] - sj[1]
-        v_n = ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
-        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), v_n, 0.0)
+        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), _normal_speed(si, sj),
+                     0.0)
+
+
+@njit(cache=True, inline="always")
+def _normal_speed(si, sj):
+    """The relative velocity of states si, sj (x, y, vx, vy, ...) along the line of
+    centres from j to i (< 0: approaching)."""
+    dx, dy = si[0] - sj[0], si[1] - sj[1]
+    return ((si[2] - sj[2]) * dx + (si[3] - sj[3]) * dy) / math.hypot(dx, dy)
 
 
 @njit(cache=True)
@@ -1006,11 +1012,11 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     and collision_partner (n,: the partner of a contact cut at t, or -1) are given: each
     interval's particles then advance by _advance_colliding, periodic in x over the
     domain's length area (width 1); with collision_resolve False (dc.collisions = count)
-    the contacts are located and logged but not resolved. fluid_skip_empty True
-    (dc.fluid_solve = sparse): the fluid is solved by fluid.solve_sparse (given as a bool
-    by every call with collisions, one compiled kernel for both; left out, the collision-free
-    kernel is what it was). Left out (None), the branch is pruned when
-    numba compiles: the collision-free kernel is what it was. With collisions, the call ends
+    the contacts are located and logged but not resolved. Left out (None), the collision
+    branch is pruned when numba compiles: the collision-free kernel is what it was.
+    fluid_skip_empty True (dc.fluid_solve = sparse): the fluid is solved by
+    fluid.solve_sparse (every call with collisions gives it as a bool, one compiled kernel
+    for both; left out, so is its test). With collisions, the call ends
     after the first interval at whose start a particle is above the fluid grid (counted in
     C_ABOVE_GRID: the run has run away, run.runaway).
     Returns the time reached.
@@ -1073,14 +1079,10 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             m = max(m_new, 1)
         counters[C_FLUID] += 1
         if two_way:
-            s0 = 0.0
-            if fluid_skip_empty is not None:
-                if fluid_skip_empty:
-                    s0 = fluid.solve_sparse(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1],
-                                            S[:m + 1])
-                else:
-                    s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1],
-                                     S[:m + 1])
+            # (fluid_skip_empty left out: this test is pruned when numba compiles)
+            if fluid_skip_empty is not None and fluid_skip_empty:
+                s0 = fluid.solve_sparse(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1],
+                                        S[:m + 1])
             else:
                 s0 = fluid.solve(moments[:, :m], c_d, area, St, Sh, dz, U[:m + 1], S[:m + 1])
         else:

@@ -234,13 +234,11 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
     # the collision kernel takes the fluid solve as an argument, the collision-free one
     # only when it is sparse: one kernel of its own, compiled on first use)
     sparse = opts.fluid_solve == "sparse"
+    extra, solve = (), {"fluid_skip_empty": True} if sparse else {}
     if opts.collisions != "none":
         extra = (state.collision_log, state.n_collisions, state.collision_counters,
-                 state.collision_partner, opts.collisions == "binary", sparse)
-    elif sparse:
-        extra = (None, None, None, None, True, True)
-    else:
-        extra = ()
+                 state.collision_partner, opts.collisions == "binary")
+        solve = {"fluid_skip_empty": sparse}
     with Timer() as timer:
         state.t = kernel.advance(
             n_intervals, k0, float(opts.fluid_interval), mode, opts.coupling == "two_way", state.pos,
@@ -254,7 +252,7 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
             state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
             state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque],
-            *extra)
+            *extra, **solve)
     state.wall_time += timer.seconds
     # (a binary run that ran away ends its call early: kernel.advance)
     done = int(round(state.t / opts.fluid_interval)) - k0

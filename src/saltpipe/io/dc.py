@@ -295,6 +295,8 @@ def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) 
     get = lambda k: run[f"per_bounce_{k}"].values if f"per_bounce_{k}" in run else None  # noqa: E731
     return small_angle_statistics(get("impact_vx"), get("impact_vy"), get("rebound_vx"),
                                   get("rebound_vy"), get("impact_spin"), get("diameter"), max_angle)
+
+
 def bounce_restitution(run: xr.Dataset) -> dict:
     """The vertical restitution of one DC run dataset's bounces (every impact angle):
     e_y = mean xi+_y / mean |xi-_y| with its standard error (impacts and rebounds both
