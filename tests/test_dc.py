@@ -35,7 +35,8 @@ def _particle(x, y, vx, vy, w=0.0, r=0.5):
                 n_active=np.zeros(1, np.int64), book=np.zeros((1, kernel.N_BOOK)), flags=flags,
                 jumps=np.zeros((64, kernel.N_JUMP)), n_jumps=np.zeros(1, np.int64),
                 bounces=np.zeros((64, kernel.N_BOUNCE)), n_bounces=np.zeros(1, np.int64),
-                counters=np.zeros(kernel.N_COUNTERS, np.int64), acc=np.zeros(1))
+                counters=np.zeros(kernel.N_COUNTERS, np.int64), acc=np.zeros(1),
+                audit=np.zeros(kernel.N_AUDIT))
 
 
 def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, n_c=50,
@@ -52,13 +53,13 @@ def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, 
                                   CONTACT.kernel_array(), dt,
                                   10**8, flight_step, C_D, U, dz, ST, SH, z0, 0.0, p["jumps"],
                                   p["n_jumps"], p["bounces"], p["n_bounces"], p["counters"], True,
-                                  p["acc"], *torque)
+                                  p["acc"], p["audit"], 100_000, 20.0, *torque)
     else:
         kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                 p["book"], p["flags"], *args, bed.top, CONTACT.kernel_array(), dt, C_D, U, dz,
                                 ST, SH, z0,
                                 p["jumps"], p["n_jumps"], p["bounces"], p["n_bounces"],
-                                p["counters"], True, p["acc"], *torque)
+                                p["counters"], True, p["acc"], p["audit"], *torque)
     return p
 
 
@@ -626,7 +627,8 @@ def test_a_resting_particle_is_frozen_and_costs_nothing(bed):
                                   p["phase"], p["active"], p["n_active"], p["book"], p["flags"],
                                   bed.x, bed.y, bed.radius, bed.period, bed.top, CONTACT.kernel_array(), dt, 10**8, 0.5,
                                   C_D, U, 0.5, ST, SH, bed.top, 0.01, p["jumps"], p["n_jumps"],
-                                  p["bounces"], p["n_bounces"], p["counters"], True, p["acc"])
+                                  p["bounces"], p["n_bounces"], p["counters"], True, p["acc"],
+                                  p["audit"], 100_000, 20.0)
         if p["phase"][0] == kernel.FROZEN:
             break
     assert p["phase"][0] == kernel.FROZEN

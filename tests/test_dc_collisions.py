@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from saltpipe.dc import collisions, flight, run
+from saltpipe.dc import collisions, flight, results, run
 from saltpipe.dem.bed import make_bed
 from saltpipe.dem.contact import contact_time
 from saltpipe.params import ContactLaw, DCError, DCOptions
@@ -39,7 +39,7 @@ def _head_on(r_i, r_j, speed, n_c):
     """Two spheres approaching along x at +-speed, touching: the measured e_n and duration."""
     si = np.array([0.0, 5.0, speed, 0.0, 0.0])
     sj = np.array([r_i + r_j, 5.0, -speed, 0.0, 0.0])
-    status, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(n_c), 1.0,
+    status, elapsed, _, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(n_c), 1.0,
                                                        1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     assert status == collisions.PAIR_SEPARATED
     return -(si[2] - sj[2]) / (2.0 * speed), elapsed
@@ -83,7 +83,7 @@ def test_an_oblique_collision_with_friction_conserves_momentum():
     si, sj, r_i, r_j = _oblique()
     m = np.array([(2 * r_i) ** 3, (2 * r_j) ** 3])
     before = np.array([si.copy(), sj.copy()])
-    status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
+    status, elapsed, steps, imp_i, imp_j, _ = collisions.pair_contact(
         si, sj, r_i, r_j, LAW, _dt(50), 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     after = np.array([si, sj])
     assert status == collisions.PAIR_SEPARATED and steps > 20
@@ -130,7 +130,7 @@ def test_an_oblique_collision_conserves_angular_momentum_about_a_fixed_point():
         return float((m * (x * vy - y * vx) + inertia * states[:, 4]).sum())
 
     before = moment(np.array([si.copy(), sj.copy()]), 0.0)
-    _, elapsed, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(50), 1.0, 1.0,
+    _, elapsed, _, _, _, _ = collisions.pair_contact(si, sj, r_i, r_j, LAW, _dt(50), 1.0, 1.0,
                                                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     after = moment(np.array([si, sj]), elapsed)
     assert abs(after - before) < 1e-13 * (abs(before) + 10.0)
@@ -285,19 +285,26 @@ def _short_options(**changes):
     return DCOptions(**base)
 
 
+#: outputs added after the pinned build, left out of the digest: the audit's per-bounce
+#: overlap and the contact law in the metadata (the pinned run is not_steady, a status the
+#: audit leaves as it is)
+_ADDED_SINCE_PIN = {"bounces": {"max_overlap"}, "meta": {"wall_time", "k_n", "gamma_n", "gamma_t"}}
+
+
 def _short_run_digest(**changes):
-    """SHA-256 over every output array and counter of a short DC run (M = 3.1e-2, 256 d);
-    the same function, run by the build before dc.collisions existed, made the pin below."""
+    """SHA-256 over every output array and counter of a short DC run (M = 3.1e-2, 256 d)
+    that the build before dc.collisions had (_ADDED_SINCE_PIN left out); the same function,
+    run by that build, made the pin below."""
     out = run.simulate(100.0, 0.05, 3.1e-2, _short_options(**changes), make_bed("regular", 64),
                        CONTACT, seed=7)
     digest = hashlib.sha256()
     for part in ("scalars", "profiles", "jumps", "bounces"):
         for name in sorted(out[part]):
-            if name != "collisions":
+            if name != "collisions" and name not in _ADDED_SINCE_PIN.get(part, ()):
                 digest.update(np.ascontiguousarray(out[part][name]).tobytes())
     digest.update(out["series"].tobytes())
     for name in sorted(out["meta"]):
-        if name != "wall_time":
+        if name not in _ADDED_SINCE_PIN["meta"]:
             digest.update(repr(out["meta"][name]).encode())
     return digest.hexdigest(), out
 
@@ -394,7 +401,7 @@ def test_collisions_per_jump_count_the_jumps_window():
     jumps = {"time": np.array([3.0, 8.0, 10.0, 3.0]), "flight_time": np.array([2.5, 5.0, 2.0, 1.0]),
              "particle": np.array([0, 0, 0, 2])}
     # particle 0: collisions at 1.0, 2.5, 9.0; particle 2: 2.5 (twice), 9.0
-    np.testing.assert_array_equal(run.collisions_per_jump(jumps, log), [2, 0, 1, 2])
+    np.testing.assert_array_equal(results.collisions_per_jump(jumps, log), [2, 0, 1, 2])
 
 
 @pytest.mark.parametrize("changes, words", [
@@ -449,7 +456,7 @@ def test_a_fast_collision_in_shear_gains_no_energy():
 
     before = relative_energy(si, sj)
     dt = _dt(50)
-    status, elapsed, steps, _, _ = collisions.pair_contact(
+    status, elapsed, steps, _, _, _ = collisions.pair_contact(
         si, sj, r_i, r_j, LAW, dt, 1.0, 1.0, C_D, 500.0, 5.0, 300.0, 5.0)
     assert status == collisions.PAIR_SEPARATED
     t_c = collisions.pair_contact_time(r_i, r_j, LAW)

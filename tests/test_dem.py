@@ -216,3 +216,42 @@ def test_first_touch_of_a_parabola_against_a_dense_scan(speed):
         else:
             assert t == -1.0
     assert found >= 3
+
+
+@pytest.mark.parametrize("speed", [2000.0, 10000.0])
+def test_a_grazing_clip_shorter_than_one_step_is_integrated_not_dropped(bed, speed):
+    """A sphere that grazes a bed sphere so fast that its contact lasts less than one
+    contact step (chord 2 sqrt(2 R depth) / speed: 1.4e-5 and 2.8e-6, against dt = t_c / 50
+    = 2.2e-5) is carried through the contact in a shortened step and separates beyond it.
+    (Before, the contact phase read the touch's zero overlap at the step start as the pair
+    already separating, ended at once, and the next first touch found the same sphere
+    again: tens of thousands of cycles per fluid interval at the DC's impact speeds of
+    thousands, until the kernel's cycle guard stalled the particle.)"""
+    from saltpipe.dem.bounce import contact_phase
+
+    k = 5
+    cx, cy, r, depth = bed.x[k], bed.y[k], 0.5, 1e-4
+    reach = r + bed.radius[k]
+    height = cy + reach - depth
+    x = cx - math.sqrt(reach**2 - (reach - depth) ** 2)      # the first touch, zero overlap
+    dt = contact_time(K_N, GAMMA_N, 1.0) / 50
+    chord = 2.0 * math.sqrt(reach**2 - (reach - depth) ** 2)
+    assert chord / speed < dt
+    mass, inertia = 1.0, 0.1
+    active = np.zeros(8, dtype=np.int64)
+    active[0] = k
+    out = contact_phase(x, height, speed, 0.0, 0.0, r, mass, inertia, active, 1, bed.x, bed.y,
+                        bed.radius, bed.period, law_array(K_N, GAMMA_N, GAMMA_T, MU), dt, 100_000)
+    status, x1, y1, vx1, vy1, _, steps, _, n_active, elapsed, _, overlap = out
+    assert status == STATUS_OK and n_active == 0
+    assert 6 <= steps <= 12                             # (_CLIP_STEPS steps of its length)
+    assert x1 == pytest.approx(x + chord, rel=1e-2)     # out at the far side of the chord
+    assert elapsed == pytest.approx(chord / speed, rel=1e-2)
+    assert 0.3 * depth < overlap <= depth * (1 + 1e-6)  # sampled inside, never deeper
+    assert vy1 > 0.0                                    # the clip kicks the sphere up ...
+    assert math.hypot(vx1, vy1) <= speed * (1 + 1e-12)  # ... and dissipates
+    # the kick against an independent estimate: the spring impulse of the geometric clip,
+    # k_n times the integral of the overlap depth - s^2 / (2 reach) over the chord
+    # (2/3 depth chord), over the speed, with the dashpot's share of the same order
+    kick = K_N * 2.0 / 3.0 * depth * chord / speed
+    assert 0.5 * kick < vy1 < 1.5 * kick

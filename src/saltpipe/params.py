@@ -31,6 +31,8 @@ def _schema_defaults(section: str) -> dict:
 _CONTACT, _SHOTS = _schema_defaults("contact"), _schema_defaults("impact_shots")
 _PT_ANALYTIC, _PT_NUMERIC = _schema_defaults("pt_analytic"), _schema_defaults("pt_numeric")
 _DC, _BED = _schema_defaults("dc"), _schema_defaults("bed")
+_AUDIT = {k: float(v["default"]) for k, v in _SCHEMA_SECTIONS["dc"]["properties"]["audit"]
+          ["properties"].items()}
 #: the fluid torque on a DC particle's spin: none (eq. 2.13) or stokes (kernel codes in dc)
 FLUID_TORQUES = ("none", "stokes")
 #: how the DC fluid is solved: full (the tridiagonal system over every bin up to the highest
@@ -237,8 +239,36 @@ class NumericOptions:
     jacobian_fd_step: float = _PT_NUMERIC["jacobian_fd_step"]
 
 
+def particle_count(hold_up: float, domain_length: float, polydispersity: float) -> int:
+    """The number of DC particles N whose expected volume per bed area (width 1) is the
+    hold-up M, diameters uniform in [1 - p, 1 + p]: E[d^3] = ((1 + p)^4 - (1 - p)^4) / (8 p)."""
+    p = polydispersity
+    mean_d3 = ((1 + p) ** 4 - (1 - p) ** 4) / (8 * p) if p > 0 else 1.0
+    return max(1, int(round(hold_up * domain_length / (math.pi / 6 * mean_d3))))
+
+
 class DCError(ValueError):
     """Settings a DC run cannot start from; the message names the key and the value."""
+
+
+#: how a DC run's numerics are chosen (dc.scaling) and its contact law (dc.k_n_scaling)
+DC_SCALINGS = ("fixed", "auto")
+K_N_SCALINGS = ("none", "overlap")
+
+
+@dataclass(frozen=True)
+class AuditBounds:
+    """The bounds of a DC run's validity checks (dc.audit; dc/audit.py): the 99th
+    percentile of the contacts' largest overlaps (over d) past which a run is warned or
+    invalid, the mean flight times its averaging window must hold, the flux drift between
+    the window's halves (in standard errors) and the highest particle over the fluid
+    grid's height past which it is warned."""
+
+    overlap_warn: float = _AUDIT["overlap_warn"]
+    overlap_fail: float = _AUDIT["overlap_fail"]
+    min_flights: float = _AUDIT["min_flights"]
+    drift_sigmas: float = _AUDIT["drift_sigmas"]
+    grid_fraction_warn: float = _AUDIT["grid_fraction_warn"]
 
 
 @dataclass(frozen=True)
@@ -274,6 +304,11 @@ class DCOptions:
     initial_height: float = _DC["initial_height"]
     initial_spacing: float = _DC["initial_spacing"]
     max_contact_steps: int = _DC["max_contact_steps"]
+    stall_max_cycles: int = _DC["stall_max_cycles"]
+    stall_step_budget: float = _DC["stall_step_budget"]
+    scaling: str = _DC["scaling"]          # or "auto": the numerics follow the run
+    k_n_scaling: str = _DC["k_n_scaling"]  # or "overlap" (applied to the run's ContactLaw)
+    audit: AuditBounds = AuditBounds()
 
     def with_knob(self, knob: str, value: float) -> "DCOptions":
         """These options with knob = value (an averaging window keeps the transient
@@ -325,3 +360,15 @@ class DCOptions:
         if self.max_time < self.averaging_time:
             raise DCError(f"dc.max_time = {self.max_time:g}: must be at least "
                           f"dc.averaging_time = {self.averaging_time:g}")
+        if self.scaling not in DC_SCALINGS:
+            raise DCError(f"dc.scaling = {self.scaling!r}: allowed values: "
+                          + ", ".join(DC_SCALINGS))
+        if self.k_n_scaling not in K_N_SCALINGS:
+            raise DCError(f"dc.k_n_scaling = {self.k_n_scaling!r}: allowed values: "
+                          + ", ".join(K_N_SCALINGS))
+        if not self.stall_max_cycles >= 1 or not self.stall_step_budget > 0:
+            raise DCError(f"dc.stall_max_cycles = {self.stall_max_cycles!r}, "
+                          f"dc.stall_step_budget = {self.stall_step_budget!r}: must be positive")
+        if not self.audit.overlap_warn <= self.audit.overlap_fail:
+            raise DCError(f"dc.audit.overlap_warn = {self.audit.overlap_warn:g}: must be at "
+                          f"most dc.audit.overlap_fail = {self.audit.overlap_fail:g}")

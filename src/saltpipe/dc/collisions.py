@@ -63,9 +63,10 @@ _install_compile_clock()   # numba's compile time is measured apart (saltpipe.ti
 COLLISIONS_NONE, COLLISIONS_BINARY, COLLISIONS_COUNT = 0, 1, 2
 COLLISIONS = {"none": COLLISIONS_NONE, "binary": COLLISIONS_BINARY, "count": COLLISIONS_COUNT}
 
-#: columns of the collision log (one row per collision, times absolute)
-L_T, L_I, L_J, L_Y, L_VN, L_DURATION = range(6)
-N_LOG = 6
+#: columns of the collision log (one row per collision, times absolute; L_OVERLAP the
+#: contact's largest overlap over the sum of the radii, 0 where it is not resolved)
+L_T, L_I, L_J, L_Y, L_VN, L_DURATION, L_OVERLAP = range(7)
+N_LOG = 7
 #: collision counters: contacts located within an interval; contacts the interval's end
 #: cut, resumed at the next start; pair-intervals found already overlapping at an interval
 #: start that are no cut contact (a contact not located because a sphere was not in a
@@ -332,17 +333,17 @@ def pair_contact(si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj
     overlap, landed on), until t_limit or for at most max_duration: velocity Verlet with
     step dt, the force at the predicted velocity (dem/bounce.contact_phase's stepping). The
     drag's profile is U = u + g (y - y0) about each sphere's height y0 on entry. Returns
-    (status, elapsed, steps, impulse_i, impulse_j): status PAIR_SEPARATED, PAIR_TIME_LIMIT
-    or PAIR_ENDURING (max_duration reached), and the x impulse of the pair force per unit
-    mass of each sphere."""
+    (status, elapsed, steps, impulse_i, impulse_j, overlap): status PAIR_SEPARATED,
+    PAIR_TIME_LIMIT or PAIR_ENDURING (max_duration reached), the x impulse of the pair force
+    per unit mass of each sphere, and the largest overlap at the end of a step [d]."""
     # about i's centre on entry: the overlap is then resolved to round-off of R, not of
     # the unwrapped x (~1e4 d)
     x_ref, y_ref = si[0], si[1]
     si[0], si[1], sj[0], sj[1] = 0.0, 0.0, sj[0] - x_ref, sj[1] - y_ref
-    status, elapsed, steps, imp_i, imp_j = _pair_steps(si, sj, ri, rj, law, dt, max_duration,
-                                                       t_limit, c_d, ui, gi, uj, gj, fluid_torque)
+    status, elapsed, steps, imp_i, imp_j, overlap = _pair_steps(
+        si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj, gj, fluid_torque)
     si[0], si[1], sj[0], sj[1] = si[0] + x_ref, si[1] + y_ref, sj[0] + x_ref, sj[1] + y_ref
-    return status, elapsed, steps, imp_i, imp_j
+    return status, elapsed, steps, imp_i, imp_j, overlap
 
 
 @njit(cache=True)
@@ -355,16 +356,17 @@ def _pair_steps(si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj,
     elapsed, steps = 0.0, 0
     imp_i, imp_j = 0.0, 0.0
     R = ri + rj
+    overlap = max(acc[8], 0.0)
     while True:
         if elapsed >= max_duration:
-            return PAIR_ENDURING, elapsed, steps, imp_i, imp_j
+            return PAIR_ENDURING, elapsed, steps, imp_i, imp_j, overlap
         h = dt
         last, landed = False, False
         if elapsed + h >= t_limit:
             h = t_limit - elapsed
             last = True
             if h <= 1e-12 * dt:
-                return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j
+                return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j, overlap
         for attempt in range(4):
             hxi, hyi, hwi = si[2] + 0.5 * h * acc[0], si[3] + 0.5 * h * acc[1], si[4] + 0.5 * h * acc[2]
             hxj, hyj, hwj = sj[2] + 0.5 * h * acc[3], sj[3] + 0.5 * h * acc[4], sj[4] + 0.5 * h * acc[5]
@@ -394,12 +396,13 @@ def _pair_steps(si, sj, ri, rj, law, dt, max_duration, t_limit, c_d, ui, gi, uj,
         sj[0], sj[1], sj[4] = xj1, yj1, hwj + 0.5 * h * acc1[5]
         sj[2], sj[3] = hxj + 0.5 * h * acc1[3], hyj + 0.5 * h * acc1[4]
         acc = acc1
+        overlap = max(overlap, acc1[8])
         elapsed += h
         steps += 1
         if landed or acc1[8] <= 0.0:    # (a step landed on the zero of the overlap ends it)
-            return PAIR_SEPARATED, elapsed, steps, imp_i, imp_j
+            return PAIR_SEPARATED, elapsed, steps, imp_i, imp_j, overlap
         if last:
-            return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j
+            return PAIR_TIME_LIMIT, elapsed, steps, imp_i, imp_j, overlap
 
 
 @njit(cache=True)

@@ -68,26 +68,39 @@ B_T0, B_X0, B_Y0, B_VX0, B_VY0, B_W0 = 0, 1, 2, 3, 4, 5      # take-off of the c
 B_APEX = 6                                                  # apex height of the jump
 B_IVX, B_IVY, B_IW = 7, 8, 9                                # first touch of the bounce
 B_TS, B_XS, B_YS, B_VXS, B_VYS, B_WS = 10, 11, 12, 13, 14, 15  # last separation
-N_BOOK = 16
+B_OVERLAP = 16                                              # the bounce's largest overlap / d
+N_BOOK = 17
 # flag columns (per particle, int)
 F_JUMP, F_PAST_APEX, F_BOUNCE = 0, 1, 2
 N_FLAGS = 3
 # jump record columns
 J_T_END, J_PARTICLE, J_RVX, J_RVY, J_RW, J_IVX, J_IVY, J_IW, J_H, J_L, J_TF, J_R = range(12)
 N_JUMP = 12
-# bounce record columns
-K_T, K_PARTICLE, K_IVX, K_IVY, K_IW, K_RVX, K_RVY, K_RW, K_R = range(9)
-N_BOUNCE = 9
+# bounce record columns (K_OVERLAP: the largest overlap of the bounce's contacts over d)
+K_T, K_PARTICLE, K_IVX, K_IVY, K_IW, K_RVX, K_RVY, K_RW, K_R, K_OVERLAP = range(10)
+N_BOUNCE = 10
 # counters
 C_CONTACT_STEPS, C_FLIGHT_STEPS, C_FINE_STEPS, C_TOUCHES, C_FLUID, C_DROPPED, C_FREEZE, \
-    C_RELEASE, C_STEP_LIMIT, C_ABOVE_GRID, C_STALLS = range(11)
-N_COUNTERS = 11
-#: guards that should never trigger: a particle that takes more flight/contact cycles than
-#: _MAX_CYCLES, or more contact steps than _STEP_BUDGET fluid intervals' worth, in one fluid
-#: interval, or whose state becomes non-finite or runaway, is taken out of the run (phase
-#: STALLED, at rest) and counted in C_STALLS
-_MAX_CYCLES = 100_000
-_STEP_BUDGET = 20
+    C_RELEASE, C_STEP_LIMIT, C_ABOVE_GRID, C_STALLS, C_STALL_CYCLES, C_STALL_BUDGET, \
+    C_STALL_NONFINITE, C_STALL_SPEED = range(15)
+N_COUNTERS = 15
+#: the guards that take a particle out of the run (phase STALLED, at rest; counted in
+#: C_STALLS and in the guard's own counter): more flight/contact cycles than max_cycles
+#: (dc.stall_max_cycles) in one fluid interval; more contact steps than step_budget fluid
+#: intervals' worth (dc.stall_step_budget) in one fluid interval; a non-finite state; a
+#: horizontal speed of SPEED_BOUND or more
+GUARD_CYCLES, GUARD_BUDGET, GUARD_NONFINITE, GUARD_SPEED = 1, 2, 3, 4
+GUARD_COUNTERS = {GUARD_CYCLES: C_STALL_CYCLES, GUARD_BUDGET: C_STALL_BUDGET,
+                  GUARD_NONFINITE: C_STALL_NONFINITE, GUARD_SPEED: C_STALL_SPEED}
+SPEED_BOUND = 1e5
+#: the run's audit (float, whole run): the largest overlap of a bed contact over the
+#: particle's diameter and of a pair contact over the sum of the radii; the highest centre
+#: above the fluid origin at a fluid update; the first stall: its time, particle, guard
+#: (GUARD_*; 0: none), the impact speed and the overlap / d of the bounce it stalled in, and
+#: the particle's speed then
+X_BED_OVERLAP, X_PAIR_OVERLAP, X_TOP, X_STALL_T, X_STALL_P, X_STALL_GUARD, \
+    X_STALL_IMPACT_SPEED, X_STALL_OVERLAP, X_STALL_SPEED = range(9)
+N_AUDIT = 9
 # accumulators (sums over time, volume-weighted, of the averaging window)
 A_TIME, A_DRAG, A_CONTACT, A_S0, A_FLUX, A_MOVING = range(6)
 N_ACC = 6
@@ -125,6 +138,7 @@ def _on_touch(p, t, x, y, vx, vy, w, r, book, flags, jumps, n_jumps, counters, r
     flags[p, F_PAST_APEX] = 0
     flags[p, F_BOUNCE] = 1
     book[p, B_IVX], book[p, B_IVY], book[p, B_IW] = vx, vy, w
+    book[p, B_OVERLAP] = 0.0
 
 
 @njit(cache=True)
@@ -150,6 +164,7 @@ def _on_apex(p, t, y, r, book, flags, bounces, n_bounces, counters, recording):
                 bounces[i, K_IW] = book[p, B_IW]
                 bounces[i, K_RVX], bounces[i, K_RVY] = book[p, B_VXS], book[p, B_VYS]
                 bounces[i, K_RW], bounces[i, K_R] = book[p, B_WS], r
+                bounces[i, K_OVERLAP] = book[p, B_OVERLAP]
                 n_bounces[0] = i + 1
             else:
                 counters[C_DROPPED] += 1
@@ -158,6 +173,37 @@ def _on_apex(p, t, y, r, book, flags, bounces, n_bounces, counters, recording):
         for c in range(6):
             book[p, B_T0 + c] = book[p, B_TS + c]
     book[p, B_APEX] = y
+
+
+@njit(cache=True)
+def _contact_overlap(p, overlap, r, book, audit):
+    """A bed contact's overlap (d) in the particle's bounce and the run's audit, over d."""
+    ratio = overlap / (2.0 * r)
+    if ratio > book[p, B_OVERLAP]:
+        book[p, B_OVERLAP] = ratio
+    if ratio > audit[X_BED_OVERLAP]:
+        audit[X_BED_OVERLAP] = ratio
+
+
+@njit(cache=True)
+def _stall(p, guard, t, vx, vy, book, counters, audit):
+    """Take count of particle p stalled by `guard` (GUARD_*) at t, velocity (vx, vy): the
+    caller puts it at rest, phase STALLED. The first stall of the run is recorded with the
+    impact speed and the overlap of the bounce it stalled in."""
+    counters[C_STALLS] += 1
+    if guard == GUARD_CYCLES:
+        counters[C_STALL_CYCLES] += 1
+    elif guard == GUARD_BUDGET:
+        counters[C_STALL_BUDGET] += 1
+    elif guard == GUARD_NONFINITE:
+        counters[C_STALL_NONFINITE] += 1
+    else:
+        counters[C_STALL_SPEED] += 1
+    if audit[X_STALL_GUARD] == 0.0:
+        audit[X_STALL_T], audit[X_STALL_P], audit[X_STALL_GUARD] = t, p, guard
+        audit[X_STALL_IMPACT_SPEED] = math.hypot(book[p, B_IVX], book[p, B_IVY])
+        audit[X_STALL_OVERLAP] = book[p, B_OVERLAP]
+        audit[X_STALL_SPEED] = math.hypot(vx, vy)
 
 
 @njit(cache=True)
@@ -368,9 +414,10 @@ def _bed_neighbours(k, bx, by, br, period, cx, cy, reach, r):
 @njit(cache=True)
 def _bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law):
     """Force (x, y; gravity included) and torque of the overlapping neighbours (cx, cy,
-    reach: _bed_neighbours) on a particle, and their number."""
+    reach: _bed_neighbours) on a particle, their number and their largest overlap."""
     fx, fy, torque = 0.0, -mass, 0.0
     n = 0
+    overlap = 0.0
     for i in range(4):
         dx, dy = x - cx[i], y - cy[i]
         d2 = dx * dx + dy * dy
@@ -379,18 +426,19 @@ def _bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law):
             dist = math.hypot(dx, dy)
             nx, ny = dx / dist, dy / dist
             v_t = -vx * ny + vy * nx - r * w
+            overlap = max(overlap, reach[i] - dist)
             f_n, f_t = pair_force(reach[i] - dist, vx * nx + vy * ny, v_t, law)
             fx += f_n * nx - f_t * ny
             fy += f_n * ny + f_t * nx
             torque -= r * f_t
-    return fx, fy, torque, n
+    return fx, fy, torque, n, overlap
 
 
 @njit(cache=True)
 def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                      bx, by, br, period, y_reach_bed, law, dt, c_d, U, dz, St, Sh,
                      z0, jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
-                     fluid_torque=FLUID_TORQUE_NONE):
+                     audit, fluid_torque=FLUID_TORQUE_NONE):
     """The reference mode: a plain velocity-Verlet loop with the fine step dt from t to
     t_end, what a general DEM code does. Every step: gravity, the drag in the frozen
     profile, and a contact check against the bed spheres around the particle (a neighbour
@@ -406,8 +454,8 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
     cx, cy, reach = np.empty(4), np.empty(4), np.empty(4)
     k = _left_index(x, bx, period)
     _bed_neighbours(k, bx, by, br, period, cx, cy, reach, r)
-    fx, fy, torque, n_on = (_bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law)
-                            if y < y_reach else (0.0, -mass, 0.0, 0))
+    fx, fy, torque, n_on, _ = (_bed_contacts(x, y, vx, vy, w, r, mass, cx, cy, reach, law)
+                               if y < y_reach else (0.0, -mass, 0.0, 0, 0.0))
     u_f, g_f = fluid.velocity(y - z0, U, dz, St, Sh)
     ax, ay, al = fx / mass + c_d * (u_f - vx), fy / mass - c_d * vy, torque / inertia
     cxa = ax - c_d * (u_f - vx)     # the contacts' x acceleration (as written, the same bits
@@ -426,9 +474,10 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
         # the force at the predicted velocity (the dashpot and the drag depend on it)
         pvx, pvy, pw = vx + h * ax, vy + h * ay, w + h * al
         if near:
-            fx, fy, torque, n1 = _bed_contacts(x1, y1, pvx, pvy, pw, r, mass, cx, cy, reach, law)
+            fx, fy, torque, n1, overlap = _bed_contacts(x1, y1, pvx, pvy, pw, r, mass, cx, cy,
+                                                        reach, law)
         else:       # (no call: its array arguments would cost more than the step)
-            fx, fy, torque, n1 = 0.0, -mass, 0.0, 0
+            fx, fy, torque, n1, overlap = 0.0, -mass, 0.0, 0, 0.0
         u_f, g_f = fluid.velocity(y1 - z0, U, dz, St, Sh)
         ax1, ay1, al1 = fx / mass + c_d * (u_f - pvx), fy / mass - c_d * pvy, torque / inertia
         cxa1 = ax1 - c_d * (u_f - pvx)
@@ -442,6 +491,8 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
             _on_touch(p, t, x1, y1, vx1, vy1, w1, r, book, flags, jumps, n_jumps, counters,
                       recording)
             counters[C_TOUCHES] += 1
+        if n1 > 0:
+            _contact_overlap(p, overlap, r, book, audit)
         elif n_on > 0 and n1 == 0:
             _on_separation(p, t, x1, y1, vx1, vy1, w1, book)
         elif n_on == 0 and n1 == 0 and vy > 0.0 >= vy1:
@@ -464,7 +515,7 @@ def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0):
     if y > y_reach and flight.apex_time(vy, c_d) > h:
         y1, _ = flight.vertical(h, y, vy, c_d)
         if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
-                and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < 1e5):
+                and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < SPEED_BOUND):
             u_a, g_a = fluid.velocity(y - z0, U, dz, St, Sh)
             if abs(y1 - y) > 1e-9:
                 u_b, _ = fluid.velocity(y1 - z0, U, dz, St, Sh)
@@ -478,9 +529,12 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
                        flags, bx, by, br, period, y_reach_bed, law, dt,
                        max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
                        jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
-                       fluid_torque=FLUID_TORQUE_NONE):
+                       audit, max_cycles, step_budget, fluid_torque=FLUID_TORQUE_NONE):
     """Advance particle p from t to t_end: closed-form flights, event-located touches and
-    the DEM contact phase. acc_p[0] accumulates the contact impulse per unit mass (x)."""
+    the DEM contact phase. acc_p[0] accumulates the contact impulse per unit mass (x); the
+    contacts' overlaps go to the bounce's book and the audit; a particle past a guard
+    (max_cycles cycles, step_budget intervals' worth of contact steps, a non-finite state,
+    SPEED_BOUND) stalls (_stall)."""
     r = radius[p]
     mass = (2.0 * r) ** 3
     inertia = 0.1 * mass * (2.0 * r) ** 2
@@ -488,12 +542,13 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
     x, y, vx, vy, w = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1], spin[p]
     act = active[p]
     cycles = 0
-    budget = _STEP_BUDGET * (t_end - t) / dt + 1000
+    budget = step_budget * (t_end - t) / dt + 1000
     used = 0
     while t < t_end - 1e-12:
         cycles += 1
-        if cycles > _MAX_CYCLES or used > budget:
-            counters[C_STALLS] += 1
+        if cycles > max_cycles or used > budget:
+            _stall(p, GUARD_CYCLES if cycles > max_cycles else GUARD_BUDGET, t, vx, vy, book,
+                   counters, audit)
             phase[p] = STALLED
             vx, vy, w = 0.0, 0.0, 0.0
             break
@@ -502,9 +557,11 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
         if phase[p] == CONTACT:
             u_c, g_c = fluid.velocity(y - z0, U, dz, St, Sh)
             vx0 = vx
-            status, x, y, vx, vy, w, steps, touches, n_act, elapsed, drag_x = contact_phase(
-                x, y, vx, vy, w, r, mass, inertia, act, n_active[p], bx, by, br, period,
-                law, dt, max_steps, c_d, u_c, g_c, y, t_end - t, fluid_torque)
+            status, x, y, vx, vy, w, steps, touches, n_act, elapsed, drag_x, overlap = \
+                contact_phase(x, y, vx, vy, w, r, mass, inertia, act, n_active[p], bx, by, br,
+                              period, law, dt, max_steps, c_d, u_c, g_c, y, t_end - t,
+                              fluid_torque)
+            _contact_overlap(p, overlap, r, book, audit)
             n_active[p] = n_act
             t += elapsed
             counters[C_CONTACT_STEPS] += steps
@@ -556,9 +613,11 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
         counters[C_FLIGHT_STEPS] += 1
         t_hit, u_hit = _first_touch(x, y, vx, vy, c_d, u_a, g, h, r, bx, by, br, period,
                                     y_reach)
-        if u_hit == -2 or not (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
-                               and math.isfinite(vy) and math.isfinite(h) and abs(vx) < 1e5):
-            counters[C_STALLS] += 1
+        finite = (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
+                  and math.isfinite(vy) and math.isfinite(h))
+        if u_hit == -2 or not (finite and abs(vx) < SPEED_BOUND):
+            _stall(p, GUARD_SPEED if finite and u_hit != -2 else GUARD_NONFINITE, t, vx, vy,
+                   book, counters, audit)
             phase[p] = STALLED
             vx, vy, w = 0.0, 0.0, 0.0
             break
@@ -628,7 +687,7 @@ _DONE, _GENERAL, _PIECE, _PIECES = 0, 1, 2, 3
 def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, phase, active,
              n_active, book, flags, bx, by, br, period, y_reach_bed, law, dt, max_steps, c_d,
              U, dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters, recording,
-             fluid_torque, log, n_log, cc, partner, todo, t_from, impulse):
+             fluid_torque, log, n_log, cc, partner, todo, t_from, impulse, audit):
     """The pair contact of particles i and j, whose pieces ki, kj touch at t + s (s = 0: a
     contact the last interval's end cut, resumed from the particles' states): both advance
     through it (collisions.pair_contact) and leave their pieces; the rest of their interval
@@ -645,7 +704,7 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
     v_n = _normal_speed(si, sj)
     u_i, g_i = fluid.velocity(si[1] - z0, U, dz, St, Sh)
     u_j, g_j = fluid.velocity(sj[1] - z0, U, dz, St, Sh)
-    status, elapsed, steps, imp_i, imp_j = collisions.pair_contact(
+    status, elapsed, steps, imp_i, imp_j, overlap = collisions.pair_contact(
         si, sj, radius[i], radius[j], law, dt,
         collisions.ENDURING_CONTACT_TIMES * collisions.pair_contact_time(radius[i], radius[j], law),
         t_end - t - s, c_d, u_i, g_i,
@@ -654,8 +713,11 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
     if status == collisions.PAIR_ENDURING:
         cc[collisions.CC_ENDURING] += 1
     t_c = t + s + elapsed
+    ratio = overlap / (radius[i] + radius[j])
+    if ratio > audit[X_PAIR_OVERLAP]:
+        audit[X_PAIR_OVERLAP] = ratio
     if s > 0.0:
-        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), v_n, elapsed)
+        _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), v_n, elapsed, ratio)
     else:
         cc[collisions.CC_RESUMED] += 1
     cut = status == collisions.PAIR_TIME_LIMIT
@@ -670,15 +732,16 @@ def _collide(i, j, ki, kj, s, shift, t, t_end, pieces, pos, vel, spin, radius, p
 
 
 @njit(cache=True)
-def _log_contact(log, n_log, cc, t, i, j, y, v_n, duration):
+def _log_contact(log, n_log, cc, t, i, j, y, v_n, duration, overlap):
     """Count a located contact and log it (collisions.L_* columns; counted as dropped when
-    the log is full)."""
+    the log is full); overlap: its largest over the sum of the radii."""
     cc[collisions.CC_LOCATED] += 1
     k = n_log[0]
     if k < log.shape[0]:
         log[k, collisions.L_T], log[k, collisions.L_I], log[k, collisions.L_J] = t, i, j
         log[k, collisions.L_Y], log[k, collisions.L_VN], log[k, collisions.L_DURATION] = \
             y, v_n, duration
+        log[k, collisions.L_OVERLAP] = overlap
         n_log[0] = k + 1
     else:
         cc[collisions.CC_DROPPED] += 1
@@ -696,7 +759,7 @@ def _count_contacts(n_ev, events, event_pairs, t, pieces, pos, vel, spin, c_d, f
         sj = _piece_state(j, event_pairs[e, 3], s, events[e, 1], pieces, pos, vel, spin, c_d,
                           fluid_torque)
         _log_contact(log, n_log, cc, t + s, i, j, 0.5 * (si[1] + sj[1]), _normal_speed(si, sj),
-                     0.0)
+                     0.0, 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -819,7 +882,8 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                        flight_step, c_d, U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps,
                        bounces, n_bounces, counters, recording, acc, fluid_torque, domain,
                        log, n_log, cc, partner, order, work, todo, pieces, bounds, n_pieces,
-                       pairs, events, event_pairs, scratch, stack, resolve):
+                       pairs, events, event_pairs, scratch, stack, resolve, audit, max_cycles,
+                       step_budget):
     """One fluid interval [t, t_end] of the multi-rate mode with binary collisions
     (collisions.py): the particles in flight above the bed's reach at the interval's start
     are cut into pieces of closed-form flight (one over the interval, _single_flight, or,
@@ -871,7 +935,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                 _set_bounds(bounds, p, 0, collisions.bounds_of(x, y, vx, vy, u_a, g, y1, vy1, h))
                 n_pieces[p] = 1
             elif (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
-                  and math.isfinite(vy) and abs(vx) < 1e5):
+                  and math.isfinite(vy) and abs(vx) < SPEED_BOUND):
                 n_pieces[p] = _flight_pieces(pieces[p], t, t_end, x, y, vx, vy, spin[p],
                                              y_reach_bed + r, flight_step, c_d, U, dz, St,
                                              Sh, z0, fluid_torque)
@@ -904,7 +968,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                      t_end, pieces, pos, vel, spin, radius, phase, active, n_active, book,
                      flags, bx, by, br, period, y_reach_bed, law, dt, max_steps, c_d, U, dz,
                      St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters, recording,
-                     fluid_torque, log, n_log, cc, partner, todo, t_from, impulse)
+                     fluid_torque, log, n_log, cc, partner, todo, t_from, impulse, audit)
     for p in range(n_p):
         if todo[p] == _GENERAL:     # (a resumed contact took it out of its pieces)
             y_lo[p], y_hi[p] = math.inf, -math.inf
@@ -955,7 +1019,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                  pos, vel, spin, radius, phase, active, n_active, book, flags, bx, by, br,
                  period, y_reach_bed, law, dt, max_steps, c_d, U, dz, St, Sh, z0, jumps,
                  n_jumps, bounces, n_bounces, counters, recording, fluid_torque, log, n_log,
-                 cc, partner, todo, t_from, impulse)
+                 cc, partner, todo, t_from, impulse, audit)
     # every particle to the interval's end, in the collision-free loop's order
     acc_p = np.zeros(1)
     for p in range(n_p):
@@ -982,7 +1046,8 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                            n_active, book, flags, bx, by, br, period, y_reach_bed,
                            law, dt, max_steps, flight_step, c_d,
                            U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
-                           n_bounces, counters, recording, acc_p, fluid_torque)
+                           n_bounces, counters, recording, acc_p, audit, max_cycles,
+                           step_budget, fluid_torque)
         if recording:
             acc[A_CONTACT] += volume[p] * acc_p[0]
             acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0[p] - acc_p[0] - impulse[p])
@@ -994,7 +1059,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
             law, dt, max_steps, flight_step, c_d, St, Sh, z0, dz,
             area, U, S, moments, ema_weight, freeze_speed, series, recording,
             profile_sums, acc, jumps, n_jumps, bounces, n_bounces, counters, bed_layer,
-            fluid_torque=FLUID_TORQUE_NONE, collision_log=None, n_collisions=None,
+            audit, max_cycles, step_budget, fluid_torque=FLUID_TORQUE_NONE,
+            collision_log=None, n_collisions=None,
             collision_counters=None, collision_partner=None, collision_resolve=True,
             fluid_skip_empty=None):
     """Advance the system by n_intervals fluid intervals from interval k0 (time k0 dt_fluid:
@@ -1005,7 +1071,9 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     particles released where the drag now rolls them out. series[i] receives
     (t, flux, moving hold-up, s(0), c(0)) at the start of interval i (c(0): the
     concentration of the layer z < bed_layer); when recording, the
-    averaging window's sums (profiles, momentum balance) accumulate. fluid_torque:
+    averaging window's sums (profiles, momentum balance) accumulate; audit (N_AUDIT) takes
+    the run's largest overlaps, highest particle and first stall (X_*), max_cycles and
+    step_budget are the stall guards of _advance_multirate. fluid_torque:
     FLUID_TORQUE_NONE (eq. 2.13, the default) or FLUID_TORQUE_STOKES (module docstring).
     Binary collisions (multi-rate mode; dc.collisions = binary) are on when collision_log
     (rows of collisions.N_LOG), n_collisions (1,), collision_counters (collisions.N_CC)
@@ -1064,6 +1132,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
         snap[:, :extent] = 0.0
         for p in range(n_p):
             z[p] = pos[p, 1] - z0
+            if z[p] > audit[X_TOP]:
+                audit[X_TOP] = z[p]
         extent = fluid.deposit(snap, z, vel[:, 0], volume, dz, U[:m + 1], St, Sh)
         if counters[C_FLUID] == 0:
             moments[:, :] = snap
@@ -1132,7 +1202,8 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                                recording, acc, fluid_torque, area, collision_log,
                                n_collisions, collision_counters, collision_partner, order,
                                work, todo, pieces, bounds, n_pieces, pairs, events,
-                               event_pairs, scratch, stack, collision_resolve)
+                               event_pairs, scratch, stack, collision_resolve, audit,
+                               max_cycles, step_budget)
             t = t_end
             if counters[C_ABOVE_GRID] > 0:
                 # a particle above the fluid grid: the run has run away (run.runaway), and
@@ -1176,13 +1247,14 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
                                  bx, by, br, period, y_reach_bed, law, dt, c_d, Uv,
                                  dz, St, Sh, z0, jumps, n_jumps, bounces, n_bounces, counters,
-                                 recording, acc_p, fluid_torque)
+                                 recording, acc_p, audit, fluid_torque)
             else:
                 _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active,
                                    n_active, book, flags, bx, by, br, period, y_reach_bed,
                                    law, dt, max_steps, flight_step, c_d,
                                    Uv, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
-                                   n_bounces, counters, recording, acc_p, fluid_torque)
+                                   n_bounces, counters, recording, acc_p, audit, max_cycles,
+                                   step_budget, fluid_torque)
             if recording:
                 acc[A_CONTACT] += volume[p] * acc_p[0]
                 acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])

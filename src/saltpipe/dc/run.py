@@ -32,29 +32,20 @@ import numpy as np
 from ..dem.bed import Bed, make_bed
 from ..dem.contact import time_step
 from ..dem.bounce import FLUID_TORQUES
+from .. import params
 from ..params import ContactLaw, DCError, DCOptions, Flow  # noqa: F401 (DCError: part of this API)
 from ..timing import Timer
 from . import collisions, kernel
+from .results import (CONVERGED_STATUSES, STATUS_CONVERGED, STATUS_FAILED,  # noqa: F401
+                      STATUS_FLAGS, STATUS_INVALID, STATUS_NOT_STEADY, STATUS_RUNAWAY,
+                      STATUS_WARNED, results)
 from .statistics import JUMP_MEANS, arrival_spin_ratio, small_angle_statistics  # noqa: F401
 
 log = logging.getLogger("saltpipe.dc")
 
-STATUS_CONVERGED = 0
-STATUS_NOT_STEADY = 1
-STATUS_FAILED = 2
-#: a particle rose above the fluid grid (dc.grid_height above the fluid origin), where the
-#: model's U is its unbounded linear extension: the run is ended there (runaway())
-STATUS_RUNAWAY = 3
-STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
-                STATUS_FAILED: "failed_stalled_particles", STATUS_RUNAWAY: "runaway"}
-
-
 def particle_count(hold_up: float, opts: DCOptions) -> int:
-    """N whose expected volume per bed area is the target M (diameters uniform in
-    [1 - p, 1 + p]: E[d^3] = ((1 + p)^4 - (1 - p)^4) / (8 p))."""
-    p = opts.polydispersity
-    mean_d3 = ((1 + p) ** 4 - (1 - p) ** 4) / (8 * p) if p > 0 else 1.0
-    return max(1, int(round(hold_up * opts.domain_length / (math.pi / 6 * mean_d3))))
+    """N whose expected volume per bed area is the target M (params.particle_count)."""
+    return params.particle_count(hold_up, opts.domain_length, opts.polydispersity)
 
 
 @dataclass
@@ -88,6 +79,7 @@ class State:
     n_collisions: np.ndarray          # (1,) rows of collision_log used
     collision_counters: np.ndarray    # (collisions.N_CC,)
     collision_partner: np.ndarray     # (n,) the partner of a contact cut at t, or -1
+    audit: np.ndarray                 # (kernel.N_AUDIT,): overlaps, highest particle, 1st stall
     recording: bool = False
     t_record: float = -1.0
     status: int = STATUS_CONVERGED
@@ -129,13 +121,13 @@ def initial_state(hold_up: float, St: float, Sh: float, opts: DCOptions, bed: Be
         collision_log=np.zeros((cap if opts.collisions != "none" else 0, collisions.N_LOG)),
         n_collisions=np.zeros(1, dtype=np.int64),
         collision_counters=np.zeros(collisions.N_CC, dtype=np.int64),
-        collision_partner=np.full(n, -1, dtype=np.int64))
+        collision_partner=np.full(n, -1, dtype=np.int64), audit=np.zeros(kernel.N_AUDIT))
 
 
 STATE_ARRAYS = ("pos", "vel", "spin", "radius", "volume", "phase", "active", "n_active", "book",
            "flags", "U", "S", "moments", "profile_sums", "acc", "jumps", "n_jumps", "bounces",
            "n_bounces", "counters", "series", "blocks", "collision_log", "n_collisions",
-           "collision_counters", "collision_partner")
+           "collision_counters", "collision_partner", "audit")
 
 
 #: the scalars of a State that a checkpoint stores beside STATE_ARRAYS
@@ -163,6 +155,16 @@ def state_from_arrays(data) -> "State":
                              f"particle ({n})")
     if not np.isfinite(float(data["t"])):
         raise ValueError(f"t = {float(data['t'])} is not finite")
+    # (the kernel indexes these by its column tables: a checkpoint of another build's
+    # layout would be read out of bounds)
+    for name, size in (("book", kernel.N_BOOK), ("flags", kernel.N_FLAGS),
+                       ("bounces", kernel.N_BOUNCE), ("jumps", kernel.N_JUMP),
+                       ("counters", kernel.N_COUNTERS), ("audit", kernel.N_AUDIT),
+                       ("acc", kernel.N_ACC), ("collision_log", collisions.N_LOG),
+                       ("collision_counters", collisions.N_CC)):
+        if np.shape(data[name])[-1] != size:
+            raise ValueError(f"{name} has shape {np.shape(data[name])}: not the {size} "
+                             "columns of this build (a checkpoint of another version)")
     return State(t=float(data["t"]), recording=bool(data["recording"]),
                  t_record=float(data["t_record"]), status=int(data["status"]),
                  wall_time=float(data["wall_time"]),
@@ -251,8 +253,9 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             _moving_average_weight(opts),
             float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
             state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
-            state.n_bounces, state.counters, float(opts.bed_layer), FLUID_TORQUES[opts.fluid_torque],
-            *extra, **solve)
+            state.n_bounces, state.counters, float(opts.bed_layer), state.audit,
+            int(opts.stall_max_cycles), float(opts.stall_step_budget),
+            FLUID_TORQUES[opts.fluid_torque], *extra, **solve)
     state.wall_time += timer.seconds
     # (a binary run that ran away ends its call early: kernel.advance)
     done = int(round(state.t / opts.fluid_interval)) - k0
@@ -312,7 +315,8 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     state.wall_time = wall
     last_progress = state.t
     while True:
-        if state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9:
+        if (state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9
+                and not _window_too_short(state, opts)):
             break
         advance_state(state, per_chunk, St, Sh, opts, bed, contact)
         height = runaway(state, opts, bed)
@@ -347,160 +351,15 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
                      state.series[-1, 2], rate * max(end - state.t, 0.0))
         if on_chunk is not None:
             on_chunk(state)
-    return results(state, St, Sh, hold_up, opts, seed, dt, area)
+    return results(state, St, Sh, hold_up, opts, seed, dt, area, contact)
 
 
-def _block_error(values: np.ndarray) -> float:
-    values = values[np.isfinite(values)]
-    if values.size < 2:
-        return float("nan")
-    return float(values.std(ddof=1) / math.sqrt(values.size))
-
-
-def jump_table(state: State, opts: DCOptions) -> dict:
-    """Per-jump arrays of the averaging window (impact/rebound velocities, angles, H, L)."""
-    j = state.jumps[:state.n_jumps[0]]
-    K = kernel
-    out = {"time": j[:, K.J_T_END], "particle": j[:, K.J_PARTICLE].astype(np.int64),
-           "rebound_vx": j[:, K.J_RVX], "rebound_vy": j[:, K.J_RVY], "rebound_spin": j[:, K.J_RW],
-           "impact_vx": j[:, K.J_IVX], "impact_vy": j[:, K.J_IVY], "impact_spin": j[:, K.J_IW],
-           "jump_height": j[:, K.J_H], "jump_length": j[:, K.J_L], "flight_time": j[:, K.J_TF],
-           "diameter": 2 * j[:, K.J_R]}
-    out["impact_speed"] = np.hypot(out["impact_vx"], out["impact_vy"])
-    out["rebound_speed"] = np.hypot(out["rebound_vx"], out["rebound_vy"])
-    out["impact_angle"] = np.degrees(np.arctan2(-out["impact_vy"], out["impact_vx"]))
-    out["rebound_angle"] = np.degrees(np.arctan2(out["rebound_vy"], out["rebound_vx"]))
-    out["family"] = (out["jump_height"] >= opts.family_split_height).astype(np.int8)
-    return out
-
-
-def collisions_per_jump(jumps: dict, log: np.ndarray) -> np.ndarray:
-    """How many collisions of the log (rows of collisions.N_LOG) each jump had: those of its
-    particle in (take-off, landing], take-off = end time - flight time."""
-    times = np.concatenate([log[:, collisions.L_T], log[:, collisions.L_T]])
-    who = np.concatenate([log[:, collisions.L_I], log[:, collisions.L_J]]).astype(np.int64)
-    count = np.zeros(jumps["time"].size, dtype=np.int64)
-    for p in np.unique(jumps["particle"]):
-        mine = np.sort(times[who == p])
-        rows = jumps["particle"] == p
-        end = jumps["time"][rows]
-        count[rows] = (np.searchsorted(mine, end, side="right")
-                       - np.searchsorted(mine, end - jumps["flight_time"][rows], side="right"))
-    return count
-
-
-def collision_results(state: State, jumps: dict, n_blocks: int, block_time: float) -> dict:
-    """The collision statistics of the averaging window (dc.collisions = binary or count): the
-    collision rate per particle and time unit (2 per collision), with its block error, the
-    fraction of jumps with a mid-air collision, and each jump's count."""
-    log = state.collision_log[:state.n_collisions[0]]
-    log = log[log[:, collisions.L_T] >= state.t_record - 1e-9]
-    n = state.volume.size
-    which = np.clip(((log[:, collisions.L_T] - state.t_record) / block_time).astype(int), 0,
-                    n_blocks - 1)
-    per_block = np.bincount(which, minlength=n_blocks)[:n_blocks] * 2.0 / (n * block_time)
-    counts = collisions_per_jump(jumps, log)
-    T = state.acc[kernel.A_TIME]
-    return {"collision_rate": 2.0 * log.shape[0] / (n * T) if T > 0 else math.nan,
-            "collision_rate_err": _block_error(per_block),
-            "collision_jump_fraction": float((counts > 0).mean()) if counts.size else float("nan"),
-            "per_jump_collisions": counts}
-
-
-def bounce_table(state: State) -> dict:
-    b = state.bounces[:state.n_bounces[0]]
-    K = kernel
-    return {"time": b[:, K.K_T], "particle": b[:, K.K_PARTICLE].astype(np.int64),
-            "impact_vx": b[:, K.K_IVX], "impact_vy": b[:, K.K_IVY], "impact_spin": b[:, K.K_IW],
-            "rebound_vx": b[:, K.K_RVX], "rebound_vy": b[:, K.K_RVY], "rebound_spin": b[:, K.K_RW],
-            "diameter": 2 * b[:, K.K_R]}
-
-
-def results(state: State, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area) -> dict:
-    """Steady averages with block errors, time series, profiles, jumps and run metadata."""
-    K = kernel
-    T = state.acc[K.A_TIME]
-    if not T > 0:      # (a run that ran away before its averaging window: no averages)
-        T = math.nan
-    per_chunk = int(round(opts.block_time / opts.fluid_interval))
-    rec = state.series[state.series[:, 0] >= state.t_record - 1e-9]
-    blocks = rec[: rec.shape[0] // per_chunk * per_chunk].reshape(-1, per_chunk, 5).mean(axis=1)
-    scalars = {
-        "hold_up": float(state.volume.sum() / area), "hold_up_target": float(hold_up_target),
-        "n_particles": int(state.volume.size),
-        "flux": state.acc[K.A_FLUX] / T, "flux_err": _block_error(blocks[:, 1]),
-        "particle_stress_bed": state.acc[K.A_S0] / T, "particle_stress_bed_err": _block_error(blocks[:, 3]),
-        "concentration_bed": float(rec[:, 4].mean()), "concentration_bed_err": _block_error(blocks[:, 4]),
-        "moving_hold_up": state.acc[K.A_MOVING] / T,
-    }
-    scalars["fluid_stress_bed"] = Sh - scalars["particle_stress_bed"]
-    scalars["fluid_stress_bed_err"] = scalars["particle_stress_bed_err"]
-    # momentum balance: drag the particles receive vs momentum they give the bed, per area
-    b = state.blocks
-    dT = np.diff(np.concatenate([[state.t_record], b[:, 0]]))
-    drag_blocks = b[:, 1 + K.A_DRAG] / area / dT
-    contact_blocks = -b[:, 1 + K.A_CONTACT] / area / dT
-    scalars["drag_rate"] = state.acc[K.A_DRAG] / area / T
-    scalars["drag_rate_err"] = _block_error(drag_blocks)
-    scalars["bed_momentum_rate"] = -state.acc[K.A_CONTACT] / area / T
-    scalars["bed_momentum_rate_err"] = _block_error(contact_blocks)
-    resid = blocks[:, 3][: contact_blocks.size] - contact_blocks[: blocks.shape[0]]
-    scalars["momentum_balance_residual"] = scalars["particle_stress_bed"] - scalars["bed_momentum_rate"]
-    scalars["momentum_balance_residual_err"] = _block_error(resid)
-    jumps = jump_table(state, opts)
-    nb = max(1, int(round(opts.averaging_time / opts.block_time)))
-    which = np.clip(((jumps["time"] - state.t_record) / opts.block_time).astype(int), 0, nb - 1)
-    for name in JUMP_MEANS:
-        v = jumps[name]
-        scalars[name] = float(v.mean()) if v.size else float("nan")
-        means = np.array([v[which == k].mean() if np.any(which == k) else np.nan for k in range(nb)])
-        scalars[name + "_err"] = _block_error(means)
-    scalars["jump_count"] = int(jumps["time"].size)
-    high = jumps["family"] == 1
-    scalars["high_family_fraction"] = float(high.mean()) if high.size else float("nan")
-    # (with nothing frozen the difference is round-off of the time sums, ~1e-14: zero)
-    frozen_fraction = 1.0 - scalars["moving_hold_up"] / scalars["hold_up"]
-    frozen_fraction = 0.0 if frozen_fraction < 1e-9 else frozen_fraction
-    scalars["frozen_fraction"] = frozen_fraction
-    scalars["deposition"] = int(frozen_fraction > opts.deposition_fraction)
-    # profiles on the bins, trimmed above the highest occupied bin
-    ps = state.profile_sums
-    dz = opts.bin_height
-    occupied = np.nonzero(ps[0] > 0)[0]
-    top = min(ps.shape[1], (occupied[-1] + 1 if occupied.size else 1) + int(round(10 / dz)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        profiles = {"concentration": ps[0, :top] / (T * area * dz),
-                    "particle_vx": np.where(ps[0, :top] > 0, ps[1, :top] / ps[0, :top], np.nan),
-                    "fluid_velocity": ps[2, :top] / T, "fluid_stress": ps[3, :top] / T}
-    profiles["particle_stress"] = Sh - profiles["fluid_stress"]
-    c = state.counters
-    if c[K.C_STALLS] > 0 and state.status != STATUS_RUNAWAY:
-        state.status = STATUS_FAILED
-        log.error("%d particle-intervals stalled (a particle taken out of the run): the run is "
-                  "flagged failed (see the README, DC simulations)", int(c[K.C_STALLS]))
-    meta = {"wall_time": state.wall_time, "seed": int(seed), "status": int(state.status),
-            "contact_steps": int(c[K.C_CONTACT_STEPS]), "flight_steps": int(c[K.C_FLIGHT_STEPS]),
-            "fine_steps": int(c[K.C_FINE_STEPS]), "touches": int(c[K.C_TOUCHES]),
-            "fluid_updates": int(c[K.C_FLUID]), "dropped_records": int(c[K.C_DROPPED]),
-            "freezes": int(c[K.C_FREEZE]), "releases": int(c[K.C_RELEASE]),
-            "above_grid_samples": int(c[K.C_ABOVE_GRID]), "stalls": int(c[K.C_STALLS]),
-            "steady_time": float(state.t_record), "end_time": float(state.t),
-            "averaging_time": float(T), "contact_time_step": float(dt)}
-    out = {"scalars": scalars, "meta": meta, "series": state.series, "profiles": profiles,
-           "height": (np.arange(top) + 0.5) * dz, "jumps": jumps, "bounces": bounce_table(state),
-           "options": asdict(opts)}
-    if opts.collisions != "none":
-        collided = collision_results(state, jumps, nb, opts.block_time)
-        jumps["collisions"] = collided.pop("per_jump_collisions")
-        cc = state.collision_counters
-        collided.update({name: int(cc[k]) for k, name in enumerate(COLLISION_COUNTERS)})
-        out["collisions"] = collided
-    return out
-
-
-#: the run's collision counters (collisions.CC_*), by their output names
-COLLISION_COUNTERS = ("collisions_located", "collisions_resumed",
-                      "collision_missed_pair_intervals", "collision_steps",
-                      "collision_pairs_compared", "collision_bed_handoffs",
-                      "collisions_enduring_cut", "collision_searches_unresolved",
-                      "collision_records_dropped")
+def _window_too_short(state: State, opts: DCOptions) -> bool:
+    """With dc.scaling = auto: whether the averaging window, at its configured length or
+    more, still holds fewer than dc.audit.min_flights mean flight times of its jumps so far
+    and may grow by another chunk within max_time."""
+    if opts.scaling != "auto" or state.t + opts.block_time > opts.max_time + 1e-9:
+        return False
+    flights = state.jumps[:state.n_jumps[0], kernel.J_TF]
+    window = state.t - state.t_record
+    return flights.size == 0 or window / flights.mean() < opts.audit.min_flights

@@ -64,6 +64,9 @@ _EVENT_AT_START = 1e-3
 #: after this many consecutive shortened steps (a pair chattering at zero overlap), a step
 #: is no longer shortened: its events switch their pairs at its end
 _MAX_SHORT_STEPS = 20
+#: a clip, a contact so brief that it ends within the step that begins at its touch (a
+#: grazing impact at a speed of thousands), is integrated in this many steps of its length
+_CLIP_STEPS = 8
 
 
 @njit(cache=True)
@@ -304,8 +307,10 @@ def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     """Accelerations (x, y, spin): gravity, contacts, and the linear drag
     c_d (U - v) in the fluid velocity U(y) = u_c + g_c (y - y_c) (c_d = 0: no fluid); with
     fluid_torque = FLUID_TORQUE_STOKES the spin also feels the Stokes torque of that flow,
-    -SPIN_RATE_PER_DRAG c_d (w + g_c / 2)."""
+    -SPIN_RATE_PER_DRAG c_d (w + g_c / 2). Also returns the largest overlap of the
+    touching pairs (0 with none): the audit of a contact's overlap (contact_phase)."""
     fx, fy, torque = 0.0, -mass, 0.0
+    overlap = 0.0
     for i in range(n_active):
         cx, cy, j = _centre(active[i], bx, by, period)
         dx, dy = x - cx, y - cy
@@ -314,14 +319,17 @@ def _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         tx, ty = -ny, nx
         v_n = vx * nx + vy * ny
         v_t = vx * tx + vy * ty - r * w
-        f_n, f_t = pair_force(r + br[j] - dist, v_n, v_t, law)
+        delta = r + br[j] - dist
+        overlap = max(overlap, delta)
+        f_n, f_t = pair_force(delta, v_n, v_t, law)
         fx += f_n * nx + f_t * tx
         fy += f_n * ny + f_t * ty
         torque -= r * f_t
     alpha = torque / inertia
     if fluid_torque == FLUID_TORQUE_STOKES:
         alpha -= SPIN_RATE_PER_DRAG * c_d * (w + 0.5 * g_c)
-    return fx / mass + c_d * (u_c + g_c * (y - y_c) - vx), fy / mass - c_d * vy, alpha
+    return (fx / mass + c_d * (u_c + g_c * (y - y_c) - vx), fy / mass - c_d * vy, alpha,
+            overlap)
 
 
 @njit(cache=True)
@@ -355,38 +363,42 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     active[:n_active] holds the touching pairs on entry (updated in place). The drag
     c_d (u_c + g_c (y - y_c) - v) acts if c_d > 0 (the DC stage; impact shots: none), and
     with fluid_torque = FLUID_TORQUE_STOKES the Stokes torque of that flow (_acceleration).
-    Returns (status, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x): touches
-    counts the new contacts made, drag_x the drag impulse per unit mass along x;
+    Returns (status, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x,
+    overlap): touches counts the new contacts made, drag_x the drag impulse per unit mass
+    along x, overlap the largest overlap of a touching pair at the end of a step [d];
     status is STATUS_TIME_LIMIT if pairs still touch at t_limit.
     """
-    ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active,
-                                  bx, by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
+    ax, ay, alpha, overlap = _acceleration(x, y, vx, vy, w, r, mass, inertia, active,
+                                           n_active, bx, by, br, period, law, c_d, u_c, g_c,
+                                           y_c, fluid_torque)
     steps, touches = 0, 0
     elapsed, drag_x = 0.0, 0.0
     k = _left_index(x, bx, period)
     skip_u = -(2**62)
     short_run, start_toggles = 0, 0
     iterations = 0
+    h_cap = dt      # (a clip caps the steps of the rest of the phase)
     while n_active > 0:
         iterations += 1
         if steps >= max_steps or iterations > 4 * max_steps + 100:
-            return STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
-        h = dt
+            return (STATUS_STEP_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed,
+                    drag_x, overlap)
+        h = h_cap
         if elapsed + h >= t_limit:
             h = t_limit - elapsed
             if h <= 1e-12 * dt:
                 return (STATUS_TIME_LIMIT, x, y, vx, vy, w, steps, touches, n_active, elapsed,
-                        drag_x)
+                        drag_x, overlap)
         for attempt in range(4):
             hx, hy, hw = vx + 0.5 * h * ax, vy + 0.5 * h * ay, w + 0.5 * h * alpha
             x1, y1 = x + h * hx, y + h * hy
-            ax1, ay1, alpha1 = _acceleration(x1, y1, vx + h * ax, vy + h * ay, w + h * alpha,
-                                             r, mass, inertia, active, n_active, bx, by, br,
-                                             period, law, c_d, u_c, g_c, y_c, fluid_torque)
+            ax1, ay1, alpha1, overlap1 = _acceleration(
+                x1, y1, vx + h * ax, vy + h * ay, w + h * alpha, r, mass, inertia, active,
+                n_active, bx, by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
-            s_event, event_u, event_on = h, -1, False
+            s_event, event_u, event_on, clip = h, -1, False, False
             # the sphere moves a tiny fraction of a bed sphere per step: keep k while x1
             # stays between the centres of spheres k and k + 1
             k_x, _, _ = _centre(k, bx, by, period)
@@ -405,19 +417,29 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                 if inside == is_active or u == skip_u or start_toggles >= 8:
                     continue
                 d0 = _overlap(u, x, y, r, bx, by, br, period)
+                entering = False
                 if is_active:   # the pair separates within the step
-                    s = 0.0 if d0 <= 0.0 else _event_time(
-                        d0, _overlap_rate(u, x, y, vx, vy, bx, by, period),
-                        reach - math.sqrt(dx * dx + dy * dy), h)
+                    rate = _overlap_rate(u, x, y, vx, vy, bx, by, period)
+                    # (at zero overlap and entering, the pair was just touched: it separates
+                    # at the quadratic's other root, a clip if that is within the step)
+                    entering = d0 <= 0.0 and rate > 0.0
+                    s = 0.0 if d0 <= 0.0 and not entering else _event_time(
+                        max(d0, 0.0), rate, reach - math.sqrt(dx * dx + dy * dy), h)
                 else:           # a new pair starts to touch within the step
                     s = 0.0 if d0 >= 0.0 else _event_time(
                         d0, _overlap_rate(u, x, y, vx, vy, bx, by, period),
                         reach - math.sqrt(dx * dx + dy * dy), h)
                 if s < s_event or event_u < 0:
-                    s_event, event_u, event_on = s, u, not is_active
+                    s_event, event_u, event_on, clip = s, u, not is_active, entering
             for i in range(n_active):   # an active pair left the window: it has separated
                 if active[i] < k - _WINDOW + 1 or active[i] > k + _WINDOW:
-                    s_event, event_u, event_on = 0.0, active[i], False
+                    s_event, event_u, event_on, clip = 0.0, active[i], False, False
+            if clip and s_event > 0.0 and attempt < 3:
+                # a clip: the whole contact lies within this step; take it in _CLIP_STEPS
+                # steps of its length, so that its force is sampled inside it
+                h_cap = s_event / _CLIP_STEPS
+                h = h_cap
+                continue
             if (event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < _EVENT_AT_START * dt
                     or attempt == 3 or short_run >= _MAX_SHORT_STEPS):
                 break   # (after the last retake, or when chattering: the event ends the step)
@@ -428,8 +450,9 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             skip_u = event_u
             start_toggles += 1
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
-            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
+            ax, ay, alpha, _ = _acceleration(x, y, vx, vy, w, r, mass, inertia, active,
+                                             n_active, bx, by, br, period, law, c_d, u_c, g_c,
+                                             y_c, fluid_torque)
             continue
         skip_u = -(2**62)
         start_toggles = 0
@@ -439,12 +462,14 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         elapsed += h
         x, y, vx, vy, w = x1, y1, vx1, vy1, w1
         ax, ay, alpha = ax1, ay1, alpha1
+        overlap = max(overlap, overlap1)
         steps += 1
         if event_u >= 0:
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
-            ax, ay, alpha = _acceleration(x, y, vx, vy, w, r, mass, inertia, active, n_active, bx,
-                                          by, br, period, law, c_d, u_c, g_c, y_c, fluid_torque)
-    return STATUS_OK, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x
+            ax, ay, alpha, _ = _acceleration(x, y, vx, vy, w, r, mass, inertia, active,
+                                             n_active, bx, by, br, period, law, c_d, u_c, g_c,
+                                             y_c, fluid_torque)
+    return STATUS_OK, x, y, vx, vy, w, steps, touches, n_active, elapsed, drag_x, overlap
 
 
 @njit(cache=True)
@@ -487,7 +512,7 @@ def shoot(x, y, vx, vy, w, r, bx, by, br, period, law, dt, max_steps):
     while True:
         active[0] = u
         contacts += 1
-        status, x, y, vx, vy, w, n, touches, _, _, _ = contact_phase(
+        status, x, y, vx, vy, w, n, touches, _, _, _, _ = contact_phase(
             x, y, vx, vy, w, r, mass, inertia, active, 1, bx, by, br, period,
             law, dt, max_steps - steps)
         steps += n
