@@ -82,6 +82,8 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
                  s["rebound_vy_max"], s["fold_hold_up"], s["fold_rebound_vy"], elapsed)
     else:
         log.warning("%s: %s", case.name, family.message)
+    family.scalars["shields_over_critical_analytic"] = (
+        case.flow.Sh / family.scalars["critical_shields"])
     io.write_netcdf(io.analytic_family_dataset(family, section), output)
     return family.status
 
@@ -440,6 +442,7 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     """The numerical PT family of one case, its stability, the 1/(1 - c) cap sensitivity
     and the profiles at the configured hold-ups: section = {"case": entry, "rebound"}."""
     from .pt import numeric
+    from .pt.analytic import critical_shields
 
     case = make_case(section["case"], {})
     law = pt_rebound_law(section, law_path)
@@ -458,6 +461,11 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
         return progress
 
     family = numeric.numeric_family(case.flow, law, options, progress_of("members"))
+    # (Sh over both thresholds of the law used: the numerical PT's, and the analytical's)
+    analytic_threshold = critical_shields(case.flow.St, law).critical_shields
+    family.scalars.update(analytic_critical_shields=analytic_threshold,
+                          shields_over_critical=case.flow.Sh / family.scalars["critical_shields"],
+                          shields_over_critical_analytic=case.flow.Sh / analytic_threshold)
     stability, cap, by_member, at_hold_up = None, None, [], []
     if family.status == numeric.STATUS_CONVERGED:
         start = time.perf_counter()
@@ -546,12 +554,25 @@ def law_uncertainty(section: dict, law_path, output) -> None:
     io.write_netcdf(ds, output)
 
 
+def law_range(section: dict) -> dict:
+    """The range over which the impact shots calibrated the rebound law: their angles
+    (impact_shots.angles) and speeds (impact_shots.speed and impact_shots_sensitivity.
+    speeds), {"angles": (lo, hi), "speeds": (lo, hi)}, from a section holding both."""
+    angles = [float(a) for a in section["impact_shots"]["angles"]]
+    speeds = [float(section["impact_shots"]["speed"]),
+              *(float(v) for v in section["impact_shots_sensitivity"]["speeds"])]
+    return {"angles": (min(angles), max(angles)), "speeds": (min(speeds), max(speeds))}
+
+
 def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) -> None:
     """Both PT families of one case, labelled stable or unstable, with the stability
-    boundaries of both models side by side, and (given the case's DC dataset) where each
-    DC run sits relative to them (results/stability/<case>.nc)."""
+    boundaries of both models side by side, whether each member's impact lies in the
+    rebound law's calibrated range (law_range, when the section holds impact_shots and
+    impact_shots_sensitivity), and (given the case's DC dataset) where each DC run sits
+    relative to them (results/stability/<case>.nc)."""
     analytic_ds, numeric_ds = io.open_dataset(analytic_path), io.open_dataset(numeric_path)
-    ds = io.stability_dataset(analytic_ds, numeric_ds, section)
+    calibrated = law_range(section) if "impact_shots" in section else None
+    ds = io.stability_dataset(analytic_ds, numeric_ds, section, calibrated)
     if dc_path is not None:
         ds = io.dc_stability_variables(ds, io.open_dataset(dc_path))
     log.info("stability boundary: analytic w = %.6g (M = %.6g), numeric w = %.6g (M = %.6g)",
@@ -653,37 +674,146 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
         return result
 
 
-def dc_run(section: dict, output, checkpoint=None) -> int:
+def _pt_member(path, hold_up: float):
+    """dc.scaling.Member of the stable numerical PT member nearest hold_up in the family
+    file `path` (None: no file, or no stable member)."""
+    from .dc.scaling import Member
+
+    if path is None:
+        return None
+    found = io.stable_member_nearest(io.open_dataset(path), hold_up)
+    return None if found is None else Member(**found)
+
+
+def dc_run_settings(section: dict, numeric_path=None, main_numeric_path=None):
+    """The options, contact law and seed of one DC run (dc_run's section), with
+    dc.scaling = auto and dc.k_n_scaling = overlap resolved from the stable numerical PT
+    members nearest its M of its case (numeric_path) and of the main case
+    (main_numeric_path), and a dc_check variant (section["check"]) applied; and the lines
+    that say what was resolved."""
+    from .dc.scaling import MAX_GRID_HEIGHT, scaled_contact, scaled_options
+    from .grids import DC_CHECK_VARIANTS
+
+    St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
+    opts = dc_options(section["dc"])
+    M = float(section["hold_up"])
+    member, main = _pt_member(numeric_path, M), _pt_member(main_numeric_path, M)
+    opts, lines = scaled_options(opts, member, main)
+    contact, more = scaled_contact(contact_law(section), opts.k_n_scaling, member, main)
+    lines += more
+    check = section.get("check")
+    replicate = int(section.get("replicate", 0))
+    if check == "seed":
+        replicate = 1
+    elif check == "steps_per_contact":
+        opts = replace(opts, steps_per_contact=2 * opts.steps_per_contact)
+    elif check == "grid_height":
+        opts = replace(opts, grid_height=min(MAX_GRID_HEIGHT, 2.0 * opts.grid_height))
+    elif check is not None:
+        raise ValueError(f"dc_check variant {check!r}: one of {', '.join(DC_CHECK_VARIANTS)}")
+    if check is not None:
+        lines.append(f"dc_check variant {check}: the grid run with "
+                     + {"seed": "a second seed (replicate 1)",
+                        "steps_per_contact": f"n_c = {opts.steps_per_contact}",
+                        "grid_height": f"grid_height = {opts.grid_height:g}"}[check])
+    seed = run_seed(int(section["dc"]["seed"]), case_name(St, Sh), M, replicate)
+    return opts, contact, seed, lines
+
+
+def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
+           main_numeric_path=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "dc": resolved settings,
-    "contact", "bed"}, and optionally "replicate": r (a study's repeated runs, default 0);
-    its seed is config.run_seed of dc.seed, the case, M and r (r = 0: the grid run's seed).
-    Resumes from `checkpoint` if one made with the same section exists. Returns the run's
-    status."""
+    "contact", "bed"}, and optionally "replicate": r (a study's repeated runs, default 0)
+    and "check": a dc_check variant (DC_CHECK_VARIANTS); its seed is config.run_seed of
+    dc.seed, the case, M and r (r = 0: the grid run's seed). With dc.scaling = auto or
+    dc.k_n_scaling = overlap its numerics or contact law follow the stable numerical PT of
+    its case (numeric_path) and of the main case (main_numeric_path): dc_run_settings.
+    Resumes from `checkpoint` if one made with the same section and resolved settings
+    exists. Returns the run's status."""
+    from dataclasses import asdict
+
     from .dc.run import STATUS_FLAGS
     from .params import Flow
 
     St, Sh = float(section["case"]["St"]), float(section["case"]["Sh"])
     name, flow = case_name(St, Sh), Flow(St=St, Sh=Sh)
-    opts = dc_options(section["dc"])
     M = float(section["hold_up"])
-    seed = run_seed(int(section["dc"]["seed"]), name, M, int(section.get("replicate", 0)))
+    opts, contact, seed, lines = dc_run_settings(section, numeric_path, main_numeric_path)
+    for line in lines:
+        log.info("%s M = %g: %s", name, M, line)
+    threshold = None
+    if numeric_path is not None:
+        threshold = {"critical_shields": float(io.open_dataset(numeric_path)["critical_shields"])}
     the_bed = dc_bed(section)
-    result = run_dc(St, Sh, M, opts, the_bed, contact_law(section), seed,
-                    checkpoint=checkpoint, key=io.section_hash(section))
+    key = io.section_hash({**section, "resolved": {"dc": asdict(opts), "contact": asdict(contact),
+                                                   "seed": seed}})
+    result = run_dc(St, Sh, M, opts, the_bed, contact, seed, checkpoint=checkpoint, key=key)
     s, m = result["scalars"], result["meta"]
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
              "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", name, M,
              s["n_particles"], STATUS_FLAGS[m["status"]], s["flux"], s["flux_err"], s["jump_height"],
              s["jump_length"], s["impact_angle"], s["impact_speed"], s["momentum_balance_residual"],
              s["momentum_balance_residual_err"], s["deposition"], m["wall_time"])
-    io.write_netcdf(io.dc_run_dataset(result, flow.St, flow.Sh, section, the_bed.variant), output)
+    io.write_netcdf(io.dc_run_dataset(result, flow.St, flow.Sh, section, the_bed.variant,
+                                      threshold), output)
     return m["status"]
 
 
-def dc_case(section: dict, run_paths, output) -> None:
-    """One case's DC runs over its M grid (results/dc/<case>.nc)."""
+def dc_grid(section: dict, numeric_path, output) -> list[float]:
+    """The DC grid of a case given as fractions of its numerical PT's fold M_max
+    (section = {"case": name, "hold_ups": {fold_fractions, [from, to, count]}, "dc":
+    resolved settings}; grids.fold_grid), written as JSON {"hold_ups", "fold_hold_up",
+    "source"} to output. ConfigError naming the case and its Sh_c when it has no fold and
+    no range to fall back on, or when its particles would not fit the domain."""
+    import json
+
+    from .config import fit_problems
+    from .grids import fold_grid
+
+    numeric = io.open_dataset(numeric_path)
+    fold = float(numeric["fold_hold_up"]) if "fold_hold_up" in numeric else float("nan")
+    spec, name = section["hold_ups"], section["case"]
+    try:
+        grid = fold_grid(spec, fold)
+    except ValueError:
+        sh_c = float(numeric["critical_shields"]) if "critical_shields" in numeric else float("nan")
+        raise ConfigError(f"{name}: dc.hold_ups = {spec!r}: the case has no fold (its numerical PT: "
+                          f"{numeric.attrs.get('status_message', 'no family')}; Sh_c = {sh_c:.4g}) "
+                          "and no from/to/count to fall back on") from None
+    problems = fit_problems(name, {"dc": {"hold_ups": grid}}, section["dc"], grid)
+    if problems:
+        raise ConfigError("; ".join(problems))
+    source = "fold" if fold > 0 else "range"
+    log.info("%s: DC grid %s (%s)", name, ", ".join(f"{m:g}" for m in grid),
+             f"fractions of M_max = {fold:.4g}" if source == "fold" else
+             "no fold: the range beside the fractions")
+    io.write_text_atomic(output, json.dumps({"hold_ups": grid, "fold_hold_up": fold,
+                                             "source": source}, indent=1) + "\n")
+    return grid
+
+
+def dc_case(section: dict, run_paths, output, numeric_path=None, check_paths=None) -> None:
+    """One case's DC runs over its M grid (results/dc/<case>.nc), with the case's transport
+    thresholds from its numerical PT file (below_threshold, Sh over the numerical and the
+    analytical Sh_c of the law it used), each run's share of impacts in the rebound law's
+    calibrated range (law_range, when the section holds impact_shots and
+    impact_shots_sensitivity) and the case's convergence check (check_paths: {variant: run
+    file}, dc_check)."""
     runs = [io.open_dataset(p) for p in run_paths]
-    io.write_netcdf(io.dc_case_dataset(runs, section), output)
+    threshold = None
+    if numeric_path is not None:
+        numeric = io.open_dataset(numeric_path)
+        threshold = {"critical_shields": float(numeric["critical_shields"])}
+        if "analytic_critical_shields" in numeric:
+            threshold["analytic_critical_shields"] = float(numeric["analytic_critical_shields"])
+    calibrated = law_range(section) if "impact_shots" in section else None
+    checks = {v: io.open_dataset(p) for v, p in (check_paths or {}).items()}
+    ds = io.dc_case_dataset(runs, section, threshold, calibrated, checks or None)
+    if "below_threshold" in ds and int(ds["below_threshold"]) == 1:
+        log.warning("%s: Sh is at or below the numerical PT's transport threshold (Sh / Sh_c = "
+                    "%.3g): no periodic trajectory exists, and the DC runs' transport is a "
+                    "result of their own", section.get("case", ""), float(ds["shields_over_critical"]))
+    io.write_netcdf(ds, output)
 
 
 def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, output) -> None:

@@ -19,8 +19,16 @@ ANALYTIC_MEMBERS = (
     "impact_angle", "e", "e_y", "flight_time", "apex_time", "jump_height", "jump_length",
     "fluid_shear_rate", "fluid_velocity_apex", "fluid_stress_bed", "particle_stress_bed",
     "vertical_mass_flux", "concentration_bed", "concentration_bed_ascending", "flux",
-    "hold_up", "max_abs_eigenvalue", "stable", "jacobian_fd_discrepancy",
+    "hold_up", "max_abs_eigenvalue", "stable", "jacobian_fd_discrepancy", "hold_up_clamped",
 )
+register({"analytic_critical_shields": ("rho_p g' d", "critical Shields number Sh_c of the "
+                                                     "analytical PT with the same rebound law"),
+          "shields_over_critical": ("1", "Sh over the numerical PT's transport threshold Sh_c of "
+                                         "the rebound law used (NaN where not known to this file)"),
+          "shields_over_critical_analytic": ("1", "Sh over the analytical PT's transport threshold "
+                                                  "Sh_c of the rebound law used")})
+register({"hold_up_clamped": ("1", "the member's M rounded below 0 at an M = 0 end of the "
+                                   "family and was set to 0, with Q, c(0) and s(0)")})
 
 
 def analytic_family_dataset(family, config_section) -> xr.Dataset:
@@ -100,8 +108,10 @@ def numeric_family_dataset(family, rows, stability, cap, profiles_by_member, pro
     members = family.members
     n = len(members)
     names = [k for k in ANALYTIC_MEMBERS if k not in ("max_abs_eigenvalue", "stable",
-                                                      "jacobian_fd_discrepancy", "fluid_shear_rate")]
+                                                      "jacobian_fd_discrepancy", "fluid_shear_rate",
+                                                      "hold_up_clamped")]
     data = {k: ("rebound_vy", np.array([r.get(k, np.nan) for r in rows])) for k in names}
+    data["hold_up_clamped"] = ("rebound_vy", np.array([m.clamped for m in members], np.int8))
     data["status"] = ("rebound_vy", np.array([m.status for m in members], np.int8))
     data["solver_message"] = ("rebound_vy", np.array([m.message for m in members], dtype=object))
     data["solver_nodes"] = ("rebound_vy", np.array([m.nodes for m in members]))
@@ -161,13 +171,30 @@ for _model in ("analytic", "numeric"):
         register({f"{_model}_boundary_{_name}": (
                       VARIABLES[_name][0], f"{_model} PT: {_what} where the stability label changes"),
                   f"{_model}_fold_{_name}": (VARIABLES[_name][0], f"{_model} PT: {_what} at the fold")})
+    register({f"{_model}_impact_angle": ("degree", f"{_model} PT: impact angle theta"),
+              f"{_model}_impact_speed": (VELOCITY, f"{_model} PT: impact speed |xi-(0)|"),
+              f"{_model}_in_law_range": ("1", f"{_model} PT: the member's impact angle and speed "
+                                              "lie in the impact shots' calibrated range "
+                                              "(law_range_angles, law_range_speeds)")})
 register({"analytic_member": ("1", "index of an analytical PT family member"),
           "numeric_member": ("1", "index of a numerical PT family member")})
 
 
-def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_section) -> xr.Dataset:
+def in_law_range(impact_angle, impact_speed, law_range: dict) -> np.ndarray:
+    """1 where an impact (angle in degrees, speed) lies in the impact shots' calibrated
+    range law_range = {"angles": (lo, hi), "speeds": (lo, hi)}, else 0 (0 where NaN)."""
+    angle, speed = np.asarray(impact_angle, float), np.asarray(impact_speed, float)
+    (a0, a1), (v0, v1) = law_range["angles"], law_range["speeds"]
+    with np.errstate(invalid="ignore"):
+        return ((angle >= a0) & (angle <= a1) & (speed >= v0) & (speed <= v1)).astype(np.int8)
+
+
+def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_section,
+                      law_range: dict | None = None) -> xr.Dataset:
     """Both families in the (M, Q) plane with their stability labels, and where each
-    model's label changes (results/stability/<case>.nc)."""
+    model's label changes (results/stability/<case>.nc); with law_range (in_law_range),
+    whether each member's impact lies in the range the impact shots calibrated the rebound
+    law on."""
     data, coords = {}, {}
     for model, ds in (("analytic", analytic_ds), ("numeric", numeric_ds)):
         dim = f"{model}_member"
@@ -177,6 +204,12 @@ def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_se
             values = ds[name].values if name in ds else np.full(n, np.nan)
             data[f"{model}_{name}"] = (dim, values)
         data[f"{model}_rebound_vy"] = (dim, ds["rebound_vy"].values)
+        if law_range is not None:
+            angle = ds["impact_angle"].values if "impact_angle" in ds else np.full(n, np.nan)
+            speed = ds["impact_speed"].values if "impact_speed" in ds else np.full(n, np.nan)
+            data[f"{model}_impact_angle"] = (dim, angle)
+            data[f"{model}_impact_speed"] = (dim, speed)
+            data[f"{model}_in_law_range"] = (dim, in_law_range(angle, speed, law_range))
         w_b = float(ds["stability_boundary_rebound_vy"]) if "stability_boundary_rebound_vy" in ds else np.nan
         at_boundary = boundary_values(ds["rebound_vy"].values,
                                       {k: ds[k].values for k in ("hold_up", "flux")}, w_b)
@@ -184,9 +217,17 @@ def stability_dataset(analytic_ds: xr.Dataset, numeric_ds: xr.Dataset, config_se
             key = "fold_" + name
             data[f"{model}_fold_{name}"] = ((), float(ds[key]) if key in ds else np.nan)
             data[f"{model}_boundary_{name}"] = ((), w_b if name == "rebound_vy" else at_boundary[name])
-    return make_dataset(data, coords, "Stability of the periodic trajectories: analytical and "
-                        "numerical families", config_section,
-                        case=(analytic_ds.attrs["St"], analytic_ds.attrs["Sh"]))
+    attrs = {}
+    if law_range is not None:
+        attrs = {"law_range_angles": [float(a) for a in law_range["angles"]],
+                 "law_range_speeds": [float(v) for v in law_range["speeds"]]}
+    ds = make_dataset(data, coords, "Stability of the periodic trajectories: analytical and "
+                      "numerical families", config_section, attrs,
+                      case=(analytic_ds.attrs["St"], analytic_ds.attrs["Sh"]))
+    for model in ("analytic", "numeric"):
+        if f"{model}_in_law_range" in ds:
+            set_flags(ds, f"{model}_in_law_range", {0: "outside", 1: "inside"})
+    return ds
 
 
 register({
@@ -245,6 +286,22 @@ def above_unstable_pt(numeric: xr.Dataset, dc: xr.Dataset) -> bool:
     return above_unstable_branch(numeric["hold_up"].values, numeric["flux"].values,
                                  numeric["stable"].values == 1, dc["hold_up"].values,
                                  dc["flux"].values)
+
+
+def stable_member_nearest(numeric: xr.Dataset | None, hold_up: float) -> dict | None:
+    """The stable member of a numerical PT family (results/pt_numeric/<case>.nc) whose M is
+    nearest hold_up in log M (members with M > 0): its flight_time, jump_height,
+    impact_speed and hold_up; None if the family has no stable member (below threshold,
+    or failed)."""
+    if numeric is None or "stable" not in numeric or "hold_up" not in numeric:
+        return None
+    M = numeric["hold_up"].values
+    pick = np.flatnonzero((numeric["stable"].values == 1) & np.isfinite(M) & (M > 0))
+    if pick.size == 0:
+        return None
+    k = pick[np.argmin(np.abs(np.log(M[pick]) - np.log(hold_up)))]
+    return {name: float(numeric[name].values[k])
+            for name in ("flight_time", "jump_height", "impact_speed", "hold_up")}
 
 
 def stable_pt_value(numeric: xr.Dataset, name: str, hold_up):

@@ -247,6 +247,7 @@ def analytic_family(flow: Flow, law: ReboundLaw,
 
     w = _member_grid(w_lo, w_hi, w_fold, options)
     members = analytic_solution(w, flow, law)
+    clamp_end_members(members, flow.Sh)
     state = np.stack([members["rebound_vx"], members["rebound_vy"]], axis=-1)
     hold_up = members["hold_up"]
     jac = jacobian_closed_form(members["rebound_vx"], w, hold_up, flow, law)
@@ -275,6 +276,22 @@ def analytic_family(flow: Flow, law: ReboundLaw,
         flux_per_hold_up_stable_end=float(members["jump_length"][-1] / members["flight_time"][-1]),
     )
     return AnalyticFamily(flow, law, STATUS_CONVERGED, "converged", members, scalars)
+
+
+#: the member quantities that vanish with the vertical flux Phi (M = Phi t_f, Q = Phi L)
+_WITH_FLUX = ("hold_up", "flux", "vertical_mass_flux", "concentration_bed",
+              "concentration_bed_ascending", "particle_stress_bed")
+
+
+def clamp_end_members(members: dict, Sh: float) -> None:
+    """Members whose M rounds below 0 (at the M = 0 ends, where s(0) = Sh - S(0) is a
+    difference of equal numbers) get Phi = 0: M, Q, c(0), s(0) = 0 and S(0) = Sh; the
+    flag hold_up_clamped marks them (in place)."""
+    clamped = np.asarray(members["hold_up"]) < 0.0
+    for name in _WITH_FLUX:
+        members[name] = np.where(clamped, 0.0, members[name])
+    members["fluid_stress_bed"] = np.where(clamped, Sh, members["fluid_stress_bed"])
+    members["hold_up_clamped"] = clamped.astype(np.int8)
 
 
 def family_ends(flow: Flow, law: ReboundLaw, w_c: float, small_angle: bool = True):

@@ -221,6 +221,8 @@ class MemberSolution:
     geometry: Geometry | None = None
     wall_time: float = 0.0
     nodes: int = 0
+    #: Phi rounded below 0 (an M = 0 end member) and was set to 0 (numeric_family)
+    clamped: bool = False
 
     @property
     def converged(self) -> bool:
@@ -584,6 +586,9 @@ def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = Numeri
     fold = minimize_scalar(hold_up_of, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
                            options={"xatol": 1e-10 * best.w})
     members = sorted(solved.values(), key=lambda m: m.w)
+    for m in members:   # (M rounds below 0 only at the M = 0 ends: Phi = 0 there)
+        if m.converged and m.vertical_flux < 0.0:
+            m.vertical_flux, m.clamped = 0.0, True
     fold_member = solved[float(fold.x)]
     ends_hold_up = [m.vertical_flux * m.geometry.flight_time if m.converged else np.nan
                     for m in (members[0], members[-1])]
