@@ -31,6 +31,7 @@ localrules:
     pt_trajectory,
     critical_shields,
     stability,
+    dc_grid,
     dc_case,
     switch_study,
     report,

@@ -177,6 +177,8 @@ figures:
   with_dc: true
   pdf_hold_up: 1.2e-2
 
+dc_check: {run: false}   # (a sweep's cases get one: config/ci-sweep.yaml)
+
 cases:
   - {St: 100, Sh: 0.05, dc: {hold_ups: [1.6e-3, 1.2e-2, 3.1e-2, 5e-2]}}
   - {St: 60, Sh: 0.05, dc: {hold_ups: [1e-3]}}

@@ -7,7 +7,6 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 title: saltpipe configuration
 type: object
 additionalProperties: false
-required: [cases]
 properties:
   contact:
     description: Contact model of the DEM (paper Table 1), in units of m, d and g'.
@@ -660,7 +659,22 @@ properties:
       progress_interval: {description: "simulated time between progress messages in the log [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
       initial_height: {description: "initial gap between the particles' bottoms and the bed top [d]", type: number, minimum: 0, default: 2}
       initial_spacing: {description: "initial distance between neighbouring particles in the row [d]", type: number, exclusiveMinimum: 0, default: 2}
-      max_contact_steps: {description: "contact steps of one particle in one call before the contact phase yields [-]", type: integer, minimum: 1000, default: 10000000}
+      max_contact_steps: {description: "contact steps of one particle in one call before the contact phase yields; a phase that yields goes on at the next cycle, so this bounds no work: dc.stall_step_budget does [-]", type: integer, minimum: 1000, default: 10000000}
+      stall_max_cycles: {description: "flight steps and contact phases one particle may take in one fluid interval; past it the particle is taken out of the run (a stall by the guard 'cycles', the run flagged failed_stalled_particles) [-]", type: integer, minimum: 100, maximum: 1.0e+9, default: 100000}
+      stall_step_budget: {description: "contact steps one particle may take in one fluid interval, in intervals' worth of contact steps: the guard allows stall_step_budget x fluid_interval / dt + 1000 (dt = t_c / n_c); past it the particle is taken out of the run (a stall by the guard 'step budget'). With dc.scaling = auto it is multiplied by max(1, |xi-|_PT / 25), |xi-|_PT the impact speed of the case's stable numerical PT nearest the run's M (25: about the paper's main case's largest): a grazing impact at speed v slides over the bed for a time of order v / 25 times longer [-]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 20}
+      scaling: {description: "the numerics of a run: fixed (the settings as written: the paper's configs) or auto (they follow the run: the averaging window extends until it holds dc.audit.min_flights mean flight times, up to max_time; max_time, transient_min and steady_window are multiplied by max(1, t_f / t_f,main), rounded up to multiples of block_time; grid_height becomes max(grid_height, 3 H), at most 1e5; stall_step_budget scales with the impact speed (its description); t_f, H and the impact speed are those of the case's stable numerical PT member nearest the run's M, t_f,main the main case's nearest the same M. A case without a stable member keeps the settings as written, and its log says so). Default fixed, and auto under sweep.dc [-]", enum: [fixed, auto], default: fixed}
+      k_n_scaling: {description: "a departure from Table 1 for the DC runs only (the impact shots and the rebound-law fit keep the contact section): none (contact.k_n as written) or overlap (k_n multiplied by max(1, (v / v_main)^2), gamma_n and gamma_t by its square root, so that e_n and the contact's restitution are kept and the expected overlap, of order v sqrt(m / k_n), stays at the main case's; v and v_main the impact speeds of the stable numerical PT members nearest the run's M of the case and of the main case; the contact time step follows). The run file records the contact law it used [-]", enum: [none, overlap], default: none}
+      audit:
+        description: "the validity checks of every DC run (its file stores each with its measured number): a run with every check within bounds is converged, with a warning converged_with_warnings (status 4), with a check past its failure bound invalid_numerics (status 5)"
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          overlap_warn: {description: "the 99th percentile of the largest overlap of each contact (bed: over the particle's diameter; pair: over the sum of the radii) above which a run is warned [1]", type: number, exclusiveMinimum: 0, default: 0.05}
+          overlap_fail: {description: "the same percentile above which a run is invalid_numerics [1]", type: number, exclusiveMinimum: 0, default: 0.2}
+          min_flights: {description: "mean flight times the averaging window must hold (window length over the mean flight time of its jumps), else a warning [-]", type: number, minimum: 0, default: 20}
+          drift_sigmas: {description: "the flux's drift between the halves of the averaging window, in standard errors of their difference (block averages), above which a run is warned [-]", type: number, exclusiveMinimum: 0, default: 2}
+          grid_fraction_warn: {description: "the highest particle centre (at a fluid update, whole run) over dc.grid_height above which a run is warned: above the grid U is the undisturbed flow's linear extension [1]", type: number, exclusiveMinimum: 0, default: 0.5}
   figures:
     description: Rendering of the figures.
     type: object
@@ -692,9 +706,8 @@ properties:
         default: true
       pdf_hold_up: {description: "the DC run of the main case drawn in figures 9-11 and in figure 2; one of its dc.hold_ups [rho_p d]", type: number, exclusiveMinimum: 0, default: 0.012}
   cases:
-    description: The (St, Sh) cases of the study, each with its per-stage settings; at most 200 (each case schedules its own PT, stability and DC jobs).
+    description: The (St, Sh) cases of the study, each with its per-stage settings; at most 200, the sweep's included (each case schedules its own PT, stability and DC jobs); may be empty or absent with a sweep section.
     type: array
-    minItems: 1
     maxItems: 200
     items:
       type: object
@@ -712,22 +725,37 @@ properties:
             members: {description: "as pt_analytic.members [-]", type: integer, minimum: 5, maximum: 100000}
             spacing: {description: "as pt_analytic.spacing [-]", enum: [cosine, uniform]}
             jacobian_fd_step: {description: "as pt_analytic.jacobian_fd_step [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2}
-        dc:
+        dc: &case_dc
           description: Per-case DC settings; hold_ups is the case's M grid; other keys override the top-level dc section.
           type: object
           additionalProperties: false
           default: {}
           properties:
             hold_ups:
-              description: "the hold-ups M of the DC runs of this case, each at most 1 (more than a close-packed layer per bed area; the paper's range ends at 0.1), at most 500 of them (each is a DC job: a larger grid builds a DAG for minutes before anything runs) [rho_p d]"
-              type: array
+              description: "the hold-ups M of the DC runs of this case, in one of three forms: a list of M, used as written; {from, to, count}, count values spaced evenly in log M from `from` to `to`, each rounded to 2 significant figures; or {fold_fractions: [f, ...]}, the fractions (0, 1] of the case's numerical-PT fold M_max, rounded to 2 significant figures once its pt_numeric has run (a checkpoint; with from, to and count beside them as the grid of a case without a fold). Each M at most 1 (more than a close-packed layer per bed area; the paper's range ends at 0.1), at most 500 of them (each is a DC job: a larger grid builds a DAG for minutes before anything runs) [rho_p d]"
+              type: [array, object]
               maxItems: 500
               items: {type: number, exclusiveMinimum: 0, maximum: 1}
+              additionalProperties: false
+              properties:
+                from: {description: "the smallest M of a range [rho_p d]", type: number, exclusiveMinimum: 0, maximum: 1}
+                to: {description: "the largest M of a range [rho_p d]", type: number, exclusiveMinimum: 0, maximum: 1}
+                count: {description: "the number of M of a range, spaced evenly in log M [-]", type: integer, minimum: 1, maximum: 500}
+                fold_fractions: {description: "fractions of the case's numerical-PT fold M_max [1]", type: array, minItems: 1, maxItems: 500, items: {type: number, exclusiveMinimum: 0, maximum: 1}}
               default: []
             seed: {description: "as dc.seed [-]", type: integer, minimum: 0}
             averaging_time: {description: "as dc.averaging_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0}
             max_time: {description: "as dc.max_time [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 1.0e+7}
             domain_length: {description: "as dc.domain_length [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
+            grid_height: {description: "as dc.grid_height [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+5}
+            scaling: {description: "as dc.scaling (the default under sweep.dc: auto) [-]", enum: [fixed, auto]}
+            k_n_scaling: {description: "as dc.k_n_scaling [-]", enum: [none, overlap]}
+        sweep_point:
+          description: "set by the expansion of the sweep section, not by hand: the case was generated by the sweep (with the Sh over the analytical Sh_c of the paper's law it was generated from, if given so)"
+          type: object
+          additionalProperties: false
+          properties:
+            Sh_over_critical: {description: "Sh / Sh_c the case was generated from [1]", type: number, exclusiveMinimum: 0}
         pt_numeric:
           description: Per-case settings of the numerical PT family; missing keys take the values of the top-level pt_numeric section.
           type: object
@@ -740,3 +768,43 @@ properties:
               description: as pt_numeric.profile_hold_ups [rho_p d]
               type: array
               items: {type: number, exclusiveMinimum: 0}
+  sweep:
+    description: "A grid of cases, St x Sh (or St x Sh_over_critical), expanded at validation into cases after the explicit ones (St-major); a generated case equal to an explicit one is that case, whose settings win. Its dc section is a case's dc (hold_ups in any of its forms) with dc.scaling = auto by default; a sweep turns dc_check on by default."
+    type: object
+    additionalProperties: false
+    required: [St]
+    properties:
+      St:
+        description: "the Stokes numbers St of the grid [1]"
+        type: array
+        minItems: 1
+        maxItems: 200
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
+      Sh:
+        description: "the Shields numbers Sh of the grid (give Sh or Sh_over_critical) [1]"
+        type: array
+        minItems: 1
+        maxItems: 200
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+4}
+      Sh_over_critical:
+        description: "the grid's Sh as multiples of the transport threshold: Sh = Sh_over_critical x Sh_c(St), Sh_c the analytical PT's with the paper's rebound law (rebound.paper, known before any job runs), rounded to 3 significant figures; the output files store Sh over the analytical and the numerical Sh_c of the law actually used (give Sh or Sh_over_critical) [1]"
+        type: array
+        minItems: 1
+        maxItems: 200
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
+      dc: *case_dc
+      pt_numeric:
+        description: Per-case settings of the numerical PT family of every case of the grid (as cases[i].pt_numeric).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          members: {description: "as pt_numeric.members [-]", type: integer, minimum: 5, maximum: 100000}
+          tolerance: {description: "as pt_numeric.tolerance [1]", type: number, exclusiveMinimum: 0, maximum: 0.1}
+  dc_check:
+    description: "A small convergence check of every case with a DC grid: at the grid's hold-up nearest the geometric mean of its hold-ups (the lower of two), the run again with a second seed, with twice n_c and with twice the fluid grid's height; the differences with their errors go into the case's DC file. (The main case's full work-precision study is dc_convergence.)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      run: {description: "make the check: true by default when the config has a sweep section, false otherwise [-]", type: boolean}

@@ -39,9 +39,10 @@ def test_the_studies_config_is_the_reproduction_with_every_study_on():
 
 
 def test_ci_config_is_complete_on_its_own():
-    """ci.yaml spells out every top-level section instead of relying on config.yaml."""
+    """ci.yaml spells out every top-level section instead of relying on config.yaml (but
+    sweep: its cases are explicit)."""
     raw = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
-    assert set(raw) == set(load_schema()["properties"])
+    assert set(raw) == set(load_schema()["properties"]) - {"sweep"}
 
 
 def test_package_schema_is_the_config_schema():
@@ -106,14 +107,12 @@ def _error_after(change) -> str:
     (lambda c: c.update(pt_analytic={"members": 2}), ["pt_analytic.members", "2", ">= 5"]),
     (lambda c: c.update(pt_analytic={"members": 10.5}), ["pt_analytic.members", "10.5", "integer"]),
     (lambda c: c.update(contact={"k_n": 0}), ["contact.k_n", "0", "> 0"]),
-    (lambda c: c.update(cases=[]), ["cases", "at least 1"]),
-    (lambda c: c.pop("cases"), ["missing required key cases"]),
+    (lambda c: c.update(cases=[]), ["cases", "none given", "sweep"]),
+    (lambda c: c.pop("cases"), ["cases", "none given", "sweep"]),
     (lambda c: c["cases"].append({"St": 1e2, "Sh": "5e-2"}), ["cases[1]", "St100_Sh0.05", "cases[0]"]),
     (lambda c: c.update(rebound={"paper": {"a": 0.9}}), ["rebound.paper", "a_y - b_y"]),
     (lambda c: c.update(critical_shields={"St_min": 100, "St_max": 10}), ["critical_shields.St_min"]),
     (lambda c: c["figures"].update(main_case={"St": 60, "Sh": 0.05}), ["figures.main_case", "St60_Sh0.05"]),
-    (lambda c: (c["figures"].update(pdf_hold_up=0.02), c["cases"][0].update(dc={"hold_ups": [0.012]})),
-     ["figures.pdf_hold_up", "0.02", "0.012"]),
     (lambda c: c["cases"][0].update(dc={"hold_ups": [0.012, 1.2e-2]}), ["cases[0].dc.hold_ups", "twice"]),
     (lambda c: c.update(dc={"block_time": 0.3}), ["dc.block_time", "fluid_interval"]),
     (lambda c: c.update(dc={"mode": "fast"}), ["dc.mode", "'fast'", "multirate, uniform"]),

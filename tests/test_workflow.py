@@ -326,7 +326,8 @@ def test_the_new_grid_example_schedules_the_new_case(tmp_path):
 @pytest.mark.parametrize("mistake, expected", [
     (("St: 200 ", "St: -200 "), "cases[0].St = -200: must be > 0"),
     (("  hold_ups:", "  hold_up:"), "cases[0].dc.hold_up: unknown key"),
-    (("pdf_hold_up: 1.2e-2", "pdf_hold_up: 2.0e-2"), "figures.pdf_hold_up = 0.02"),
+    (("hold_ups: [1.0e-3, 4.0e-3, 1.2e-2]", "hold_ups: {from: 1.2e-2, to: 1.0e-3, count: 3}"),
+     "cases[0].dc.hold_ups: from = 0.012 must be below to = 0.001"),
 ])
 def test_a_copy_of_the_example_with_a_mistake_stops_naming_the_key(tmp_path, mistake, expected):
     text = EXAMPLE.read_text()

@@ -22,7 +22,7 @@ figures:
   main_case: {St: 200, Sh: 0.04}   # figures 3-11 show the new case
   fig14_cases: [{St: 200, Sh: 0.04}, {St: 100, Sh: 0.05}]
   with_dc: true
-  pdf_hold_up: 1.2e-2              # one of the main case's hold_ups: figures 2 and 9-11
+  pdf_hold_up: 1.2e-2              # figures 2 and 9-11 draw the main case's run nearest it
 
 rebound:
   source: fitted     # or paper: no impact shots at all for the PT stages

@@ -27,7 +27,7 @@ default-resources:
 # grid or longer DC runs (dc.averaging_time, dc.domain_length) need more: rescale from
 # benchmarks/out/ of a run of your own config.
 # The Snakefile's localrules (rebound_law, pt_analytic, pt_trajectory, critical_shields,
-# stability, dc_case, switch_study, threshold_step, threshold_study, report and the
+# stability, dc_grid, dc_case, switch_study, threshold_step, threshold_study, report and the
 # figures: 1-5 s each, under 250 MB)
 # run where snakemake runs and need no entry here.
 set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measured, peak RSS)
@@ -45,6 +45,7 @@ set-resources:            # runtime in minutes, mem_mb in MB; (slowest job measu
   dc_extremes:          {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (20 s, 248 MB)
   study_run:            {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
   threshold_run:        {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
+  dc_check_run:         {cpus_per_task: 1, mem_mb: 1000, runtime: 15}   # (a DC run: as dc_run)
   law_uncertainty:      {cpus_per_task: 1, mem_mb: 1000, runtime: 30}   # (32 samples: ~90 s)
   lammps_verification:  {cpus_per_task: 1, mem_mb: 1000, runtime: 10}   # (10 s, 170 MB; needs lmp on the nodes)
 
@@ -54,5 +55,6 @@ groups:
   dc_run: dc_runs
   study_run: dc_runs
   threshold_run: dc_runs
+  dc_check_run: dc_runs
 group-components:
   dc_runs: 8

@@ -4,11 +4,13 @@ A reproducible pipeline for Valance & Berzi (J. Fluid Mech. 2022): periodic-traj
 models, their stability and, in later stages, DEM impact shots and DC simulations.
 
 saltpipe.open_results(kind, results="results") reads one kind of per-case output of a
-sweep back as one object (saltpipe.io.results).
+sweep back as one object (saltpipe.io.results); saltpipe.load_config(path) reads and
+validates a config file as the workflow does, its sweep section expanded into cases
+(Sh_over_critical resolved with the analytical PT's Sh_c of the paper's law).
 """
 from ._version import __version__
 
-__all__ = ["__version__", "open_results"]
+__all__ = ["__version__", "open_results", "load_config", "analytic_critical_shields"]
 
 
 def __getattr__(name):
@@ -17,4 +19,18 @@ def __getattr__(name):
         from .io.results import open_results
 
         return open_results
+    if name == "load_config":
+        from .config import load_config
+
+        return lambda path: load_config(path, critical_shields=analytic_critical_shields)
+    if name == "analytic_critical_shields":
+        return analytic_critical_shields
     raise AttributeError(f"module 'saltpipe' has no attribute {name!r}")
+
+
+def analytic_critical_shields(St: float, law) -> float:
+    """The analytical PT's transport threshold Sh_c(St) with the rebound law `law` (a
+    params.ReboundLaw): what resolves a sweep's Sh_over_critical (config.validate)."""
+    from .pt.analytic import critical_shields
+
+    return critical_shields(float(St), law).critical_shields

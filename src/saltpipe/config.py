@@ -20,9 +20,11 @@ from pathlib import Path
 
 import yaml
 
+from .grids import (case_name, expand_sweep, hold_up_problems, is_fold_grid, known_hold_ups,
+                    number_name, run_name, sweep_problems)
 from .params import SAFE_LOADER
-from .params import (AnalyticFamilyOptions, BedOptions, ContactLaw, DCError, DCOptions, Flow,
-                     NumericOptions, ReboundLaw, ShotOptions)
+from .params import (AnalyticFamilyOptions, AuditBounds, BedOptions, ContactLaw, DCError,
+                     DCOptions, Flow, NumericOptions, ReboundLaw, ShotOptions, particle_count)
 
 
 class ConfigError(ValueError):
@@ -32,21 +34,6 @@ class ConfigError(ValueError):
 def load_schema() -> dict:
     with resources.files("saltpipe").joinpath("schema.yaml").open() as fh:
         return yaml.load(fh, Loader=SAFE_LOADER)
-
-
-def number_name(x) -> str:
-    """Canonical spelling of a number in paths: format(float(x), 'g') (docs/outputs.md)."""
-    return format(float(x), "g")
-
-
-def case_name(St, Sh) -> str:
-    """Canonical case name, e.g. St100_Sh0.05."""
-    return f"St{number_name(St)}_Sh{number_name(Sh)}"
-
-
-def run_name(hold_up) -> str:
-    """Canonical name of a DC run of a case, e.g. M0.012 (results/dc/<case>/M0.012.nc)."""
-    return f"M{number_name(hold_up)}"
 
 
 def run_seed(base_seed: int, case: str, hold_up, replicate: int = 0) -> int:
@@ -180,7 +167,8 @@ def _cross_checks(config: dict) -> list[str]:
                         f"shot_convergence.steps_per_contact (largest {max(conv['steps_per_contact'])})")
     figures = config["figures"]
     figures.setdefault("main_case", {k: config["cases"][0][k] for k in ("St", "Sh")})
-    figures.setdefault("fig14_cases", [{k: c[k] for k in ("St", "Sh")} for c in config["cases"]])
+    figures.setdefault("fig14_cases", _default_fig14_cases(config))
+    config["dc_check"].setdefault("run", "sweep" in config)
     for key, entries in (("figures.main_case", [figures["main_case"]]),
                          ("figures.fig14_cases", figures["fig14_cases"])):
         for entry in entries:
@@ -188,15 +176,11 @@ def _cross_checks(config: dict) -> list[str]:
             if name not in names:
                 problems.append(f"{key} = {name}: not one of the cases ({', '.join(names)})")
     for i, entry in enumerate(config["cases"]):
-        grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
+        grid = [number_name(m) for m in known_hold_ups(entry)]
         if len(set(grid)) != len(grid):
             problems.append(f"cases[{i}].dc.hold_ups = {entry['dc']['hold_ups']!r}: a hold-up appears twice")
-    if figures["with_dc"]:
-        main = main_case_entry(config)
-        grid = [number_name(m) for m in (main or {}).get("dc", {}).get("hold_ups", [])]
-        if main is not None and grid and number_name(figures["pdf_hold_up"]) not in grid:
-            problems.append(f"figures.pdf_hold_up = {figures['pdf_hold_up']!r}: not one of the main "
-                            f"case's dc.hold_ups ({', '.join(grid) or 'none'}); figures 9-11 draw that run")
+        problems += fit_problems(f"cases[{i}]", entry, dc_settings(config, entry),
+                                 known_hold_ups(entry))
     top_level = None
     try:   # the run's own checks, with the key paths of the config
         dc_options(config["dc"]).check()
@@ -221,11 +205,16 @@ def _cross_checks(config: dict) -> list[str]:
     return problems
 
 
-def validate(config: dict) -> dict:
-    """Return a validated copy of config with its defaults filled in.
+def validate(config: dict, critical_shields=None) -> dict:
+    """Return a validated copy of config with its defaults filled in and its sweep section
+    expanded into cases (grids.expand_sweep).
 
     Numbers written as strings are read as numbers first. Raises ConfigError listing
     every problem, one line each, if the config breaks the schema.
+    critical_shields(St, law) -> Sh_c: the transport threshold that resolves a sweep given
+    by Sh_over_critical, called with the paper's law (rebound.paper): the analytical PT's
+    (saltpipe.load_config and the workflow give pt.analytic's; this module imports no
+    solver). Without it such a sweep is an error.
     """
     import jsonschema   # (here: only the validation needs it)
 
@@ -244,12 +233,43 @@ def validate(config: dict) -> dict:
                  and not any(tuple(e.absolute_path)[:len(p)] == p and len(e.absolute_path) > len(p)
                              for p in too_long)]
     problems += _old_study_spelling(checked)
+    problems += _grid_form_problems(checked)
     if not problems:
         _fill_defaults(checked, schema)
-        problems = _cross_checks(checked)
+        problems = expand_sweep(checked, _paper_threshold(checked, critical_shields))
+        if not problems and not checked.get("cases"):
+            problems = ["cases: none given (give cases, a sweep section, or both)"]
+        if not problems:
+            problems = _cross_checks(checked)
     if problems:
         raise ConfigError("invalid configuration:\n" + "\n".join(f"  - {p}" for p in problems))
     return checked
+
+
+def _paper_threshold(config: dict, critical_shields):
+    """St -> critical_shields(St, the paper's law), or None (no function, or no valid law:
+    the cross checks say why)."""
+    if critical_shields is None:
+        return None
+    try:
+        law = paper_rebound_law(config)
+    except ValueError:
+        return lambda St: float("nan")
+    return lambda St: critical_shields(St, law)
+
+
+def _grid_form_problems(config: dict) -> list[str]:
+    """The forms of every case's and the sweep's dc.hold_ups and the sweep's Sh (the schema
+    takes a list or a mapping; grids.hold_up_problems says what is wrong with either)."""
+    problems = []
+    cases = config.get("cases")
+    if isinstance(cases, list):
+        for i, entry in enumerate(cases):
+            if isinstance(entry, dict) and "hold_ups" in entry.get("dc", {}):
+                problems += hold_up_problems(f"cases[{i}].dc.hold_ups", entry["dc"]["hold_ups"])
+    if isinstance(config.get("sweep"), dict):
+        problems += sweep_problems(config["sweep"])
+    return problems
 
 
 def _old_study_spelling(config: dict) -> list[str]:
@@ -292,13 +312,14 @@ def read_yaml(path):
                           + (f" ({context})" if context else "")) from None
 
 
-def load_config(path) -> dict:
-    """Read a YAML config file and validate it."""
+def load_config(path, critical_shields=None) -> dict:
+    """Read a YAML config file and validate it (critical_shields: as validate's;
+    saltpipe.load_config gives the analytical PT's)."""
     path = Path(path)
     raw = read_yaml(path)
     if not isinstance(raw, dict):
         raise ConfigError(f"{path}: expected a mapping of keys at the top level")
-    return validate(raw)
+    return validate(raw, critical_shields)
 
 
 @dataclass(frozen=True)
@@ -371,6 +392,37 @@ def dc_settings(config: dict, entry: dict) -> dict:
     (hold_ups removed)."""
     own = {k: v for k, v in entry.get("dc", {}).items() if k != "hold_ups"}
     return {**config["dc"], **own}
+
+
+def _default_fig14_cases(config: dict) -> list[dict]:
+    """figures.fig14_cases when not given: every case; with a sweep, the explicit cases if
+    any, else the main case and the next two cases of its St."""
+    cases = config["cases"]
+    pick = cases
+    if "sweep" in config:
+        explicit = [c for c in cases if "sweep_point" not in c]
+        if explicit:
+            pick = explicit
+        else:
+            main = main_case_entry(config)
+            same = [c for c in cases if float(c["St"]) == float(main["St"])] if main else []
+            k = same.index(main) if main in same else 0
+            pick = same[k:k + 3] or cases[:1]
+    return [{k: c[k] for k in ("St", "Sh")} for c in pick]
+
+
+def fit_problems(where: str, entry: dict, dc: dict, hold_ups) -> list[str]:
+    """The hold-ups of a case whose particles (params.particle_count) do not fit in the
+    initial row, dc.initial_spacing apart along dc.domain_length: one line each."""
+    problems = []
+    length, spacing = float(dc["domain_length"]), float(dc["initial_spacing"])
+    for M in hold_ups:
+        n = particle_count(float(M), length, float(dc["polydispersity"]))
+        if n * spacing > length:
+            problems.append(f"{where}.dc.hold_ups: M = {float(M):g} needs {n} particles, which do "
+                            f"not fit in one row dc.initial_spacing = {spacing:g} apart along "
+                            f"dc.domain_length = {length:g} (the DC runs start from such a row)")
+    return problems
 
 
 def main_case_entry(config: dict) -> dict | None:
@@ -461,7 +513,7 @@ def switch_study(config: dict, name: str) -> SwitchRuns:
     study = SWITCH_STUDIES[name]
     settings = config.get("studies", {}).get(name, {})
     entry = main_case_entry(config)
-    grid = sorted(map(float, (entry or {}).get("dc", {}).get("hold_ups", [])))
+    grid = sorted(known_hold_ups(entry or {}))
     chosen = {number_name(m) for m in settings.get("hold_ups", [])}
     hold_ups = tuple(m for m in grid if not chosen or number_name(m) in chosen)
     case = None if entry is None else case_name(entry["St"], entry["Sh"])
@@ -486,7 +538,13 @@ def _switch_study_checks(config: dict) -> list[str]:
         if entry is None:
             continue     # (said once, for figures.main_case)
         main = case_name(entry["St"], entry["Sh"])
-        grid = [number_name(m) for m in entry.get("dc", {}).get("hold_ups", [])]
+        grid = [number_name(m) for m in known_hold_ups(entry)]
+        if is_fold_grid(entry.get("dc", {}).get("hold_ups")):
+            problems.append(f"{key}.run = true: the main case ({main}) has its DC grid as "
+                            "fold_fractions, known only once its PT has run; a study re-runs a "
+                            "grid known before any job: give the main case's hold_ups as a list "
+                            "or as from/to/count")
+            continue
         if not grid:
             problems.append(f"{key}.run = true: the main case ({main}) has no dc.hold_ups to re-run")
         for m in settings.get("hold_ups", []):
@@ -570,7 +628,11 @@ def _law_uncertainty_study_checks(config: dict) -> list[str]:
 
 
 def dc_options(settings: dict) -> DCOptions:
-    """DCOptions from resolved DC settings (seed is not an option of one run)."""
+    """DCOptions from resolved DC settings (seed is not an option of one run; the audit's
+    bounds, dc.audit, an AuditBounds)."""
+    settings = dict(settings)
+    if isinstance(settings.get("audit"), dict):
+        settings["audit"] = options(AuditBounds, settings["audit"])
     return options(DCOptions, settings)
 
 

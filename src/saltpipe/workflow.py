@@ -53,6 +53,7 @@ def workflow_config(workflow, config) -> dict:
     """
     from snakemake.utils import update_config
 
+    from . import analytic_critical_shields
     from .config import read_yaml, validate
 
     merged = dict(config)
@@ -60,7 +61,7 @@ def workflow_config(workflow, config) -> dict:
         # no configfile: directive, which would merge every --configfile over the default
         merged = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
         update_config(merged, dict(config))
-    return validate(merged)
+    return validate(merged, critical_shields=analytic_critical_shields)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@
 # (saltpipe.workflow.workflow_config).
 
 import json
+import math
 import os
 import re
 import sys
@@ -25,6 +26,7 @@ from saltpipe.config import (
     pt_case_entry,
     switch_study,
 )
+from saltpipe.grids import DC_CHECK_VARIANTS, check_hold_up, is_fold_grid, known_hold_ups
 from saltpipe.workflow import workflow_config
 
 try:
@@ -152,16 +154,16 @@ def dc_kernels(dc):
     return [DC_KERNELS, SPARSE_KERNELS] if _sparse_free(dc) else [DC_KERNELS]
 
 
-def _dc_run_kernels(wc):
-    return dc_kernels(_dc_run_config(wc)["dc"])
+def _dc_run_inputs(wc):
+    return _run_inputs(_dc_run_config(wc))
 
 
-def _study_run_kernels(wc):
-    return dc_kernels(_switch_run_config(wc)["dc"])
+def _study_run_inputs(wc):
+    return _run_inputs(_switch_run_config(wc))
 
 
-def _threshold_run_kernels(wc):
-    return dc_kernels(_threshold_run_config(wc)["dc"])
+def _threshold_run_inputs(wc):
+    return _run_inputs(_threshold_run_config(wc))
 
 
 def rebound_law_input(wildcards=None):
@@ -178,28 +180,85 @@ def rebound_fit_section():
 
 # the functions of dc.smk
 def _dc_grid():
-    grid = {}
+    """{case: {name: M}} of the grids known from the config, and {case: its hold_ups} of
+    those given as fold_fractions (resolved by checkpoint dc_grid once the case's PT has
+    run)."""
+    grid, folds = {}, {}
     for entry in config["cases"]:
         name = case_name(entry["St"], entry["Sh"])
-        hold_ups = entry.get("dc", {}).get("hold_ups", [])
-        grid[name] = {number_name(m): float(m) for m in sorted(map(float, hold_ups))}
-    return grid
+        if is_fold_grid(entry.get("dc", {}).get("hold_ups")):
+            folds[name] = entry["dc"]["hold_ups"]
+            continue
+        grid[name] = {number_name(m): m for m in sorted(known_hold_ups(entry))}
+    return grid, folds
+
+
+def case_entry(case):
+    """The cases entry of a case name."""
+    return next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == case)
+
+
+def case_grid(case):
+    """{name: M} of a case's DC grid: the config's, or for fold_fractions the grid the
+    checkpoint dc_grid resolved (made first if it is not yet)."""
+    if case in FOLD_GRIDS:
+        made = checkpoints.dc_grid.get(case=case).output[0]
+        return {number_name(m): m for m in json.loads(Path(made).read_text())["hold_ups"]}
+    return DC_GRID.get(case, {})
 
 
 def dc_runs(case):
-    return [f"results/dc/{case}/M{value}.nc" for value in DC_GRID.get(case, {})]
+    return [f"results/dc/{case}/M{value}.nc" for value in case_grid(case)]
 
 
 def _dc_run_config(wc):
-    entry = next(e for e in config["cases"] if case_name(e["St"], e["Sh"]) == wc.case)
+    entry = case_entry(wc.case)
     # (the run's own identity only: its seed derives from the case and M, config.run_seed,
-    # so inserting a hold-up changes no other run's params)
+    # so inserting a hold-up changes no other run's params; the name is the canonical one
+    # of a grid value, dc_runs)
     return {
         "case": {k: entry[k] for k in ("St", "Sh")},
-        "hold_up": DC_GRID[wc.case][wc.value],
+        "hold_up": float(wc.value),
         "dc": dc_settings(config, entry),
         **section("contact", "bed"),
     }
+
+
+def pt_inputs(run_config):
+    """The PT files a DC run reads (dc_run's input): with dc.scaling = auto or
+    dc.k_n_scaling = overlap its case's numerical PT and the main case's, else none."""
+    dc = run_config["dc"]
+    if dc["scaling"] != "auto" and dc["k_n_scaling"] != "overlap":
+        return {}
+    case = case_name(run_config["case"]["St"], run_config["case"]["Sh"])
+    return {"numeric": f"results/pt_numeric/{case}.nc",
+            "main_numeric": f"results/pt_numeric/{MAIN_CASE}.nc"}
+
+
+def _run_inputs(run_config):
+    """A DC run's inputs: the kernels it waits for, and the PT files it reads."""
+    return {"kernels": dc_kernels(run_config["dc"]), **pt_inputs(run_config)}
+
+
+def _dc_check_config(wc):
+    """A run of the case's convergence check (dc_check): the grid run at its check M, with
+    the variant."""
+    return {**_dc_run_config(wc), "check": wc.variant}
+
+
+def check_runs(case):
+    """{variant: run file} of a case's convergence check (dc_check.run), at the grid's M
+    nearest the geometric mean of its hold-ups: none when off or without a grid."""
+    grid = case_grid(case)
+    if not CHECK_ON or not grid:
+        return {}
+    value = number_name(check_hold_up(list(grid.values())))
+    return {v: f"results/dc/{case}/check/M{value}_{v}.nc" for v in DC_CHECK_VARIANTS}
+
+
+def _dc_case_inputs(wc):
+    return {"runs": dc_runs(wc.case), "numeric": f"results/pt_numeric/{wc.case}.nc",
+            "checks": list(check_runs(wc.case).values())}
 
 
 def switch_study_runs(study, arm):
@@ -419,7 +478,7 @@ def _report_inputs(wildcards):
         "paper_figures": expand("results/figures/fig{nn}.png", nn=PAPER_FIGURES),
     }
     if WITH_DC:
-        inputs["pdf_run"] = PDF_RUN
+        inputs["pdf_run"] = pdf_run()
         inputs["spin_shots"] = "results/rebound/spin_shots.nc"
     if config["verification"]["lammps"]:
         inputs["lammps"] = "results/verification/lammps.nc"

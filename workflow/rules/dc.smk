@@ -1,23 +1,54 @@
 # DC simulations (paper 2.3): one job per (case, hold-up), then one dataset per case.
 # A killed run resumes from its checkpoint (results/dc/<case>/M<value>.checkpoint.npz).
 
-DC_GRID = _dc_grid()
-DC_CASES = [name for name, runs in DC_GRID.items() if runs]
+DC_GRID, FOLD_GRIDS = _dc_grid()
+#: the cases with a DC grid, in the config's order (a fold_fractions grid counts)
+DC_CASES = [
+    case_name(e["St"], e["Sh"])
+    for e in config["cases"]
+    if DC_GRID.get(case_name(e["St"], e["Sh"])) or case_name(e["St"], e["Sh"]) in FOLD_GRIDS
+]
+#: whether each case with a DC grid gets its convergence check (dc_check.run)
+CHECK_ON = bool(config["dc_check"]["run"])
+if FOLD_GRIDS and getattr(workflow, "is_main_process", True):
+    for _case, _spec in FOLD_GRIDS.items():
+        sys.stderr.write(
+            f"saltpipe: DC grid of {_case}: fractions "
+            f"{', '.join(map(str, _spec['fold_fractions']))} of M_max, resolved after pt_numeric\n"
+        )
+
+
+def _resolved(case):
+    """Whether the DC grid of a case is known now: from the config, or its fold_fractions
+    checkpoint has run."""
+    return case not in FOLD_GRIDS or Path(f"results/dc/{case}/grid.json").exists()
+
+
+def _dc_run_jobs():
+    """The wildcards of every grid run this config makes (the report's benchmark files;
+    a fold_fractions grid once its checkpoint has run)."""
+    return [{"case": c, "value": v} for c in DC_CASES if _resolved(c) for v in case_grid(c)]
+
+
+def _dc_check_jobs():
+    """The wildcards of every convergence-check run (dc_check.run) known now."""
+    return [
+        {"case": c, "value": Path(f).stem.rsplit("_", 1)[0][1:], "variant": v}
+        for c in DC_CASES
+        if _resolved(c)
+        for v, f in check_runs(c).items()
+    ]
 
 
 rule dc_run:
     input:
-        kernels=_dc_run_kernels,
+        unpack(_dc_run_inputs),
     output:
         "results/dc/{case}/M{value}.nc",
     log:
         "logs/dc/{case}/M{value}.log",
     benchmark:
-        bench(
-            "dc_run",
-            "{case}/M{value}",
-            jobs=[{"case": c, "value": v} for c in DC_CASES for v in DC_GRID[c]],
-        )
+        bench("dc_run", "{case}/M{value}", jobs=_dc_run_jobs)
     wildcard_constraints:
         value=r"[0-9.e+-]+",
     threads: 1
@@ -28,9 +59,50 @@ rule dc_run:
         "../scripts/dc_run.py"
 
 
+# the case's grid given as fractions of its PT fold (dc.hold_ups: {fold_fractions}): the
+# hold-ups, known once pt_numeric has run, written to results/dc/<case>/grid.json; the DAG
+# is re-evaluated when it is done
+checkpoint dc_grid:
+    input:
+        numeric="results/pt_numeric/{case}.nc",
+    output:
+        "results/dc/{case}/grid.json",
+    log:
+        "logs/dc/{case}/grid.log",
+    benchmark:
+        bench("dc_grid", "{case}", jobs=[{"case": c} for c in FOLD_GRIDS], when=bool(FOLD_GRIDS))
+    params:
+        config=lambda wc: {
+            "case": wc.case,
+            "hold_ups": FOLD_GRIDS[wc.case],
+            "dc": dc_settings(config, case_entry(wc.case)),
+        },
+    script:
+        "../scripts/dc_grid.py"
+
+
+# the convergence check of a case (dc_check): its grid run at the check M again, with a
+# second seed, twice n_c or twice the grid's height
+use rule dc_run as dc_check_run with:
+    input:
+        unpack(lambda wc: _run_inputs(_dc_check_config(wc))),
+    output:
+        "results/dc/{case}/check/M{value}_{variant}.nc",
+    log:
+        "logs/dc/{case}/check/M{value}_{variant}.log",
+    benchmark:
+        bench("dc_check_run", "{case}/M{value}_{variant}", when=CHECK_ON, jobs=_dc_check_jobs)
+    wildcard_constraints:
+        value=r"[0-9.e+-]+",
+        variant="|".join(DC_CHECK_VARIANTS),
+    params:
+        config=_dc_check_config,
+        checkpoint=lambda wc: f"results/dc/{wc.case}/check/M{wc.value}_{wc.variant}.checkpoint.npz",
+
+
 rule dc_case:
     input:
-        lambda wc: dc_runs(wc.case),
+        unpack(_dc_case_inputs),
     output:
         "results/dc/{case}.nc",
     log:
@@ -38,7 +110,11 @@ rule dc_case:
     benchmark:
         bench("dc_case", "{case}", jobs=[{"case": c} for c in DC_CASES])
     params:
-        config=lambda wc: {"case": wc.case},
+        config=lambda wc: {
+            "case": wc.case,
+            **section("impact_shots", "impact_shots_sensitivity"),
+            "checks": list(check_runs(wc.case)),
+        },
     script:
         "../scripts/dc_case.py"
 
@@ -99,7 +175,7 @@ rule dc_extremes:
 # a DC run like dc_run's (its script, its threads), written beside the study
 use rule dc_run as study_run with:
     input:
-        kernels=_study_run_kernels,
+        unpack(_study_run_inputs),
     output:
         "results/studies/{study}/{case}/M{value}.nc",
     log:
@@ -178,7 +254,7 @@ THRESHOLD_STUDY = f"results/studies/threshold/{THRESHOLD_CASE}.nc"
 
 use rule dc_run as threshold_run with:
     input:
-        kernels=_threshold_run_kernels,
+        unpack(_threshold_run_inputs),
     output:
         "results/studies/threshold/{case}/M{value}_r{replicate}.nc",
     log:

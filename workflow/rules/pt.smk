@@ -80,7 +80,7 @@ rule stability:
     benchmark:
         bench("stability", "{case}", jobs=[{"case": c} for c in CASES])
     params:
-        config=lambda wc: {"case": wc.case},
+        config=lambda wc: {"case": wc.case, **section("impact_shots", "impact_shots_sensitivity")},
     script:
         "../scripts/stability.py"
 

@@ -87,7 +87,7 @@ rule spin_shots:
     # shots that arrive with the spin of the DC particles (figure 2; the fidelity rows)
     input:
         kernels=SHOT_KERNELS,
-        run=lambda wildcards: PDF_RUN,
+        run=lambda wildcards: pdf_run(),  # (figures.smk)
     output:
         "results/rebound/spin_shots.nc",
     log:

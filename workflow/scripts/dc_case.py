@@ -10,5 +10,7 @@ if __name__ == "__main__":
 
         snakemake = mock_snakemake("dc_case", **command_line())
     stages.configure_logging(snakemake.log[0])
-    stages.dc_case(dict(snakemake.params.config), list(snakemake.input),
-                   snakemake.output[0])
+    section = dict(snakemake.params.config)
+    stages.dc_case(section, list(snakemake.input.runs), snakemake.output[0],
+                   numeric_path=snakemake.input.numeric,
+                   check_paths=dict(zip(section.pop("checks"), snakemake.input.checks)))

@@ -18,7 +18,9 @@ if __name__ == "__main__":
     stages.configure_logging(snakemake.log[0])
     try:
         stages.dc_run(dict(snakemake.params.config), snakemake.output[0],
-                      checkpoint=snakemake.params.checkpoint)
+                      checkpoint=snakemake.params.checkpoint,
+                      numeric_path=snakemake.input.get("numeric"),
+                      main_numeric_path=snakemake.input.get("main_numeric"))
     except io.RunLocked as err:      # another process runs it: say so, no traceback
         stages.log.error("%s", err)
         sys.exit(f"saltpipe: {err}")
