@@ -117,17 +117,21 @@ def test_flight_step_error_falls_at_second_order(bed):
     assert np.all(orders > 1.7), (errors, orders)
 
 
+@pytest.mark.parametrize("sphere", [30, -30])
 @pytest.mark.parametrize("speed", [0.05, 0.15, 0.36, 0.6, 1.0])
-def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed):
+def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed, sphere):
     """A particle leaving a bed sphere's surface slowly falls back onto the same sphere
     within one flight step: the touch search must find the re-entry (a Newton tolerance
     below round-off once let such hops tunnel into the bed). Reference: the sign change
-    of the gap on a dense grid of the closed form, refined by scipy's brentq."""
+    of the gap on a dense grid of the closed form, refined by scipy's brentq. Sphere -30
+    lies left of x = 0, where unwrapped indices are negative: once a touch there read as
+    none (the search took -1 for "no sphere") or as a non-finite flight (-2), and a DC
+    particle moving upstream of its start stalled or fell through the bed."""
     from scipy.optimize import brentq
-    from saltpipe.dem.bounce import _centre
+    from saltpipe.dem.bounce import NO_SPHERE, _centre
 
     r, u0, g = 0.46, 0.705, 2.15
-    cx, cy, j = _centre(30, bed.x, bed.y, bed.period)
+    cx, cy, j = _centre(sphere, bed.x, bed.y, bed.period)
     reach = r + bed.radius[j]
     for angle_deg in range(60, 121, 5):   # where on the top of sphere 30 it leaves
         angle = math.radians(angle_deg)
@@ -144,7 +148,7 @@ def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed):
 
         ts = np.linspace(1e-7, 3.0, 6001)
         hits = []
-        for u in (29, 30, 31):
+        for u in (sphere - 1, sphere, sphere + 1):
             gaps = np.array([gap(t, u) for t in ts])
             first = int(np.argmax(gaps < 0.0))
             if first > 0:
@@ -154,7 +158,7 @@ def test_a_slow_hop_that_leaves_a_sphere_and_falls_back_is_caught(bed, speed):
         t_apex = flight.apex_time(vy, C_D)
         t_hit, u_hit = kernel._first_touch(x, y, vx, vy, C_D, u0, g, t_apex, r, bed.x,
                                            bed.y, bed.radius, bed.period, bed.top + r)
-        if u_hit < 0:
+        if u_hit == NO_SPHERE:
             xa, ya, vxa, _ = flight.state(t_apex, x, y, vx, vy, C_D, u0, g)
             t_hit, u_hit = kernel._first_touch(xa, ya, vxa, 0.0, C_D, u0 + g * (ya - y), g,
                                                3.0, r, bed.x, bed.y, bed.radius, bed.period,

@@ -55,8 +55,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, SPIN_RATE_PER_DRAG, STATUS_OK,
-                          STATUS_STEP_LIMIT, _centre, _left_index, contact_phase)
+from ..dem.bounce import (_MAX_ACTIVE, FLUID_TORQUE_NONE, NO_SPHERE, SPIN_RATE_PER_DRAG,
+                          STATUS_OK, STATUS_STEP_LIMIT, _centre, _left_index, contact_phase)
 from ..dem.contact import pair_force
 from . import collisions, fluid, flight
 
@@ -93,6 +93,9 @@ GUARD_CYCLES, GUARD_BUDGET, GUARD_NONFINITE, GUARD_SPEED = 1, 2, 3, 4
 GUARD_COUNTERS = {GUARD_CYCLES: C_STALL_CYCLES, GUARD_BUDGET: C_STALL_BUDGET,
                   GUARD_NONFINITE: C_STALL_NONFINITE, GUARD_SPEED: C_STALL_SPEED}
 SPEED_BOUND = 1e5
+#: what the touch search returns for a flight whose state is not finite (its "no touch"
+#: is NO_SPHERE; every other integer is a bed sphere's unwrapped index)
+NON_FINITE_FLIGHT = NO_SPHERE + 1
 #: the run's audit (float, whole run): the largest overlap of a bed contact over the
 #: particle's diameter and of a pair contact over the sum of the radii; the highest centre
 #: above the fluid origin at a fluid update; the first stall: its time, particle, guard
@@ -303,11 +306,12 @@ _SEARCH_TRAVEL = 0.25
 
 @njit(cache=True)
 def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
-    """First touch within [s0, s1] over the nearby bed spheres: (t, u) or (-1, -1)."""
+    """First touch within [s0, s1] over the nearby bed spheres: (t, u) or (-1, NO_SPHERE);
+    (-1, NON_FINITE_FLIGHT) for a flight whose state is not finite there."""
     xa, ya, _, _ = flight.state(s0, x, y, vx, vy, c, u0, g)
     xb, yb, _, _ = flight.state(s1, x, y, vx, vy, c, u0, g)
     if not (math.isfinite(xa) and math.isfinite(xb) and abs(xb - xa) < 64.0):
-        return -1.0, -2      # a non-finite or runaway state: the caller stalls the particle
+        return -1.0, NON_FINITE_FLIGHT   # (a non-finite or runaway state: the caller stalls it)
     lo = _left_index(min(xa, xb) - r - 0.6, bx, period) - 1
     hi = _left_index(max(xa, xb) + r + 0.6, bx, period) + 1
     # the second-order expansion of the flight about s0 that _touch_time's quartic is
@@ -324,7 +328,7 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
     chord2 = (ex - xa) ** 2 + (ey - ya) ** 2
     # (the quartic's roots are accepted a little outside [0, span]: the margin covers it)
     slack = 1e-6 + 1e-8 * (span + 1.0) * math.hypot(vxa, vya)
-    best_t, best_u = -1.0, -1
+    best_t, best_u = -1.0, NO_SPHERE
     for u in range(lo, hi + 1):
         cx, cy, j = _centre(u, bx, by, period)
         reach = r + br[j]
@@ -350,19 +354,20 @@ def _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period):
             if ((xb - cx) ** 2 + (yb - cy) ** 2 < reach * reach
                     and (xa - cx) ** 2 + (ya - cy) ** 2 >= reach * reach * (1.0 - 1e-12)):
                 t = _bisect_touch(x, y, vx, vy, c, u0, g, cx, cy, reach, s0, s1)
-        if t >= 0.0 and (best_u < 0 or t < best_t):
+        if t >= 0.0 and (best_u == NO_SPHERE or t < best_t):
             best_t, best_u = t, u
     return best_t, best_u
 
 
 @njit(cache=True)
 def _first_touch(x, y, vx, vy, c, u0, g, h, r, bx, by, br, period, y_reach):
-    """First touch of a bed sphere by the flight step of length h: (t, u) or (-1, -1).
+    """First touch of a bed sphere by the flight step of length h: (t, u), (-1, NO_SPHERE)
+    or (-1, NON_FINITE_FLIGHT) (_touch_in).
     The part of the (monotone) step below the bed's reach is searched in windows of at
     most _SEARCH_TRAVEL of travel, in order."""
     y1, vy1 = flight.vertical(h, y, vy, c)
     if y > y_reach and y1 > y_reach:
-        return -1.0, -1
+        return -1.0, NO_SPHERE
     if y > y_reach:
         t_a, t_b = flight.time_to_height(y, vy, c, y_reach, h), h
     elif y1 > y_reach:
@@ -379,10 +384,10 @@ def _first_touch(x, y, vx, vy, c, u0, g, h, r, bx, by, br, period, y_reach):
         if t_b - s1 < 1e-12 * (1.0 + t_b):
             s1 = t_b
         t, u = _touch_in(x, y, vx, vy, c, u0, g, s0, s1, r, bx, by, br, period)
-        if u >= 0 or u == -2:
+        if u != NO_SPHERE:
             return t, u
         s0 = s1
-    return -1.0, -1
+    return -1.0, NO_SPHERE
 
 
 @njit(cache=True)
@@ -615,13 +620,13 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
                                     y_reach)
         finite = (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
                   and math.isfinite(vy) and math.isfinite(h))
-        if u_hit == -2 or not (finite and abs(vx) < SPEED_BOUND):
-            _stall(p, GUARD_SPEED if finite and u_hit != -2 else GUARD_NONFINITE, t, vx, vy,
-                   book, counters, audit)
+        if u_hit == NON_FINITE_FLIGHT or not (finite and abs(vx) < SPEED_BOUND):
+            _stall(p, GUARD_SPEED if finite and u_hit != NON_FINITE_FLIGHT else GUARD_NONFINITE,
+                   t, vx, vy, book, counters, audit)
             phase[p] = STALLED
             vx, vy, w = 0.0, 0.0, 0.0
             break
-        if u_hit >= 0:
+        if u_hit != NO_SPHERE:
             x, y, vx, vy = flight.state(t_hit, x, y, vx, vy, c_d, u_a, g)
             if fluid_torque != FLUID_TORQUE_NONE:
                 w = flight.spin(t_hit, w, SPIN_RATE_PER_DRAG * c_d, g)

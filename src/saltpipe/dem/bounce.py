@@ -49,6 +49,9 @@ STATUS_FLAGS = {STATUS_OK: "ok", STATUS_STEP_LIMIT: "contact_step_limit",
                 STATUS_TIME_LIMIT: "time_limit"}
 
 _MAX_ACTIVE = 8
+#: "no bed sphere": an unwrapped index is any integer, negative left of x = 0 (a DC
+#: particle moving upstream of its start), so none can serve as the sentinel but this one
+NO_SPHERE = -(2**62)
 #: fluid torque on the spin (dc.fluid_torque): none (eq. 2.13) or the Stokes torque
 FLUID_TORQUE_NONE, FLUID_TORQUE_STOKES = 0, 1
 FLUID_TORQUES = {"none": FLUID_TORQUE_NONE, "stokes": FLUID_TORQUE_STOKES}
@@ -222,8 +225,8 @@ def fly_to_contact(x, y, vx, vy, r, bx, by, br, period, t_limit):
         lo = _left_index(min(xa, xb) - r - 1.0, bx, period) - 1
         hi = _left_index(max(xa, xb) + r + 1.0, bx, period) + 1
         if hi - lo > 10 * bx.shape[0] + 10:
-            return STATUS_FLIGHT_LIMIT, False, 0.0, x, y, vx, vy, -1
-        best_t, best_u = -1.0, -1
+            return STATUS_FLIGHT_LIMIT, False, 0.0, x, y, vx, vy, NO_SPHERE
+        best_t, best_u = -1.0, NO_SPHERE
         for u in range(lo, hi + 1):
             cx, cy, j = _centre(u, bx, by, period)
             reach = r + br[j]
@@ -234,16 +237,16 @@ def fly_to_contact(x, y, vx, vy, r, bx, by, br, period, t_limit):
                 t1, t2 = max(t1, min(s1, s2)), min(t2, max(s1, s2))
             elif abs(x - cx) > reach:
                 continue
-            if t1 > t2 or (best_u >= 0 and t1 > best_t):
+            if t1 > t2 or (best_u != NO_SPHERE and t1 > best_t):
                 continue
             t = _first_root(x - cx, y - cy, vx, vy, reach, t1, t2)
-            if t >= 0.0 and (best_u < 0 or t < best_t):
+            if t >= 0.0 and (best_u == NO_SPHERE or t < best_t):
                 best_t, best_u = t, u
-        if best_u >= 0:
+        if best_u != NO_SPHERE:
             t = best_t
             return STATUS_OK, True, t, x + vx * t, y + vy * t - 0.5 * t * t, vx, vy - t, best_u
     t = t_limit
-    return STATUS_OK, False, t, x + vx * t, y + vy * t - 0.5 * t * t, vx, vy - t, -1
+    return STATUS_OK, False, t, x + vx * t, y + vy * t - 0.5 * t * t, vx, vy - t, NO_SPHERE
 
 
 @njit(cache=True)
@@ -251,15 +254,15 @@ def line_touch(x0, y0, dx, dy, r, bx, by, br, period):
     """First touch of a bed sphere by a centre moving along the straight line
     (x0, y0) + s (dx, dy), s >= 0 (unit direction, dx >= 0, dy < 0): the smallest s at
     which the centre enters the reach r + r_j of a bed sphere, and that sphere's unwrapped
-    index; (inf, -1) if the line starts inside a reach. Spheres are visited in x order
+    index; (inf, NO_SPHERE) if the line starts inside a reach. Spheres are visited in x order
     from the start; the walk stops when a sphere's reach begins beyond the best touch."""
     r_max = np.max(br) + r
     u = _left_index(x0 - r_max, bx, period) - 1
-    best_s, best_u = math.inf, -1
+    best_s, best_u = math.inf, NO_SPHERE
     for _ in range(100 * bx.shape[0] + 100):
         cx, cy, j = _centre(u, bx, by, period)
         reach = r + br[j]
-        if best_u >= 0 and cx - r_max > x0 + best_s * dx:
+        if best_u != NO_SPHERE and cx - r_max > x0 + best_s * dx:
             break
         if dx == 0.0 and cx - r_max > x0:
             break
@@ -267,7 +270,7 @@ def line_touch(x0, y0, dx, dy, r, bx, by, br, period):
         b = rel_x * dx + rel_y * dy
         c = rel_x * rel_x + rel_y * rel_y - reach * reach
         if c < 0.0:
-            return math.inf, -1
+            return math.inf, NO_SPHERE
         disc = b * b - c
         if b < 0.0 and disc >= 0.0:
             s = c / (-b + math.sqrt(disc))     # the entering root, free of cancellation
@@ -374,7 +377,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
     steps, touches = 0, 0
     elapsed, drag_x = 0.0, 0.0
     k = _left_index(x, bx, period)
-    skip_u = -(2**62)
+    skip_u = NO_SPHERE
     short_run, start_toggles = 0, 0
     iterations = 0
     h_cap = dt      # (a clip caps the steps of the rest of the phase)
@@ -398,7 +401,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
             vx1, vy1, w1 = hx + 0.5 * h * ax1, hy + 0.5 * h * ay1, hw + 0.5 * h * alpha1
             # events: an active pair separating, or a nearby pair starting to touch
             # (squared distances decide; square roots only where an event happens)
-            s_event, event_u, event_on, clip = h, -1, False, False
+            s_event, event_u, event_on, clip = h, NO_SPHERE, False, False
             # the sphere moves a tiny fraction of a bed sphere per step: keep k while x1
             # stays between the centres of spheres k and k + 1
             k_x, _, _ = _centre(k, bx, by, period)
@@ -429,7 +432,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                     s = 0.0 if d0 >= 0.0 else _event_time(
                         d0, _overlap_rate(u, x, y, vx, vy, bx, by, period),
                         reach - math.sqrt(dx * dx + dy * dy), h)
-                if s < s_event or event_u < 0:
+                if s < s_event or event_u == NO_SPHERE:
                     s_event, event_u, event_on, clip = s, u, not is_active, entering
             for i in range(n_active):   # an active pair left the window: it has separated
                 if active[i] < k - _WINDOW + 1 or active[i] > k + _WINDOW:
@@ -440,11 +443,12 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                 h_cap = s_event / _CLIP_STEPS
                 h = h_cap
                 continue
-            if (event_u < 0 or s_event >= h * (1.0 - 1e-12) or s_event < _EVENT_AT_START * dt
+            if (event_u == NO_SPHERE or s_event >= h * (1.0 - 1e-12)
+                    or s_event < _EVENT_AT_START * dt
                     or attempt == 3 or short_run >= _MAX_SHORT_STEPS):
                 break   # (after the last retake, or when chattering: the event ends the step)
             h = s_event  # retake the step so that it ends at the event
-        if event_u >= 0 and s_event < _EVENT_AT_START * dt:
+        if event_u != NO_SPHERE and s_event < _EVENT_AT_START * dt:
             # the event is at the start of the step: switch the pair now, then take a full
             # step in which that pair keeps its new state (no chattering at zero overlap)
             skip_u = event_u
@@ -454,7 +458,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
                                              n_active, bx, by, br, period, law, c_d, u_c, g_c,
                                              y_c, fluid_torque)
             continue
-        skip_u = -(2**62)
+        skip_u = NO_SPHERE
         start_toggles = 0
         short_run = short_run + 1 if h < 0.5 * dt else 0
         if c_d > 0.0:   # trapezoidal drag impulse over the step
@@ -464,7 +468,7 @@ def contact_phase(x, y, vx, vy, w, r, mass, inertia, active, n_active,
         ax, ay, alpha = ax1, ay1, alpha1
         overlap = max(overlap, overlap1)
         steps += 1
-        if event_u >= 0:
+        if event_u != NO_SPHERE:
             n_active, touches = _toggle(active, n_active, event_u, event_on, touches)
             ax, ay, alpha, _ = _acceleration(x, y, vx, vy, w, r, mass, inertia, active,
                                              n_active, bx, by, br, period, law, c_d, u_c, g_c,
