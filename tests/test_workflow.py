@@ -49,7 +49,8 @@ def snakemake(workdir, *args, config=None):
 
 
 #: the rules whose jobs load numba kernels that compile_kernels compiles first, by kernel set
-KERNEL_RULES = {"dc": {"dc_run", "study_run", "threshold_run", "dc_convergence", "dc_extremes"},
+KERNEL_RULES = {"dc": {"dc_run", "study_run", "threshold_run", "dc_check_run", "dc_convergence",
+                       "dc_extremes"},
                 "shots": {"impact_shots", "shot_sensitivity", "shot_robustness",
                           "shot_convergence", "spin_shots", "lammps_verification"}}
 

@@ -259,13 +259,16 @@ K_N_SCALINGS = ("none", "overlap")
 @dataclass(frozen=True)
 class AuditBounds:
     """The bounds of a DC run's validity checks (dc.audit; dc/audit.py): the 99th
-    percentile of the contacts' largest overlaps (over d) past which a run is warned or
-    invalid, the mean flight times its averaging window must hold, the flux drift between
+    percentile of the contacts' largest overlaps (over d) and of the bed contacts' travel
+    (impact speed times t_c, over d) past which a run is warned or invalid, the mean
+    flight times its averaging window must hold, the flux drift between
     the window's halves (in standard errors) and the highest particle over the fluid
     grid's height past which it is warned."""
 
     overlap_warn: float = _AUDIT["overlap_warn"]
     overlap_fail: float = _AUDIT["overlap_fail"]
+    travel_warn: float = _AUDIT["travel_warn"]
+    travel_fail: float = _AUDIT["travel_fail"]
     min_flights: float = _AUDIT["min_flights"]
     drift_sigmas: float = _AUDIT["drift_sigmas"]
     grid_fraction_warn: float = _AUDIT["grid_fraction_warn"]
@@ -369,6 +372,8 @@ class DCOptions:
         if not self.stall_max_cycles >= 1 or not self.stall_step_budget > 0:
             raise DCError(f"dc.stall_max_cycles = {self.stall_max_cycles!r}, "
                           f"dc.stall_step_budget = {self.stall_step_budget!r}: must be positive")
-        if not self.audit.overlap_warn <= self.audit.overlap_fail:
-            raise DCError(f"dc.audit.overlap_warn = {self.audit.overlap_warn:g}: must be at "
-                          f"most dc.audit.overlap_fail = {self.audit.overlap_fail:g}")
+        for check in ("overlap", "travel"):
+            warn, fail = getattr(self.audit, f"{check}_warn"), getattr(self.audit, f"{check}_fail")
+            if not warn <= fail:
+                raise DCError(f"dc.audit.{check}_warn = {warn:g}: must be at most "
+                              f"dc.audit.{check}_fail = {fail:g}")

@@ -460,6 +460,75 @@ def _extremes(doc: Document, robustness, pt_extremes, numerics: dict, dc_extreme
               "results/convergence/dc_extremes.nc, results/dc/*.nc)")
 
 
+# --- the DC runs' validity audit ----------------------------------------------------------
+#: the audit's columns of the flagged-runs table: (variable, header, digits)
+AUDIT_COLUMNS = (("contact_overlap_p99", "overlap p99 / d", 2),
+                 ("contact_travel_p99", "travel p99 / d", 2), ("flights_per_particle",
+                 "flights in window", 3), ("flux_drift", "drift (SE)", 2),
+                 ("grid_fraction", "top / grid", 2), ("stalls", "stalls", 3),
+                 ("impacts_in_law_range", "impacts in law range", 2))
+#: the DC status classes (figures: plotting.pt.DC_STATUS_CLASSES)
+STATUS_CLASSES = {"converged": (0,), "converged with warnings": (4,),
+                  "not converged": (1, 2, 3, 5)}
+
+
+def _audit_section(doc: Document, dcs: dict):
+    """The DC runs by status class per case, every flagged run with its checks, and each
+    case's convergence check (dc_check), from results/dc/<case>.nc."""
+    if not dcs or not any("check_overlap" in dc for dc in dcs.values()):
+        return
+    doc.heading(1, "Validity of the DC runs")
+    doc.para("Every DC run is audited (dc.audit): the 99th percentile of its contacts' largest "
+             "overlap over d and of its bed impacts' travel in a contact time (impact speed "
+             "times t_c over d: past a few per cent the rebound depends on k_n), the mean "
+             "flight times its averaging window holds, the flux's drift "
+             "between the window's halves in standard errors, its highest particle over the "
+             "fluid grid, and its stalls by guard. A run with a check past its warning bound is "
+             "converged_with_warnings (counted as converged), past its failure bound "
+             "invalid_numerics (counted as not converged). impacts in law range: the share of "
+             "its bed impacts in the range the impact shots calibrated the rebound law on, which "
+             "concerns the DC-PT comparison only (the DC resolves its contacts).")
+    rows = []
+    for case, dc in dcs.items():
+        codes = dc["status"].values.astype(int)
+        below = int(dc["below_threshold"]) if "below_threshold" in dc else -1
+        rows.append([case, *(str(int(np.isin(codes, of).sum())) for of in STATUS_CLASSES.values()),
+                     {1: "yes", 0: "no"}.get(below, "not known")
+                     + (f" (Sh / Sh_c = {g(dc['shields_over_critical'].values, 3)})"
+                        if "shields_over_critical" in dc else "")])
+    doc.table(["case", *STATUS_CLASSES, "below the PT threshold"], rows,
+              "DC runs by status class (results/dc/<case>.nc)")
+    for case, dc in dcs.items():
+        flagged = [k for k, code in enumerate(dc["status"].values) if int(code) != 0]
+        if not flagged:
+            continue
+        rows = []
+        for k in flagged:
+            row = [g(dc["hold_up_target"].values[k]), status_name(dc["status"], dc["status"].values[k])]
+            for name, _, digits in AUDIT_COLUMNS:
+                row.append(g(dc[name].values[k], digits) if name in dc else "n/a")
+            warned = [c for c in ("overlap", "travel", "flights", "drift", "grid", "stalls")
+                      if f"check_{c}" in dc and int(dc[f"check_{c}"].values[k]) in (1, 2)]
+            row.append(", ".join(warned) or "none")
+            rows.append(row)
+        doc.table(["M", "status", *(h for _, h, _ in AUDIT_COLUMNS), "checks flagged"], rows,
+                  f"{case}: every run that is not plain converged, with its checks")
+    rows = []
+    for case, dc in dcs.items():
+        if "check_variant" not in dc.dims:
+            continue
+        for k, variant in enumerate(dc["check_variant"].values):
+            rows.append([case, g(dc["check_hold_up"].values), str(variant),
+                         status_name(dc["check_status"], dc["check_status"].values[k]),
+                         *(pm(dc[f"check_{q}_diff"].values[k], dc[f"check_{q}_diff_err"].values[k])
+                           for q in ("flux", "jump_height", "jump_length"))])
+    if rows:
+        doc.table(["case", "M", "variant", "status", "ΔQ", "ΔH", "ΔL"], rows,
+                  "Each case's convergence check (dc_check): the run at M again with a second "
+                  "seed, twice n_c or twice the fluid grid's height, minus the grid's run, with "
+                  "the two runs' errors in quadrature")
+
+
 # --- fidelity to the paper ---------------------------------------------------------------
 def _verdict(ours, paper, rel_tol, err=0.0):
     """'agrees (within x %)' or 'differs (by y %)', relative to the paper's value; a
@@ -1388,6 +1457,7 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     _dc_study(doc, dc_studies)
     _extremes(doc, _open(paths.get("robustness")), _open(paths.get("pt_extremes")), numerics,
               _open(paths.get("dc_extremes")), dcs, critical)
+    _audit_section(doc, dcs)
     if paths.get("lammps"):
         _lammps_section(doc, io.open_dataset(paths["lammps"]))
     _fidelity(doc, law, _open(paths.get("sensitivity")), numerics, dcs, _open(paths.get("pdf_run")),

@@ -231,8 +231,10 @@ def pt_inputs(run_config):
     if dc["scaling"] != "auto" and dc["k_n_scaling"] != "overlap":
         return {}
     case = case_name(run_config["case"]["St"], run_config["case"]["Sh"])
-    return {"numeric": f"results/pt_numeric/{case}.nc",
-            "main_numeric": f"results/pt_numeric/{MAIN_CASE}.nc"}
+    return {
+        "numeric": f"results/pt_numeric/{case}.nc",
+        "main_numeric": f"results/pt_numeric/{MAIN_CASE}.nc",
+    }
 
 
 def _run_inputs(run_config):
@@ -257,8 +259,11 @@ def check_runs(case):
 
 
 def _dc_case_inputs(wc):
-    return {"runs": dc_runs(wc.case), "numeric": f"results/pt_numeric/{wc.case}.nc",
-            "checks": list(check_runs(wc.case).values())}
+    return {
+        "runs": dc_runs(wc.case),
+        "numeric": f"results/pt_numeric/{wc.case}.nc",
+        "checks": list(check_runs(wc.case).values()),
+    }
 
 
 def switch_study_runs(study, arm):
@@ -383,6 +388,28 @@ def _threshold_run_config(wc):
     }
 
 
+def _resolved(case):
+    """Whether the DC grid of a case is known now: from the config, or its fold_fractions
+    checkpoint has run."""
+    return case not in FOLD_GRIDS or Path(f"results/dc/{case}/grid.json").exists()
+
+
+def _dc_run_jobs():
+    """The wildcards of every grid run this config makes (the report's benchmark files;
+    a fold_fractions grid once its checkpoint has run)."""
+    return [{"case": c, "value": v} for c in DC_CASES if _resolved(c) for v in case_grid(c)]
+
+
+def _dc_check_jobs():
+    """The wildcards of every convergence-check run (dc_check.run) known now."""
+    return [
+        {"case": c, "value": Path(f).stem.rsplit("_", 1)[0][1:], "variant": v}
+        for c in DC_CASES
+        if _resolved(c)
+        for v, f in check_runs(c).items()
+    ]
+
+
 # the functions of pt.smk
 def _stability_dc(wc):
     """The case's DC dataset, when the case has DC runs: the file then says where each
@@ -440,6 +467,15 @@ def marked_png(name):
         category=category,
         subcategory=subcategory,
     )
+
+
+def pdf_run(wildcards=None):
+    """The main case's DC run drawn by figures 9-11 (and figure 2's spin shots): the run of
+    its grid nearest figures.pdf_hold_up in log M (a fold_fractions grid once resolved)."""
+    grid = case_grid(MAIN_CASE)
+    target = math.log(float(config["figures"]["pdf_hold_up"]))
+    name = min(grid, key=lambda v: (abs(math.log(grid[v]) - target), grid[v]))
+    return f"results/dc/{MAIN_CASE}/M{name}.nc"
 
 
 def _with_law_uncertainty(wildcards):

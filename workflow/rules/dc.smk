@@ -18,28 +18,6 @@ if FOLD_GRIDS and getattr(workflow, "is_main_process", True):
         )
 
 
-def _resolved(case):
-    """Whether the DC grid of a case is known now: from the config, or its fold_fractions
-    checkpoint has run."""
-    return case not in FOLD_GRIDS or Path(f"results/dc/{case}/grid.json").exists()
-
-
-def _dc_run_jobs():
-    """The wildcards of every grid run this config makes (the report's benchmark files;
-    a fold_fractions grid once its checkpoint has run)."""
-    return [{"case": c, "value": v} for c in DC_CASES if _resolved(c) for v in case_grid(c)]
-
-
-def _dc_check_jobs():
-    """The wildcards of every convergence-check run (dc_check.run) known now."""
-    return [
-        {"case": c, "value": Path(f).stem.rsplit("_", 1)[0][1:], "variant": v}
-        for c in DC_CASES
-        if _resolved(c)
-        for v, f in check_runs(c).items()
-    ]
-
-
 rule dc_run:
     input:
         unpack(_dc_run_inputs),

@@ -6,16 +6,6 @@ FIG14_CASES = [case_name(c["St"], c["Sh"]) for c in config["figures"]["fig14_cas
 WITH_DC = bool(config["figures"]["with_dc"]) and MAIN_CASE in DC_CASES
 
 
-def pdf_run(wildcards=None):
-    """The main case's DC run drawn by figures 9-11 (and figure 2's spin shots): the run of
-    its grid nearest figures.pdf_hold_up in log M (a fold_fractions grid once resolved)."""
-    grid = case_grid(MAIN_CASE)
-    target = math.log(float(config["figures"]["pdf_hold_up"]))
-    name = min(grid, key=lambda v: (abs(math.log(grid[v]) - target), grid[v]))
-    return f"results/dc/{MAIN_CASE}/M{name}.nc"
-
-
-
 PT_FLUX_FIGURES = ["03", "04", "05", "06"]  # rule fig_pt_main: both PT models and DC
 PT_PROFILE_FIGURES = ["07", "08"]  # rule fig_pt_profiles: numerical PT profiles
 PT_MAIN_FIGURES = PT_FLUX_FIGURES + PT_PROFILE_FIGURES

@@ -12,11 +12,20 @@ records:
   v_n sqrt(m / k_n), grows with the impact speed: past a few per cent of d the contact
   is no longer the small-deformation contact of Table 1), the largest of the whole run is
   stored beside it;
+- travel: how far a bed impact carries the particle during one normal contact time t_c,
+  |xi-| t_c / d; its 99th percentile over the window's bounces against dc.audit.travel_warn
+  and travel_fail. A grazing impact has a small normal speed, hence a small overlap, but at
+  a speed of hundreds it slides a good part of a bed sphere's width while in contact, and
+  its rebound then depends on k_n: the impact shots at 3 degrees lose 5 % of e_y between
+  speeds 20 and 50 (travels 0.02 and 0.05) and 30 % at 200 (0.2) with Table 1's k_n;
 - flights: the mean flight times the averaging window holds, its length over the mean
   flight time of its jumps, against dc.audit.min_flights (a steady state judged over a
   window of a few flights is not one);
 - drift: the difference of the mean flux between the halves of the window, in standard
   errors of that difference (block averages of each half), against dc.audit.drift_sigmas;
+  beside it, the lag-1 correlation of the window's block means (no bound: blocks that are
+  correlated make the block errors, and this standard error, too small by about
+  sqrt((1 + rho) / (1 - rho)));
 - grid: the highest particle centre above the fluid origin at a fluid update over the
   whole run, over dc.grid_height, against dc.audit.grid_fraction_warn (above the grid the
   fluid is the undisturbed flow's linear extension);
@@ -40,7 +49,7 @@ CHECK_PASS, CHECK_WARN, CHECK_FAIL, CHECK_NOT_MEASURED = 0, 1, 2, 3
 CHECK_FLAGS = {CHECK_PASS: "pass", CHECK_WARN: "warning", CHECK_FAIL: "failed",
                CHECK_NOT_MEASURED: "not_measured"}
 #: the checks, by the name of their verdict variable (check_<name>)
-CHECKS = ("overlap", "flights", "drift", "grid", "stalls")
+CHECKS = ("overlap", "travel", "flights", "drift", "grid", "stalls")
 #: the percentile of the contacts' largest overlaps held against the bounds
 OVERLAP_PERCENTILE = 99.0
 #: the kernel's stall guards by name, with the key that moves each (None: no key applies)
@@ -82,17 +91,30 @@ def half_drift(block_flux: np.ndarray) -> float:
     return float(diff / se)
 
 
+def block_correlation(block_flux: np.ndarray) -> float:
+    """The lag-1 correlation of the window's block means of the flux; NaN with fewer than
+    three blocks or no spread."""
+    values = np.asarray(block_flux, float)
+    values = values[np.isfinite(values)]
+    if values.size < 3:
+        return math.nan
+    a, b = values[:-1] - values.mean(), values[1:] - values.mean()
+    denominator = float(np.sum((values - values.mean()) ** 2))
+    return float(np.sum(a * b) / denominator) if denominator > 0 else math.nan
+
+
 def _level(value: float, warn: float, fail: float = math.inf) -> int:
     if not math.isfinite(value) and not value == math.inf:
         return CHECK_NOT_MEASURED
     return CHECK_FAIL if value > fail else CHECK_WARN if value > warn else CHECK_PASS
 
 
-def run_audit(bounds: AuditBounds, *, bed_overlaps, pair_overlaps, audit_record, counters,
-              window_time: float, flight_times, block_flux, grid_height: float) -> dict:
+def run_audit(bounds: AuditBounds, *, bed_overlaps, pair_overlaps, travels, audit_record,
+              counters, window_time: float, flight_times, block_flux, grid_height: float) -> dict:
     """The checks of one run (module docstring). bed_overlaps, pair_overlaps: the largest
     overlap over d of each contact of the averaging window (per bounce, per pair contact;
-    None without collisions); audit_record: the kernel's audit array (kernel.X_*);
+    None without collisions); travels: |xi-| t_c / d of each bounce of the window;
+    audit_record: the kernel's audit array (kernel.X_*);
     counters: the kernel's counters; window_time: the window's length; flight_times: its
     jumps' durations; block_flux: its block means of the flux. Returns the measured numbers
     and verdicts (check_<name>) by output name."""
@@ -105,16 +127,21 @@ def run_audit(bounds: AuditBounds, *, bed_overlaps, pair_overlaps, audit_record,
         out["pair_overlap_max"] = float(record[kernel.X_PAIR_OVERLAP])
         worst = np.nanmax([worst, out["pair_overlap_p99"], -math.inf])
         worst = math.nan if worst == -math.inf else float(worst)
+    travels = np.asarray(travels, float)
+    out["contact_travel_p99"] = percentile(travels)
+    out["contact_travel_max"] = float(np.max(travels)) if travels.size else math.nan
     flight_times = np.asarray(flight_times, float)
     mean_flight = float(flight_times.mean()) if flight_times.size else math.nan
     flights = window_time / mean_flight if mean_flight > 0 else (
         0.0 if window_time > 0 else math.nan)
     out["flights_per_particle"] = flights
     out["flux_drift"] = half_drift(block_flux)
+    out["flux_block_correlation"] = block_correlation(block_flux)
     out["grid_fraction"] = float(record[kernel.X_TOP]) / grid_height
     stalls = {name: int(counters[k]) for name, k in GUARD_VARIABLES.items()}
     out.update(stalls)
     out["check_overlap"] = _level(worst, bounds.overlap_warn, bounds.overlap_fail)
+    out["check_travel"] = _level(out["contact_travel_p99"], bounds.travel_warn, bounds.travel_fail)
     # (fewer flights than the bound warns; a window with no jump at all holds 0 flights)
     out["check_flights"] = (CHECK_NOT_MEASURED if not math.isfinite(flights)
                             else CHECK_WARN if flights < bounds.min_flights else CHECK_PASS)
@@ -143,6 +170,14 @@ def describe(checks: dict, bounds: AuditBounds, grid_height: float) -> list[str]
                      f"{'fail' if checks['check_overlap'] == CHECK_FAIL else 'warn'} = "
                      f"{bounds.overlap_fail if checks['check_overlap'] == CHECK_FAIL else bounds.overlap_warn:g}: "
                      "the contacts are too soft for these impact speeds (contact.k_n, or "
+                     "dc.k_n_scaling = overlap for the DC runs alone)")
+    if checks["check_travel"] in level:
+        bound = bounds.travel_fail if checks["check_travel"] == CHECK_FAIL else bounds.travel_warn
+        lines.append(f"travel {level[checks['check_travel']]}: the {OVERLAP_PERCENTILE:g}th "
+                     f"percentile of the bed impacts' travel in a contact time is "
+                     f"{checks['contact_travel_p99']:.3g} d, past dc.audit.travel_"
+                     f"{'fail' if checks['check_travel'] == CHECK_FAIL else 'warn'} = {bound:g}: "
+                     "the rebounds depend on k_n at these impact speeds (contact.k_n, or "
                      "dc.k_n_scaling = overlap for the DC runs alone)")
     if checks["check_flights"] == CHECK_WARN:
         lines.append(f"flights warning: the averaging window holds "

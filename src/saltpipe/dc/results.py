@@ -10,6 +10,7 @@ from dataclasses import asdict
 
 import numpy as np
 
+from ..dem.contact import contact_time
 from ..params import ContactLaw, DCOptions
 from . import audit, collisions, kernel
 from .statistics import JUMP_MEANS
@@ -57,6 +58,15 @@ def jump_table(state, opts: DCOptions) -> dict:
     out["rebound_angle"] = np.degrees(np.arctan2(out["rebound_vy"], out["rebound_vx"]))
     out["family"] = (out["jump_height"] >= opts.family_split_height).astype(np.int8)
     return out
+
+
+def contact_travel(bounces: dict, contact: ContactLaw) -> np.ndarray:
+    """|xi-| t_c / d of each bounce (bounce_table): how far the impact carries the particle
+    in one normal contact time against an immobile bed sphere, t_c of its mass d^3."""
+    d = np.asarray(bounces["diameter"], float)
+    speed = np.hypot(bounces["impact_vx"], bounces["impact_vy"])
+    times = np.array([contact_time(contact.k_n, contact.gamma_n, di**3) for di in d])
+    return speed * times / d if d.size else np.zeros(0)
 
 
 def run_status(status: int, checks: dict) -> int:
@@ -185,8 +195,10 @@ def results(state, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area,
     if opts.collisions == "binary":
         rows = state.collision_log[:state.n_collisions[0]]
         pair_overlaps = rows[rows[:, collisions.L_T] >= state.t_record - 1e-9, collisions.L_OVERLAP]
+    contact = contact or ContactLaw()
     checks = audit.run_audit(opts.audit, bed_overlaps=bounces["max_overlap"],
-                             pair_overlaps=pair_overlaps, audit_record=state.audit, counters=c,
+                             pair_overlaps=pair_overlaps, travels=contact_travel(bounces, contact),
+                             audit_record=state.audit, counters=c,
                              window_time=T, flight_times=jumps["flight_time"],
                              block_flux=blocks[:, 1], grid_height=opts.grid_height)
     status = run_status(state.status, checks)
@@ -199,7 +211,6 @@ def results(state, St, Sh, hold_up_target, opts: DCOptions, seed, dt, area,
     checks.update(stall_guard=int(record[K.X_STALL_GUARD]), stall_time=float(record[K.X_STALL_T]),
                   stall_impact_speed=float(record[K.X_STALL_IMPACT_SPEED]),
                   stall_overlap=float(record[K.X_STALL_OVERLAP]))
-    contact = contact or ContactLaw()
     meta = {"wall_time": state.wall_time, "seed": int(seed), "status": int(status),
             "contact_steps": int(c[K.C_CONTACT_STEPS]), "flight_steps": int(c[K.C_FLIGHT_STEPS]),
             "fine_steps": int(c[K.C_FINE_STEPS]), "touches": int(c[K.C_TOUCHES]),

@@ -2,10 +2,11 @@
 (dc.k_n_scaling = overlap), from the case's stable periodic trajectory (PT).
 
 The paper's DC settings suit its main case (St = 100, Sh = 0.05): flights of about 20 time
-units, jumps up to about 100 d, impact speeds up to about 25. A new (St, Sh) can have
+units, jumps up to about 100 d, impact speeds up to about 150. A new (St, Sh) can have
 flights ten times longer, jumps of thousands of d and impacts at hundreds: a window of
 2000 time units then holds a few flights, the fluid grid is too low, and Table 1's soft
-spring, sound at speed 25, is not at 900. The stable numerical PT member nearest the
+spring, whose contact carries a grazing particle a tenth of d at speed 100, carries it
+several d at speed 900. The stable numerical PT member nearest the
 run's M says in advance how long, how high and how fast the case's jumps are:
 
 - auto: with f = max(1, t_f / t_f,main), max_time, transient_min and steady_window are
@@ -35,8 +36,8 @@ MAX_GRID_HEIGHT = 1.0e5
 #: the grid must hold this many times the PT's jump height
 GRID_HEIGHTS = 3.0
 #: the impact speed at which the configured step budget is meant (about the paper's main
-#: case's largest, at M -> 0)
-REFERENCE_IMPACT_SPEED = 25.0
+#: case's largest, at M -> 0: 148)
+REFERENCE_IMPACT_SPEED = 150.0
 
 
 @dataclass(frozen=True)

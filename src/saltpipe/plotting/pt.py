@@ -57,24 +57,37 @@ def _against_hold_up(ax, analytic: xr.Dataset, numeric: xr.Dataset, name: str, l
 DC_COLOR = "C1"
 
 
+#: a DC run's marker by its status's class: converged (square), converged with warnings
+#: (diamond: the audit flagged a check; not an open marker, which is the PT's), not
+#: converged (cross: not steady, failed, runaway or invalid numerics)
+DC_MARKERS = {"converged": "s", "warnings": "D", "not converged": "x"}
+#: the DC status codes of each class (dc.results.STATUS_FLAGS)
+DC_STATUS_CLASSES = {"converged": (0,), "warnings": (4,), "not converged": (1, 2, 3, 5)}
+
+
 def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,
                         label: str | None = "DC", deposition: dict | None = None):
-    """DC means against the simulated hold-up as squares with their standard errors: filled
-    if the particles kept saltating, open (or the marker style `deposition`) in the
-    deposition regime (deposition == 1). Runs whose value is NaN (not converged, or nothing
-    measured) are left out."""
+    """DC means against the simulated hold-up with their standard errors, marked by their
+    status's class (DC_MARKERS): filled if the particles kept saltating, open (or the
+    marker style `deposition`) in the deposition regime (deposition == 1). Runs whose
+    value is NaN (nothing measured) are left out."""
     x, y = dc["hold_up"].values.astype(float), dc[name].values.astype(float)
     err = dc[name + "_err"].values.astype(float) if name + "_err" in dc else np.zeros(x.size)
     err = np.where(np.isfinite(err), err, 0.0)
     lower = np.minimum(err, 0.9 * np.abs(y))    # (a log axis cannot draw a bar below 0)
     deposit = (dc["deposition"].values == 1) if "deposition" in dc else np.zeros(x.size, bool)
+    status = dc["status"].values.astype(int) if "status" in dc else np.zeros(x.size, int)
     keep = np.isfinite(x) & np.isfinite(y) & (x > 0)
-    for mask, style, lab in ((keep & ~deposit, {}, label),
-                             (keep & deposit, deposition or {"mfc": "none"},
-                              label and label + ", deposition")):
-        if mask.any():
-            ax.errorbar(x[mask], y[mask], yerr=(lower[mask], err[mask]), fmt="s", color=color, ms=3.5,
-                        elinewidth=0.6, capsize=1.5, label=lab, zorder=3, **style)
+    for kind, marker in DC_MARKERS.items():
+        of_kind = keep & np.isin(status, DC_STATUS_CLASSES[kind])
+        suffix = "" if kind == "converged" else f", {kind}"
+        for mask, style, lab in ((of_kind & ~deposit, {}, label and label + suffix),
+                                 (of_kind & deposit, deposition or {"mfc": "none"},
+                                  label and label + suffix + ", deposition")):
+            if mask.any():
+                ax.errorbar(x[mask], y[mask], yerr=(lower[mask], err[mask]), fmt=marker,
+                            color=color, ms=3.5, elinewidth=0.6, capsize=1.5, label=lab,
+                            zorder=3, **style)
 
 
 def _pair(analytic, numeric, names, labels, logy=(False, False), dc=None):
@@ -234,7 +247,7 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
     markers = "sov^D"
     with figure_style():
         fig, ax = plt.subplots(figsize=(SINGLE_WIDTH, 3.6))
-        any_dc = False
+        any_dc, classes = False, set()
         for k, (nu, an) in enumerate(zip(numerics, analytics)):
             dc = _matching_dc(nu, k, dcs)
             if dc is not None and dc.sizes.get("hold_up_target", 0):
@@ -242,6 +255,9 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
                 _dc_against_hold_up(ax, dc, "flux", color=f"C{k}", label=None,
                                     deposition={"fillstyle": "bottom"})
                 any_dc = True
+                codes = dc["status"].values if "status" in dc else []
+                classes |= {kind for kind, of in DC_STATUS_CLASSES.items()
+                            if np.isin(codes, of).any()}
             if nu.sizes.get("rebound_vy", 0) == 0:
                 continue
             x, y, stable = _series(nu, "flux")
@@ -256,6 +272,9 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
         ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="numerical PT, stable (open)")
         if any_dc:
             ax.plot([], [], "s", color="0.3", ms=3.5, label="DC (filled)")
+            for kind in ("warnings", "not converged"):
+                if kind in classes:
+                    ax.plot([], [], DC_MARKERS[kind], color="0.3", ms=3.5, label=f"DC, {kind}")
         ax.plot([], [], "--", color="0.3", lw=0.9, label="small-M law (C7)")
         ax.set(xscale="log", yscale="log", xlabel=HOLD_UP_LABEL, ylabel=FLUX_LABEL)
         legend_below(fig, ncols=2)
