@@ -53,7 +53,7 @@ def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, 
                                   CONTACT.kernel_array(), dt,
                                   10**8, flight_step, C_D, U, dz, ST, SH, z0, 0.0, p["jumps"],
                                   p["n_jumps"], p["bounces"], p["n_bounces"], p["counters"], True,
-                                  p["acc"], p["audit"], 100_000, 20.0, *torque)
+                                  p["acc"], p["audit"], 100_000, 20.0, kernel.SPEED_BOUND, *torque)
     else:
         kernel._advance_uniform(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                 p["book"], p["flags"], *args, bed.top, CONTACT.kernel_array(), dt, C_D, U, dz,
@@ -632,7 +632,7 @@ def test_a_resting_particle_is_frozen_and_costs_nothing(bed):
                                   bed.x, bed.y, bed.radius, bed.period, bed.top, CONTACT.kernel_array(), dt, 10**8, 0.5,
                                   C_D, U, 0.5, ST, SH, bed.top, 0.01, p["jumps"], p["n_jumps"],
                                   p["bounces"], p["n_bounces"], p["counters"], True, p["acc"],
-                                  p["audit"], 100_000, 20.0)
+                                  p["audit"], 100_000, 20.0, kernel.SPEED_BOUND)
         if p["phase"][0] == kernel.FROZEN:
             break
     assert p["phase"][0] == kernel.FROZEN

@@ -182,6 +182,9 @@ def test_the_stall_message_names_the_guard_the_impact_and_the_key():
         assert part in text, (part, text)
     record[kernel.X_STALL_GUARD] = kernel.GUARD_NONFINITE
     assert "no key applies" in audit.stall_message(record, counters)
+    # the cycles guard on a bounce that never took a contact step: the chatter of a fault
+    record[kernel.X_STALL_GUARD], record[kernel.X_STALL_OVERLAP] = kernel.GUARD_CYCLES, 0.0
+    assert "never took a contact step" in audit.stall_message(record, counters)
 
 
 # --- numerics that follow the run (dc/scaling.py) ----------------------------------------

@@ -56,7 +56,8 @@ OVERLAP_PERCENTILE = 99.0
 GUARDS = {kernel.GUARD_CYCLES: ("cycles", "dc.stall_max_cycles"),
           kernel.GUARD_BUDGET: ("step budget", "dc.stall_step_budget"),
           kernel.GUARD_NONFINITE: ("non-finite state", None),
-          kernel.GUARD_SPEED: (f"speed bound |v_x| >= {kernel.SPEED_BOUND:g}", None)}
+          kernel.GUARD_SPEED: (f"speed bound |v_x| >= max({kernel.SPEED_BOUND:g}, 2 St Sh "
+                               "grid_height)", None)}
 #: the guards' codes as flags of an output variable (0: no stall)
 GUARD_FLAGS = {0: "none", kernel.GUARD_CYCLES: "cycles", kernel.GUARD_BUDGET: "step_budget",
                kernel.GUARD_NONFINITE: "non_finite", kernel.GUARD_SPEED: "speed_bound"}
@@ -209,7 +210,11 @@ def stall_message(audit_record, counters) -> str:
         return f"{int(counters[kernel.C_STALLS])} particle-intervals stalled ({counts})"
     name, key = GUARDS[guard]
     overlap = record[kernel.X_STALL_OVERLAP]
-    if key is not None:
+    if guard == kernel.GUARD_CYCLES and overlap == 0.0:
+        remedy = ("its bounce never took a contact step: a touch and a separation at once, "
+                  "over and over (a kernel fault: report it; raising dc.stall_max_cycles "
+                  "only delays the stall)")
+    elif key is not None:
         remedy = f"raise {key}"
         if overlap > 0.05:
             remedy += (" if the work is genuine; with an overlap this large the contact is "

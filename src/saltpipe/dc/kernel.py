@@ -88,7 +88,9 @@ N_COUNTERS = 15
 #: C_STALLS and in the guard's own counter): more flight/contact cycles than max_cycles
 #: (dc.stall_max_cycles) in one fluid interval; more contact steps than step_budget fluid
 #: intervals' worth (dc.stall_step_budget) in one fluid interval; a non-finite state; a
-#: horizontal speed of SPEED_BOUND or more
+#: horizontal speed of speed_bound or more: SPEED_BOUND, or twice the undisturbed flow's
+#: speed at the top of the fluid grid, St Sh grid_height, where that is larger (advance:
+#: particles can move no faster than the fluid, which is never faster than that)
 GUARD_CYCLES, GUARD_BUDGET, GUARD_NONFINITE, GUARD_SPEED = 1, 2, 3, 4
 GUARD_COUNTERS = {GUARD_CYCLES: C_STALL_CYCLES, GUARD_BUDGET: C_STALL_BUDGET,
                   GUARD_NONFINITE: C_STALL_NONFINITE, GUARD_SPEED: C_STALL_SPEED}
@@ -512,7 +514,7 @@ def _advance_uniform(p, t, t_end, pos, vel, spin, radius, phase, book, flags,
 # inlined: as a call (with an array argument, U) on the collision-free flight path it cost
 # 6 % of a multirate run (benchmarks/dc.py: 0.126 against 0.119 ms per t.u. at M = 1.2e-2)
 @njit(cache=True, inline="always")
-def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0):
+def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0, speed_bound):
     """(True, u_a, g) if the flight from (x, y, vx, vy) over h is one closed-form step
     (flight.state with U = u_a + g (y' - y)): it neither reaches its apex nor enters the
     bed's reach (centre height y_reach), and its state is finite; g is the chord of the
@@ -520,7 +522,7 @@ def _single_flight(x, y, vx, vy, h, y_reach, c_d, U, dz, St, Sh, z0):
     if y > y_reach and flight.apex_time(vy, c_d) > h:
         y1, _ = flight.vertical(h, y, vy, c_d)
         if (y1 > y_reach and math.isfinite(x) and math.isfinite(y)
-                and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < SPEED_BOUND):
+                and math.isfinite(vx) and math.isfinite(vy) and abs(vx) < speed_bound):
             u_a, g_a = fluid.velocity(y - z0, U, dz, St, Sh)
             if abs(y1 - y) > 1e-9:
                 u_b, _ = fluid.velocity(y1 - z0, U, dz, St, Sh)
@@ -534,12 +536,13 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
                        flags, bx, by, br, period, y_reach_bed, law, dt,
                        max_steps, flight_step, c_d, U, dz, St, Sh, z0, freeze_speed,
                        jumps, n_jumps, bounces, n_bounces, counters, recording, acc_p,
-                       audit, max_cycles, step_budget, fluid_torque=FLUID_TORQUE_NONE):
+                       audit, max_cycles, step_budget, speed_bound,
+                       fluid_torque=FLUID_TORQUE_NONE):
     """Advance particle p from t to t_end: closed-form flights, event-located touches and
     the DEM contact phase. acc_p[0] accumulates the contact impulse per unit mass (x); the
     contacts' overlaps go to the bounce's book and the audit; a particle past a guard
     (max_cycles cycles, step_budget intervals' worth of contact steps, a non-finite state,
-    SPEED_BOUND) stalls (_stall)."""
+    speed_bound) stalls (_stall)."""
     r = radius[p]
     mass = (2.0 * r) ** 3
     inertia = 0.1 * mass * (2.0 * r) ** 2
@@ -620,7 +623,7 @@ def _advance_multirate(p, t, t_end, pos, vel, spin, radius, phase, active, n_act
                                     y_reach)
         finite = (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
                   and math.isfinite(vy) and math.isfinite(h))
-        if u_hit == NON_FINITE_FLIGHT or not (finite and abs(vx) < SPEED_BOUND):
+        if u_hit == NON_FINITE_FLIGHT or not (finite and abs(vx) < speed_bound):
             _stall(p, GUARD_SPEED if finite and u_hit != NON_FINITE_FLIGHT else GUARD_NONFINITE,
                    t, vx, vy, book, counters, audit)
             phase[p] = STALLED
@@ -888,7 +891,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                        bounces, n_bounces, counters, recording, acc, fluid_torque, domain,
                        log, n_log, cc, partner, order, work, todo, pieces, bounds, n_pieces,
                        pairs, events, event_pairs, scratch, stack, resolve, audit, max_cycles,
-                       step_budget):
+                       step_budget, speed_bound):
     """One fluid interval [t, t_end] of the multi-rate mode with binary collisions
     (collisions.py): the particles in flight above the bed's reach at the interval's start
     are cut into pieces of closed-form flight (one over the interval, _single_flight, or,
@@ -930,7 +933,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
         elif phase[p] == FLIGHT and dt_fluid <= flight_step:
             x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
             single, u_a, g = _single_flight(x, y, vx, vy, h, y_reach_bed + r, c_d, U, dz,
-                                            St, Sh, z0)
+                                            St, Sh, z0, speed_bound)
             if single:
                 # (indexed, not through row views: this loop runs for every particle)
                 todo[p] = _PIECE
@@ -940,7 +943,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                 _set_bounds(bounds, p, 0, collisions.bounds_of(x, y, vx, vy, u_a, g, y1, vy1, h))
                 n_pieces[p] = 1
             elif (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx)
-                  and math.isfinite(vy) and abs(vx) < SPEED_BOUND):
+                  and math.isfinite(vy) and abs(vx) < speed_bound):
                 n_pieces[p] = _flight_pieces(pieces[p], t, t_end, x, y, vx, vy, spin[p],
                                              y_reach_bed + r, flight_step, c_d, U, dz, St,
                                              Sh, z0, fluid_torque)
@@ -1052,7 +1055,7 @@ def _advance_colliding(t, t_end, dt_fluid, pos, vel, spin, radius, volume, phase
                            law, dt, max_steps, flight_step, c_d,
                            U, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
                            n_bounces, counters, recording, acc_p, audit, max_cycles,
-                           step_budget, fluid_torque)
+                           step_budget, speed_bound, fluid_torque)
         if recording:
             acc[A_CONTACT] += volume[p] * acc_p[0]
             acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0[p] - acc_p[0] - impulse[p])
@@ -1096,6 +1099,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
     """
     n_p = pos.shape[0]
     n_bins = moments.shape[1]
+    speed_bound = max(SPEED_BOUND, 2.0 * St * Sh * n_bins * dz)
     snap = np.zeros((4, n_bins))
     z = np.empty(n_p)
     acc_p = np.zeros(1)
@@ -1208,7 +1212,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                                n_collisions, collision_counters, collision_partner, order,
                                work, todo, pieces, bounds, n_pieces, pairs, events,
                                event_pairs, scratch, stack, collision_resolve, audit,
-                               max_cycles, step_budget)
+                               max_cycles, step_budget, speed_bound)
             t = t_end
             if counters[C_ABOVE_GRID] > 0:
                 # a particle above the fluid grid: the run has run away (run.runaway), and
@@ -1238,7 +1242,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                 h = t_end - t
                 x, y, vx, vy = pos[p, 0], pos[p, 1], vel[p, 0], vel[p, 1]
                 single, u_a, g = _single_flight(x, y, vx, vy, h, y_reach_bed + radius[p],
-                                                c_d, Uv, dz, St, Sh, z0)
+                                                c_d, Uv, dz, St, Sh, z0, speed_bound)
                 if single:
                     counters[C_FLIGHT_STEPS] += 1
                     x, y, vx, vy = flight.state(h, x, y, vx, vy, c_d, u_a, g)
@@ -1259,7 +1263,7 @@ def advance(n_intervals, k0, dt_fluid, mode, two_way, pos, vel, spin, radius, vo
                                    law, dt, max_steps, flight_step, c_d,
                                    Uv, dz, St, Sh, z0, freeze_speed, jumps, n_jumps, bounces,
                                    n_bounces, counters, recording, acc_p, audit, max_cycles,
-                                   step_budget, fluid_torque)
+                                   step_budget, speed_bound, fluid_torque)
             if recording:
                 acc[A_CONTACT] += volume[p] * acc_p[0]
                 acc[A_DRAG] += volume[p] * (vel[p, 0] - vx0 - acc_p[0])

@@ -36,7 +36,8 @@ register({
     "stalls_cycles": ("1", "stalls by the guard 'cycles' (dc.stall_max_cycles)"),
     "stalls_step_budget": ("1", "stalls by the guard 'step budget' (dc.stall_step_budget)"),
     "stalls_non_finite": ("1", "stalls by a non-finite state (no key applies)"),
-    "stalls_speed_bound": ("1", "stalls by the speed bound |v_x| >= 1e5 (no key applies)"),
+    "stalls_speed_bound": ("1", "stalls by the speed bound |v_x| >= max(1e5, 2 St Sh grid_height) "
+                                "(no key applies)"),
     "stall_guard": ("1", "the guard of the run's first stall"),
     "stall_time": (TIME, "time of the run's first stall (0: none)"),
     "stall_impact_speed": (VELOCITY, "impact speed of the bounce in which the run's first "
