@@ -60,9 +60,9 @@ DC_COLOR = "C1"
 #: a DC run's marker by its status's class: converged (square), converged with warnings
 #: (diamond: the audit flagged a check; not an open marker, which is the PT's), not
 #: converged (cross: not steady, failed, runaway or invalid numerics)
-DC_MARKERS = {"converged": "s", "warnings": "D", "not converged": "x"}
+DC_MARKERS = {"converged": "s", "with warnings": "D", "not converged": "x"}
 #: the DC status codes of each class (dc.results.STATUS_FLAGS)
-DC_STATUS_CLASSES = {"converged": (0,), "warnings": (4,), "not converged": (1, 2, 3, 5)}
+DC_STATUS_CLASSES = {"converged": (0,), "with warnings": (4,), "not converged": (1, 2, 3, 5)}
 
 
 def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,
@@ -272,7 +272,7 @@ def fig14(numerics: list, analytics: list, dcs: list | None = None):
         ax.plot([], [], "o", color="0.3", mfc="none", ms=3.5, label="numerical PT, stable (open)")
         if any_dc:
             ax.plot([], [], "s", color="0.3", ms=3.5, label="DC (filled)")
-            for kind in ("warnings", "not converged"):
+            for kind in ("with warnings", "not converged"):
                 if kind in classes:
                     ax.plot([], [], DC_MARKERS[kind], color="0.3", ms=3.5, label=f"DC, {kind}")
         ax.plot([], [], "--", color="0.3", lw=0.9, label="small-M law (C7)")
