@@ -161,6 +161,10 @@ def _dataset(writer, request, tmp_path):
         from test_threshold import threshold_study_file
 
         return threshold_study_file(tmp_path)[0]
+    if writer == "sweep":
+        from test_sweep_file import fake_sweep
+
+        return fake_sweep(tmp_path)[0]
     if writer == "dc_extremes":
         section, stage = _dc_extremes()
         stage(section, tmp_path / "dc_extremes.nc")
@@ -180,7 +184,8 @@ WRITERS = {"shots": "shots_dataset", "law": "law_dataset", "sensitivity": "sensi
            "dc_stability": "dc_stability_variables", "switch_study": "switch_study_dataset",
            "switch_study_random_bed": "switch_study_dataset",
            "dc_convergence": "dc_convergence_dataset", "dc_extremes": "dc_extremes_dataset",
-           "threshold_study": "threshold_study_dataset", "law_uncertainty": "law_uncertainty_dataset"}
+           "threshold_study": "threshold_study_dataset", "law_uncertainty": "law_uncertainty_dataset",
+           "sweep": "sweep_dataset"}
 
 
 def test_every_writer_of_saltpipe_io_is_checked():

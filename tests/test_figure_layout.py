@@ -13,10 +13,11 @@ import xarray as xr
 from figure_layout import layout_problems
 from saltpipe import io, plotting
 from saltpipe.config import read_yaml
-from saltpipe.plotting import analytic, dc, pt, rebound, studies
+from saltpipe.plotting import analytic, dc, pt, rebound, studies, sweep
 from saltpipe.pt.analytic import critical_shields_table, trajectory
 from test_figures_dc import fake_case, fake_law, fake_numeric, fake_run, fake_spin
 from test_law_uncertainty import fake_law_study
+from test_sweep_file import fake_sweep
 from test_report import _study as dc_knob_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -126,7 +127,23 @@ def figures(analytic_datasets, make_torque_study, make_switch_study):
         "switch_study.collisions": lambda: studies.switch_study(make_switch_study("collisions")),
         "threshold_study": lambda: studies.threshold_study(fake_threshold_study()),
         "law_uncertainty_study": lambda: studies.law_uncertainty_study(fake_law_study()),
+        **{name: (lambda name=name: _sweep_figure(name))
+           for name in ("sweep_scaling", "sweep_map", "sweep_flux")},
     }
+
+
+def _sweep_figure(name: str):
+    """A sweep figure of the four cases of test_sweep_file (one below the threshold, one
+    not converged, one with warnings)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        path, sources = fake_sweep(Path(folder))
+        ds = io.open_dataset(path).load()
+    if name != "sweep_flux":
+        return getattr(sweep, name)(ds)
+    return sweep.sweep_flux(ds, {c: v[1] for c, v in sources.items()},
+                            {c: v[2] for c, v in sources.items()})
 
 
 def fake_threshold_study():
@@ -143,14 +160,16 @@ def fake_threshold_study():
 FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10",
            "fig11", "fig12", "fig13", "fig14", "shot_work_precision", "pt.work_precision",
            "dc.work_precision", "switch_study", "switch_study.random_bed",
-           "switch_study.collisions", "threshold_study", "law_uncertainty_study"]
+           "switch_study.collisions", "threshold_study", "law_uncertainty_study",
+           "sweep_scaling", "sweep_map", "sweep_flux"]
 
 
 def test_every_figure_function_is_checked(analytic_datasets, make_torque_study, make_switch_study):
     found = set()
-    for module in (analytic, dc, pt, rebound, studies):
+    for module in (analytic, dc, pt, rebound, studies, sweep):
         for name in dir(module):
-            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|switch_study|\w+_study", name):
+            if re.fullmatch(r"fig\d\d|work_precision|shot_work_precision|switch_study|\w+_study"
+                            r"|sweep_[a-z]+", name):
                 found.add(f"{module.__name__.split('.')[-1]}.{name}" if name == "work_precision"
                           else name)
     # (switch_study is checked on each kind of study: its panels differ)

@@ -4,13 +4,16 @@ A reproducible pipeline for Valance & Berzi (J. Fluid Mech. 2022): periodic-traj
 models, their stability and, in later stages, DEM impact shots and DC simulations.
 
 saltpipe.open_results(kind, results="results") reads one kind of per-case output of a
-sweep back as one object (saltpipe.io.results); saltpipe.load_config(path) reads and
+sweep back as one object (saltpipe.io.results); saltpipe.open_sweep(path="results/sweep.nc")
+reads a sweep's own result on its axes, (St, Sh) or (St, Sh_over_critical)
+(saltpipe.io.sweep); saltpipe.load_config(path) reads and
 validates a config file as the workflow does, its sweep section expanded into cases
 (Sh_over_critical resolved with the analytical PT's Sh_c of the paper's law).
 """
 from ._version import __version__
 
-__all__ = ["__version__", "open_results", "load_config", "analytic_critical_shields"]
+__all__ = ["__version__", "open_results", "open_sweep", "load_config",
+           "analytic_critical_shields"]
 
 
 def __getattr__(name):
@@ -19,6 +22,10 @@ def __getattr__(name):
         from .io.results import open_results
 
         return open_results
+    if name == "open_sweep":
+        from .io.sweep import open_sweep
+
+        return open_sweep
     if name == "load_config":
         from .config import load_config
 

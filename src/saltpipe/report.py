@@ -31,7 +31,9 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from . import io
+from . import io, sweep_answers
+from .dc.status import STATUS_CLASSES as DC_STATUS_CLASSES
+from .dc.statistics import SMALL_HOLD_UP_SPAN, small_hold_up_slope
 from .pt.numeric import STATUS_FLAGS as PT_STATUS_FLAGS
 from .timing import parse_compile_time
 
@@ -467,9 +469,9 @@ AUDIT_COLUMNS = (("contact_overlap_p99", "overlap p99 / d", 2),
                  "flights in window", 3), ("flux_drift", "drift (SE)", 2),
                  ("grid_fraction", "top / grid", 2), ("stalls", "stalls", 3),
                  ("impacts_in_law_range", "impacts in law range", 2))
-#: the DC status classes (figures: plotting.pt.DC_STATUS_CLASSES)
-STATUS_CLASSES = {"converged": (0,), "converged with warnings": (4,),
-                  "not converged": (1, 2, 3, 5)}
+#: the DC status classes by their headers (dc.results.STATUS_CLASSES)
+STATUS_CLASSES = {("converged with warnings" if k == "with_warnings" else k.replace("_", " ")): v
+                  for k, v in DC_STATUS_CLASSES.items()}
 
 
 def _audit_section(doc: Document, dcs: dict):
@@ -675,10 +677,11 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
         if dc is not None:
             k = int(np.argmin(dc["hold_up"].values))
             M_k = float(dc["hold_up_target"].values[k])
-            slope_dc = float(dc["flux"].values[k] / dc["hold_up"].values[k])
-            err = float(dc["flux_err"].values[k] / dc["hold_up"].values[k])
+            fit = small_hold_up_slope(dc["hold_up"].values, dc["flux"].values, dc["flux_err"].values)
+            slope_dc, err = fit["slope"], fit["slope_err"]
             torque_slope = _study_value(torque, "flux", M_k) / float(dc["hold_up"].values[k])
-            _row(rows, f"Q/M at the smallest M ({g(dc['hold_up'].values[k], 2)}): DC against PT",
+            _row(rows, f"Q/M at small M (fit Q = s M over the {fit['runs']} runs up to M = "
+                 f"{g(fit['largest'], 2)}): DC against PT",
                  f"PT: {g(slope_pt)}", pm(slope_dc, err), "figure 3 ('good quantitative agreement')",
                  _verdict(slope_dc, slope_pt, 0.2, err),
                  _causes(slope_dc, slope_pt, [("fluid torque on the particles' spin",
@@ -697,10 +700,10 @@ def _fidelity(doc: Document, law, sensitivity, numerics: dict, dcs: dict, pdf_ru
                 _row(rows, f"DC {sym} / PT {sym} at small M (mean over the {int(small.sum())} runs "
                      f"within a factor {g(SMALL_HOLD_UP_SPAN)} of the smallest M)", g(c["value"]),
                      g(ratio), c["source"],
-                     _verdict(ratio, c["value"], 0.3),
+                     _verdict(ratio, c["value"], c["tolerance"]),
                      _causes(ratio, c["value"], [("fluid torque on the particles' spin",
                                                   f"studies/fluid_torque {name}", with_torque, None)],
-                             0.3))
+                             c["tolerance"]))
             for name, label in (("concentration_bed", "c(0)"), ("particle_stress_bed", "s(0)")):
                 if name in dc and name in nu:
                     # the smallest M whose value is known to 10 %
@@ -787,9 +790,6 @@ def _shot_e_small_angles(law: xr.Dataset) -> float:
 
 # --- study: the fluid torque --------------------------------------------------------------
 #: "small M" for the paper's figure-5 claim: the study's runs within this factor of its smallest M
-SMALL_HOLD_UP_SPAN = 10.0
-
-
 def _pooled(values, errors, counts):
     """Count-weighted mean of per-run means and its standard error."""
     v, e, n = (np.asarray(a, float) for a in (values, errors, counts))
@@ -995,7 +995,8 @@ def _fluid_torque_section(doc: Document, ds: xr.Dataset, law: xr.Dataset | None 
     small = (M <= SMALL_HOLD_UP_SPAN * M.min()) if M.size else np.zeros(0, bool)
     ratio = {a: {q: float(np.nanmean(arm[a][q].values[small] / ds["pt_stable_" + q].values[small]))
                  if small.any() else np.nan for q in ("jump_height", "jump_length")} for a in arms}
-    verdict = {a: {q: _verdict(ratio[a][q], claim["value"], 0.3) for q in ratio[a]} for a in arms}
+    verdict = {a: {q: _verdict(ratio[a][q], claim["value"], claim["tolerance"]) for q in ratio[a]}
+               for a in arms}
     half = all(v.startswith("agrees") for v in verdict["stokes"].values())
     was = all(v.startswith("agrees") for v in verdict["none"].values())
     answers = [["Does the torque bring the DC H and L to 'roughly half' of the PT's at small M "
@@ -1205,6 +1206,112 @@ def _law_uncertainty_section(doc: Document, ds: xr.Dataset, pt_conv: xr.Dataset 
 
 
 # --- cost --------------------------------------------------------------------------------
+def _span_text(span, digits: int = 3) -> str:
+    low, high = span
+    if not math.isfinite(low):
+        return "none"
+    return g(low, digits) if low == high else f"{g(low, digits)}–{g(high, digits)}"
+
+
+def _sweep_section(doc: Document, ds: xr.Dataset):
+    """The sweep as one result (results/sweep.nc): every case in two tables, the three
+    figures, and the four answers of saltpipe.sweep_answers with their numbers."""
+    doc.heading(1, "Sweep")
+    n = ds.sizes["case"]
+    doc.para(f"{n} cases (results/sweep.nc; saltpipe.open_sweep reads it on the sweep's axes). "
+             "Q/M at small M: the DC's fit Q = s M through the origin over its runs within a "
+             f"factor {g(SMALL_HOLD_UP_SPAN)} of the grid's least M, the numerical PT's limit "
+             "M → 0 (its stable branch's member of largest rebound velocity), and the "
+             "small-M law (C7) of Appendix C with its large-β form (C8), β of (C5), all with the "
+             "fitted rebound law. Sh_c: the numerical PT's transport threshold.")
+    names = [str(c) for c in ds["case"].values]
+    classes = sweep_answers.departure_class(ds)
+    rows = []
+    for k, case in enumerate(names):
+        v = {name: ds[name].values[k] for name in ds.data_vars if ds[name].dims == ("case",)}
+        rows.append([case, g(v["shields_over_critical"]), g(v["beta_c5"]), g(v["critical_shields_numeric"]),
+                     g(v["fold_hold_up"]), pm(v["dc_flux_per_hold_up"], v["dc_flux_per_hold_up_err"]),
+                     f"{int(v['dc_slope_runs'])}", g(v["flux_per_hold_up_stable_end"]),
+                     g(v["flux_per_hold_up_c7"]), g(v["flux_per_hold_up_c8"]),
+                     g(v["small_hold_up"], 2),
+                     g(v["dc_small_flux"] / v["pt_small_flux"]) if v["pt_small_flux"] > 0 else "n/a",
+                     g(v["dc_small_jump_height"] / v["pt_small_jump_height"])
+                     if v["pt_small_jump_height"] > 0 else "n/a",
+                     g(v["dc_max_flux_hold_up_over_fold"], 2), g(v["dc_deposition_hold_up"], 2)])
+    doc.table(["case", "Sh/Sh_c", "β", "Sh_c", "M_max", "Q/M DC", "runs fitted", "Q/M PT",
+               "(C7)", "(C8)", "least M", "Q DC/PT", "H DC/PT", "M of max Q / M_max",
+               "first M deposited"], rows,
+              "Every case: thresholds, fold, Q/M at small M, DC against the stable PT at the "
+              "grid's least M, and the DC's maximum (results/sweep.nc)")
+    rows = []
+    for k, case in enumerate(names):
+        v = {name: ds[name].values[k] for name in ds.data_vars if ds[name].dims == ("case",)}
+        rows.append([case, status_name(ds["dc_small_status"], v["dc_small_status"]),
+                     f"{int(v['dc_small_checks_failed'])}",
+                     "/".join(str(int(v[f"dc_runs_{c}"])) for c in DC_STATUS_CLASSES),
+                     g(v["dc_worst_overlap_p99"], 2), g(v["dc_worst_travel_p99"], 2),
+                     g(v["dc_impacts_in_law_range"], 2),
+                     status_name(ds["pt_small_in_law_range"], v["pt_small_in_law_range"]),
+                     f"{int(v['dc_check_departures'])}",
+                     classes[k] or ("below the PT threshold" if v["below_threshold"] == 1
+                                    else "no DC runs")])
+    doc.table(["case", "least-M run", "its checks failed", "runs converged/with warnings/not",
+               "worst overlap p99 / d", "worst travel p99 / d", "impacts in law range",
+               "PT impact at least M", "check departures", "class"], rows,
+              "The validity audit summarised per case, and the class each case falls in")
+    for name in ("sweep_scaling", "sweep_map", "sweep_flux"):
+        doc.figure(f"figures/{name}.png")
+    agreed = sweep_answers.agreement(ds)
+    tol = 100 * agreed["tolerance"]
+    comparable = int(agreed["cases"].sum())
+    lines = []
+    for key, what in (("c7", "(C7)"), ("pt", "the numerical PT's")):
+        a = agreed[key]
+        lines.append(f"with {what}: {int(a['agrees'].sum())} of {comparable} cases agree "
+                     f"(St {_span_text(a['St'])}, Sh/Sh_c {_span_text(a['Sh_over_critical'])}, "
+                     f"β {_span_text(a['beta'])}); the least β of a departing case is "
+                     f"{g(a['first_departure_beta'])}")
+    doc.heading(2, "Answers")
+    doc.para(f"1. Over which St, Sh/Sh_c and β does the DC's Q/M agree within {tol:.0f} % (or "
+             f"within two standard errors)? Of the {comparable} cases above the threshold with DC "
+             "runs, " + "; ".join(lines) + ".")
+    dep = sweep_answers.departures(ds, agreed)
+    counts = ", ".join(f"{c}: {dep['counts'][c]}" for c in sweep_answers.DEPARTURE_CLASSES)
+    each = "; ".join(f"{case} {cls} (DC/(C7) {g(r7)}, DC/PT {g(rp)})"
+                     for case, (cls, r7, rp) in dep["cases"].items())
+    doc.para("2. Where it departs, why? Each departing case in one class: DC numerics (its "
+             "least-M run failed an audit check or did not converge, or its convergence check "
+             "departs by more than 3 σ and 10 %), PT law extrapolated (the stable PT member at "
+             "that M impacts outside the impact shots' calibrated range), both, or neither (the "
+             f"model's physics as far as the checks can tell). {len(dep['cases'])} cases depart "
+             f"({counts}): " + (each or "none") + ".")
+    claim = paper_claims()["dc_over_pt_height_small_hold_up"]
+    top = sweep_answers.largest_beta(ds, claim)
+    if top is None:
+        doc.para("3. At the largest β: no case above the threshold has DC runs.")
+    else:
+        def words(r):
+            return (f"{r['case']} (β {g(r['beta'])}, Sh/Sh_c {g(r['Sh_over_critical'])}, "
+                    f"M {g(r['hold_up'], 2)}, class {r['class']}): Q_DC/Q_PT "
+                    f"{pm(r['Q'], r['Q_err'])}, H_DC/H_PT {pm(r['H'], r['H_err'])} — "
+                    + ("within" if r["half"] else "not within") +
+                    f" the paper's 'roughly half' ({g(claim['value'])} within "
+                    f"{100 * claim['tolerance']:.0f} %)")
+        trusted = top["trusted"]
+        doc.para("3. At the largest β reached, at the grid's least M: " + words(top["largest"])
+                 + ". At the largest β whose DC passes its checks: "
+                 + (words(trusted) if trusted is not None else "none") + ".")
+    below = sweep_answers.below_threshold(ds)
+    if not below:
+        doc.para("4. Transport below the PT threshold: no case below it has DC runs.")
+    else:
+        doc.para("4. Does the DC carry a flux below the PT threshold? " + "; ".join(
+            f"{b['case']} at Sh/Sh_c {g(b['Sh_over_critical'])}: "
+            + ("yes" if b["transport"] else "no sustained transport")
+            + f", {b['saltating']} of {b['runs']} runs keep a flux without deposition, "
+            f"Q/M {pm(b['slope'], b['slope_err'])} (least-M run {b['status']})" for b in below) + ".")
+
+
 def read_benchmarks(paths, logs=None) -> dict[str, list[tuple[str, float, float, float]]]:
     """{rule: [(job, wall s, max RSS MB, numba compile s)]} from Snakemake benchmark files
     named benchmarks/out/<rule>/<job>.tsv (missing files are skipped); the compile time is
@@ -1475,6 +1582,8 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     law_study = _open(paths.get("law_uncertainty"))
     if law_study is not None:
         _law_uncertainty_section(doc, law_study, pt_conv)
+    if paths.get("sweep"):
+        _sweep_section(doc, io.open_dataset(paths["sweep"]))
     benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
     _cost(doc, benchmarks)
     doc.heading(1, "Figures of the paper")

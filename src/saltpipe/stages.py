@@ -816,6 +816,26 @@ def dc_case(section: dict, run_paths, output, numeric_path=None, check_paths=Non
     io.write_netcdf(ds, output)
 
 
+def sweep(section: dict, analytic_paths: dict, numeric_paths: dict, dc_paths: dict, output) -> None:
+    """The sweep as one result (results/sweep.nc; io.sweep_dataset): section = {"cases":
+    [{"St", "Sh", "Sh_over_critical"}], "impact_shots", "impact_shots_sensitivity"}; the
+    paths by case name (dc_paths only for the cases with a DC grid)."""
+    cases = []
+    for entry in section["cases"]:
+        name = case_name(entry["St"], entry["Sh"])
+        cases.append({**entry, "analytic": io.open_dataset(analytic_paths[name]),
+                      "numeric": io.open_dataset(numeric_paths[name]),
+                      "dc": io.open_dataset(dc_paths[name]) if name in dc_paths else None})
+    ds = io.sweep_dataset(cases, law_range(section), section)
+    for k, name in enumerate(ds["case"].values):
+        log.info("%s: Sh/Sh_c %.3g, Q/M at M -> 0: DC %.4g +- %.2g, PT %.4g, (C7) %.4g, beta %.3g",
+                 name, float(ds["shields_over_critical"].values[k]),
+                 float(ds["dc_flux_per_hold_up"].values[k]), float(ds["dc_flux_per_hold_up_err"].values[k]),
+                 float(ds["flux_per_hold_up_stable_end"].values[k]),
+                 float(ds["flux_per_hold_up_c7"].values[k]), float(ds["beta_c5"].values[k]))
+    io.write_netcdf(ds, output)
+
+
 def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, output) -> None:
     """A switch study of one case (results/studies/<study>/<case>.nc, section = {"study",
     "case", "hold_ups"}): the case's own grid runs (results/dc/<case>/M*.nc), the same runs

@@ -7,6 +7,8 @@ normal_restitution:
   source: "Table 1 (e_n against the bed)"
 dc_over_pt_height_small_hold_up:
   value: 0.5
+  # "roughly": taken as within 30 % of the value (the report's verdicts)
+  tolerance: 0.3
   source: "section 3.1, figure 5: DC H and L 'roughly half' of the PT's at small M"
 domain_length_factor:
   value: 4

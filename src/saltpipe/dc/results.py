@@ -14,26 +14,12 @@ from ..dem.contact import contact_time
 from ..params import ContactLaw, DCOptions
 from . import audit, collisions, kernel
 from .statistics import JUMP_MEANS
+# the run statuses (dc.status: constants only, importable without the kernels)
+from .status import (CONVERGED_STATUSES, STATUS_CLASSES, STATUS_CONVERGED,  # noqa: F401
+                     STATUS_FAILED, STATUS_FLAGS, STATUS_INVALID, STATUS_NOT_STEADY,
+                     STATUS_RUNAWAY, STATUS_WARNED)
 
 log = logging.getLogger("saltpipe.dc")
-
-STATUS_CONVERGED = 0
-STATUS_NOT_STEADY = 1
-STATUS_FAILED = 2
-#: a particle rose above the fluid grid (dc.grid_height above the fluid origin), where the
-#: model's U is its unbounded linear extension: the run is ended there (runaway())
-STATUS_RUNAWAY = 3
-#: steady, every check of the audit (dc/audit.py) within its bounds but one or more past
-#: their warning bound: counts as converged
-STATUS_WARNED = 4
-#: a check of the audit past its failure bound: counts as failed
-STATUS_INVALID = 5
-STATUS_FLAGS = {STATUS_CONVERGED: "converged", STATUS_NOT_STEADY: "not_steady",
-                STATUS_FAILED: "failed_stalled_particles", STATUS_RUNAWAY: "runaway",
-                STATUS_WARNED: "converged_with_warnings", STATUS_INVALID: "invalid_numerics"}
-#: the statuses that count as converged (the report, the stability file, the figures)
-CONVERGED_STATUSES = (STATUS_CONVERGED, STATUS_WARNED)
-
 
 
 def _block_error(values: np.ndarray) -> float:

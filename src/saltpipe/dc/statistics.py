@@ -53,3 +53,35 @@ def small_angle_statistics(impact_vx, impact_vy, rebound_vx, rebound_vy, impact_
 JUMP_MEANS = ("impact_angle", "impact_speed", "impact_vx", "impact_vy", "rebound_angle",
                "rebound_speed", "rebound_vx", "rebound_vy", "jump_height", "jump_length",
                "flight_time")
+
+
+#: the DC's small-M slope is fitted over the runs within this factor of the grid's least M
+SMALL_HOLD_UP_SPAN = 10.0
+
+
+def small_hold_up_slope(hold_up, flux, flux_err, span: float = SMALL_HOLD_UP_SPAN) -> dict:
+    """Q/M at small M from a grid of DC runs (arrays over the runs): the weighted least-
+    squares fit Q = s M through the origin over the runs with M at most `span` times the
+    grid's least (and a finite Q): s = sum(M Q / e^2) / sum(M^2 / e^2), its standard error
+    1 / sqrt(sum(M^2 / e^2)), e the runs' errors; where any is missing or zero, the
+    unweighted fit, its error from the residuals (sum (Q - s M)^2 / (n - 1) / sum M^2,
+    NaN from one run). Returns {"slope", "slope_err", "used" (mask over the runs), "runs", "largest"
+    (the largest M used)}; NaN slope without a run."""
+    M, Q, e = (np.asarray(a, float) for a in (hold_up, flux, flux_err))
+    finite = np.isfinite(M) & np.isfinite(Q) & (M > 0)
+    used = finite & (M <= span * (M[finite].min() if finite.any() else np.nan))
+    out = {"slope": float("nan"), "slope_err": float("nan"), "used": used,
+           "runs": int(used.sum()), "largest": float(M[used].max()) if used.any() else float("nan")}
+    if not used.any():
+        return out
+    m, q, err = M[used], Q[used], e[used]
+    if np.all(np.isfinite(err) & (err > 0)):
+        w = 1.0 / err**2
+        out["slope"] = float(np.sum(w * m * q) / np.sum(w * m * m))
+        out["slope_err"] = float(1.0 / np.sqrt(np.sum(w * m * m)))
+    else:
+        out["slope"] = float(np.sum(m * q) / np.sum(m * m))
+        if m.size > 1:
+            residual = np.sum((q - out["slope"] * m) ** 2) / (m.size - 1)
+            out["slope_err"] = float(np.sqrt(residual / np.sum(m * m)))
+    return out

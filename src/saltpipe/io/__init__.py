@@ -23,4 +23,5 @@ from .dc import (  # noqa: F401
     dc_convergence_dataset, dc_extremes_dataset, dc_run_dataset, dc_case_dataset, dc_stability_variables, law_range_fraction, SMALL_IMPACT_ANGLE, small_angle_bounces,
 )
 from .studies import switch_study_dataset, threshold_study_dataset  # noqa: F401
+from .sweep import case_row, open_sweep, sweep_dataset  # noqa: F401
 from .results import open_results  # noqa: F401

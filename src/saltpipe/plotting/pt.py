@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
+from ..io.sweep import STATUS_CLASSES
 from . import (FLUX_LABEL, HOLD_UP_LABEL, TEXT_WIDTH, figure_style, law_band, legend_below,
                panel_label, scaled)
 
@@ -62,7 +63,7 @@ DC_COLOR = "C1"
 #: converged (cross: not steady, failed, runaway or invalid numerics)
 DC_MARKERS = {"converged": "s", "with warnings": "D", "not converged": "x"}
 #: the DC status codes of each class (dc.results.STATUS_FLAGS)
-DC_STATUS_CLASSES = {"converged": (0,), "with warnings": (4,), "not converged": (1, 2, 3, 5)}
+DC_STATUS_CLASSES = {k.replace("_", " "): v for k, v in STATUS_CLASSES.items()}
 
 
 def _dc_against_hold_up(ax, dc: xr.Dataset, name: str, color: str = DC_COLOR,

@@ -180,14 +180,19 @@ class AnalyticFamily:
     scalars: dict = field(default_factory=dict)
 
 
+def small_hold_up_beta(flow: Flow, law: ReboundLaw) -> float:
+    """beta = C_D xi_y+(0) at M -> 0 on the high-w branch, (C5): a_y St sqrt(Sh/18) - b_y."""
+    return float(law.a_y * flow.St * np.sqrt(flow.Sh / 18.0) - law.b_y)
+
+
 def small_hold_up_flux_ratio(flow: Flow, law: ReboundLaw) -> tuple[float, float]:
     """Q/M in the limit M -> 0 on the high-w branch: (C7) and its large-beta form (C8).
 
-    (C7): Q/M ~ St^3 Sh / 648 (a_y St sqrt(Sh/18) - b_y - 1)
+    (C7): Q/M ~ St^3 Sh / 648 (beta - 1), beta = a_y St sqrt(Sh/18) - b_y (C5)
     (C8): Q/M ~ a_y / (648 sqrt 18) St^4 Sh^(3/2)
     """
     St, Sh = flow.St, flow.Sh
-    c7 = St**3 * Sh / 648.0 * (law.a_y * St * np.sqrt(Sh / 18.0) - law.b_y - 1.0)
+    c7 = St**3 * Sh / 648.0 * (small_hold_up_beta(flow, law) - 1.0)
     c8 = law.a_y / (648.0 * np.sqrt(18.0)) * St**4 * Sh**1.5
     return float(c7), float(c8)
 

@@ -136,6 +136,30 @@ def stable_branch_value(member_hold_up, member_values, stable, hold_up, log_hold
     return out if out.ndim else float(out)
 
 
+def dilute_end_value(member_hold_up, member_values, stable, hold_up):
+    """A quantity of the stable branch below its least member of M > 0, near its dilute end
+    (M = 0 on the high-w branch: the fluid undisturbed, every quantity smooth in M there):
+    interpolated linearly in M between the end and its neighbour of M > 0. The members
+    (arrays) come ordered along the family with that end last; NaN where the end is not a
+    stable member of M = 0, where a member between is unstable, or above the neighbour's M
+    (stable_branch_value covers the members' range). A quantity that vanishes with M (the
+    flux) is passed per unit M (Q/M; L/t_f at the end), so that the line is its slope's.
+    Returns a float for a scalar hold_up, else an array of its shape."""
+    hold_up = np.asarray(hold_up, float)
+    out = np.full(hold_up.shape, np.nan)
+    m = np.asarray(member_hold_up, float)
+    v = np.asarray(member_values, float)
+    stable = np.asarray(stable, bool)
+    if m.size < 2 or m[-1] != 0 or not stable[-1] or not np.isfinite(v[-1]):
+        return out if out.ndim else float(out)
+    inner = np.flatnonzero(np.isfinite(m[:-1]) & (m[:-1] > 0) & np.isfinite(v[:-1]))
+    if inner.size and stable[inner[-1]:].all():
+        j = inner[-1]
+        inside = np.isfinite(hold_up) & (hold_up >= 0) & (hold_up < m[j])
+        out[inside] = np.interp(hold_up[inside], [0.0, m[j]], [v[-1], v[j]])
+    return out if out.ndim else float(out)
+
+
 def above_unstable_branch(member_hold_up, member_flux, stable, hold_up, flux) -> bool:
     """Whether every (hold_up, flux) point (arrays) lies above the family's unstable branch
     (its flux linearly interpolated in M between the unstable members) wherever that branch
