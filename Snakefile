@@ -19,6 +19,7 @@ include: "workflow/rules/dc.smk"
 include: "workflow/rules/pt.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/verification.smk"
+include: "workflow/rules/sweep.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -52,6 +53,8 @@ localrules:
     threshold_study,
     fig_study_threshold,
     fig_study_law_uncertainty,
+    sweep,
+    fig_sweep,
 
 
 rule all:
@@ -87,4 +90,11 @@ rule all:
             + expand("results/figures/study_law_uncertainty.{ext}", ext=FIGURE_FORMATS)
         )
         if LAW_UNCERTAINTY_ON
+        else [],
+        # the sweep as one result, only with a sweep section
+        (
+            [SWEEP_FILE]
+            + expand("results/figures/{name}.{ext}", name=SWEEP_FIGURES, ext=FIGURE_FORMATS)
+        )
+        if SWEEP_ON
         else [],

@@ -135,6 +135,21 @@ def test_the_ci_sweep_schedules_its_runs_checks_and_pt(tmp_path):
     assert jobs == {"dc_run": 2 * 4, "dc_check_run": 3 * 4, "dc_case": 4, "pt_numeric": 4}
 
 
+def test_a_sweep_builds_its_file_figures_and_report_section_and_a_config_without_none(tmp_path):
+    """rule all of the CI sweep schedules the sweep file and its figures (and the report
+    reads them); ci.yaml, without a sweep section, schedules neither, and its report not."""
+    config = yaml.safe_load((ROOT / "config" / "ci-sweep.yaml").read_text())
+    for name in ("sweep", "plain", "report"):
+        (tmp_path / name).mkdir()
+    jobs = scheduled(tmp_path / "sweep", config=config)
+    assert jobs["sweep"] == 1 and jobs["fig_sweep"] == 1 and jobs["report"] == 1
+    assert jobs["pt_analytic"] >= 4 and jobs["dc_case"] == 4
+    plain = scheduled(tmp_path / "plain", config=CI)
+    assert "sweep" not in plain and "fig_sweep" not in plain and plain["report"] == 1
+    report_only = scheduled(tmp_path / "report", "results/report/index.html", config=CI)
+    assert "sweep" not in report_only
+
+
 def test_a_fold_fractions_grid_is_resolved_after_pt_numeric(tmp_path):
     """The dry run says the grid waits for pt_numeric; once that has run (CI sizes, the
     paper's law), the checkpoint gives runs at the fractions of its fold M_max."""

@@ -706,7 +706,8 @@ def test_every_figure_and_the_report_are_in_snakemakes_report_with_their_caption
 
     from saltpipe.workflow import _workflow
 
-    stages = {"rebound", "PT", "stability", "DC", "convergence", "studies", "accuracy report"}
+    stages = {"rebound", "PT", "stability", "DC", "convergence", "studies", "sweep",
+              "accuracy report"}
     marked = {}
     with _workflow(ROOT / "config" / "ci.yaml") as workflow_api:
         for rule in workflow_api._workflow.rules:

@@ -410,6 +410,29 @@ def _dc_check_jobs():
     ]
 
 
+# the functions of sweep.smk
+def sweep_cases():
+    """The cases of the sweep file, in the config's order: St, Sh and the Sh_over_critical
+    a case was generated from (None: given by its Sh, or an explicit case)."""
+    return [
+        {
+            "St": e["St"],
+            "Sh": e["Sh"],
+            "Sh_over_critical": e.get("sweep_point", {}).get("Sh_over_critical"),
+        }
+        for e in config["cases"]
+    ]
+
+
+def sweep_inputs(wildcards=None):
+    """Every case's PT files and, with a DC grid, its DC dataset, by kind and case."""
+    return {
+        "analytic": expand("results/pt_analytic/{case}.nc", case=CASES),
+        "numeric": expand("results/pt_numeric/{case}.nc", case=CASES),
+        "dc": expand("results/dc/{case}.nc", case=DC_CASES),
+    }
+
+
 # the functions of pt.smk
 def _stability_dc(wc):
     """The case's DC dataset, when the case has DC runs: the file then says where each
@@ -439,6 +462,10 @@ FIGURE_GROUPS = {
     "study_collisions": ("studies", "collisions between particles"),
     "study_threshold": ("studies", "onset of deposition"),
     "study_law_uncertainty": ("studies", "rebound-law uncertainty"),
+    **{
+        name: ("sweep", "the sweep as one result")
+        for name in ("sweep_scaling", "sweep_map", "sweep_flux")
+    },
 }
 
 
@@ -527,6 +554,9 @@ def _report_inputs(wildcards):
     if LAW_UNCERTAINTY_ON:
         inputs["law_uncertainty"] = LAW_UNCERTAINTY_STUDY
         inputs["figures"] = inputs["figures"] + ["results/figures/study_law_uncertainty.png"]
+    if SWEEP_ON:
+        inputs["sweep"] = SWEEP_FILE
+        inputs["figures"] = inputs["figures"] + [f"results/figures/{n}.png" for n in SWEEP_FIGURES]
     # the captions of the figures it shows (figures.smk): a caption's change rebuilds it
     inputs["captions"] = [
         caption(Path(f).stem) for f in inputs["figures"] + inputs["paper_figures"]
