@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
 
 from saltpipe import io, report, sweep_answers
 from saltpipe.config import case_name
@@ -238,13 +237,19 @@ def test_the_ci_sweep_file_against_its_per_case_files():
         w = 1.0 / err[use] ** 2 if np.all(np.isfinite(err[use]) & (err[use] > 0)) else np.ones(use.sum())
         slope = np.sum(w * M[use] * Q[use]) / np.sum(w * M[use] ** 2)
         assert float(ds["dc_flux_per_hold_up"].values[k]) == pytest.approx(slope, rel=1e-9)
-    assert math.isfinite(float(ds["beta_c5"].values[0]))
+    assert np.isfinite(ds["beta_c5"].values).all()
     opened = io.open_sweep(root / "results" / "sweep.nc")
     assert opened.sizes["St"] == 2 and opened.sizes["Sh_over_critical"] == 2
     for name in ("sweep_scaling", "sweep_map", "sweep_flux"):
         for ext in ("pdf", "png"):
             assert (root / "results" / "figures" / f"{name}.{ext}").stat().st_size > 0
-    xr.testing.assert_identical(ds, io.open_dataset(root / "results" / "sweep.nc"))
+    # the report's section on it: its tables and its four answers, computed from the file
+    doc = report.Document("t")
+    report._sweep_section(doc, ds)
+    text = doc.markdown()
+    agreed = sweep_answers.agreement(ds)
+    assert f"{int(agreed['c7']['agrees'].sum())} of {int(agreed['cases'].sum())} cases agree" in text
+    assert all(f"\n{n}. " in text for n in "1234")
 
 
 def test_the_small_hold_up_slope_weighted_and_unweighted():

@@ -1277,8 +1277,10 @@ def _sweep_section(doc: Document, ds: xr.Dataset):
              "runs, " + "; ".join(lines) + ".")
     dep = sweep_answers.departures(ds, agreed)
     counts = ", ".join(f"{c}: {dep['counts'][c]}" for c in sweep_answers.DEPARTURE_CLASSES)
-    each = "; ".join(f"{case} {cls} (DC/(C7) {g(r7)}, DC/PT {g(rp)})"
-                     for case, (cls, r7, rp) in dep["cases"].items())
+    each = "; ".join(f"{case} {cls} (DC/(C7) {g(r7)}, DC/PT {g(rp)}"
+                     + (", every DC run deposited: the DC's threshold lies above the PT's here"
+                        if deposited else "") + ")"
+                     for case, (cls, r7, rp, deposited) in dep["cases"].items())
     doc.para("2. Where it departs, why? Each departing case in one class: DC numerics (its "
              "least-M run failed an audit check or did not converge, or its convergence check "
              "departs by more than 3 σ and 10 %), PT law extrapolated (the stable PT member at "

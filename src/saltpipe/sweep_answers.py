@@ -103,13 +103,15 @@ def departure_class(ds: xr.Dataset) -> list[str]:
 
 
 def departures(ds: xr.Dataset, agreed: dict | None = None) -> dict:
-    """Answer 2: {case name: (class, ratio to (C7), ratio to the PT)} for every case departing
-    from (C7) or from the numerical PT, and the count of each class."""
+    """Answer 2: {case name: (class, ratio to (C7), ratio to the PT, every DC run deposited)}
+    for every case departing from (C7) or from the numerical PT, and the count of each
+    class."""
     agreed = agreed or agreement(ds)
     classes = departure_class(ds)
     departing = agreed["c7"]["departs"] | agreed["pt"]["departs"]
+    deposited = ds["dc_runs_saltating"].values == 0
     cases = {str(ds["case"].values[k]): (classes[k], float(agreed["c7"]["ratio"][k]),
-                                         float(agreed["pt"]["ratio"][k]))
+                                         float(agreed["pt"]["ratio"][k]), bool(deposited[k]))
              for k in np.flatnonzero(departing)}
     counts = {c: sum(1 for v in cases.values() if v[0] == c) for c in DEPARTURE_CLASSES}
     return {"cases": cases, "counts": counts}
