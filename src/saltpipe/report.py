@@ -1278,8 +1278,8 @@ def _sweep_section(doc: Document, ds: xr.Dataset):
     dep = sweep_answers.departures(ds, agreed)
     counts = ", ".join(f"{c}: {dep['counts'][c]}" for c in sweep_answers.DEPARTURE_CLASSES)
     each = "; ".join(f"{case} {cls} (DC/(C7) {g(r7)}, DC/PT {g(rp)}"
-                     + (", every DC run deposited: the DC's threshold lies above the PT's here"
-                        if deposited else "") + ")"
+                     + (", every DC run in the deposition regime: past dc.deposition_fraction "
+                        "of its hold-up frozen on the bed" if deposited else "") + ")"
                      for case, (cls, r7, rp, deposited) in dep["cases"].items())
     doc.para("2. Where it departs, why? Each departing case in one class: DC numerics (its "
              "least-M run failed an audit check or did not converge, or its convergence check "

@@ -103,9 +103,9 @@ def departure_class(ds: xr.Dataset) -> list[str]:
 
 
 def departures(ds: xr.Dataset, agreed: dict | None = None) -> dict:
-    """Answer 2: {case name: (class, ratio to (C7), ratio to the PT, every DC run deposited)}
-    for every case departing from (C7) or from the numerical PT, and the count of each
-    class."""
+    """Answer 2: {case name: (class, ratio to (C7), ratio to the PT, every DC run flagged
+    deposition)} for every case departing from (C7) or from the numerical PT, and the count
+    of each class."""
     agreed = agreed or agreement(ds)
     classes = departure_class(ds)
     departing = agreed["c7"]["departs"] | agreed["pt"]["departs"]
