@@ -141,9 +141,12 @@ def test_a_kind_with_no_file_says_so(tmp_path):
 
 
 def test_import_saltpipe_stays_cheap():
-    """import saltpipe loads no xarray; open_results loads the io, but never numba."""
+    """import saltpipe loads no xarray; open_results loads the io, but never numba, nor
+    scipy.optimize (0.4-0.6 s of every job's start-up that reads or writes a file)."""
     code = ("import sys, saltpipe; assert 'xarray' not in sys.modules; saltpipe.open_results; "
             "assert 'xarray' in sys.modules and 'numba' not in sys.modules; "
+            "assert 'scipy.optimize' not in sys.modules; saltpipe.open_sweep; "
+            "assert 'scipy.optimize' not in sys.modules; "
             "from saltpipe import open_results")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr

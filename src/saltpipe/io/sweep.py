@@ -16,7 +16,6 @@ from ..dc.status import STATUS_CLASSES, STATUS_FLAGS
 from ..dc.statistics import small_hold_up_slope
 from ..grids import case_name
 from ..params import Flow, ReboundLaw
-from ..pt.analytic import small_hold_up_beta
 from ..pt.stability import dilute_end_value
 from .netcdf import make_dataset, open_dataset
 from .pt import in_law_range, stable_pt_value
@@ -151,6 +150,8 @@ def case_row(St: float, Sh: float, analytic: xr.Dataset, numeric: xr.Dataset,
     row["flux_per_hold_up_stable_end"] = _stable_end_ratio(numeric)
     row["flux_per_hold_up_c7"] = _scalar(analytic, "flux_per_hold_up_c7")
     row["flux_per_hold_up_c8"] = _scalar(analytic, "flux_per_hold_up_c8")
+    from ..pt.analytic import small_hold_up_beta   # (here: scipy.optimize is slow to import)
+
     law = _law(numeric)
     row["beta_c5"] = small_hold_up_beta(Flow(St, Sh), law) if law is not None else np.nan
     nan_names = ("dc_flux_per_hold_up", "dc_flux_per_hold_up_err", "dc_slope_largest_hold_up",
