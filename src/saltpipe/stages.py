@@ -8,7 +8,9 @@ provenance, and the output path.
 """
 from __future__ import annotations
 
+import functools
 import logging
+import os
 import sys
 import time
 from contextlib import nullcontext
@@ -674,6 +676,26 @@ def run_dc(St: float, Sh: float, hold_up: float, opts, the_bed, contact, seed: i
         return result
 
 
+#: what a DC run reads of a numerical PT family: its stable members (dc.scaling.Member) and
+#: its threshold
+PT_BRIEF = ("stable", "hold_up", "flight_time", "jump_height", "impact_speed", "critical_shields")
+
+
+@functools.lru_cache(maxsize=8)
+def _pt_brief(path: str, stamp: tuple):
+    """PT_BRIEF of a numerical PT family file, read once per process and file version
+    (stamp: its mtime and size; a process running several DC runs reads the main case's
+    family once)."""
+    return io.open_dataset(path, variables=PT_BRIEF)
+
+
+def pt_brief(path):
+    if path is None:
+        return None
+    info = os.stat(path)
+    return _pt_brief(str(Path(path).resolve()), (info.st_mtime_ns, info.st_size))
+
+
 def _pt_member(path, hold_up: float):
     """dc.scaling.Member of the stable numerical PT member nearest hold_up in the family
     file `path` (None: no file, or no stable member)."""
@@ -681,7 +703,7 @@ def _pt_member(path, hold_up: float):
 
     if path is None:
         return None
-    found = io.stable_member_nearest(io.open_dataset(path), hold_up)
+    found = io.stable_member_nearest(pt_brief(path), hold_up)
     return None if found is None else Member(**found)
 
 
@@ -743,7 +765,7 @@ def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
         log.info("%s M = %g: %s", name, M, line)
     threshold = None
     if numeric_path is not None:
-        threshold = {"critical_shields": float(io.open_dataset(numeric_path)["critical_shields"])}
+        threshold = {"critical_shields": float(pt_brief(numeric_path)["critical_shields"])}
     the_bed = dc_bed(section)
     key = io.section_hash({**section, "resolved": {"dc": asdict(opts), "contact": asdict(contact),
                                                    "seed": seed}})

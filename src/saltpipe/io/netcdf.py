@@ -172,11 +172,15 @@ def write_text_atomic(path, text: str) -> Path:
     return path
 
 
-def open_dataset(path) -> xr.Dataset:
+def open_dataset(path, variables=None) -> xr.Dataset:
     """Open a saltpipe netCDF file fully into memory (the file is closed on return), its
     string labels back as the coordinates of their dimensions (the inverse of
-    write_netcdf's LABEL_DIM)."""
+    write_netcdf's LABEL_DIM); with variables (names), only those of them the file has,
+    with their coordinates (a PT family's few scalars without its profiles: a tenth of the
+    time)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
+        if variables is not None:
+            ds = ds[[name for name in variables if name in ds.data_vars]]
         ds = ds.load()
     labels = {LABEL_DIM.format(name): name for name in ds.coords
               if ds[name].dims == (LABEL_DIM.format(name),)}

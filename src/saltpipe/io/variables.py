@@ -208,7 +208,8 @@ def set_flags(ds: xr.Dataset, name: str, flags: dict[int, str]) -> None:
     values = ds[name].values
     if values.dtype.kind not in "biu" and not np.array_equal(values, np.round(values)):
         raise ValueError(f"{name}: flag values must be whole numbers, got {values}")
-    ds[name] = ds[name].astype(np.int8)
+    # (in place: assigning ds[name] would merge, and copy, the whole dataset)
+    ds.variables[name].data = values.astype(np.int8)
     ds[name].attrs.update(flag_values=np.array(sorted(flags), dtype=np.int8),
                           flag_meanings=" ".join(flags[k] for k in sorted(flags)))
 
