@@ -142,12 +142,13 @@ class _OneLineErrors(logging.Formatter):
         return super().format(short)
 
 
-def configure_logging(logfile=None) -> None:
-    """Log saltpipe's messages to stderr and, if given, to logfile; an uncaught exception
-    goes to the log with its traceback, and to stderr as one line that says where the
-    traceback is (so a failed job's log holds its error)."""
+def configure_logging(logfile=None, stream=None, at_exit: bool = True) -> None:
+    """Log saltpipe's messages to stderr (or stream) and, if given, to logfile; an uncaught
+    exception goes to the log with its traceback, and to stderr as one line that says where
+    the traceback is (so a failed job's log holds its error); at_exit: the process's numba
+    compile time is logged when it exits (a job's; a worker logs each task's itself)."""
     fmt = "%(asctime)s %(levelname)s %(name)s: %(message)s"
-    console = logging.StreamHandler()
+    console = logging.StreamHandler(stream)
     console.setFormatter(_OneLineErrors(fmt, logfile) if logfile else logging.Formatter(fmt))
     handlers = [console]
     if logfile:
@@ -162,7 +163,8 @@ def configure_logging(logfile=None) -> None:
         log.error("the job failed", exc_info=(kind, value, trace))
 
     sys.excepthook = uncaught
-    timing.log_compile_time_at_exit()
+    if at_exit:
+        timing.log_compile_time_at_exit()
 
 
 #: the numba kernels compile_kernels warms, by name: (module, what they compute)
