@@ -99,6 +99,30 @@ def test_hold_up_is_stationary_at_the_fold_and_stability_changes_there(family, s
     assert np.all(check[np.isfinite(check)] < 1e-2)
 
 
+def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(family):
+    """The members next to the M = 0 end, solved at the relaxed tolerance: their Jacobian
+    changes by < 1e-6 when its step is halved, as a strict member's does, because all four
+    perturbed solves are at their member's tolerance (mixing the strict and the relaxed
+    one in one difference gave 3e-4 to 7e-4 here); and the strict one is not tried."""
+    relaxed = [m for m in family.members if m.converged and m.message.startswith("converged at")]
+    assert relaxed and all(m.tolerance == 100.0 * OPTIONS.tolerance for m in relaxed)
+    tried = []
+    real = nm.solve_bvp
+
+    def spy(*args, **kwargs):
+        tried.append(kwargs["tol"])
+        return real(*args, **kwargs)
+
+    nm.solve_bvp = spy
+    try:
+        for m in relaxed:
+            jac, check = nm.numeric_jacobian(m, FLOW, PAPER_REBOUND_LAW, OPTIONS, check=True)
+            assert np.all(np.isfinite(jac)) and check < 1e-6, (m.w, check)
+    finally:
+        nm.solve_bvp = real
+    assert set(tried) == {100.0 * OPTIONS.tolerance}
+
+
 def test_the_jump_map_has_the_members_as_fixed_points(family):
     m = _member(family, 12.0)
     z = np.array([m.geometry.rebound_vx, m.w])

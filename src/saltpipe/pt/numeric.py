@@ -223,6 +223,8 @@ class MemberSolution:
     nodes: int = 0
     #: Phi rounded below 0 (an M = 0 end member) and was set to 0 (numeric_family)
     clamped: bool = False
+    #: the solve_bvp tolerance it converged at (NaN: by shooting, or not converged)
+    tolerance: float = np.nan
 
     @property
     def converged(self) -> bool:
@@ -321,7 +323,7 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         if res.success and np.all(np.isfinite(res.y)):
             note = "converged" if tol == options.tolerance else f"converged at tolerance {tol:g}"
             return MemberSolution(w, STATUS_CONVERGED, note, float(res.p[0]), res.x**2, res.y,
-                                  geo, time.perf_counter() - start, res.x.size)
+                                  geo, time.perf_counter() - start, res.x.size, tolerance=tol)
         message = f"solve_bvp: {res.message}"
     seed = MemberSolution(w, STATUS_CONVERGED, "guess", phi0, sigma, state, geo)
     shot = shoot_member(w, flow, law, options, seed, cap)
@@ -470,7 +472,13 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
     bc_b[2, 0] = bc_b[3, 2] = bc_b[4, 3] = 1.0
 
-    for tol in (options.tolerance, 100.0 * options.tolerance):   # as in solve_member
+    # as in solve_member, but a member that needed the relaxed tolerance starts there: its
+    # perturbed trajectories fail at the strict one too, each only after the mesh has grown
+    # to max_nodes (4 s a solve at St = 400, Sh = 0.1: 90 % of the family's stability time)
+    tolerances = (options.tolerance, 100.0 * options.tolerance)
+    if guess.tolerance == tolerances[1]:
+        tolerances = tolerances[1:]
+    for tol in tolerances:
         with np.errstate(all="ignore"):
             res = solve_bvp(fun, bc, np.sqrt(sigma), state, tol=tol,
                             max_nodes=options.max_nodes, fun_jac=fun_jac,
