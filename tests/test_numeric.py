@@ -123,6 +123,51 @@ def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(family):
     assert set(tried) == {100.0 * OPTIONS.tolerance}
 
 
+def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(family, monkeypatch):
+    """A member next to the M = 0 end: at the strict tolerance solve_bvp piles nodes onto one
+    point, its residual growing, until max_nodes. The watcher gives that attempt up once
+    the nodes added have doubled three iterations running, so the member goes on to the
+    relaxed tolerance sooner, with the very result of the unwatched solve."""
+    relaxed = [i for i, m in enumerate(family.members) if m.message.startswith("converged at")]
+    i = relaxed[0]
+    member, neighbour = family.members[i], family.members[i + 1]   # (its continuation's guess)
+    seen = []
+    real = nm.solve_bvp
+
+    def spy(*args, **kwargs):
+        try:
+            res = real(*args, **kwargs)
+        except nm.MeshDiverges as err:
+            seen.append((kwargs["tol"], "diverges", str(err)))
+            raise
+        seen.append((kwargs["tol"], res.message, res.x.size))
+        return res
+
+    monkeypatch.setattr(nm, "solve_bvp", spy)
+    watched = nm.solve_member(member.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
+    assert seen[0][:2] == (OPTIONS.tolerance, "diverges") and watched.tolerance == 100 * OPTIONS.tolerance
+    seen.clear()
+    monkeypatch.setattr(nm, "_watched", lambda fun_jac: fun_jac)
+    unwatched = nm.solve_member(member.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
+    assert "maximum number of mesh nodes" in seen[0][1]     # the strict attempt would fail
+    assert watched.vertical_flux == unwatched.vertical_flux
+    assert np.array_equal(watched.state, unwatched.state)
+
+
+def test_the_mesh_watcher_lets_a_converging_refinement_be():
+    """Nodes added that shrink, or grow slowly, or double only while few, pass."""
+    def run(sizes):
+        jac = nm._watched(lambda x, *a: x.size)
+        for m in sizes:
+            jac(np.zeros(m))
+            jac(np.zeros(m - 1))          # (solve_bvp also calls it on the midpoints)
+    run([80, 173, 311, 454, 475, 490, 495])            # converging
+    run([80, 81, 83, 87, 95, 111, 143])                # doubling, but fewer than 64 a time
+    run([80, 180, 300, 500, 800, 1300])                # growing by less than 1.8 times
+    with pytest.raises(nm.MeshDiverges, match="nodes added 25, 46, 91, 178"):
+        run([80, 173, 311, 454, 475, 500, 546, 637, 815, 1169])
+
+
 def test_the_jump_map_has_the_members_as_fixed_points(family):
     m = _member(family, 12.0)
     z = np.array([m.geometry.rebound_vx, m.w])

@@ -53,6 +53,35 @@ from .stability import classify, jacobian_finite_difference
 STATUS_UNPHYSICAL = 3
 STATUS_FLAGS = {**ANALYTIC_STATUS_FLAGS, STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
 
+#: solve_bvp's mesh refinement is given up once the nodes it adds have grown by this ratio
+#: or more this many iterations running, to at least this many: a refinement that piles
+#: nodes onto one point (near the apex of a member next to an M = 0 end, at the strict
+#: tolerance) and whose residual grows as it does, which would only stop at max_nodes
+DIVERGING_RATIO, DIVERGING_RUNS, DIVERGING_NODES = 1.8, 3, 64
+
+
+class MeshDiverges(Exception):
+    """solve_bvp's mesh refinement diverges (see _watched): the solve is given up."""
+
+
+def _watched(fun_jac):
+    """fun_jac, raising MeshDiverges as soon as solve_bvp's meshes (one per iteration, seen
+    in its Jacobian calls) show a diverging refinement."""
+    sizes = []
+
+    def watched(x, *args):
+        if not sizes or x.size > sizes[-1]:
+            sizes.append(x.size)
+            added = np.diff(sizes)
+            runs = DIVERGING_RUNS
+            if (added.size > runs and added[-1] >= DIVERGING_NODES
+                    and np.all(added[-runs:] >= DIVERGING_RATIO * added[-runs - 1:-1])):
+                raise MeshDiverges(f"the mesh refinement diverges (nodes added "
+                                   f"{', '.join(str(a) for a in added[-runs - 1:])}; "
+                                   f"{sizes[-1]} nodes)")
+        return fun_jac(x, *args)
+    return watched
+
 
 def boundary_velocities(w, drag, law: ReboundLaw) -> dict:
     """Exact-angle boundary velocities of the trajectory with rebound velocity w:
@@ -316,7 +345,11 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         try:
             with np.errstate(all="ignore"):
                 res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
-                                max_nodes=options.max_nodes, fun_jac=fun_jac, bc_jac=bc_jac)
+                                max_nodes=options.max_nodes, fun_jac=_watched(fun_jac),
+                                bc_jac=bc_jac)
+        except MeshDiverges as err:
+            message = f"solve_bvp: {err}"
+            continue
         except (ValueError, np.linalg.LinAlgError, FloatingPointError) as err:
             message = f"solve_bvp raised: {err}"
             continue
@@ -478,13 +511,21 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     tolerances = (options.tolerance, 100.0 * options.tolerance)
     if guess.tolerance == tolerances[1]:
         tolerances = tolerances[1:]
+    res = None
     for tol in tolerances:
-        with np.errstate(all="ignore"):
-            res = solve_bvp(fun, bc, np.sqrt(sigma), state, tol=tol,
-                            max_nodes=options.max_nodes, fun_jac=fun_jac,
-                            bc_jac=lambda ya, yb: (bc_a, bc_b))
+        try:
+            with np.errstate(all="ignore"):
+                res = solve_bvp(fun, bc, np.sqrt(sigma), state, tol=tol,
+                                max_nodes=options.max_nodes, fun_jac=_watched(fun_jac),
+                                bc_jac=lambda ya, yb: (bc_a, bc_b))
+        except MeshDiverges as err:
+            res = None
+            message = str(err)
+            continue
         if res.success:
             break
+    if res is None:
+        return np.nan, MemberSolution(w, STATUS_FAILED, message, phi, geometry=geo)
     status = STATUS_CONVERGED if res.success else STATUS_FAILED
     sol = MemberSolution(w, status, res.message, phi, res.x**2, res.y, geo)
     return float(res.y[1, -1]), sol
