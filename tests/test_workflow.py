@@ -395,8 +395,17 @@ def workflow_rules():
 
 
 def rule_script(body):
+    """The script a rule runs: its script directive's, or the script a shell directive runs
+    as a program (dc_run: DC_RUN_COMMAND runs DC_RUN_SCRIPT, workflow/scripts/dc_run.py)."""
     found = re.search(r"^\s+script:\s*\n\s+\"([^\"]+)\"", body, re.M)
-    return found and found.group(1)
+    if found:
+        return found.group(1)
+    if re.search(r"^\s+shell:\s*\n\s+DC_RUN_COMMAND\b", body, re.M):
+        text = (ROOT / "workflow" / "rules" / "dc.smk").read_text()
+        assert re.search(r'^DC_RUN_SCRIPT = .*"scripts" / "dc_run.py"', text, re.M)
+        assert "{shlex.quote(DC_RUN_SCRIPT)}" in text
+        return "../scripts/dc_run.py"
+    return None
 
 
 def test_every_rule_runs_the_script_and_the_stage_of_its_own_name():
@@ -752,3 +761,31 @@ def test_dc_bed_variant_changes_the_dc_runs_params_and_not_the_impact_shots(tmp_
         before = mock_snakemake(rule, configfile="base.yaml", **wildcards).params.config
         after = mock_snakemake(rule, configfile="random.yaml", **wildcards).params.config
         assert (before != after) == changes, rule
+
+
+def test_a_dc_runs_command_line_carries_its_section_as_snakemake_formats_it():
+    """dc_run's shell command: Snakemake formats {params.config:q} with str and shell
+    quoting; the job's script reads back the very section, non-finite numbers and quotes
+    included, and the params trigger (the repr) sees the plain dict, so nothing reruns."""
+    import importlib.util
+    import shlex
+
+    from snakemake.utils import QuotedFormatter
+
+    from saltpipe.workflow import CommandLineJSON
+
+    section = {"case": {"St": 100.0, "Sh": 0.05}, "hold_up": 0.012,
+               "dc": {"max_time": float("inf"), "note": "it's \"quoted\" $HOME `x`"}}
+    wrapped = CommandLineJSON(section)
+    assert repr(wrapped) == repr(section) and wrapped == section
+    pt = CommandLineJSON({"numeric_path": "results/pt_numeric/a b.nc", "main_numeric_path": None})
+    command = QuotedFormatter().format(
+        "prog --section {config:q} --pt {pt:q} --output {out:q} --checkpoint {cp:q} --log {log:q}",
+        config=wrapped, pt=pt, out="results/dc/x/M0.012.nc", cp="c.npz", log="l.log")
+    spec = importlib.util.spec_from_file_location("dc_run_script", ROOT / "workflow" / "scripts" / "dc_run.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    kwargs, log = script.job_arguments(shlex.split(command)[1:])
+    assert kwargs == {"section": section, "output": "results/dc/x/M0.012.nc", "checkpoint": "c.npz",
+                      "numeric_path": "results/pt_numeric/a b.nc", "main_numeric_path": None}
+    assert log == "l.log"

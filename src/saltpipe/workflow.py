@@ -15,6 +15,7 @@ this module alone knows about Snakemake (besides it, only workflow/ does).
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -62,6 +63,15 @@ def workflow_config(workflow, config) -> dict:
         merged = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
         update_config(merged, dict(config))
     return validate(merged, critical_shields=analytic_critical_shields)
+
+
+class CommandLineJSON(dict):
+    """A rule's params value that its shell command reads as JSON ({params.x:q} formats it
+    with str). Snakemake's params trigger records its repr, which stays the dict's: giving a
+    rule's value this type re-runs none of its jobs."""
+
+    def __str__(self) -> str:
+        return json.dumps(self)
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import re
+import shlex
 import sys
 from pathlib import Path
 
@@ -27,7 +28,10 @@ from saltpipe.config import (
     switch_study,
 )
 from saltpipe.grids import DC_CHECK_VARIANTS, check_hold_up, is_fold_grid, known_hold_ups
-from saltpipe.workflow import workflow_config
+from saltpipe.workflow import CommandLineJSON, workflow_config
+
+#: the interpreter Snakemake runs on, for the jobs that run a script as a program (dc_run)
+PYTHON = sys.executable
 
 try:
     _validated = workflow_config(workflow, config)
@@ -216,12 +220,21 @@ def _dc_run_config(wc):
     # (the run's own identity only: its seed derives from the case and M, config.run_seed,
     # so inserting a hold-up changes no other run's params; the name is the canonical one
     # of a grid value, dc_runs)
-    return {
-        "case": {k: entry[k] for k in ("St", "Sh")},
-        "hold_up": float(wc.value),
-        "dc": dc_settings(config, entry),
-        **section("contact", "bed"),
-    }
+    return CommandLineJSON(
+        {
+            "case": {k: entry[k] for k in ("St", "Sh")},
+            "hold_up": float(wc.value),
+            "dc": dc_settings(config, entry),
+            **section("contact", "bed"),
+        }
+    )
+
+
+def dc_pt_paths(wildcards, input):
+    """A DC run's PT files (pt_inputs), as its job's command line gets them."""
+    return CommandLineJSON(
+        {"numeric_path": input.get("numeric"), "main_numeric_path": input.get("main_numeric")}
+    )
 
 
 def pt_inputs(run_config):
@@ -245,7 +258,7 @@ def _run_inputs(run_config):
 def _dc_check_config(wc):
     """A run of the case's convergence check (dc_check): the grid run at its check M, with
     the variant."""
-    return {**_dc_run_config(wc), "check": wc.variant}
+    return CommandLineJSON({**_dc_run_config(wc), "check": wc.variant})
 
 
 def check_runs(case):
@@ -293,7 +306,7 @@ def _switch_run_config(wc):
             f"({runs.case}: M = {', '.join(values)})"
         )
     grid = _dc_run_config(wc)
-    return {**grid, "dc": {**grid["dc"], **runs.switched}}
+    return CommandLineJSON({**grid, "dc": {**grid["dc"], **runs.switched}})
 
 
 def switch_study_outputs(study):
@@ -379,13 +392,15 @@ def _threshold_run_config(wc):
         )
     # the grid run's section at this M (its settings, its initial state: particles at rest)
     # with the replicate: r = 0 has the grid run's seed (config.run_seed)
-    return {
-        "case": {k: THRESHOLD_ENTRY[k] for k in ("St", "Sh")},
-        "hold_up": float(wc.value),
-        "dc": dc_settings(config, THRESHOLD_ENTRY),
-        **section("contact", "bed"),
-        "replicate": int(wc.replicate),
-    }
+    return CommandLineJSON(
+        {
+            "case": {k: THRESHOLD_ENTRY[k] for k in ("St", "Sh")},
+            "hold_up": float(wc.value),
+            "dc": dc_settings(config, THRESHOLD_ENTRY),
+            **section("contact", "bed"),
+            "replicate": int(wc.replicate),
+        }
+    )
 
 
 def _resolved(case):

@@ -18,6 +18,17 @@ if FOLD_GRIDS and getattr(workflow, "is_main_process", True):
         )
 
 
+#: a DC run's job runs workflow/scripts/dc_run.py as a plain program, not as a Snakemake
+#: script, whose preamble imports Snakemake (0.25 s a job: half a short run's time outside
+#: its simulation); it hands the run to a warm worker (saltpipe.worker). The rules made from
+#: dc_run give their own params.config and params.checkpoint, and params.pt (dc_pt_paths).
+DC_RUN_SCRIPT = str(Path(str(workflow.current_basedir)).parent / "scripts" / "dc_run.py")
+DC_RUN_COMMAND = (
+    f"{shlex.quote(PYTHON)} {shlex.quote(DC_RUN_SCRIPT)} --section {{params.config:q}} "
+    "--pt {params.pt:q} --output {output:q} --checkpoint {params.checkpoint:q} --log {log:q}"
+)
+
+
 rule dc_run:
     input:
         unpack(_dc_run_inputs),
@@ -33,8 +44,9 @@ rule dc_run:
     params:
         config=_dc_run_config,
         checkpoint=lambda wc: f"results/dc/{wc.case}/M{wc.value}.checkpoint.npz",
-    script:
-        "../scripts/dc_run.py"
+        pt=dc_pt_paths,
+    shell:
+        DC_RUN_COMMAND
 
 
 # the case's grid given as fractions of its PT fold (dc.hold_ups: {fold_fractions}): the
@@ -76,6 +88,7 @@ use rule dc_run as dc_check_run with:
     params:
         config=_dc_check_config,
         checkpoint=lambda wc: f"results/dc/{wc.case}/check/M{wc.value}_{wc.variant}.checkpoint.npz",
+        pt=dc_pt_paths,
 
 
 rule dc_case:
@@ -175,6 +188,7 @@ use rule dc_run as study_run with:
     params:
         config=_switch_run_config,
         checkpoint=lambda wc: f"results/studies/{wc.study}/{wc.case}/M{wc.value}.checkpoint.npz",
+        pt=dc_pt_paths,
 
 
 rule switch_study:
@@ -251,6 +265,7 @@ use rule dc_run as threshold_run with:
     params:
         config=_threshold_run_config,
         checkpoint=lambda wc: f"{THRESHOLD_FOLDER}/M{wc.value}_r{wc.replicate}.checkpoint.npz",
+        pt=dc_pt_paths,
 
 
 checkpoint threshold_step:
