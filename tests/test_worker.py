@@ -206,3 +206,17 @@ def test_a_changed_source_file_or_environment_gets_other_workers(monkeypatch, tm
     stat = (copy / "dc" / "kernel.py").stat()
     os.utime(copy / "dc" / "kernel.py", ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
     assert worker.fingerprint() != first
+
+
+def test_a_dc_jobs_own_process_stays_thin():
+    """The job's process (workflow/scripts/dc_run.py before it hands its run over) imports
+    the standard library's few modules and saltpipe.worker alone: no numpy, numba, xarray,
+    Snakemake, nor importlib.metadata (the version: 65 ms a job)."""
+    code = ("import importlib.util, sys; "
+            f"spec = importlib.util.spec_from_file_location('job', {str(ROOT / 'workflow' / 'scripts' / 'dc_run.py')!r}); "
+            "module = importlib.util.module_from_spec(spec); spec.loader.exec_module(module); "
+            "heavy = [m for m in ('numpy', 'numba', 'xarray', 'snakemake', 'importlib.metadata') "
+            "if m in sys.modules]; "
+            "assert not heavy, heavy; assert 'saltpipe.worker' in sys.modules")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr

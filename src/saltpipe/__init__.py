@@ -10,14 +10,17 @@ reads a sweep's own result on its axes, (St, Sh) or (St, Sh_over_critical)
 validates a config file as the workflow does, its sweep section expanded into cases
 (Sh_over_critical resolved with the analytical PT's Sh_c of the paper's law).
 """
-from ._version import __version__
-
 __all__ = ["__version__", "open_results", "open_sweep", "load_config",
            "analytic_critical_shields"]
 
 
 def __getattr__(name):
-    # open_results imported on first use: `import saltpipe` loads neither xarray nor the io
+    # imported on first use: `import saltpipe` loads neither xarray nor the io, nor
+    # importlib.metadata for the version (65 ms of every DC job's thin client, saltpipe.worker)
+    if name == "__version__":
+        from ._version import __version__
+
+        return __version__
     if name == "open_results":
         from .io.results import open_results
 
