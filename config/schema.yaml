@@ -328,8 +328,8 @@ properties:
       concentration_cap: {description: "c_max of the smooth cap c_max tanh(c/c_max) of c inside 1/(1 - c) of eq. (2.4) [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
       cap_alternative: {description: "second c_max, to report the sensitivity of M and Q to the cap [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.3}
       shooting_rtol: {description: "relative tolerance of the shooting cross-check (DOP853) [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-11}
-      jacobian_fd_step: {description: "relative step of the central differences of the stability Jacobian [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-5}
-      step_check_every: {description: "check the Jacobian's step (halved) on every n-th member [-]", type: integer, minimum: 1, default: 10}
+      jacobian_fd_step: {description: "relative step of the central differences of re-solves: the stability Jacobian of a shot member, the check of a collocation member's implicit one [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e-2, default: 1.0e-5}
+      step_check_every: {description: "check the stability Jacobian on every n-th member: the implicit one against central differences, a shot member's with its step doubled [-]", type: integer, minimum: 1, default: 10}
       cap_check_every: {description: "solve every n-th member again with cap_alternative [-]", type: integer, minimum: 1, default: 10}
       profile_heights: {description: "points of the normalised height grid y/H of the profiles [-]", type: integer, minimum: 3, maximum: 100000, default: 101}
       profile_hold_ups:

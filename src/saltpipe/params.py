@@ -224,7 +224,9 @@ class NumericOptions:
     concentration_cap : c_max of the smooth cap of c inside 1/(1 - c).
     cap_alternative   : second c_max, to report the sensitivity of M and Q to the cap.
     shooting_rtol     : relative tolerance of the shooting integrator (DOP853).
-    jacobian_fd_step  : relative step of the finite-difference stability Jacobian.
+    jacobian_fd_step  : relative step of the central differences of re-solves (the
+                        Jacobian of a shot member; the check of an implicit one).
+    step_check_every  : check the stability Jacobian on every n-th member.
     """
 
     members: int = _PT_NUMERIC["members"]

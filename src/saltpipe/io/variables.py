@@ -93,7 +93,8 @@ register({
     "concentration": ("1", "particle volume concentration c(y) = c+ + c-"),
     "particle_stress": (STRESS, "particle shear stress s(y)"),
     "fluid_stress": (STRESS, "fluid shear stress S(y) = Sh - s(y)"),
-    "jacobian_step_check": ("1", "relative change of the FD Jacobian when its step is halved (NaN: not checked)"),
+    "jacobian_step_check": ("1", "max |J - J_check| / max(max |J|, 1), J_check: central differences of re-solves for a "
+                                 "collocation member's implicit J, the step doubled for a shot member's (NaN: not checked)"),
     "stability_status": ("1", "status of the stability computation of the member"),
     "solver_nodes": ("1", "mesh nodes (collocation) or integrator steps (shooting) of the member"),
     "solver_message": ("1", "how the member was solved, or why it failed"),

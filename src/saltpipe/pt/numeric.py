@@ -35,6 +35,7 @@ trajectory at fixed M (all particles perturbed alike).
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 
@@ -44,14 +45,16 @@ from scipy.optimize import minimize_scalar
 
 from ..params import Flow, NumericOptions, ReboundLaw  # noqa: F401 (NumericOptions: part of this API)
 from ..rebound import restitution, rebound_velocity, sin_impact_angle
-from . import flight
+from . import collocation, flight
 from .analytic import STATUS_CONVERGED, STATUS_FAILED, STATUS_NO_TRANSPORT
 from .analytic import STATUS_FLAGS as ANALYTIC_STATUS_FLAGS
 from .analytic import critical_shields, family_ends, trajectory_solution
 from .stability import classify, jacobian_finite_difference
 
 STATUS_UNPHYSICAL = 3
-STATUS_FLAGS = {**ANALYTIC_STATUS_FLAGS, STATUS_UNPHYSICAL: "bed_concentration_above_cap"}
+STATUS_NEGATIVE_FLUX = 4
+STATUS_FLAGS = {**ANALYTIC_STATUS_FLAGS, STATUS_UNPHYSICAL: "bed_concentration_above_cap",
+                STATUS_NEGATIVE_FLUX: "negative_vertical_flux"}
 
 #: solve_bvp's mesh refinement is given up once the nodes it adds have grown by this ratio
 #: or more this many iterations running, to at least this many: a refinement that piles
@@ -115,6 +118,10 @@ def apex_coordinates(sigma, beta, rtol: float = 1e-15):
     velocity at height H (1 - sigma^2) is xi_y+- = sigma z+- / C_D (safeguarded Newton,
     until no step exceeds rtol |z|, or 100 iterations)."""
     sigma = np.asarray(sigma, dtype=float)
+    if sigma.size == 1:   # (the shooting's right-hand side: numpy's overhead was 97 %)
+        z = [np.full(sigma.shape, _apex_coordinate(float(sigma.flat[0]), beta, sign, rtol))
+             for sign in (1.0, -1.0)]
+        return z[0], z[1]
     target = beta - np.log1p(beta)
     out = []
     for sign in (1.0, -1.0):
@@ -146,6 +153,44 @@ def apex_coordinates(sigma, beta, rtol: float = 1e-15):
             z = new
         out.append(z)
     return out[0], out[1]
+
+
+def _ieee_div(a: float, b: float) -> float:
+    """a / b as numpy divides (inf or nan for b = 0), for _apex_coordinate."""
+    if b != 0.0:
+        return a / b
+    return math.nan if a == 0.0 or math.isnan(a) else math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
+def _apex_coordinate(sigma: float, beta: float, sign: float, rtol: float) -> float:
+    """apex_coordinates for one sigma and one branch (sign), in floats: the same
+    safeguarded Newton on the same function, step for step."""
+    target = beta - math.log1p(beta)
+    if sign > 0:
+        lo, hi = 0.0, min(beta / max(sigma, 1e-300) * (1 + 1e-12), 1e300)
+    else:
+        lo, hi = max(-1.0 / max(sigma, 1e-300), -1e300), 0.0
+    z = min(max(sign * math.sqrt(2.0 * target), lo), hi)
+    for _ in range(100):
+        x = sigma * z
+        if abs(x) < 1e-2:
+            scaled = z * z * (0.5 + x * (-1 / 3 + x * (0.25 + x * (-0.2 + x * (1 / 6 - x / 7)))))
+        elif x > -1.0:
+            scaled = _ieee_div(x - math.log1p(x), sigma**2)
+        else:
+            scaled = math.inf if x == -1.0 else math.nan
+        g = scaled - target
+        if g > 0:
+            hi, lo = (z, lo) if sign > 0 else (hi, z)
+        elif g <= 0:
+            hi, lo = (hi, z) if sign > 0 else (z, lo)
+        new = z - _ieee_div(g, _ieee_div(z, 1.0 + x))
+        if not math.isfinite(new) or new < lo or new > hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - z) <= rtol * abs(z) + 1e-300:
+            return new
+        z = new
+    return z
 
 
 @dataclass
@@ -237,6 +282,38 @@ def rhs_jacobian(sigma, state, phi, geo: Geometry, flow: Flow, cap: float):
     return jac, dphi
 
 
+def rhs_rebound_vy_derivative(sigma, state, phi, geo: Geometry, flow: Flow, cap: float):
+    """d rhs / d w (5, m) at fixed state, sigma and hold-up M = Phi t_f(w), in closed form:
+    w moves H (dH/dw = w / (1 + beta)), z+- (dz/d beta = beta (1 + sigma z) / ((1 + beta) z),
+    from differentiating phi(sigma z) = phi(beta) sigma^2) and Phi = M / t_f(w)."""
+    zp, zm = geo.apex(sigma)
+    xp, xm, fluid = state[0], state[1], state[2]
+    beta, drag, height = geo.beta, geo.drag, geo.height
+    dheight = geo.w / (1.0 + beta) / height                      # (dH/dw) / H
+    dzp = drag * beta * (1.0 + sigma * zp) / ((1.0 + beta) * zp)
+    dzm = drag * beta * (1.0 + sigma * zm) / ((1.0 + beta) * zm)
+    dphi = -phi * float(flight.flight_time_derivative(geo.w, drag)) / geo.flight_time
+    scale = -2.0 * height * drag
+    inner = sigma > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = drag * (1.0 / zp - 1.0 / zm) / sigma
+        dkappa = drag * (-dzp / zp**2 + dzm / zm**2) / sigma
+        conc = np.where(inner, phi * kappa, np.inf)
+        capped = _capped(conc, cap)
+        slope = np.where(inner, 1.0 - np.tanh(conc / cap) ** 2, 0.0)
+        dcapped = np.where(inner, slope * (dphi * kappa + phi * dkappa), 0.0)
+    stress = flow.Sh - phi * (xm - xp)
+    inv = 1.0 / (1.0 - capped)
+    f_fluid = -2.0 * height * sigma * flow.St
+    return np.vstack([
+        scale * drag * (fluid - xp) / zp * (dheight - dzp / zp),
+        scale * drag * (fluid - xm) / zm * (dheight - dzm / zm),
+        f_fluid * (stress * inv * dheight - dphi * (xm - xp) * inv + stress * dcapped * inv**2),
+        scale * xp / zp * (dheight - dzp / zp),
+        scale * xm / zm * (dheight - dzm / zm),
+    ])
+
+
 @dataclass
 class MemberSolution:
     """One member of the numerical PT family (or a failure with its message)."""
@@ -305,18 +382,19 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
     geo = Geometry.of(w, flow, law)
     if not (np.isfinite(geo.rebound_vx) and np.isfinite(geo.impact_vx)):
         return MemberSolution(w, STATUS_FAILED, "the rebound laws admit no trajectory at this w")
-    if guess is not None and guess.converged:
-        phi0 = guess.vertical_flux
-        sigma = initial_mesh(geo, phi0, options)
-        order = np.argsort(guess.sigma)
-        state = np.array([np.interp(sigma, guess.sigma[order], row[order]) for row in guess.state])
-        # shift the guess's boundary values to this member's
-        state[0] += (geo.rebound_vx - state[0, -1]) * sigma**2
-        state[1] += (geo.impact_vx - state[1, -1]) * sigma**2
-    else:
-        shear, phi0 = _analytic_flux(geo, flow, law)
-        sigma = initial_mesh(geo, phi0, options)
-        state = _analytic_guess(geo, shear, sigma)
+    def starts():
+        """(Phi, mesh, state): the neighbour's solution, then (if needed) the analytical one."""
+        if guess is not None and guess.converged:
+            sigma = initial_mesh(geo, guess.vertical_flux, options)
+            order = np.argsort(guess.sigma)
+            state = np.array([np.interp(sigma, guess.sigma[order], row[order]) for row in guess.state])
+            # shift the guess's boundary values to this member's
+            state[0] += (geo.rebound_vx - state[0, -1]) * sigma**2
+            state[1] += (geo.impact_vx - state[1, -1]) * sigma**2
+            yield guess.vertical_flux, sigma, state
+        shear, phi_analytic = _analytic_flux(geo, flow, law)
+        sigma = initial_mesh(geo, phi_analytic, options)
+        yield phi_analytic, sigma, _analytic_guess(geo, shear, sigma)
 
     # collocation in rho = sqrt(sigma): the apex layer (sigma ~ kappa) is sqrt(kappa) wide
     def fun(rho, y, p):
@@ -338,26 +416,31 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         return bc_a, bc_b, np.zeros((6, 1))
 
     # near the M = 0 ends the apex layer gets too thin to resolve at the requested
-    # tolerance: relax it (Phi stays accurate to ~1e-6, see the convergence study), then
-    # fall back on shooting, which resolves the layer adaptively
-    message = ""
-    for tol in (options.tolerance, 100.0 * options.tolerance):
-        try:
-            with np.errstate(all="ignore"):
-                res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
-                                max_nodes=options.max_nodes, fun_jac=_watched(fun_jac),
-                                bc_jac=bc_jac)
-        except MeshDiverges as err:
-            message = f"solve_bvp: {err}"
-            continue
-        except (ValueError, np.linalg.LinAlgError, FloatingPointError) as err:
-            message = f"solve_bvp raised: {err}"
-            continue
-        if res.success and np.all(np.isfinite(res.y)):
-            note = "converged" if tol == options.tolerance else f"converged at tolerance {tol:g}"
-            return MemberSolution(w, STATUS_CONVERGED, note, float(res.p[0]), res.x**2, res.y,
-                                  geo, time.perf_counter() - start, res.x.size, tolerance=tol)
-        message = f"solve_bvp: {res.message}"
+    # tolerance: relax it (Phi stays accurate to ~1e-6, see the convergence study); where
+    # the neighbour's solution leads nowhere (next to an end that needed shooting), start
+    # afresh from the analytical one (at St = 400, Sh = 120 Sh_c: 0.1 s, where shooting took
+    # 2-27 s and could fail); last, fall back on shooting, which resolves the layer adaptively
+    message, first = "", None
+    for phi0, sigma, state in starts():
+        first = first or (phi0, sigma, state)
+        for tol in (options.tolerance, 100.0 * options.tolerance):
+            try:
+                with np.errstate(all="ignore"):
+                    res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
+                                    max_nodes=options.max_nodes, fun_jac=_watched(fun_jac),
+                                    bc_jac=bc_jac)
+            except MeshDiverges as err:
+                message = f"solve_bvp: {err}"
+                continue
+            except (ValueError, np.linalg.LinAlgError, FloatingPointError) as err:
+                message = f"solve_bvp raised: {err}"
+                continue
+            if res.success and np.all(np.isfinite(res.y)):
+                note = "converged" if tol == options.tolerance else f"converged at tolerance {tol:g}"
+                return MemberSolution(w, STATUS_CONVERGED, note, float(res.p[0]), res.x**2, res.y,
+                                      geo, time.perf_counter() - start, res.x.size, tolerance=tol)
+            message = f"solve_bvp: {res.message}"
+    phi0, sigma, state = first
     seed = MemberSolution(w, STATUS_CONVERGED, "guess", phi0, sigma, state, geo)
     shot = shoot_member(w, flow, law, options, seed, cap)
     shot.wall_time = time.perf_counter() - start
@@ -482,6 +565,15 @@ def profiles(member: MemberSolution, flow: Flow, heights) -> dict:
 
 # ---------------------------------------------------------------------------- stability
 
+def _flight_map_bc_jacobian():
+    """d bc / d y at the apex (sigma = 0) and at the bed of the flight map's problem: the
+    branches meet at the apex (xi_x+ = xi_x-, x+ = x-); xi_x+(0) given, U(0) = x+(0) = 0."""
+    bc_a, bc_b = np.zeros((5, 5)), np.zeros((5, 5))
+    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
+    bc_b[2, 0] = bc_b[3, 2] = bc_b[4, 3] = 1.0
+    return bc_a, bc_b
+
+
 def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, law: ReboundLaw,
                       options: NumericOptions, guess: MemberSolution) -> tuple[float, MemberSolution]:
     """Impact velocity xi_x-(0) after one jump started with (rebound_vx, w) at fixed M:
@@ -501,9 +593,7 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     def bc(ya, yb):
         return np.array([ya[0] - ya[1], ya[3] - ya[4], yb[0] - rebound_vx, yb[2], yb[3]])
 
-    bc_a, bc_b = np.zeros((5, 5)), np.zeros((5, 5))
-    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
-    bc_b[2, 0] = bc_b[3, 2] = bc_b[4, 3] = 1.0
+    bc_a, bc_b = _flight_map_bc_jacobian()
 
     # as in solve_member, but a member that needed the relaxed tolerance starts there: its
     # perturbed trajectories fail at the strict one too, each only after the mesh has grown
@@ -549,10 +639,16 @@ def _fd_step(member: MemberSolution, options: NumericOptions) -> float:
     return options.jacobian_fd_step * (1.0 if member.message == "converged" else 10.0)
 
 
+def jacobian_discrepancy(jac, other) -> float:
+    """The largest difference of an entry of two estimates of a stability Jacobian over
+    max(max |J|, 1): the scale against which |eigenvalue| = 1 is judged."""
+    return float(np.max(np.abs(jac - other)) / max(np.max(np.abs(jac)), 1.0))
+
+
 def numeric_jacobian(member: MemberSolution, flow, law, options, check: bool = True):
-    """Central-difference Jacobian of the numerical jump map at a member and, if check,
-    its step-size check: the largest relative change of an entry when the step is halved
-    (NaN without the check)."""
+    """Central-difference Jacobian of the numerical jump map at a member (re-solves) and,
+    if check, its step-size check: jacobian_discrepancy with the step doubled (NaN
+    without the check)."""
     z = np.array([member.geometry.rebound_vx, member.w])
     hold_up = member.vertical_flux * member.geometry.flight_time
 
@@ -564,8 +660,64 @@ def numeric_jacobian(member: MemberSolution, flow, law, options, check: bool = T
     fine = fd(0.5 * step if check else step)
     if not check:
         return fine, np.nan
-    coarse = fd(step)
-    return fine, float(np.max(np.abs(fine - coarse)) / max(np.max(np.abs(fine)), 1e-300))
+    return fine, jacobian_discrepancy(fine, fd(step))
+
+
+def member_jacobian(member: MemberSolution, flow, law, options, check: bool = False):
+    """The stability Jacobian of a converged member and its check (NaN without one): for a
+    collocation member the implicit Jacobian, checked against central differences of
+    re-solves; for a shot one (no collocation solution) central differences, checked by
+    doubling their step."""
+    if not np.isfinite(member.tolerance):
+        return numeric_jacobian(member, flow, law, options, check)
+    jac = implicit_jacobian(member, flow, law, options)
+    if not check:
+        return jac, np.nan
+    return jac, jacobian_discrepancy(jac, numeric_jacobian(member, flow, law, options, False)[0])
+
+
+def rebound_jacobian_exact(law: ReboundLaw, impact_vx: float, impact_vy: float,
+                           rel_step: float = 1e-6) -> np.ndarray:
+    """A = d(xi_x+, xi_y+) / d(xi_x-, xi_y-) of the exact-angle rebound laws, (2, 2): central
+    differences of their closed form (smooth; truncation ~1e-12, round-off ~1e-10)."""
+    return jacobian_finite_difference(
+        lambda v: np.stack(rebound_velocity(law, v[..., 0], v[..., 1], small_angle=False), -1),
+        np.array([impact_vx, impact_vy]), rel_step)
+
+
+def implicit_jacobian(member: MemberSolution, flow: Flow, law: ReboundLaw,
+                      options: NumericOptions) -> np.ndarray:
+    """J = A B of the numerical jump map at a collocation member, without a re-solve: B from
+    the derivative of its discrete collocation solution (on its own mesh) with respect to
+    the take-off velocity (xi_x+(0), w) at fixed M (collocation.solution_sensitivity), A
+    from rebound_jacobian_exact. Central differences of re-solves (numeric_jacobian)
+    approximate the same derivative; they check it on every step_check_every-th member."""
+    geo, phi, cap = member.geometry, member.vertical_flux, options.concentration_cap
+    rho = np.sqrt(member.sigma)
+    y = member.state
+
+    def fun(r, state):
+        return 2.0 * r * rhs(r * r, state, phi, geo, flow, cap)
+
+    def jac(r, state):
+        return 2.0 * r * rhs_jacobian(r * r, state, phi, geo, flow, cap)[0]
+
+    def dpar(r, state):   # the take-off velocity xi_x+(0) enters only the boundary rows
+        return np.stack([np.zeros((5, r.size)),
+                         2.0 * r * rhs_rebound_vy_derivative(r * r, state, phi, geo, flow, cap)], 1)
+
+    r_mid, y_mid = collocation.midpoints(rho, y, fun(rho, y))
+    bc_a, bc_b = _flight_map_bc_jacobian()
+    bc_par = np.zeros((5, 2))
+    bc_par[2, 0] = -1.0                                   # xi_x+(0) - rebound_vx = 0
+    with np.errstate(all="ignore"):
+        dy = collocation.solution_sensitivity(rho, jac(rho, y), jac(r_mid, y_mid), dpar(rho, y),
+                                              dpar(r_mid, y_mid), bc_a, bc_b, bc_par)
+    d_impact_vx = dy[1, :, -1]
+    flight_b = np.array([[d_impact_vx[0], d_impact_vx[1]],
+                         [0.0, 1.0 - float(flight.flight_time_derivative(geo.w, geo.drag))]])
+    impact_vy = geo.w - geo.flight_time
+    return rebound_jacobian_exact(law, geo.impact_vx, impact_vy) @ flight_b
 
 
 # ---------------------------------------------------------------------------- the family
@@ -635,18 +787,29 @@ def numeric_family(flow: Flow, law: ReboundLaw, options: NumericOptions = Numeri
     fold = minimize_scalar(hold_up_of, bounds=(min(lo, hi), max(lo, hi)), method="bounded",
                            options={"xatol": 1e-10 * best.w})
     members = sorted(solved.values(), key=lambda m: m.w)
-    for m in members:   # (M rounds below 0 only at the M = 0 ends: Phi = 0 there)
+    rounding = 1e-6 * max(-fold.fun, 0.0) + 1e-10      # of M, near an M = 0 end (Phi = 0)
+    for m in members:
         if m.converged and m.vertical_flux < 0.0:
-            m.vertical_flux, m.clamped = 0.0, True
+            if m.vertical_flux * m.geometry.flight_time >= -rounding:
+                m.vertical_flux, m.clamped = 0.0, True
+            else:
+                m.status = STATUS_NEGATIVE_FLUX
+                m.message = (f"Phi = {m.vertical_flux:.3g} < 0: the solver found another solution "
+                             "of the equations, with no meaning as a trajectory")
     fold_member = solved[float(fold.x)]
     ends_hold_up = [m.vertical_flux * m.geometry.flight_time if m.converged else np.nan
                     for m in (members[0], members[-1])]
     scalars.update(low_end_hold_up=ends_hold_up[0], high_end_hold_up=ends_hold_up[1])
     unphysical = sum(1 for m in members if m.status == STATUS_UNPHYSICAL)
+    negative = sum(1 for m in members if m.status == STATUS_NEGATIVE_FLUX)
     notes = []
     if unphysical:
         notes.append(f"{unphysical} members with c(0) above the cap {options.concentration_cap:g}")
-    if not abs(ends_hold_up[0]) <= 1e-6 * max(-fold.fun, 0.0) + 1e-10:
+    if negative:
+        notes.append(f"{negative} members with Phi < 0 (another solution of the equations)")
+    if not members[0].converged:
+        notes.append(f"no trajectory at the low-w end: {members[0].message}")
+    elif not abs(ends_hold_up[0]) <= rounding:
         notes.append(f"M = {ends_hold_up[0]:.3g} at the low-w end, not 0: the continuation "
                      "followed another solution there")
     if not -fold.fun > 0:
@@ -672,9 +835,14 @@ def _check_physical(member: MemberSolution, options: NumericOptions) -> None:
 
 
 def family_stability(family: NumericFamily, options: NumericOptions, progress=None) -> dict:
-    """Jacobian, eigenvalues and stable flag of every converged member (numerical jump map
-    at fixed M, central differences); the step-size check on every step_check_every-th
-    member (NaN elsewhere); and the w where the largest |eigenvalue| crosses 1."""
+    """Jacobian, eigenvalues and stable flag of every converged member of the numerical jump
+    map at fixed M, and the w where the largest |eigenvalue| crosses 1.
+
+    A member solved by collocation gets the implicit Jacobian of its own discrete solution
+    (implicit_jacobian, no re-solve); every step_check_every-th is checked against central
+    differences of re-solves. A member solved by shooting has no collocation solution and
+    gets central differences, checked by halving their step (member_jacobian).
+    jacobian_step_check is the check's jacobian_discrepancy, NaN where not checked."""
     n = len(family.members)
     out = {"jacobian": np.full((n, 2, 2), np.nan), "eigenvalues": np.full((n, 2), np.nan, complex),
            "max_abs_eigenvalue": np.full(n, np.nan), "stable": np.zeros(n, np.int8),
@@ -685,7 +853,8 @@ def family_stability(family: NumericFamily, options: NumericOptions, progress=No
     for i, m in enumerate(family.members):
         if not m.converged:
             continue
-        jac, check = numeric_jacobian(m, flow, law, options, check=(i % options.step_check_every == 0))
+        checked = i % options.step_check_every == 0
+        jac, check = member_jacobian(m, flow, law, options, checked)
         if not np.all(np.isfinite(jac)):
             out["stability_status"][i] = STATUS_FAILED
             continue
@@ -836,7 +1005,7 @@ def extreme_cases(law: ReboundLaw, options: NumericOptions, St_values, factors, 
                 fold = min(good, key=lambda m: abs(m.w - fam.scalars["fold_rebound_vy"]))
                 row["low_end_jump_height"] = low.geometry.height
                 for name, m in (("fold", fold), ("low_end", low)):
-                    jac, _ = numeric_jacobian(m, flow, law, options, check=False)
+                    jac, _ = member_jacobian(m, flow, law, options)
                     if np.all(np.isfinite(jac)):
                         row[f"{name}_max_abs_eigenvalue"] = float(classify(jac)[1])
                 failed = row["members_failed"]
