@@ -259,9 +259,9 @@ def pt_convergence_dataset(study: dict, defaults: dict, config_section) -> xr.Da
 register({
     "shields_factor": ("1", "Sh / Sh_c(St) of the case"),
     "members_failed": ("1", "members that did not converge"),
-    "low_end_jump_height": (LENGTH, "jump height H of the low-w end member"),
+    "low_end_jump_height": (LENGTH, "jump height H of the converged member of least w (the low-w end, where that has a trajectory)"),
     "fold_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the member nearest the fold"),
-    "low_end_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the low-w end member"),
+    "low_end_max_abs_eigenvalue": ("1", "largest |eigenvalue| at the converged member of least w"),
     "Sh": (STRESS, "Shields number Sh"),
 })
 

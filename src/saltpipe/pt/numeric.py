@@ -371,11 +371,14 @@ def initial_mesh(geo: Geometry, phi: float, options: NumericOptions) -> np.ndarr
 
 
 def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
-                 guess: MemberSolution | None = None, cap: float | None = None) -> MemberSolution:
+                 guess: MemberSolution | None = None, cap: float | None = None,
+                 guess_tolerance: bool = False) -> MemberSolution:
     """The numerical PT with rebound velocity w, by collocation (solve_bvp).
 
-    guess: a neighbouring member to start from (else the analytical solution). Never
-    raises for a solver failure: the member comes back with status and message.
+    guess: a neighbouring member to start from (else the analytical solution).
+    guess_tolerance: start at the tolerance the guess converged at (skip the strict one
+    if it needed the relaxed one: a search that re-solves near one member). Never raises
+    for a solver failure: the member comes back with status and message.
     """
     start = time.perf_counter()
     cap = options.concentration_cap if cap is None else cap
@@ -420,10 +423,13 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
     # the neighbour's solution leads nowhere (next to an end that needed shooting), start
     # afresh from the analytical one (at St = 400, Sh = 120 Sh_c: 0.1 s, where shooting took
     # 2-27 s and could fail); last, fall back on shooting, which resolves the layer adaptively
+    tolerances = (options.tolerance, 100.0 * options.tolerance)
+    if guess_tolerance and guess is not None and guess.tolerance == tolerances[1]:
+        tolerances = tolerances[1:]
     message, first = "", None
     for phi0, sigma, state in starts():
         first = first or (phi0, sigma, state)
-        for tol in (options.tolerance, 100.0 * options.tolerance):
+        for tol in tolerances:
             try:
                 with np.errstate(all="ignore"):
                     res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
@@ -907,7 +913,9 @@ def member_at_hold_up(family: NumericFamily, hold_up: float, options: NumericOpt
 
     def excess(w):
         near = min(branch, key=lambda m: abs(m.w - w))
-        m = solve_member(float(w), family.flow, family.law, options, near)
+        # (at the neighbour's tolerance: one M(w) for the whole search, and no strict
+        # attempt that fails near an M = 0 end, 0.2 s each at St >= 200)
+        m = solve_member(float(w), family.flow, family.law, options, near, guess_tolerance=True)
         cache[float(w)] = m
         return m.vertical_flux * m.geometry.flight_time - hold_up if m.converged else np.nan
 
@@ -919,7 +927,7 @@ def member_at_hold_up(family: NumericFamily, hold_up: float, options: NumericOpt
     k = int(above[-1])
     w = brentq(excess, ws[k], ws[k + 1], xtol=1e-12 * ws[k], rtol=1e-13)
     return cache.get(float(w)) or solve_member(float(w), family.flow, family.law, options,
-                                               branch[k])
+                                               branch[k], guess_tolerance=True)
 
 
 # ---------------------------------------------------------------------- error against cost
