@@ -14,7 +14,7 @@ numerical PT's threshold: per case the family (members + fold), its stability an
 relaxed, shooting, failed) and the largest mesh of a strictly converged member. --save
 writes every case's members (w, M, Q, |lambda|) and fold; --compare reads such a file
 (made by another build, e.g. the baseline) and prints the largest relative differences:
-the fold's M, and the members' M, Q and |lambda| at the same w.
+the fold's M, and the members' M, Q and |lambda| (over max(|lambda|, 1)) at the same w.
 """
 from __future__ import annotations
 
@@ -120,15 +120,15 @@ def table(St_values, factors, options, save=None, compare=None) -> None:
                     f"{r.get('strict_nodes', 0):6d} {r['family']:7.2f} {r['stability']:6.2f} "
                     f"{r['cap']:5.2f} {total:6.2f}")
             if compare and key in reference:
-                ref = reference[key]
-                same_w = ref.shape == saved[key].shape and np.array_equal(ref[0], saved[key][0])
-                if same_w:
-                    diffs = [_relative(r["fold"], reference[key + "_fold"]),
-                             _relative(saved[key][1], ref[1]), _relative(saved[key][2], ref[2]),
-                             _relative(saved[key][3], ref[3])]
-                    line += "  " + " ".join(f"{d:8.1e}" for d in diffs)
-                else:
-                    line += "  (other w values)"
+                # the members at the w both have (the grid's; the fold search's may differ)
+                ref, new = reference[key], saved[key]
+                _, i, j = np.intersect1d(new[0], ref[0], return_indices=True)
+                diffs = [_relative(r["fold"], reference[key + "_fold"])]
+                diffs += [_relative(new[k][i], ref[k][j]) for k in (1, 2)]
+                # |lambda| against max(|lambda|, 1), the scale of the stability verdict
+                lam = np.abs(new[3][i] - ref[3][j]) / np.maximum(np.abs(ref[3][j]), 1.0)
+                diffs.append(float(np.nanmax(lam)) if np.isfinite(lam).any() else np.nan)
+                line += "  " + " ".join(f"{d:8.1e}" for d in diffs)
             print(line, flush=True)
     print(f"total {sum(totals):.1f} s over {len(totals)} cases; median {statistics.median(totals):.2f} s, "
           f"largest {max(totals):.2f} s (target <= 8 s a case)")

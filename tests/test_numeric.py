@@ -41,11 +41,18 @@ def test_collocation_and_shooting_agree(family):
         assert b["flux"] == pytest.approx(a["flux"], rel=tol)
 
 
+def test_every_main_case_member_converges_at_the_strict_tolerance(family):
+    """Down to the M = 0 ends. The members next to them once needed the relaxed tolerance:
+    the positions x+- were collocation components, and their derivative's round-off
+    (eps |x| / h at intervals of 1e-8 below the apex) grew the residual with refinement."""
+    assert all(m.converged and m.tolerance == OPTIONS.tolerance for m in family.members)
+
+
 def test_vanishing_hold_up_end_matches_the_analytic_solution(family):
     """At the high-w end (M = 0) the fluid is undisturbed: H and L differ from Appendix A
     only through the small-angle approximation (impact angle ~2 deg here): < 0.5 %."""
     end = nm.member_quantities(family.members[-1], FLOW)
-    # M = 0 to solver accuracy (the end member is solved at the relaxed tolerance)
+    # M = 0 to solver accuracy
     assert abs(end["hold_up"]) < 1e-8 * family.scalars["fold_hold_up"]
     assert end["impact_angle"] < 2.5
     an = analytic_family(FLOW, PAPER_REBOUND_LAW).members
@@ -99,11 +106,25 @@ def test_hold_up_is_stationary_at_the_fold_and_stability_changes_there(family, s
     assert np.all(check[np.isfinite(check)] < 1e-2)
 
 
-def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(family):
+#: a case whose members next to its high-w M = 0 end need the relaxed tolerance (the main
+#: case's did until the positions left the collocation; since, they converge strictly)
+RELAXED_FLOW = Flow(400.0, 0.009012)
+
+
+@pytest.fixture(scope="module")
+def relaxed_family():
+    fam = nm.numeric_family(RELAXED_FLOW, PAPER_REBOUND_LAW, nm.NumericOptions(members=11))
+    assert fam.status == nm.STATUS_CONVERGED
+    return fam
+
+
+def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(relaxed_family):
     """The members next to the M = 0 end, solved at the relaxed tolerance: their Jacobian
     changes by < 1e-6 when its step is halved, as a strict member's does, because all four
     perturbed solves are at their member's tolerance (mixing the strict and the relaxed
-    one in one difference gave 3e-4 to 7e-4 here); and the strict one is not tried."""
+    one in one difference gave 3e-4 to 7e-4 in the main case); and the strict one is not
+    tried."""
+    family = relaxed_family
     relaxed = [m for m in family.members if m.converged and m.message.startswith("converged at")]
     assert relaxed and all(m.tolerance == 100.0 * OPTIONS.tolerance for m in relaxed)
     tried = []
@@ -116,18 +137,20 @@ def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(family):
     nm.solve_bvp = spy
     try:
         for m in relaxed:
-            jac, check = nm.numeric_jacobian(m, FLOW, PAPER_REBOUND_LAW, OPTIONS, check=True)
+            jac, check = nm.numeric_jacobian(m, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, check=True)
             assert np.all(np.isfinite(jac)) and check < 1e-6, (m.w, check)
     finally:
         nm.solve_bvp = real
     assert set(tried) == {100.0 * OPTIONS.tolerance}
 
 
-def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(family, monkeypatch):
+def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(relaxed_family,
+                                                                           monkeypatch):
     """A member next to the M = 0 end: at the strict tolerance solve_bvp piles nodes onto one
     point, its residual growing, until max_nodes. The watcher gives that attempt up once
     the nodes added have doubled three iterations running, so the member goes on to the
     relaxed tolerance sooner, with the very result of the unwatched solve."""
+    family = relaxed_family
     relaxed = [i for i, m in enumerate(family.members) if m.message.startswith("converged at")]
     i = relaxed[0]
     member, neighbour = family.members[i], family.members[i + 1]   # (its continuation's guess)
@@ -144,11 +167,11 @@ def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(fami
         return res
 
     monkeypatch.setattr(nm, "solve_bvp", spy)
-    watched = nm.solve_member(member.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
+    watched = nm.solve_member(member.w, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
     assert seen[0][:2] == (OPTIONS.tolerance, "diverges") and watched.tolerance == 100 * OPTIONS.tolerance
     seen.clear()
     monkeypatch.setattr(nm, "_watched", lambda fun_jac: fun_jac)
-    unwatched = nm.solve_member(member.w, FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
+    unwatched = nm.solve_member(member.w, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
     assert "maximum number of mesh nodes" in seen[0][1]     # the strict attempt would fail
     assert watched.vertical_flux == unwatched.vertical_flux
     assert np.array_equal(watched.state, unwatched.state)

@@ -370,6 +370,24 @@ def initial_mesh(geo: Geometry, phi: float, options: NumericOptions) -> np.ndarr
     return np.unique(np.concatenate([[0.0], cluster, np.linspace(0.0, 1.0, options.initial_nodes)]))
 
 
+#: the collocation's components: xi_x+, xi_x-, U (the state's rows 3, 4 are x+, x-)
+VELOCITIES = 3
+
+
+def with_positions(rho, velocities, phi, geo: Geometry, flow: Flow, cap: float) -> np.ndarray:
+    """The state (5, m) of a collocation solution of the velocities (3, m) on the mesh rho:
+    x+- by the scheme's own quadrature (Simpson's rule with the Hermite midpoint state:
+    what the collocation of x+- would give, without differencing them), with x+(0) = 0 at
+    the bed and x+ = x- at the apex (rho = 0)."""
+    f = 2.0 * rho * rhs(rho * rho, velocities, phi, geo, flow, cap)
+    r_mid, y_mid = collocation.midpoints(rho, velocities, f[:VELOCITIES])
+    f_mid = 2.0 * r_mid * rhs(r_mid * r_mid, y_mid, phi, geo, flow, cap)
+    h = np.diff(rho)
+    steps = h / 6.0 * (f[VELOCITIES:, :-1] + 4.0 * f_mid[VELOCITIES:] + f[VELOCITIES:, 1:])
+    positions = np.concatenate([np.zeros((2, 1)), np.cumsum(steps, axis=1)], axis=1)
+    return np.vstack([velocities, positions - positions[0, -1]])
+
+
 def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
                  guess: MemberSolution | None = None, cap: float | None = None,
                  guess_tolerance: bool = False) -> MemberSolution:
@@ -399,27 +417,31 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         sigma = initial_mesh(geo, phi_analytic, options)
         yield phi_analytic, sigma, _analytic_guess(geo, shear, sigma)
 
-    # collocation in rho = sqrt(sigma): the apex layer (sigma ~ kappa) is sqrt(kappa) wide
+    # collocation in rho = sqrt(sigma) (the apex layer, sigma ~ kappa, is sqrt(kappa) wide)
+    # of the velocities (xi_x+, xi_x-, U) only: the positions x+- are quadratures of them,
+    # added afterwards (with_positions). As collocation components their derivative's
+    # round-off, eps |x| / h, made the residual grow as the refinement put intervals of
+    # 1e-8 below the apex, so that the strict tolerance failed near an M = 0 end
     def fun(rho, y, p):
-        return 2.0 * rho * rhs(rho * rho, y, p[0], geo, flow, cap)
+        return 2.0 * rho * rhs(rho * rho, y, p[0], geo, flow, cap)[:VELOCITIES]
 
     def fun_jac(rho, y, p):
         jac, dphi = rhs_jacobian(rho * rho, y, p[0], geo, flow, cap)
-        return 2.0 * rho * jac, 2.0 * rho * dphi
+        return 2.0 * rho * jac[:VELOCITIES, :VELOCITIES], 2.0 * rho * dphi[:VELOCITIES]
 
     def bc(ya, yb, p):
-        return np.array([ya[0] - ya[1], ya[3] - ya[4], yb[0] - geo.rebound_vx,
-                         yb[1] - geo.impact_vx, yb[2], yb[3]])
+        return np.array([ya[0] - ya[1], yb[0] - geo.rebound_vx, yb[1] - geo.impact_vx, yb[2]])
 
-    bc_a, bc_b = np.zeros((6, 5)), np.zeros((6, 5))
-    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
-    bc_b[2, 0] = bc_b[3, 1] = bc_b[4, 2] = bc_b[5, 3] = 1.0
+    bc_a, bc_b = np.zeros((4, 3)), np.zeros((4, 3))
+    bc_a[0, 0], bc_a[0, 1] = 1.0, -1.0
+    bc_b[1, 0] = bc_b[2, 1] = bc_b[3, 2] = 1.0
 
     def bc_jac(ya, yb, p):
-        return bc_a, bc_b, np.zeros((6, 1))
+        return bc_a, bc_b, np.zeros((4, 1))
 
     # near the M = 0 ends the apex layer gets too thin to resolve at the requested
-    # tolerance: relax it (Phi stays accurate to ~1e-6, see the convergence study); where
+    # tolerance: relax it (Phi to ~1e-6 on the main case's stable branch, the convergence
+    # study; far less next to an end: docs/numerics.md); where
     # the neighbour's solution leads nowhere (next to an end that needed shooting), start
     # afresh from the analytical one (at St = 400, Sh = 120 Sh_c: 0.1 s, where shooting took
     # 2-27 s and could fail); last, fall back on shooting, which resolves the layer adaptively
@@ -432,7 +454,7 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
         for tol in tolerances:
             try:
                 with np.errstate(all="ignore"):
-                    res = solve_bvp(fun, bc, np.sqrt(sigma), state, p=[phi0], tol=tol,
+                    res = solve_bvp(fun, bc, np.sqrt(sigma), state[:VELOCITIES], p=[phi0], tol=tol,
                                     max_nodes=options.max_nodes, fun_jac=_watched(fun_jac),
                                     bc_jac=bc_jac)
             except MeshDiverges as err:
@@ -443,8 +465,10 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
                 continue
             if res.success and np.all(np.isfinite(res.y)):
                 note = "converged" if tol == options.tolerance else f"converged at tolerance {tol:g}"
-                return MemberSolution(w, STATUS_CONVERGED, note, float(res.p[0]), res.x**2, res.y,
-                                      geo, time.perf_counter() - start, res.x.size, tolerance=tol)
+                phi = float(res.p[0])
+                return MemberSolution(w, STATUS_CONVERGED, note, phi, res.x**2,
+                                      with_positions(res.x, res.y, phi, geo, flow, cap), geo,
+                                      time.perf_counter() - start, res.x.size, tolerance=tol)
             message = f"solve_bvp: {res.message}"
     phi0, sigma, state = first
     seed = MemberSolution(w, STATUS_CONVERGED, "guess", phi0, sigma, state, geo)
@@ -572,11 +596,11 @@ def profiles(member: MemberSolution, flow: Flow, heights) -> dict:
 # ---------------------------------------------------------------------------- stability
 
 def _flight_map_bc_jacobian():
-    """d bc / d y at the apex (sigma = 0) and at the bed of the flight map's problem: the
-    branches meet at the apex (xi_x+ = xi_x-, x+ = x-); xi_x+(0) given, U(0) = x+(0) = 0."""
-    bc_a, bc_b = np.zeros((5, 5)), np.zeros((5, 5))
-    bc_a[0, 0], bc_a[0, 1], bc_a[1, 3], bc_a[1, 4] = 1.0, -1.0, 1.0, -1.0
-    bc_b[2, 0] = bc_b[3, 2] = bc_b[4, 3] = 1.0
+    """d bc / d y at the apex (sigma = 0) and at the bed of the flight map's problem in the
+    velocities: the branches meet at the apex (xi_x+ = xi_x-); xi_x+(0) given, U(0) = 0."""
+    bc_a, bc_b = np.zeros((3, 3)), np.zeros((3, 3))
+    bc_a[0, 0], bc_a[0, 1] = 1.0, -1.0
+    bc_b[1, 0] = bc_b[2, 2] = 1.0
     return bc_a, bc_b
 
 
@@ -587,17 +611,18 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     Phi = M / t_f(w). Returns (impact_vx, solution)."""
     geo = guess.geometry if w == guess.w else Geometry.of(w, flow, law)
     phi = hold_up / geo.flight_time
-    sigma, state = guess.sigma, guess.state.copy()
+    sigma, state = guess.sigma, guess.state[:VELOCITIES].copy()
     state[0] += (rebound_vx - guess.state[0, -1]) * sigma**2
+    cap = options.concentration_cap
 
     def fun(rho, y):
-        return 2.0 * rho * rhs(rho * rho, y, phi, geo, flow, options.concentration_cap)
+        return 2.0 * rho * rhs(rho * rho, y, phi, geo, flow, cap)[:VELOCITIES]
 
     def fun_jac(rho, y):
-        return 2.0 * rho * rhs_jacobian(rho * rho, y, phi, geo, flow, options.concentration_cap)[0]
+        return 2.0 * rho * rhs_jacobian(rho * rho, y, phi, geo, flow, cap)[0][:VELOCITIES, :VELOCITIES]
 
     def bc(ya, yb):
-        return np.array([ya[0] - ya[1], ya[3] - ya[4], yb[0] - rebound_vx, yb[2], yb[3]])
+        return np.array([ya[0] - ya[1], yb[0] - rebound_vx, yb[2]])
 
     bc_a, bc_b = _flight_map_bc_jacobian()
 
@@ -700,22 +725,23 @@ def implicit_jacobian(member: MemberSolution, flow: Flow, law: ReboundLaw,
     approximate the same derivative; they check it on every step_check_every-th member."""
     geo, phi, cap = member.geometry, member.vertical_flux, options.concentration_cap
     rho = np.sqrt(member.sigma)
-    y = member.state
+    n = VELOCITIES
+    y = member.state[:n]
 
     def fun(r, state):
-        return 2.0 * r * rhs(r * r, state, phi, geo, flow, cap)
+        return 2.0 * r * rhs(r * r, state, phi, geo, flow, cap)[:n]
 
     def jac(r, state):
-        return 2.0 * r * rhs_jacobian(r * r, state, phi, geo, flow, cap)[0]
+        return 2.0 * r * rhs_jacobian(r * r, state, phi, geo, flow, cap)[0][:n, :n]
 
     def dpar(r, state):   # the take-off velocity xi_x+(0) enters only the boundary rows
-        return np.stack([np.zeros((5, r.size)),
-                         2.0 * r * rhs_rebound_vy_derivative(r * r, state, phi, geo, flow, cap)], 1)
+        return np.stack([np.zeros((n, r.size)),
+                         2.0 * r * rhs_rebound_vy_derivative(r * r, state, phi, geo, flow, cap)[:n]], 1)
 
     r_mid, y_mid = collocation.midpoints(rho, y, fun(rho, y))
     bc_a, bc_b = _flight_map_bc_jacobian()
-    bc_par = np.zeros((5, 2))
-    bc_par[2, 0] = -1.0                                   # xi_x+(0) - rebound_vx = 0
+    bc_par = np.zeros((n, 2))
+    bc_par[1, 0] = -1.0                                   # xi_x+(0) - rebound_vx = 0
     with np.errstate(all="ignore"):
         dy = collocation.solution_sensitivity(rho, jac(rho, y), jac(r_mid, y_mid), dpar(rho, y),
                                               dpar(r_mid, y_mid), bc_a, bc_b, bc_par)
