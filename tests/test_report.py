@@ -108,7 +108,32 @@ def test_the_study_costs_table_lists_the_studies_that_ran():
     rows = doc.blocks[-1][1].rows
     assert [r[:3] for r in rows] == [["pt_convergence", "1", report.g(12.5, 3)],
                                      ["dc_convergence", "2", report.g(5.0, 3)]]
-    assert all(r[3] == report.STUDY_SIZES[r[0]] for r in rows)
+
+
+def test_each_study_states_the_size_its_dataset_records():
+    """The sizes come from the config section each study's file records, so a reduced
+    config's report says its own: config/ci.yaml's sections (256 d, 2 seeds, ...), and the
+    full config's (1024 d, 4 seeds). Once typed, the text said 1024 d and 4 seeds under both."""
+    import json
+
+    import xarray as xr
+
+    from saltpipe.config import load_config
+    from saltpipe.study_sizes import STUDY_SECTIONS, study_sizes
+
+    for path, expect in (("config/ci.yaml", ["256 d domain, 2 seeds", "3 repeats", "n_c from 6 to 100 against 400",
+                                             "1 St x (1.001, 10) Sh_c", "2 tolerances x 1 initial meshes",
+                                             "2 runs in a 128 d domain"]),
+                         ("config/config.yaml", ["1024 d domain, 4 seeds", "6 speeds", "5 stiffnesses",
+                                                 "3 St x (1.001, 1.2, 2, 10) Sh_c", "5 runs in a 512 d domain"])):
+        config = load_config(Path(__file__).resolve().parents[1] / path)
+        datasets = {key: xr.Dataset(attrs={"config": json.dumps({name: config[name]})})
+                    for key, name in STUDY_SECTIONS.values()}
+        text = " | ".join(study_sizes(datasets).values())
+        for phrase in expect:
+            assert phrase in text, (path, phrase)
+    # a study that records no section keeps its reason, with no number
+    assert study_sizes({})["dc_convergence"].startswith("the seed-to-seed scatter")
 
 
 def test_knob_options_keeps_the_transient_allowance():

@@ -31,7 +31,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from . import io, sweep_answers
+from . import io, study_sizes, sweep_answers
 from .dc.status import STATUS_CLASSES as DC_STATUS_CLASSES
 from .dc.statistics import SMALL_HOLD_UP_SPAN, small_hold_up_slope
 from .pt.numeric import STATUS_FLAGS as PT_STATUS_FLAGS
@@ -543,10 +543,6 @@ def _verdict(ours, paper, rel_tol, err=0.0):
     if err and abs(ours - paper) <= 2 * err:
         return "agrees (within 2 σ)"
     return f"differs (by {100 * rel:.0f} %)"
-
-
-def _differs(verdict: str) -> bool:
-    return verdict.startswith("differs")
 
 
 def _row(rows: list, what: str, paper: str, ours: str, where: str, verdict: str, why: str = ""):
@@ -1349,44 +1345,10 @@ def read_benchmarks(paths, logs=None) -> dict[str, list[tuple[str, float, float,
     return out
 
 
-#: the studies of the reproduction (rules -> what sets their size), for the cost table
-STUDY_SIZES = {
-    "shot_convergence": "n_c from 6 to 200 against 800, and shots per angle from 100 to 4000 "
-                        "(8 repeats): enough points to fit the order in n_c and to see the "
-                        "statistical error fall as 1/sqrt(N)",
-    "shot_sensitivity": "6 speeds, the other bed and the other gamma_n reading at 500 shots per "
-                        "angle: each shift of a, b, a_y, b_y against its bootstrap error",
-    "shot_robustness": "5 stiffnesses, grazing and normal angles, 2 speeds, each at n_c and 2 n_c: "
-                       "every case converges or says why",
-    "pt_convergence": "2 members (stable branch, fold), 5 tolerances x 3 initial meshes of the "
-                      "collocation, 3 shooting rtols (the smallest the reference, solved once): "
-                      "the order in the tolerance from 5 points; shooting is most of the cost",
-    "pt_extremes": "3 St x (1.001, 1.2, 2, 10) Sh_c, families of 11 members (fewer miss the "
-                   "continuation leaving the M = 0 end at 10 Sh_c): each converges or "
-                   "reports why; only the fold and the low end are examined",
-    "dc_convergence": "M = 1.2e-2 in a 1024 d domain, 4 seeds per setting: the seed-to-seed "
-                      "scatter gives each difference its error bar (about 1 % in Q)",
-    "dc_extremes": "5 runs in a 512 d domain (fold, twice the fold, near the threshold, stiff, "
-                   "soft): each ends with a status",
-    "study_run": "the main case's grid (or the study's hold-ups) again with one dc key "
-                 "switched (studies.fluid_torque, random_bed, collisions): compared run by run "
-                 "with the grid's own runs",
-    "threshold_run": "a bisection in M: studies.threshold.seeds replicates per midpoint "
-                     "(more, up to max_seeds, while undecided), at most max_steps steps: the "
-                     "onset to the relative tolerance",
-    "law_uncertainty": "studies.law_uncertainty.samples bootstrap samples of the rebound law "
-                       "(of rebound.bootstrap), each the main case's numerical PT family at its "
-                       "pt_numeric settings (without the stability and cap checks) and Sh_c at "
-                       "critical_shields' St: enough samples to place the 2.5 and 97.5 % "
-                       "quantiles",
-    "compile_kernels": "numba compiles the DC and shot kernels once, before the jobs that "
-                       "load them",
-}
-
-
-def _study_costs(doc: Document, benchmarks: dict):
+def _study_costs(doc: Document, benchmarks: dict, sizes: dict):
+    """sizes: study_sizes.study_sizes of the run's datasets (rule -> what sets its size)."""
     rows = [[rule, str(len(benchmarks[rule])), g(sum(j[1] for j in benchmarks[rule]), 3), why]
-            for rule, why in STUDY_SIZES.items() if rule in benchmarks]
+            for rule, why in sizes.items() if rule in benchmarks]
     if rows:
         doc.table(["study", "jobs", "wall time, sum (s)", "why this size"], rows,
                   "What each study and check beyond the paper's figures costs (from the table "
@@ -1407,7 +1369,7 @@ def total_cost(benchmarks: dict) -> tuple[float, float, int]:
     return sum(j[1] for j in jobs), _compile_time(jobs)[0], len(jobs)
 
 
-def _cost(doc: Document, benchmarks: dict):
+def _cost(doc: Document, benchmarks: dict, sizes: dict | None = None):
     doc.heading(1, "Cost of the reproduction")
     if not benchmarks:
         doc.para("No benchmark files found.")
@@ -1431,7 +1393,7 @@ def _cost(doc: Document, benchmarks: dict):
               "column is the numba compilation each job's log reports (functions compiled, "
               "not loaded from numba's cache; the jobs that compiled for more than 0.05 s "
               "are counted): part of the job's wall time, never of a stored wall_time")
-    _study_costs(doc, benchmarks)
+    _study_costs(doc, benchmarks, study_sizes.study_sizes({}) if sizes is None else sizes)
 
 
 # --- summary ------------------------------------------------------------------------------
@@ -1587,7 +1549,12 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     if paths.get("sweep"):
         _sweep_section(doc, io.open_dataset(paths["sweep"]))
     benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
-    _cost(doc, benchmarks)
+    _cost(doc, benchmarks, study_sizes.study_sizes({
+        "shot_convergence": _open(paths.get("shot_convergence")),
+        "sensitivity": _open(paths.get("sensitivity")), "robustness": _open(paths.get("robustness")),
+        "pt_convergence": pt_conv, "pt_extremes": _open(paths.get("pt_extremes")),
+        "dc_convergence": dc_studies[0] if dc_studies else None,
+        "dc_extremes": _open(paths.get("dc_extremes"))}))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):
         doc.figure(f"figures/{Path(p).name}")

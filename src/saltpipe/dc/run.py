@@ -248,7 +248,7 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             state.n_active, state.book, state.flags, bed.x, bed.y, bed.radius, bed.period,
             float(np.max(bed.y + bed.radius)), contact.kernel_array(), dt,
             int(min(opts.max_contact_steps, 10 * opts.fluid_interval / dt + 1000)),
-            float(opts.flight_step), 18.0 / St, float(St), float(Sh), float(z0),
+            float(opts.flight_step), params.STOKES_DRAG_FACTOR / St, float(St), float(Sh), float(z0),
             float(opts.bin_height), float(opts.domain_length), state.U, state.S, state.moments,
             _moving_average_weight(opts),
             float(opts.freeze_speed) if mode == kernel.MULTIRATE else 0.0, series, state.recording,
