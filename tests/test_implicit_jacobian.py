@@ -108,6 +108,8 @@ def test_no_member_with_a_negative_vertical_flux_is_called_converged(monkeypatch
     finds solutions with Phi < 0 (-0.04 to -1e5): solutions of the equations, not
     trajectories (c = Phi (1/xi_y+ - 1/xi_y-) < 0). They were set to M = 0 as if rounded at
     an M = 0 end; every one beyond rounding is now flagged, and the family says so."""
+    from saltpipe.pt import family as family_module
+
     raw = {}
     real = nm.solve_member
 
@@ -116,7 +118,7 @@ def test_no_member_with_a_negative_vertical_flux_is_called_converged(monkeypatch
         raw[float(w)] = member.vertical_flux
         return member
 
-    monkeypatch.setattr(nm, "solve_member", spy)
+    monkeypatch.setattr(family_module, "solve_member", spy)
     threshold = critical_shields(20.0, PAPER_REBOUND_LAW, small_angle=False).critical_shields
     fam = nm.numeric_family(Flow(20.0, 120.0 * threshold), PAPER_REBOUND_LAW,
                             nm.NumericOptions(members=9, step_check_every=1000, cap_check_every=1000))

@@ -6,6 +6,8 @@ from scipy.integrate import quad
 from scipy.interpolate import CubicSpline
 
 from saltpipe.params import PAPER_REBOUND_LAW, Flow, ReboundLaw
+from saltpipe.pt import jump_map
+from saltpipe.pt import member as pt_member
 from saltpipe.pt import numeric as nm
 from saltpipe.pt.analytic import analytic_family
 
@@ -128,19 +130,19 @@ def test_a_relaxed_members_jacobian_is_as_clean_as_a_strict_ones(relaxed_family)
     relaxed = [m for m in family.members if m.converged and m.message.startswith("converged at")]
     assert relaxed and all(m.tolerance == 100.0 * OPTIONS.tolerance for m in relaxed)
     tried = []
-    real = nm.solve_bvp
+    real = jump_map.solve_bvp
 
     def spy(*args, **kwargs):
         tried.append(kwargs["tol"])
         return real(*args, **kwargs)
 
-    nm.solve_bvp = spy
+    jump_map.solve_bvp = spy
     try:
         for m in relaxed:
             jac, check = nm.numeric_jacobian(m, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, check=True)
             assert np.all(np.isfinite(jac)) and check < 1e-6, (m.w, check)
     finally:
-        nm.solve_bvp = real
+        jump_map.solve_bvp = real
     assert set(tried) == {100.0 * OPTIONS.tolerance}
 
 
@@ -155,7 +157,7 @@ def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(rela
     i = relaxed[0]
     member, neighbour = family.members[i], family.members[i + 1]   # (its continuation's guess)
     seen = []
-    real = nm.solve_bvp
+    real = pt_member.solve_bvp
 
     def spy(*args, **kwargs):
         try:
@@ -166,11 +168,11 @@ def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(rela
         seen.append((kwargs["tol"], res.message, res.x.size))
         return res
 
-    monkeypatch.setattr(nm, "solve_bvp", spy)
+    monkeypatch.setattr(pt_member, "solve_bvp", spy)
     watched = nm.solve_member(member.w, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
     assert seen[0][:2] == (OPTIONS.tolerance, "diverges") and watched.tolerance == 100 * OPTIONS.tolerance
     seen.clear()
-    monkeypatch.setattr(nm, "_watched", lambda fun_jac: fun_jac)
+    monkeypatch.setattr(pt_member, "_watched", lambda fun_jac: fun_jac)
     unwatched = nm.solve_member(member.w, RELAXED_FLOW, PAPER_REBOUND_LAW, OPTIONS, neighbour)
     assert "maximum number of mesh nodes" in seen[0][1]     # the strict attempt would fail
     assert watched.vertical_flux == unwatched.vertical_flux
@@ -180,7 +182,7 @@ def test_a_diverging_mesh_refinement_is_given_up_early_with_the_same_result(rela
 def test_the_mesh_watcher_lets_a_converging_refinement_be():
     """Nodes added that shrink, or grow slowly, or double only while few, pass."""
     def run(sizes):
-        jac = nm._watched(lambda x, *a: x.size)
+        jac = pt_member._watched(lambda x, *a: x.size)
         for m in sizes:
             jac(np.zeros(m))
             jac(np.zeros(m - 1))          # (solve_bvp also calls it on the midpoints)
