@@ -48,12 +48,12 @@ def main(members: int, repeats: int) -> None:
     print(f"numerical PT St=100 Sh=0.05: {n} members ({failed} failed, {relaxed} at relaxed "
           f"tolerance or by shooting), fold M = {s['fold_hold_up']:.6g} at w = {s['fold_rebound_vy']:.6g}")
     print(f"  family + fold search: median {fam:.2f} s ({n / fam:.0f} members/s; {repeats} runs)")
-    print(f"  stability (central differences, 4 map solves per member, step check on every "
-          f"{options.step_check_every}th): median {stab:.2f} s")
+    print(f"  stability (the implicit Jacobian of each member's collocation solution, checked by "
+          f"central differences of re-solves on every {options.step_check_every}th): median {stab:.2f} s")
     print(f"  total {fam + stab:.2f} s (target 10 s)")
     check = stability["jacobian_step_check"]
     print(f"  stability boundary w = {stability['stability_boundary_rebound_vy']:.6g} "
-          f"(fold {s['fold_rebound_vy']:.6g}); Jacobian step check max {np.nanmax(check):.1e}")
+          f"(fold {s['fold_rebound_vy']:.6g}); Jacobian check max {np.nanmax(check):.1e}")
 
 
 def _case(St: float, factor: float, options) -> dict:
