@@ -85,3 +85,15 @@ def test_a_dc_run_with_an_impossible_flow(St, Sh):
 def test_dc_options_that_make_no_run(key, value):
     with pytest.raises(run.DCError, match=rf"dc\.{key} = "):
         DCOptions(**{**SHORT, key: value}).check()
+
+
+def test_the_dc_polydispersity_bound_is_the_schemas():
+    """One bound, written in the schema: DCOptions once allowed [0, 1) where the schema
+    stopped at 0.5, so a run built in Python took what a config could not say."""
+    from saltpipe.config import load_schema
+
+    bound = load_schema()["properties"]["dc"]["properties"]["polydispersity"]
+    top = float(bound["maximum"])
+    DCOptions(**{**SHORT, "polydispersity": top}).check()
+    with pytest.raises(run.DCError, match=rf"must lie in \[0, {top:g}\]"):
+        DCOptions(**{**SHORT, "polydispersity": top + 0.1}).check()

@@ -11,7 +11,7 @@ from scipy.integrate import solve_ivp
 from saltpipe import io, stages
 from saltpipe.dc import flight, fluid, kernel, run
 from saltpipe.dem.bed import make_bed
-from saltpipe.dem.bounce import FLUID_TORQUES
+from saltpipe.dem.bounce import FLUID_TORQUE_CODES
 from saltpipe.dem.contact import contact_time, pair_force
 from saltpipe.params import ContactLaw
 from saltpipe.pt import flight as pt_flight
@@ -46,7 +46,7 @@ def _advance(p, bed, t0, t1, U, dz=0.5, mode=kernel.MULTIRATE, flight_step=0.5, 
     dt = contact_time(CONTACT.k_n, CONTACT.gamma_n, 1.0) / n_c
     z0 = bed.top
     args = (bed.x, bed.y, bed.radius, bed.period)
-    torque = () if fluid_torque is None else (FLUID_TORQUES[fluid_torque],)
+    torque = () if fluid_torque is None else (FLUID_TORQUE_CODES[fluid_torque],)
     if mode == kernel.MULTIRATE:
         kernel._advance_multirate(0, t0, t1, p["pos"], p["vel"], p["spin"], p["radius"], p["phase"],
                                   p["active"], p["n_active"], p["book"], p["flags"], *args, bed.top,
@@ -725,7 +725,7 @@ def _none_is_the_kernel_without_the_argument(monkeypatch, bed, opts, hold_up, se
     original = kernel.advance
 
     def without_torque(*args):
-        assert args[-1] == FLUID_TORQUES["none"]
+        assert args[-1] == FLUID_TORQUE_CODES["none"]
         return original(*args[:-1])
 
     monkeypatch.setattr(kernel, "advance", without_torque)
@@ -779,3 +779,11 @@ def test_the_dc_bed_is_the_bed_sections_unless_dc_bed_variant_overrides_it(bed_v
         np.testing.assert_array_equal(the_bed.radius, np.full(12, 0.5))
     else:
         assert np.ptp(2 * the_bed.radius) > 0 and np.all(np.abs(2 * the_bed.radius - 1) <= 0.2)
+
+
+def test_every_fluid_torque_name_has_one_kernel_code():
+    """The names live in params (what a config may say), the codes beside the kernel."""
+    from saltpipe.params import FLUID_TORQUES
+
+    assert set(FLUID_TORQUE_CODES) == set(FLUID_TORQUES)
+    assert len(set(FLUID_TORQUE_CODES.values())) == len(FLUID_TORQUES)

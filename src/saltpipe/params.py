@@ -28,6 +28,13 @@ def _schema_defaults(section: str) -> dict:
             for k, v in props.items() if "default" in v}
 
 
+def schema_range(section: str, key: str) -> tuple[float, float]:
+    """(minimum, maximum) the config schema allows for a number (-inf, inf where it sets
+    none): the one place a bound is written, which the dataclasses' checks read."""
+    prop = _SCHEMA_SECTIONS[section]["properties"][key]
+    return (float(prop.get("minimum", -math.inf)), float(prop.get("maximum", math.inf)))
+
+
 _CONTACT, _SHOTS = _schema_defaults("contact"), _schema_defaults("impact_shots")
 _PT_ANALYTIC, _PT_NUMERIC = _schema_defaults("pt_analytic"), _schema_defaults("pt_numeric")
 _DC, _BED = _schema_defaults("dc"), _schema_defaults("bed")
@@ -333,8 +340,10 @@ class DCOptions:
                     "steps_per_contact", "averaging_time", "max_time", "block_time"):
             if not getattr(self, key) > 0:
                 raise DCError(f"dc.{key} = {getattr(self, key)!r}: must be positive")
-        if not 0 <= self.polydispersity < 1:
-            raise DCError(f"dc.polydispersity = {self.polydispersity!r}: must lie in [0, 1)")
+        lo, hi = schema_range("dc", "polydispersity")
+        if not lo <= self.polydispersity <= hi:
+            raise DCError(f"dc.polydispersity = {self.polydispersity!r}: must lie in "
+                          f"[{lo:g}, {hi:g}] (diameters uniform in [1 - p, 1 + p])")
         if self.fluid_torque not in FLUID_TORQUES:
             raise DCError(f"dc.fluid_torque = {self.fluid_torque!r}: allowed values: "
                           + ", ".join(FLUID_TORQUES))

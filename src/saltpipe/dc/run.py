@@ -31,7 +31,7 @@ import numpy as np
 
 from ..dem.bed import Bed, make_bed
 from ..dem.contact import time_step
-from ..dem.bounce import FLUID_TORQUES
+from ..dem.bounce import FLUID_TORQUE_CODES
 from .. import params
 from ..params import ContactLaw, DCError, DCOptions, Flow  # noqa: F401 (DCError: part of this API)
 from ..timing import Timer
@@ -255,7 +255,7 @@ def advance_state(state: State, n_intervals: int, St: float, Sh: float, opts: DC
             state.profile_sums, state.acc, state.jumps, state.n_jumps, state.bounces,
             state.n_bounces, state.counters, float(opts.bed_layer), state.audit,
             int(opts.stall_max_cycles), float(opts.stall_step_budget),
-            FLUID_TORQUES[opts.fluid_torque], *extra, **solve)
+            FLUID_TORQUE_CODES[opts.fluid_torque], *extra, **solve)
     state.wall_time += timer.seconds
     # (a binary run that ran away ends its call early: kernel.advance)
     done = int(round(state.t / opts.fluid_interval)) - k0

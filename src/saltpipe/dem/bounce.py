@@ -54,7 +54,8 @@ _MAX_ACTIVE = 8
 NO_SPHERE = -(2**62)
 #: fluid torque on the spin (dc.fluid_torque): none (eq. 2.13) or the Stokes torque
 FLUID_TORQUE_NONE, FLUID_TORQUE_STOKES = 0, 1
-FLUID_TORQUES = {"none": FLUID_TORQUE_NONE, "stokes": FLUID_TORQUE_STOKES}
+#: (the kernel code of each name of params.FLUID_TORQUES)
+FLUID_TORQUE_CODES = {"none": FLUID_TORQUE_NONE, "stokes": FLUID_TORQUE_STOKES}
 #: the Stokes spin relaxation rate over the drag coefficient: 8 pi mu a^3 / I with
 #: I = (2/5) m a^2, over c_d = 6 pi mu a / m, is 10/3 (rate 60/St with c_d = 18/St)
 SPIN_RATE_PER_DRAG = 10.0 / 3.0
