@@ -57,6 +57,10 @@ def test_defaults_are_filled_from_the_schema():
     assert config["impact_shots"]["speed"] == 20 and config["impact_shots"]["shots_per_angle"] >= 2000
     law = rebound_law({**config, "rebound": {**config["rebound"], "source": "paper"}})
     assert (law.a, law.b, law.a_y, law.b_y) == (0.86, 0.1, 1.44, 0.68)
+    # the paper's law (§3), typed once, in the schema: the Python constant is the same
+    from saltpipe.params import PAPER_REBOUND_LAW
+    assert (PAPER_REBOUND_LAW.a, PAPER_REBOUND_LAW.b, PAPER_REBOUND_LAW.a_y,
+            PAPER_REBOUND_LAW.b_y) == (0.86, 0.1, 1.44, 0.68)
 
 
 def test_case_settings_override_the_top_level_defaults():

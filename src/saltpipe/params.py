@@ -123,8 +123,10 @@ class ReboundLaw:
             )
 
 
-#: The coefficients fitted in the paper (§3, first paragraph).
-PAPER_REBOUND_LAW = ReboundLaw(a=0.86, b=0.1, a_y=1.44, b_y=0.68, source="paper")
+#: The coefficients fitted in the paper (§3, first paragraph), as the schema writes them
+#: (rebound.paper: the one place they are typed)
+PAPER_REBOUND_LAW = ReboundLaw(**{k: float(v["default"]) for k, v in _SCHEMA_SECTIONS["rebound"]
+                                   ["properties"]["paper"]["properties"].items()}, source="paper")
 
 
 @dataclass(frozen=True)

@@ -8,9 +8,12 @@ import numpy as np
 
 #: the quantities of the DC work-precision study (dc.convergence)
 STUDY_QUANTITIES = ("flux", "jump_height", "jump_length", "momentum_balance_residual")
+#: the DC bounces compared with the impact shots' law at grazing angles: impact angle below
+#: this (degrees)
+SMALL_IMPACT_ANGLE = 5.0
 
 
-def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: float = 5.0):
+def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: float = SMALL_IMPACT_ANGLE):
     """Median spin at arrival omega r / xi_x over the bed impacts (arrays of shape (n,),
     per-bounce records) whose impact angle atan(-xi_y / xi_x) lies in (0, max_angle)
     degrees (open: as the DC bounces compared with the shots), and the number of those
@@ -26,7 +29,7 @@ def arrival_spin_ratio(impact_vx, impact_vy, impact_spin, diameter, max_angle: f
 
 
 def small_angle_statistics(impact_vx, impact_vy, rebound_vx, rebound_vy, impact_spin=None,
-                           diameter=None, max_angle: float = 5.0) -> dict:
+                           diameter=None, max_angle: float = SMALL_IMPACT_ANGLE) -> dict:
     """Restitution and arrival spin of the bounces (per-bounce arrays of shape (n,)) whose
     impact angle is in (0, max_angle) degrees: e = mean of |xi+|/|xi-| with its standard
     error (bounces taken as independent), the median of omega r / xi_x at the first touch

@@ -7,6 +7,7 @@ import numpy as np
 import xarray as xr
 
 from ..dc.statistics import JUMP_MEANS, small_angle_statistics
+from ..dc.statistics import SMALL_IMPACT_ANGLE  # noqa: F401 (io's name for it, as before)
 from ..dc.statistics import STUDY_QUANTITIES as DC_STUDY_QUANTITIES
 from ..pt.stability import stable_branch_value
 from .netcdf import make_dataset
@@ -331,10 +332,6 @@ def dc_stability_variables(stability: xr.Dataset, dc: xr.Dataset) -> xr.Dataset:
         data["dc_converged"] = ("dc_run", dc["converged"].values.astype(np.int8))
     out = stability.assign(data).assign_coords(dc_run=np.arange(M.size))
     return annotate(out)
-
-
-#: the DC bounces compared with the impact shots' law at grazing angles: impact angle below this
-SMALL_IMPACT_ANGLE = 5.0
 
 
 def small_angle_bounces(run: xr.Dataset, max_angle: float = SMALL_IMPACT_ANGLE) -> dict:
