@@ -257,3 +257,17 @@ def test_a_first_order_error_is_extrapolated_away():
     left = extrapolated_to_zero_step(fine2, coarse2, 2.0) - exact
     np.testing.assert_allclose(left, -0.5 * c * dt**2, rtol=1e-9)
     assert np.all(np.abs(left) < np.abs(coarse2 - fine2))
+
+
+def test_the_command_line_reads_its_config():
+    """The package's command line and its settings (the imports inside them included), with
+    no LAMMPS needed: python -m saltpipe.verification.lammps --help, and the ci config read."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    done = subprocess.run([sys.executable, "-m", "saltpipe.verification.lammps", "--help"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "--configfile" in done.stdout
+    section = L.settings(Path(__file__).resolve().parents[1] / "config" / "ci.yaml")
+    assert section["verification"]["shots_per_angle"] == 520
