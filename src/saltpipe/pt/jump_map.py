@@ -11,9 +11,11 @@ from ..params import Flow, NumericOptions, ReboundLaw
 from ..rebound import rebound_velocity
 from . import collocation, flight
 from .analytic import STATUS_CONVERGED, STATUS_FAILED
-from .member import VELOCITIES, MeshDiverges, _watched
-from .model import Geometry, MemberSolution, rhs, rhs_jacobian, rhs_rebound_vy_derivative
+from .member import (VELOCITIES, MeshDiverges, _watched, member_tolerances, velocity_jacobian,
+                     velocity_rhs)
+from .model import Geometry, MemberSolution, rhs_rebound_vy_derivative
 from .stability import jacobian_finite_difference
+
 
 def _flight_map_bc_jacobian():
     """d bc / d y at the apex (sigma = 0) and at the bed of the flight map's problem in the
@@ -36,10 +38,10 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     cap = options.concentration_cap
 
     def fun(rho, y):
-        return 2.0 * rho * rhs(rho * rho, y, phi, geo, flow, cap)[:VELOCITIES]
+        return velocity_rhs(rho, y, phi, geo, flow, cap)
 
     def fun_jac(rho, y):
-        return 2.0 * rho * rhs_jacobian(rho * rho, y, phi, geo, flow, cap)[0][:VELOCITIES, :VELOCITIES]
+        return velocity_jacobian(rho, y, phi, geo, flow, cap)[0]
 
     def bc(ya, yb):
         return np.array([ya[0] - ya[1], yb[0] - rebound_vx, yb[2]])
@@ -49,9 +51,7 @@ def flight_map_member(rebound_vx: float, w: float, hold_up: float, flow: Flow, l
     # as in solve_member, but a member that needed the relaxed tolerance starts there: its
     # perturbed trajectories fail at the strict one too, each only after the mesh has grown
     # to max_nodes (4 s a solve at St = 400, Sh = 0.1: 90 % of the family's stability time)
-    tolerances = (options.tolerance, 100.0 * options.tolerance)
-    if guess.tolerance == tolerances[1]:
-        tolerances = tolerances[1:]
+    tolerances = member_tolerances(options, guess)
     res, message = None, ""
     for tol in tolerances:
         try:
@@ -148,17 +148,14 @@ def implicit_jacobian(member: MemberSolution, flow: Flow, law: ReboundLaw,
     n = VELOCITIES
     y = member.state[:n]
 
-    def fun(r, state):
-        return 2.0 * r * rhs(r * r, state, phi, geo, flow, cap)[:n]
-
     def jac(r, state):
-        return 2.0 * r * rhs_jacobian(r * r, state, phi, geo, flow, cap)[0][:n, :n]
+        return velocity_jacobian(r, state, phi, geo, flow, cap)[0]
 
     def dpar(r, state):   # the take-off velocity xi_x+(0) enters only the boundary rows
         return np.stack([np.zeros((n, r.size)),
                          2.0 * r * rhs_rebound_vy_derivative(r * r, state, phi, geo, flow, cap)[:n]], 1)
 
-    r_mid, y_mid = collocation.midpoints(rho, y, fun(rho, y))
+    r_mid, y_mid = collocation.midpoints(rho, y, velocity_rhs(rho, y, phi, geo, flow, cap))
     bc_a, bc_b = _flight_map_bc_jacobian()
     bc_par = np.zeros((n, 2))
     bc_par[1, 0] = -1.0                                   # xi_x+(0) - rebound_vx = 0

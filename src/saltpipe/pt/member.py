@@ -80,6 +80,25 @@ def initial_mesh(geo: Geometry, phi: float, options: NumericOptions) -> np.ndarr
 VELOCITIES = 3
 
 
+def member_tolerances(options: NumericOptions, start: MemberSolution | None = None) -> tuple:
+    """The solve_bvp tolerances to try, strict then relaxed; only the relaxed one where the
+    member started from (start) needed it: its neighbours fail at the strict one too, each
+    only after the mesh refinement is given up."""
+    tolerances = (options.tolerance, 100.0 * options.tolerance)
+    return tolerances[1:] if start is not None and start.tolerance == tolerances[1] else tolerances
+
+
+def velocity_rhs(rho, velocities, phi, geo: Geometry, flow: Flow, cap: float) -> np.ndarray:
+    """The collocation's right-hand side in rho = sqrt(sigma): d(xi_x+, xi_x-, U)/d rho, (3, m)."""
+    return 2.0 * rho * rhs(rho * rho, velocities, phi, geo, flow, cap)[:VELOCITIES]
+
+
+def velocity_jacobian(rho, velocities, phi, geo: Geometry, flow: Flow, cap: float):
+    """velocity_rhs's derivatives with respect to the velocities (3, 3, m) and Phi (3, 1, m)."""
+    jac, dphi = rhs_jacobian(rho * rho, velocities, phi, geo, flow, cap)
+    return 2.0 * rho * jac[:VELOCITIES, :VELOCITIES], 2.0 * rho * dphi[:VELOCITIES]
+
+
 def with_positions(rho, velocities, phi, geo: Geometry, flow: Flow, cap: float) -> np.ndarray:
     """The state (5, m) of a collocation solution of the velocities (3, m) on the mesh rho:
     x+- by the scheme's own quadrature (Simpson's rule with the Hermite midpoint state:
@@ -129,11 +148,10 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
     # round-off, eps |x| / h, made the residual grow as the refinement put intervals of
     # 1e-8 below the apex, so that the strict tolerance failed near an M = 0 end
     def fun(rho, y, p):
-        return 2.0 * rho * rhs(rho * rho, y, p[0], geo, flow, cap)[:VELOCITIES]
+        return velocity_rhs(rho, y, p[0], geo, flow, cap)
 
     def fun_jac(rho, y, p):
-        jac, dphi = rhs_jacobian(rho * rho, y, p[0], geo, flow, cap)
-        return 2.0 * rho * jac[:VELOCITIES, :VELOCITIES], 2.0 * rho * dphi[:VELOCITIES]
+        return velocity_jacobian(rho, y, p[0], geo, flow, cap)
 
     def bc(ya, yb, p):
         return np.array([ya[0] - ya[1], yb[0] - geo.rebound_vx, yb[1] - geo.impact_vx, yb[2]])
@@ -151,9 +169,7 @@ def solve_member(w: float, flow: Flow, law: ReboundLaw, options: NumericOptions,
     # the neighbour's solution leads nowhere (next to an end that needed shooting), start
     # afresh from the analytical one (at St = 400, Sh = 120 Sh_c: 0.1 s, where shooting took
     # 2-27 s and could fail); last, fall back on shooting, which resolves the layer adaptively
-    tolerances = (options.tolerance, 100.0 * options.tolerance)
-    if guess_tolerance and guess is not None and guess.tolerance == tolerances[1]:
-        tolerances = tolerances[1:]
+    tolerances = member_tolerances(options, guess if guess_tolerance else None)
     message, first = "", None
     for phi0, sigma, state in starts():
         first = first or (phi0, sigma, state)
