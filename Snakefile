@@ -10,7 +10,7 @@
 from snakemake.utils import min_version
 
 # the oldest Snakemake saltpipe declares (pyproject.toml)
-min_version("9.27.1")
+min_version("9.20.0")
 
 
 # the description at the top of Snakemake's report (snakemake --report report.zip)

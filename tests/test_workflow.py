@@ -243,54 +243,67 @@ def test_configfile_is_not_merged_over_the_default_config(tmp_path):
 
 
 #: a Snakefile that prints the config saltpipe.workflow.workflow_config makes of a run's
-#: --configfile and --config (beside it: config/config.yaml, the repository's)
+#: --configfile and --config (beside it: the repository's config/config.yaml and its
+#: workflow profile, profiles/default, which names config.yaml as the default --configfile)
 CONFIG_PROBE = """
 import json
-from saltpipe.workflow import configfiles_given, workflow_config
-print("PROBE", json.dumps({"given": [str(f) for f in configfiles_given(workflow)],
-                           "config": workflow_config(workflow, config)}))
+from saltpipe.workflow import workflow_config
+print("PROBE", json.dumps(workflow_config(config)))
 """
 
 
-def probe_config(tmp_path, *args):
-    (tmp_path / "config").mkdir(exist_ok=True)
-    shutil.copy(ROOT / "config" / "config.yaml", tmp_path / "config" / "config.yaml")
+def probe_config(tmp_path, *args, returncode=0):
+    for part in ("config/config.yaml", "profiles/default/config.yaml"):
+        (tmp_path / part).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(ROOT / part, tmp_path / part)
     (tmp_path / "Snakefile").write_text(CONFIG_PROBE)
     run = subprocess.run([SNAKEMAKE, "-n", "-s", str(tmp_path / "Snakefile"), "--directory",
-                          str(tmp_path), *args], capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0, run.stderr
+                          str(tmp_path), *args], capture_output=True, text=True, timeout=120,
+                         cwd=tmp_path.parent)
+    assert run.returncode == returncode, run.stderr
+    if returncode:
+        return run.stdout + run.stderr
     return json.loads(run.stdout.split("PROBE ", 1)[1].splitlines()[0])
 
 
 def test_a_configfile_replaces_config_yaml_and_config_values_merge_key_by_key(tmp_path):
-    """The config of a run: Snakemake's documented behaviour would merge a --configfile over
-    a configfile: directive, so saltpipe reads which files were given from Snakemake's
-    internals (saltpipe.workflow.configfiles_given): a release that changes them fails here."""
+    """The config of a run, by Snakemake's public rules alone: the workflow profile's
+    `configfile` (config/config.yaml) is the default --configfile, which one given on the
+    command line replaces; --config values merge over the file in use, key by key."""
     from saltpipe.config import validate
 
     default = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    alone = probe_config(tmp_path)
-    assert alone == {"given": [], "config": validate(default)}
+    assert probe_config(tmp_path) == validate(copy.deepcopy(default))
 
     # config.yaml's studies.fluid_torque (true, not the default) is kept beside the new key
     merged = probe_config(tmp_path, "--config", "studies={fluid_torque: {hold_ups: [0.0016]}}")
     expected = copy.deepcopy(default)
     expected["studies"]["fluid_torque"]["hold_ups"] = [0.0016]
     assert default["studies"]["fluid_torque"]["run"] is True
-    assert merged == {"given": [], "config": validate(expected)}
+    assert merged == validate(expected)
 
     own = {"cases": [{"St": 100, "Sh": 0.05}]}
     (tmp_path / "own.yaml").write_text(yaml.safe_dump(own))
     replaced = probe_config(tmp_path, "--configfile", str(tmp_path / "own.yaml"))
-    assert replaced == {"given": [str(tmp_path / "own.yaml")], "config": validate(own)}
-    assert replaced["config"]["studies"]["fluid_torque"]["run"] is False     # the schema's default
+    assert replaced == validate(copy.deepcopy(own))
+    assert replaced["studies"]["fluid_torque"]["run"] is False     # the schema's default
+
+    both = probe_config(tmp_path, "--configfile", str(tmp_path / "own.yaml"),
+                        "--config", "figures={dpi: 72}")
+    assert both["figures"]["dpi"] == 72 and both["cases"] == replaced["cases"]
+    assert both["studies"] == replaced["studies"]
 
 
-def test_a_snakemake_without_the_configfiles_it_was_given_is_named():
-    from saltpipe.workflow import configfiles_given
+def test_a_run_without_the_workflow_profile_and_no_configfile_is_told_what_to_give(tmp_path):
+    message = probe_config(tmp_path, "--workflow-profile", "none", returncode=1)
+    assert "no config given" in message and "--configfile" in message
 
-    with pytest.raises(RuntimeError, match=r"Snakemake \S+ has no workflow.config_settings.configfiles"):
-        configfiles_given(object())
+
+def test_the_workflow_profile_names_the_default_config():
+    profile = yaml.safe_load((ROOT / "profiles" / "default" / "config.yaml").read_text())
+    assert set(profile) == {"configfile"}
+    path = (ROOT / "profiles" / "default" / profile["configfile"]).resolve()
+    assert path == (ROOT / "config" / "config.yaml").resolve()
 
 
 @pytest.mark.parametrize("config, expected", [

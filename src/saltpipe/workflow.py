@@ -10,7 +10,8 @@ mock_snakemake, from the Snakefile and a config, as Snakemake would for that job
 
 Paths are relative to the current directory, as in a `snakemake` run from it; the inputs
 must exist (a script run by hand builds its own output, nothing before it). In the package,
-this module alone knows about Snakemake (besides it, only workflow/ does).
+this module alone knows about Snakemake (besides it, only workflow/ does), through its public
+API; the few internals it needs are read in saltpipe.snakemake_internals alone.
 
 Every script starts with snakemake_object(rule, globals()): Snakemake's object when Snakemake
 runs it, mock_snakemake's from its command line when run by hand, its log configured either
@@ -29,44 +30,28 @@ from pathlib import Path
 SNAKEFILE = Path(__file__).resolve().parents[2] / "Snakefile"
 
 
-def configfiles_given(workflow) -> list[Path]:
-    """The files given with --configfile (or the API's ConfigSettings.configfiles) to the
-    Snakemake run of `workflow`, the object a Snakefile sees as `workflow`.
+#: the config a run uses when it names none: the workflow profile's (profiles/default)
+DEFAULT_CONFIGFILE = SNAKEFILE.parent / "config" / "config.yaml"
 
-    Snakemake documents no way to tell them apart from values given with --config (both end
-    in `config`), so this reads its internals, here and nowhere else: pyproject.toml bounds
-    Snakemake's version for it, and tests/test_workflow.py fails when a release changes it.
+
+def workflow_config(config) -> dict:
+    """The validated config of a run: the `config` of the Snakefile, which Snakemake filled
+    from the --configfile files (config/config.yaml when none is named: the workflow
+    profile's `configfile`) and the --config values merged over them.
+
+    Raises saltpipe.config.ConfigError for an invalid config, and for none at all (a run with
+    --workflow-profile none, or saltpipe used as a module with no `config:`).
     """
-    try:
-        return [Path(f) for f in workflow.config_settings.configfiles]
-    except AttributeError as err:
-        from snakemake import __version__ as snakemake_version
-
-        raise RuntimeError(
-            f"Snakemake {snakemake_version} has no workflow.config_settings.configfiles, "
-            "which saltpipe reads to tell --configfile from --config: use the Snakemake "
-            "version of requirements/lock-linux-x86_64-py311.txt (docs/install.md)") from err
-
-
-def workflow_config(workflow, config) -> dict:
-    """The validated config of a run: the --configfile files alone, each complete (Snakemake
-    merges them in order), or else config/config.yaml beside the Snakefile; values given with
-    --config merged over either, key by key (snakemake.utils.update_config).
-
-    config: the `config` of the Snakefile, which Snakemake filled from --configfile and
-    --config. Raises saltpipe.config.ConfigError for an unreadable or invalid config.
-    """
-    from snakemake.utils import update_config
-
     from . import analytic_critical_shields
-    from .config import read_yaml, validate
+    from .config import ConfigError, validate
 
-    merged = dict(config)
-    if not configfiles_given(workflow):
-        # no configfile: directive, which would merge every --configfile over the default
-        merged = read_yaml(Path(workflow.basedir) / "config" / "config.yaml")
-        update_config(merged, dict(config))
-    return validate(merged, critical_shields=analytic_critical_shields)
+    if not config:
+        raise ConfigError(
+            "no config given: a run of this workflow reads config/config.yaml through its "
+            "workflow profile (profiles/default, configfile:); with --workflow-profile none "
+            "give --configfile FILE, and as a module give its config: (docs/users-guide.md, "
+            "\"Which config a run uses\")")
+    return validate(dict(config), critical_shields=analytic_critical_shields)
 
 
 class CommandLineJSON(dict):
@@ -88,7 +73,8 @@ class ScheduledJob:
 
 @contextmanager
 def _workflow(configfile=None):
-    """The loaded workflow, in the current directory, with config/config.yaml or configfile."""
+    """The loaded workflow, in the current directory, with config/config.yaml or configfile
+    (as `snakemake` with its workflow profile, or with --configfile, would read it)."""
     from snakemake.api import SnakemakeApi
     from snakemake.settings.enums import Quietness
     from snakemake.settings.types import ConfigSettings, OutputSettings, ResourceSettings
@@ -96,7 +82,7 @@ def _workflow(configfile=None):
     if not SNAKEFILE.exists():
         raise FileNotFoundError(f"{SNAKEFILE} not found: saltpipe.workflow needs the repository "
                                 "(pip install -e .)")
-    configfiles = [Path(configfile).resolve()] if configfile is not None else []
+    configfiles = [Path(configfile if configfile is not None else DEFAULT_CONFIGFILE).resolve()]
     with SnakemakeApi(OutputSettings(quiet={Quietness.ALL})) as api:
         yield api.workflow(ResourceSettings(cores=1), ConfigSettings(configfiles=configfiles),
                            snakefile=SNAKEFILE)
@@ -107,12 +93,10 @@ def _jobs(workflow_api, targets=()):
     `snakemake -n --forceall` would plan them."""
     from snakemake.settings.types import DAGSettings
 
-    dag_api = workflow_api.dag(DAGSettings(targets=frozenset(targets), forceall=True))
-    # the public API runs or prints a DAG but does not hand it out: build it as printdag does
-    workflow = dag_api.workflow_api._workflow
-    workflow._prepare_dag(forceall=True, ignore_incomplete=True, lock_warn_only=True, nolock=True)
-    workflow._build_dag()
-    return list(workflow.dag.jobs)
+    from .snakemake_internals import dag_jobs
+
+    # the public API runs or prints a DAG but does not hand it out (snakemake_internals)
+    return dag_jobs(workflow_api.dag(DAGSettings(targets=frozenset(targets), forceall=True)))
 
 
 def scheduled_jobs(targets=(), configfile=None) -> list[ScheduledJob]:
@@ -135,8 +119,10 @@ def mock_snakemake(rule: str, configfile=None, **wildcards):
     from snakemake.io import apply_wildcards
     from snakemake.iocontainers import Snakemake
 
+    from .snakemake_internals import loaded_workflow
+
     with _workflow(configfile) as workflow_api:
-        workflow = workflow_api._workflow      # the Snakefile read, the config validated
+        workflow = loaded_workflow(workflow_api)      # the Snakefile read, the config validated
         if not workflow.is_rule(rule):
             raise ValueError(f"no rule {rule!r} in {SNAKEFILE} (rules: "
                              f"{', '.join(sorted(r.name for r in workflow.rules))})")

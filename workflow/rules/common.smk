@@ -9,9 +9,10 @@
 # figure for Snakemake's report.
 #
 # No `configfile:` directive: Snakemake would merge a --configfile over it, and every
-# config under config/ is complete on its own. Without --configfile the paper's
-# reproduction, config/config.yaml, is used, with any --config values merged over it
-# (saltpipe.workflow.workflow_config).
+# config under config/ is complete on its own. The workflow profile (profiles/default) names
+# config/config.yaml, the paper's reproduction, as the default --configfile, which one given
+# on the command line replaces; --config values are merged over either (Snakemake's own
+# rules, no internals: saltpipe.workflow.workflow_config validates the result).
 
 import json
 import os
@@ -37,11 +38,16 @@ from saltpipe.grids import DC_CHECK_VARIANTS
 from saltpipe.targets import FIGURE_RULES, OUTPUTS
 from saltpipe.workflow import CommandLineJSON, workflow_config
 
+#: the repository's folder (this file is workflow/rules/common.smk in it): the captions and
+#: the scripts are found from it, also when saltpipe is a module of another workflow, whose
+#: workflow.basedir is that workflow's folder
+WORKFLOW_ROOT = Path(str(workflow.current_basedir)).parents[1]
+
 #: the interpreter Snakemake runs on, for the jobs that run a script as a program (dc_run)
 PYTHON = sys.executable
 
 try:
-    _validated = workflow_config(workflow, config)
+    _validated = workflow_config(config)
 except ConfigError as _err:
     sys.stderr.write(f"saltpipe: {_err}\n")
     sys.exit(1)
@@ -51,7 +57,7 @@ config.update(_validated)
 # the jobs record the commit of this workflow's tree in their outputs (io.netcdf.git_commit),
 # wherever saltpipe is installed: its site-packages copy is in no git tree. Set, not read,
 # hence no envvars: directive; a job, here or on a cluster node, inherits it.
-os.environ.update(SALTPIPE_WORKFLOW_DIR=str(workflow.basedir))  # io.netcdf.WORKFLOW_DIR_VARIABLE
+os.environ.update(SALTPIPE_WORKFLOW_DIR=str(WORKFLOW_ROOT))  # io.netcdf.WORKFLOW_DIR_VARIABLE
 
 # every job writes under the working directory: say so at once if it cannot (a read-only
 # results/ otherwise ends in an OSError traceback from Snakemake or a job)
@@ -288,7 +294,7 @@ def _stability_dc(wc):
 # the functions of figures.smk
 def caption(name):
     """The caption file of a figure (or of the accuracy report, name accuracy_report)."""
-    return targets.caption(workflow.basedir, name)
+    return targets.caption(WORKFLOW_ROOT, name)
 
 
 def figure_files(*names):
@@ -333,4 +339,4 @@ def _with_dc(**inputs):
 
 # the functions of report.smk
 def _report_inputs(wildcards):
-    return targets.report_inputs(config, workflow.basedir, pdf_run)
+    return targets.report_inputs(config, WORKFLOW_ROOT, pdf_run)

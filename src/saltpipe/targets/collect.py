@@ -182,11 +182,18 @@ def benchmark_logs(rules, recorded: dict) -> dict:
     config runs, in the order of `rules`: (name, benchmark pattern or None, log pattern or
     None) of each rule of the workflow, wildcard constraints stripped; recorded: rule ->
     benchmark_entry(). Every rule with a benchmark must have been recorded, with that
-    pattern (the report reads each job's compile time from its log)."""
+    pattern (the report reads each job's compile time from its log). A rule of saltpipe used
+    as a module of another workflow (`use rule * from saltpipe as saltpipe_*`) keeps its
+    benchmark pattern under its new name, and is found by it.
+
+    Raises ValueError naming a rule with a benchmark that bench() did not record."""
     files = {}
     for name, benchmark, log in rules:
         if benchmark is None:
             continue
+        if name not in recorded:      # renamed as a module's rule: its own name by its pattern
+            name = next((r for r, entry in recorded.items()
+                         if entry[0] == benchmark and name.endswith(r)), name)
         if name not in recorded or benchmark != recorded[name][0]:
             raise ValueError(
                 f"the benchmark file of {name}: name it with "
