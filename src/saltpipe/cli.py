@@ -17,6 +17,7 @@ import sys
 
 #: command -> (the module that implements it, its one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "plan": (".plan.command", "estimate a run's jobs, job time and wall time before running it"),
 }
 
 

@@ -80,10 +80,12 @@ class CommandLineJSON(dict):
 
 @dataclass(frozen=True)
 class ScheduledJob:
-    """One job of a DAG: its rule, its wildcards and its benchmark file (None without)."""
+    """One job of a DAG: its rule, its wildcards, its benchmark file (None without) and the
+    jobs it needs (their indices in scheduled_jobs' list)."""
     rule: str
     wildcards: dict
     benchmark: str | None
+    needs: tuple[int, ...] = ()
 
 
 @contextmanager
@@ -119,9 +121,13 @@ def scheduled_jobs(targets=(), configfile=None) -> list[ScheduledJob]:
     """Every job that targets (default: rule all) need, with config/config.yaml or
     configfile, whether or not its output exists."""
     with _workflow(configfile) as workflow_api:
+        jobs = _jobs(workflow_api, targets)
+        index = {job: i for i, job in enumerate(jobs)}
+        dag = workflow_api._workflow.dag
         return [ScheduledJob(job.rule.name, dict(job.wildcards),
-                             None if job.benchmark is None else str(job.benchmark))
-                for job in _jobs(workflow_api, targets)]
+                             None if job.benchmark is None else str(job.benchmark),
+                             tuple(sorted(index[d] for d in dag.dependencies[job] if d in index)))
+                for job in jobs]
 
 
 def mock_snakemake(rule: str, configfile=None, **wildcards):
