@@ -8,7 +8,9 @@ figure, so
 - plotting imports no solver, config, stages or report (it draws Datasets);
 - targets (what the workflow's rules ask for, read as the Snakefile loads) imports no io,
   plotting, stages, report, verification or workflow, and no solver at import time (the
-  threshold study's walk loads the bisection, dc.threshold, where it reads a state).
+  threshold study's walk loads the bisection, dc.threshold, where it reads a state);
+- plan (`saltpipe plan`, a cost estimate) runs no job: it imports no io, plotting, stages or
+  verification, and of the solvers only the analytical PT (pt.analytic).
 
 and pylint's duplicate-code check finds nothing in src/, and no module is over 600 lines.
 """
@@ -125,6 +127,10 @@ def test_config_imports_no_solver_and_no_io(graph):
                              "saltpipe.report", "saltpipe.verification", "saltpipe.workflow",
                              *(s for s in SOLVERS if s != "saltpipe.dc"), "saltpipe.dc.run",
                              "saltpipe.dc.kernel")),
+    (("saltpipe.plan",), ("saltpipe.io", "saltpipe.plotting", "saltpipe.stages",
+                          "saltpipe.verification", "saltpipe.dem", "saltpipe.dc",
+                          "saltpipe.rebound", "saltpipe.pt.family", "saltpipe.pt.numeric",
+                          "saltpipe.pt.member", "saltpipe.pt.collocation")),
 ])
 def test_layers_import_only_downstream(graph, layer, forbidden):
     bad = {(m, i) for m, deps in graph.items() if _within(m, layer)

@@ -118,7 +118,7 @@ def benchmark_dir(given=None) -> Path | None:
     if given is None:
         return Path(".") if Path("benchmarks/out").is_dir() else None
     path = Path(given)
-    for _ in range(2):
+    for _ in range(3):    # the run, its benchmarks/ or its benchmarks/out/
         if (path / "benchmarks" / "out").is_dir():
             return path
         path = path.parent
