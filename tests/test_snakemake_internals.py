@@ -5,7 +5,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from saltpipe.snakemake_internals import SnakemakeInternalsChanged, dag_jobs, loaded_workflow
+from saltpipe.snakemake_internals import (SnakemakeInternalsChanged, dag_jobs, dependencies,
+                                          loaded_workflow)
 
 SNAKEFILE = """
 rule all:
@@ -38,6 +39,11 @@ def test_the_loaded_workflow_and_its_dag_jobs(workflow_api, tmp_path):
     jobs = dag_jobs(workflow_api.dag(DAGSettings(targets=frozenset(), forceall=True)))
     assert sorted((job.rule.name, dict(job.wildcards).get("n")) for job in jobs) == [
         ("all", None), ("make", "1"), ("make", "2")]
+    waits = dict(zip(((job.rule.name, dict(job.wildcards).get("n")) for job in jobs),
+                     dependencies(workflow_api, jobs)))
+    names = [(job.rule.name, dict(job.wildcards).get("n")) for job in jobs]
+    assert sorted(names[i] for i in waits[("all", None)]) == [("make", "1"), ("make", "2")]
+    assert waits[("make", "1")] == waits[("make", "2")] == ()
     assert not (tmp_path / "out").exists()            # planned, not run
 
 

@@ -7,7 +7,8 @@ plan`). Both come from private attributes that a Snakemake release may change or
 
 - WorkflowApi._workflow: the loaded workflow (its rules, its config);
 - Workflow._prepare_dag(...) and Workflow._build_dag(): the DAG, as printdag builds it,
-  after which Workflow.dag.jobs holds its jobs.
+  after which Workflow.dag.jobs holds its jobs and Workflow.dag.dependencies[job] the jobs
+  each one waits for.
 
 The workflow itself (the Snakefile, the rules, the config) uses none of them. Each access
 turns a change into SnakemakeInternalsChanged, naming what is missing and the Snakemake
@@ -61,3 +62,14 @@ def dag_jobs(dag_api) -> list:
         return list(workflow.dag.jobs)
     except AttributeError as err:
         raise _changed("Workflow.dag.jobs", err) from err
+
+
+def dependencies(workflow_api, jobs: list) -> list[tuple[int, ...]]:
+    """For each of `jobs` (dag_jobs' list, of the DAG built in workflow_api), the indices in
+    `jobs` of the jobs it waits for, in increasing order."""
+    index = {job: i for i, job in enumerate(jobs)}
+    try:
+        waits = loaded_workflow(workflow_api).dag.dependencies
+        return [tuple(sorted(index[d] for d in waits[job] if d in index)) for job in jobs]
+    except (AttributeError, KeyError, TypeError) as err:
+        raise _changed("Workflow.dag.dependencies", err) from err

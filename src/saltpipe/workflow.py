@@ -104,14 +104,13 @@ def _jobs(workflow_api, targets=()):
 def scheduled_jobs(targets=(), configfile=None) -> list[ScheduledJob]:
     """Every job that targets (default: rule all) need, with config/config.yaml or
     configfile, whether or not its output exists."""
+    from .snakemake_internals import dependencies
+
     with _workflow(configfile) as workflow_api:
         jobs = _jobs(workflow_api, targets)
-        index = {job: i for i, job in enumerate(jobs)}
-        dag = workflow_api._workflow.dag
         return [ScheduledJob(job.rule.name, dict(job.wildcards),
-                             None if job.benchmark is None else str(job.benchmark),
-                             tuple(sorted(index[d] for d in dag.dependencies[job] if d in index)))
-                for job in jobs]
+                             None if job.benchmark is None else str(job.benchmark), needs)
+                for job, needs in zip(jobs, dependencies(workflow_api, jobs))]
 
 
 def mock_snakemake(rule: str, configfile=None, **wildcards):
