@@ -322,6 +322,8 @@ def simulate(St: float, Sh: float, hold_up: float, opts: DCOptions, bed: Bed,
     state.wall_time = wall
     last_progress = state.t
     while True:
+        if state.status == STATUS_RUNAWAY:     # (a checkpoint of a run that ran away: done)
+            break
         if (state.recording and state.t >= state.t_record + opts.averaging_time - 1e-9
                 and not _window_too_short(state, opts)):
             break

@@ -1,8 +1,10 @@
-"""Checkpoint files of the DC runs (npz): everything a dc.run.State holds, the key (the
-SHA-256 of the config section) of the settings it was made with, and a checksum of the
-arrays. A checkpoint is verified on load; one that does not verify (truncated, emptied,
-altered, not a checkpoint) is moved aside to `<name>.corrupt` with a warning that says
-why, and the run starts afresh: a broken file never locks a run in a crash loop.
+"""Checkpoint files of the DC runs (compressed npz): what a resumed dc.run.State needs —
+everything it holds, but of the record buffers (jumps, bounces, the collision log) only
+their rows in use and their capacity — the key (the SHA-256 of the config section) of the
+settings it was made with, and a checksum of the stored arrays. A checkpoint is verified on
+load; one that does not verify (truncated, emptied, altered, not a checkpoint) is moved
+aside to `<name>.corrupt` with a warning that says why, and the run starts afresh: a broken
+file never locks a run in a crash loop.
 """
 from __future__ import annotations
 
@@ -22,6 +24,10 @@ log = logging.getLogger("saltpipe.dc")
 
 #: the entries every checkpoint has besides the state's arrays
 _META = ("key", "checksum")
+#: the record buffers a checkpoint stores only in part: buffer -> the count of its rows in
+#: use (the kernel writes rows past it before it reads them); `<buffer>_rows` holds the
+#: buffer's capacity, to restore it as it was (zeros past the count)
+_TRIMMED = {"jumps": "n_jumps", "bounces": "n_bounces", "collision_log": "n_collisions"}
 
 
 class CorruptCheckpoint(Exception):
@@ -46,12 +52,41 @@ def save_checkpoint(state, path, key: str) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
-    arrays = {name: np.asarray(value) for name, value in state_arrays(state).items()}
+    arrays = _stored(state_arrays(state))
     try:
-        np.savez(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)), **arrays)
+        np.savez_compressed(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)),
+                            **arrays)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def _stored(values: dict) -> dict:
+    """The arrays a checkpoint stores of a state's values (dc.run.state_arrays): the
+    record buffers cut to their rows in use, with their capacity beside them."""
+    arrays = {name: np.asarray(value) for name, value in values.items()}
+    for name, count in _TRIMMED.items():
+        buffer = arrays[name]
+        arrays[f"{name}_rows"] = np.array(buffer.shape[0])
+        arrays[name] = buffer[:int(arrays[count][0])]
+    return arrays
+
+
+def _restored(arrays: dict) -> dict:
+    """The state's values of a checkpoint's arrays (the inverse of _stored; a checkpoint
+    written before the buffers were cut has no `<buffer>_rows` and is read as it is)."""
+    arrays = dict(arrays)
+    for name in _TRIMMED:
+        rows = arrays.pop(f"{name}_rows", None)
+        if rows is None:
+            continue
+        used = arrays[name]
+        if np.ndim(rows) != 0 or used.ndim != 2 or int(rows) < used.shape[0]:
+            raise CorruptCheckpoint(f"{name}: {used.shape} rows in use, capacity {rows}")
+        full = np.zeros((int(rows), used.shape[1]), dtype=used.dtype)
+        full[:used.shape[0]] = used
+        arrays[name] = full
+    return arrays
 
 
 def _read_verified(path: Path) -> tuple[str, dict]:
@@ -87,7 +122,7 @@ def load_checkpoint(path, key: str):
             log.warning("checkpoint %s was made with other settings: not resumed, starting "
                         "afresh", path)
             return None
-        return state_from_arrays(arrays)
+        return state_from_arrays(_restored(arrays))
     except (CorruptCheckpoint, ValueError) as err:
         aside = path.with_name(path.name + ".corrupt")
         os.replace(path, aside)
@@ -139,3 +174,18 @@ def run_lock(checkpoint):
         yield path
     finally:
         os.close(fd)     # (releases the lock)
+
+
+def remove_stale_temporaries(checkpoint, *outputs) -> list[Path]:
+    """Remove the temporary files a killed process of this run left (of its checkpoint
+    `.M<v>.checkpoint.tmp<pid>.npz`, of each output `.M<v>.nc.tmp<pid>`, as
+    save_checkpoint and io.write_netcdf name them): call it holding the run's lock
+    (run_lock), under which no other process writes them. Returns those removed."""
+    checkpoint = Path(checkpoint)
+    found = list(checkpoint.parent.glob(f".{checkpoint.stem}.tmp*.npz"))
+    for output in map(Path, outputs):
+        found += output.parent.glob(f".{output.name}.tmp*")
+    for path in found:
+        path.unlink(missing_ok=True)
+        log.info("removed %s, left by a process of this run that was stopped", path)
+    return found
