@@ -4,9 +4,11 @@ the file itself (a history line, no _FillValue on coordinates, string labels).
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
+import shutil
 import subprocess
 from datetime import datetime, timezone
 from pathlib import Path
@@ -15,6 +17,7 @@ import xarray as xr
 
 from .._version import __version__
 from ..config import case_name
+from .pipeline import KIND_ATTRIBUTE, KINDS, PipelineFileError, check_kind, missing, unreadable
 from .variables import annotate, register
 
 
@@ -142,17 +145,73 @@ def _cf_file_form(ds: xr.Dataset, path: Path) -> tuple[xr.Dataset, dict]:
     return out, {name: {"_FillValue": None} for name in out.coords}
 
 
-def write_netcdf(ds: xr.Dataset, path) -> Path:
+class OutputWriteError(OSError):
+    """A result file that could not be written (the message names the file, the cause
+    and what to do)."""
+
+
+#: what a netCDF-4 file holds besides its variables' bytes (HDF5's headers and B-trees, a
+#: few kB for saltpipe's files), allowed for by the free-space check before a write
+FILE_OVERHEAD = 1 << 20
+
+
+def _free_bytes(folder: Path) -> int:
+    return shutil.disk_usage(folder).free
+
+
+def _megabytes(n: int) -> str:
+    return f"{n / 1e6:.3g} MB"
+
+
+def _no_space(path: Path, need: int, free: int) -> OutputWriteError:
+    err = OutputWriteError(
+        f"cannot write {path}: no space left on device ({_megabytes(free)} free on the file "
+        f"system of {path.parent}; the file needs about {_megabytes(need)}): free some "
+        "space there, or run in a results folder on another disk, then run again")
+    err.errno = errno.ENOSPC
+    return err
+
+
+def _write_error(path: Path, err: Exception, need: int) -> OutputWriteError:
+    """The error of a failed write, naming the file and the cause: netCDF-C reports a full
+    disk as 'NetCDF: HDF error' (RuntimeError) and names no file; the free space says."""
+    if getattr(err, "errno", None) in (errno.ENOSPC, errno.EDQUOT):
+        return _no_space(path, need, _free_bytes(path.parent))
+    try:
+        free = _free_bytes(path.parent)
+    except OSError:
+        free = None
+    if free is not None and free < need:
+        return _no_space(path, need, free)
+    return OutputWriteError(f"cannot write {path}: {type(err).__name__}: {err}")
+
+
+def write_netcdf(ds: xr.Dataset, path, kind: str | None = None) -> Path:
     """Write ds to path atomically: a temporary file in the same folder, then a rename,
     so that a failed write never leaves a half-written file behind. The file is CF 1.10
-    (_cf_file_form); open_dataset gives ds back, its history line added."""
+    (_cf_file_form); open_dataset gives ds back, its history line added. kind (KINDS):
+    the file's global attribute saltpipe_kind, which the checked readers test.
+
+    Before writing, the free space of the folder is checked against the file's size (its
+    variables' bytes and FILE_OVERHEAD); a failed write raises OutputWriteError naming the
+    file and the cause (no space left on device, or netCDF's error)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    if kind is not None:
+        if kind not in KINDS:
+            raise ValueError(f"write_netcdf: kind {kind!r}: one of {', '.join(sorted(KINDS))}")
+        ds = ds.assign_attrs({KIND_ATTRIBUTE: kind})
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
     cf, encoding = _cf_file_form(ds, path)
+    need = int(cf.nbytes) + FILE_OVERHEAD
+    free = _free_bytes(path.parent)
+    if free < need:
+        raise _no_space(path, need, free)
     try:
         cf.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)
+    except (OSError, RuntimeError) as err:
+        raise _write_error(path, err, need) from err
     finally:
         tmp.unlink(missing_ok=True)
     return path
@@ -171,16 +230,41 @@ def write_text_atomic(path, text: str) -> Path:
     return path
 
 
-def open_dataset(path, variables=None) -> xr.Dataset:
+def open_dataset(path, variables=None, kind: str | None = None, needs=()) -> xr.Dataset:
     """Open a saltpipe netCDF file fully into memory (the file is closed on return), its
     string labels back as the coordinates of their dimensions (the inverse of
     write_netcdf's LABEL_DIM); with variables (names), only those of them the file has,
     with their coordinates (a PT family's few scalars without its profiles: a tenth of the
-    time)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        if variables is not None:
-            ds = ds[[name for name in variables if name in ds.data_vars]]
-        ds = ds.load()
+    time).
+
+    kind (a pipeline file's kind, KINDS) checks the file: one that is missing, does not
+    read (truncated, damaged), is of another kind or lacks the variables `needs` raises
+    io.PipelineFileError naming the file, what was expected and how to rebuild it
+    (read_pipeline_file)."""
+    if kind is not None and kind not in KINDS:
+        raise ValueError(f"open_dataset: kind {kind!r}: one of {', '.join(sorted(KINDS))}")
+    what = KINDS[kind].what if kind is not None else ""
+    if kind is not None and not Path(path).exists():
+        raise missing(path, what)
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            if kind is not None:
+                check_kind(ds, path, kind, needs)
+            if variables is not None:
+                ds = ds[[name for name in variables if name in ds.data_vars]]
+            ds = ds.load()
+    except PipelineFileError:
+        raise
+    except (OSError, RuntimeError, ValueError) as err:
+        if kind is None:
+            raise
+        raise unreadable(path, what, err) from None
     labels = {LABEL_DIM.format(name): name for name in ds.coords
               if ds[name].dims == (LABEL_DIM.format(name),)}
     return ds.swap_dims(labels)
+
+
+def read_pipeline_file(path, kind: str, needs=(), variables=None) -> xr.Dataset:
+    """A file one rule of the workflow wrote for another, checked to be of `kind` and to
+    hold `needs` (open_dataset with kind)."""
+    return open_dataset(path, variables=variables, kind=kind, needs=needs)
