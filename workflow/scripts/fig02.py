@@ -9,7 +9,7 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig02", globals())
-    law = io.open_dataset(snakemake.input.law)
+    law = io.read_pipeline_file(snakemake.input.law, "rebound_law")
     has_spin = "spin" in snakemake.input.keys()
-    spin = io.open_dataset(snakemake.input.spin) if has_spin else None
+    spin = io.read_pipeline_file(snakemake.input.spin, "spin_shots") if has_spin else None
     save_figures(fig02(law, spin), snakemake.output, snakemake.params.dpi)

@@ -8,5 +8,5 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig12", globals())
-    dataset = io.open_dataset(snakemake.input[0])
+    dataset = io.read_pipeline_file(snakemake.input[0], "pt_trajectory")
     save_figures(fig12(dataset), snakemake.output, snakemake.params.dpi)

@@ -9,7 +9,7 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig13", globals())
-    dataset = io.open_dataset(snakemake.input.table)
-    band = (io.open_dataset(snakemake.input.law_uncertainty)
+    dataset = io.read_pipeline_file(snakemake.input.table, "critical_shields")
+    band = (io.read_pipeline_file(snakemake.input.law_uncertainty, "law_uncertainty")
             if "law_uncertainty" in snakemake.input.keys() else None)
     save_figures(fig13(dataset, law_uncertainty=band), snakemake.output, snakemake.params.dpi)

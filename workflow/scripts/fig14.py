@@ -10,11 +10,11 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig14", globals())
-    numerics = [io.open_dataset(p) for p in snakemake.input.numeric]
-    analytics = [io.open_dataset(p) for p in snakemake.input.analytic]
+    numerics = [io.read_pipeline_file(p, "pt_numeric") for p in snakemake.input.numeric]
+    analytics = [io.read_pipeline_file(p, "pt_analytic") for p in snakemake.input.analytic]
     dcs = None
     if "dc" in snakemake.input.keys():
         paths = snakemake.input.dc
-        dcs = [io.open_dataset(p) for p in ([paths] if isinstance(paths, str) else paths)]
+        dcs = [io.read_pipeline_file(p, "dc_case") for p in ([paths] if isinstance(paths, str) else paths)]
     fig = fig14(numerics, analytics, dcs)
     save_figures(fig, snakemake.output, snakemake.params.dpi)

@@ -8,5 +8,5 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_dc_convergence", globals())
-    studies = [io.open_dataset(p) for p in snakemake.input]
+    studies = [io.read_pipeline_file(p, "dc_convergence") for p in snakemake.input]
     save_figures(work_precision(studies), snakemake.output, snakemake.params.dpi)

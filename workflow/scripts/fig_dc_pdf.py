@@ -9,7 +9,7 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_dc_pdf", globals())
-    run = io.open_dataset(snakemake.input.run)
-    numeric = io.open_dataset(snakemake.input.numeric)
+    run = io.read_pipeline_file(snakemake.input.run, "dc_run")
+    numeric = io.read_pipeline_file(snakemake.input.numeric, "pt_numeric")
     save_figures((getattr(dc, f"fig{nn}")(run, numeric) for nn in snakemake.params.figures),
                  snakemake.output, snakemake.params.dpi)

@@ -10,10 +10,10 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_pt_main", globals())
-    numeric = io.open_dataset(snakemake.input.numeric)
-    analytic = io.open_dataset(snakemake.input.analytic)
-    dc = io.open_dataset(snakemake.input.dc) if "dc" in snakemake.input.keys() else None
-    band = ({"law_uncertainty": io.open_dataset(snakemake.input.law_uncertainty)}
+    numeric = io.read_pipeline_file(snakemake.input.numeric, "pt_numeric")
+    analytic = io.read_pipeline_file(snakemake.input.analytic, "pt_analytic")
+    dc = io.read_pipeline_file(snakemake.input.dc, "dc_case") if "dc" in snakemake.input.keys() else None
+    band = ({"law_uncertainty": io.read_pipeline_file(snakemake.input.law_uncertainty, "law_uncertainty")}
             if "law_uncertainty" in snakemake.input.keys() else {})
     save_figures((getattr(pt, f"fig{nn}")(analytic, numeric, dc=dc, **(band if nn == "03" else {}))
                   for nn in snakemake.params.figures), snakemake.output, snakemake.params.dpi)

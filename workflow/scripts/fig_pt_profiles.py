@@ -9,7 +9,7 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_pt_profiles", globals())
-    numeric = io.open_dataset(snakemake.input.numeric)
-    dc = io.open_dataset(snakemake.input.dc) if "dc" in snakemake.input.keys() else None
+    numeric = io.read_pipeline_file(snakemake.input.numeric, "pt_numeric")
+    dc = io.read_pipeline_file(snakemake.input.dc, "dc_case") if "dc" in snakemake.input.keys() else None
     save_figures((getattr(pt, f"fig{nn}")(numeric, dc=dc) for nn in snakemake.params.figures),
                  snakemake.output, snakemake.params.dpi)

@@ -8,5 +8,5 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_shot_convergence", globals())
-    dataset = io.open_dataset(snakemake.input[0])
+    dataset = io.read_pipeline_file(snakemake.input[0], "shot_convergence")
     save_figures(shot_work_precision(dataset), snakemake.output, snakemake.params.dpi)

@@ -9,5 +9,5 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_study_fluid_torque", globals())
-    study = io.open_dataset(snakemake.input.study)
+    study = io.read_pipeline_file(snakemake.input.study, "switch_study")
     save_figures(switch_study(study), snakemake.output, snakemake.params.dpi)

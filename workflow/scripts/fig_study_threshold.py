@@ -8,5 +8,5 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_study_threshold", globals())
-    study = io.open_dataset(snakemake.input.study)
+    study = io.read_pipeline_file(snakemake.input.study, "threshold_study")
     save_figures(threshold_study(study), snakemake.output, snakemake.params.dpi)

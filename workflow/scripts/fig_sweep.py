@@ -11,8 +11,8 @@ from saltpipe.workflow import save_figures, snakemake_object
 
 if __name__ == "__main__":
     snakemake = snakemake_object("fig_sweep", globals())
-    ds = io.open_dataset(snakemake.input.sweep)
-    numerics = {Path(p).stem: io.open_dataset(p) for p in snakemake.input.numeric}
-    dcs = {Path(p).stem: io.open_dataset(p) for p in snakemake.input.dc}
+    ds = io.read_pipeline_file(snakemake.input.sweep, "sweep")
+    numerics = {Path(p).stem: io.read_pipeline_file(p, "pt_numeric") for p in snakemake.input.numeric}
+    dcs = {Path(p).stem: io.read_pipeline_file(p, "dc_case") for p in snakemake.input.dc}
     save_figures((getattr(sweep, name)(ds, *((numerics, dcs) if name == "sweep_flux" else ()))
                   for name in snakemake.params.figures), snakemake.output, snakemake.params.dpi)

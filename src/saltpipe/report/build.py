@@ -22,8 +22,10 @@ from .sections_threshold import threshold_section
 from .summary import headline_rows, insert_summary
 
 
-def _open(path):
-    return io.open_dataset(path) if path and Path(path).exists() else None
+def _open(path, kind: str):
+    """The pipeline file of `kind` at path, checked (io.read_pipeline_file); None if the
+    report was given no such file."""
+    return io.read_pipeline_file(path, kind) if path and Path(path).exists() else None
 
 
 def _provenance_line(ds: xr.Dataset) -> str:
@@ -36,11 +38,13 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     outputs in `paths` (its keys: _report_inputs in workflow/rules/common.smk). Returns the
     HTML path."""
     out_dir = Path(out_dir)
-    law = _open(paths.get("law"))
-    numerics = {c: io.open_dataset(p) for c, p in paths.get("numeric", {}).items()}
-    dcs = {c: io.open_dataset(p) for c, p in paths.get("dc", {}).items()}
-    dc_studies = [io.open_dataset(p) for p in paths.get("dc_convergence", [])]
-    pt_conv = _open(paths.get("pt_convergence"))
+    law = _open(paths.get("law"), "rebound_law")
+    numerics = {c: io.read_pipeline_file(p, "pt_numeric")
+                for c, p in paths.get("numeric", {}).items()}
+    dcs = {c: io.read_pipeline_file(p, "dc_case") for c, p in paths.get("dc", {}).items()}
+    dc_studies = [io.read_pipeline_file(p, "dc_convergence")
+                  for p in paths.get("dc_convergence", [])]
+    pt_conv = _open(paths.get("pt_convergence"), "pt_convergence")
     some = law or pt_conv or next(iter(numerics.values()), None)
     doc = Document("saltpipe: accuracy, cost and robustness report",
                    captions=read_captions(paths.get("captions", [])))
@@ -50,42 +54,45 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
              f"; main case {main_case}. Every number below is read from the pipeline's "
              "netCDF outputs or Snakemake's benchmark files.")
     summary_at = len(doc.blocks)
-    critical = _open(paths.get("critical_shields"))
-    analytic = _open(paths.get("analytic"))
+    critical = _open(paths.get("critical_shields"), "critical_shields")
+    analytic = _open(paths.get("analytic"), "pt_analytic")
     doc.heading(1, "Error against run time")
-    shot_study(doc, _open(paths.get("shot_convergence")))
+    shot_study(doc, _open(paths.get("shot_convergence"), "shot_convergence"))
     if pt_conv is not None:
         pt_study(doc, pt_conv)
     dc_study(doc, dc_studies)
-    extremes_section(doc, _open(paths.get("robustness")), _open(paths.get("pt_extremes")),
-                     numerics, _open(paths.get("dc_extremes")), dcs, critical)
+    extremes_section(doc, _open(paths.get("robustness"), "shot_robustness"),
+                     _open(paths.get("pt_extremes"), "pt_extremes"), numerics,
+                     _open(paths.get("dc_extremes"), "dc_extremes"), dcs, critical)
     audit_section(doc, dcs)
     if paths.get("lammps"):
-        lammps_section(doc, io.open_dataset(paths["lammps"]))
-    fidelity_section(doc, law, _open(paths.get("sensitivity")), numerics, dcs,
-                     _open(paths.get("pdf_run")), dc_studies, main_case,
-                     _open(paths.get("spin_shots")), _open(paths.get("fluid_torque")), analytic)
+        lammps_section(doc, io.read_pipeline_file(paths["lammps"], "lammps_verification"))
+    fidelity_section(doc, law, _open(paths.get("sensitivity"), "shot_sensitivity"), numerics, dcs,
+                     _open(paths.get("pdf_run"), "dc_run"), dc_studies, main_case,
+                     _open(paths.get("spin_shots"), "spin_shots"),
+                     _open(paths.get("fluid_torque"), "switch_study"), analytic)
     if paths.get("fluid_torque"):
-        fluid_torque_section(doc, io.open_dataset(paths["fluid_torque"]), law)
+        fluid_torque_section(doc, io.read_pipeline_file(paths["fluid_torque"], "switch_study"), law)
     if paths.get("random_bed"):
-        random_bed_section(doc, io.open_dataset(paths["random_bed"]))
+        random_bed_section(doc, io.read_pipeline_file(paths["random_bed"], "switch_study"))
     if paths.get("collisions"):
-        collisions_section(doc, io.open_dataset(paths["collisions"]))
+        collisions_section(doc, io.read_pipeline_file(paths["collisions"], "switch_study"))
     if paths.get("threshold"):
-        threshold_section(doc, io.open_dataset(paths["threshold"]),
+        threshold_section(doc, io.read_pipeline_file(paths["threshold"], "threshold_study"),
                           dcs.get(Path(paths["threshold"]).stem))   # (the case's grid)
-    law_study = _open(paths.get("law_uncertainty"))
+    law_study = _open(paths.get("law_uncertainty"), "law_uncertainty")
     if law_study is not None:
         law_uncertainty_section(doc, law_study, pt_conv)
     if paths.get("sweep"):
-        sweep_section(doc, io.open_dataset(paths["sweep"]))
+        sweep_section(doc, io.read_pipeline_file(paths["sweep"], "sweep"))
     benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
     cost_section(doc, benchmarks, study_sizes.study_sizes({
-        "shot_convergence": _open(paths.get("shot_convergence")),
-        "sensitivity": _open(paths.get("sensitivity")), "robustness": _open(paths.get("robustness")),
-        "pt_convergence": pt_conv, "pt_extremes": _open(paths.get("pt_extremes")),
+        "shot_convergence": _open(paths.get("shot_convergence"), "shot_convergence"),
+        "sensitivity": _open(paths.get("sensitivity"), "shot_sensitivity"),
+        "robustness": _open(paths.get("robustness"), "shot_robustness"),
+        "pt_convergence": pt_conv, "pt_extremes": _open(paths.get("pt_extremes"), "pt_extremes"),
         "dc_convergence": dc_studies[0] if dc_studies else None,
-        "dc_extremes": _open(paths.get("dc_extremes"))}))
+        "dc_extremes": _open(paths.get("dc_extremes"), "dc_extremes")}))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):
         doc.figure(f"figures/{Path(p).name}")

@@ -17,7 +17,7 @@ def pt_rebound_law(config: dict, law_path=None):
         return paper_rebound_law(config)
     if law_path is None:
         raise ConfigError("rebound.source = 'fitted' needs the fitted law (results/rebound/law.nc)")
-    return io.rebound_law_from_dataset(io.open_dataset(law_path))
+    return io.rebound_law_from_dataset(io.read_pipeline_file(law_path, "rebound_law"))
 
 
 def bed(config: dict, **changes):

@@ -22,23 +22,34 @@ class Interrupted(RuntimeError):
 
 def simulate_with_checkpoints(St: float, Sh: float, hold_up: float, opts, the_bed, contact,
                               seed: int, checkpoint=None, key: str = "",
-                              interrupt_after: int | None = None) -> dict:
+                              interrupt_after: int | None = None, finish=None) -> dict:
     """dc.run.simulate with the stage's checkpoints: resumes from `checkpoint` if it holds
     a state made with the same settings (key), writes one every dc.checkpoint_interval of
     simulated time, and removes it when the run is done; with a checkpoint it holds the
     run's lock (io.run_lock: a second process on the same run raises io.RunLocked).
+
+    finish(result): what the run leaves (a RunOutput: its file finish.output), done
+    holding the lock, after the final state is checkpointed and before the checkpoint is
+    removed: a failed or killed write loses no simulation (the rerun resumes from the
+    final state and only writes). With a checkpoint, the temporary files a killed process
+    of this run left (io.remove_stale_temporaries: of the checkpoint and of finish.output)
+    are removed under the lock first.
     interrupt_after: stop (raise Interrupted) after that many chunks, checkpoint written
     (tests)."""
     from ..dc.run import simulate
 
     with io.run_lock(checkpoint) if checkpoint is not None else nullcontext():
+        if checkpoint is not None:
+            outputs = [finish.output] if finish is not None else []
+            io.remove_stale_temporaries(checkpoint, *outputs)
         state = io.load_checkpoint(checkpoint, key) if checkpoint is not None else None
         if state is not None:
             log.info("resuming from %s at t = %g", checkpoint, state.t)
-        done = {"chunks": 0, "last": state.t if state is not None else 0.0}
+        done = {"chunks": 0, "last": state.t if state is not None else 0.0, "state": state}
 
         def on_chunk(st):
             done["chunks"] += 1
+            done["state"] = st
             if checkpoint is not None and st.t - done["last"] >= opts.checkpoint_interval - 1e-9:
                 done["last"] = st.t
                 io.save_checkpoint(st, checkpoint, key)
@@ -49,9 +60,33 @@ def simulate_with_checkpoints(St: float, Sh: float, hold_up: float, opts, the_be
 
         result = simulate(St, Sh, hold_up, opts, the_bed, contact, seed, state=state,
                           on_chunk=on_chunk)
+        if finish is not None:
+            final = done["state"]
+            if checkpoint is not None and final is not None and final.t != done["last"]:
+                io.save_checkpoint(final, checkpoint, key)     # (the simulation is safe)
+            finish(result)
         if checkpoint is not None:
             Path(checkpoint).unlink(missing_ok=True)
         return result
+
+
+class RunOutput:
+    """The finish of a DC run (simulate_with_checkpoints): its file written from the
+    result (write(result) -> Dataset), and `output`, whose stale temporaries a rerun
+    removes."""
+
+    def __init__(self, output, write, checkpoint=None):
+        self.output, self.write, self.checkpoint = Path(output), write, checkpoint
+
+    def __call__(self, result) -> None:
+        try:
+            io.write_netcdf(self.write(result), self.output, kind="dc_run")
+        except io.OutputWriteError as err:
+            if self.checkpoint is None:
+                raise
+            raise io.OutputWriteError(
+                f"{err} (the finished simulation is kept in {self.checkpoint}: the rerun "
+                "writes it without simulating again)") from err
 
 
 #: what a DC run reads of a numerical PT family: its stable members (dc.scaling.Member) and
@@ -64,7 +99,7 @@ def _pt_brief(path: str, stamp: tuple):
     """PT_BRIEF of a numerical PT family file, read once per process and file version
     (stamp: its mtime and size; a process running several DC runs reads the main case's
     family once)."""
-    return io.open_dataset(path, variables=PT_BRIEF)
+    return io.read_pipeline_file(path, "pt_numeric", variables=PT_BRIEF)
 
 
 def pt_brief(path):
@@ -72,6 +107,8 @@ def pt_brief(path):
     while the file stays as it is."""
     if path is None:
         return None
+    if not os.path.exists(path):
+        return io.read_pipeline_file(path, "pt_numeric")      # (PipelineFileError: no file)
     info = os.stat(path)
     return _pt_brief(str(Path(path).resolve()), (info.st_mtime_ns, info.st_size))
 
@@ -149,16 +186,16 @@ def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
     the_bed = dc_bed(section)
     key = io.section_hash({**section, "resolved": {"dc": asdict(opts), "contact": asdict(contact),
                                                    "seed": seed}})
+    finish = RunOutput(output, lambda result: io.dc_run_dataset(result, section, the_bed.variant,
+                                                                threshold), checkpoint)
     result = simulate_with_checkpoints(St, Sh, M, opts, the_bed, contact, seed,
-                                       checkpoint=checkpoint, key=key)
+                                       checkpoint=checkpoint, key=key, finish=finish)
     s, m = result.scalars, result.meta
     log.info("%s M = %g (%d particles): %s, Q = %.4g +- %.2g, H = %.3g, L = %.4g, theta = %.3g deg, "
              "|xi-| = %.4g, momentum residual %.2g +- %.2g, deposition %d, %.1f s", name, M,
              s["n_particles"], STATUS_FLAGS[m["status"]], s["flux"], s["flux_err"], s["jump_height"],
              s["jump_length"], s["impact_angle"], s["impact_speed"], s["momentum_balance_residual"],
              s["momentum_balance_residual_err"], s["deposition"], m["wall_time"])
-    io.write_netcdf(io.dc_run_dataset(result, section, the_bed.variant,
-                                      threshold), output)
     return m["status"]
 
 
@@ -173,7 +210,7 @@ def dc_grid(section: dict, numeric_path, output) -> list[float]:
     from ..config import fit_problems
     from ..grids import fold_grid
 
-    numeric = io.open_dataset(numeric_path)
+    numeric = io.read_pipeline_file(numeric_path, "pt_numeric")
     fold = float(numeric["fold_hold_up"]) if "fold_hold_up" in numeric else float("nan")
     spec, name = section["hold_ups"], section["case"]
     try:
@@ -202,18 +239,18 @@ def dc_case(section: dict, run_paths, output, numeric_path=None, check_paths=Non
     calibrated range (law_range, when the section holds impact_shots and
     impact_shots_sensitivity) and the case's convergence check (check_paths: {variant: run
     file}, dc_check)."""
-    runs = [io.open_dataset(p) for p in run_paths]
+    runs = [io.read_pipeline_file(p, "dc_run") for p in run_paths]
     threshold = None
     if numeric_path is not None:
-        numeric = io.open_dataset(numeric_path)
+        numeric = io.read_pipeline_file(numeric_path, "pt_numeric")
         threshold = {"critical_shields": float(numeric["critical_shields"])}
         if "analytic_critical_shields" in numeric:
             threshold["analytic_critical_shields"] = float(numeric["analytic_critical_shields"])
     calibrated = law_range(section) if "impact_shots" in section else None
-    checks = {v: io.open_dataset(p) for v, p in (check_paths or {}).items()}
+    checks = {v: io.read_pipeline_file(p, "dc_run") for v, p in (check_paths or {}).items()}
     ds = io.dc_case_dataset(runs, section, threshold, calibrated, checks or None)
     if "below_threshold" in ds and int(ds["below_threshold"]) == 1:
         log.warning("%s: Sh is at or below the numerical PT's transport threshold (Sh / Sh_c = "
                     "%.3g): no periodic trajectory exists, and the DC runs' transport is a "
                     "result of their own", section.get("case", ""), float(ds["shields_over_critical"]))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="dc_case")

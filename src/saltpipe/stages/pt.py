@@ -36,7 +36,7 @@ def pt_analytic(section: dict, output, law_path=None) -> int:
         log.warning("%s: %s", case.name, family.message)
     family.scalars["shields_over_critical_analytic"] = (
         case.flow.Sh / family.scalars["critical_shields"])
-    io.write_netcdf(io.analytic_family_dataset(family, section), output)
+    io.write_netcdf(io.analytic_family_dataset(family, section), output, kind="pt_analytic")
     return family.status
 
 
@@ -57,7 +57,7 @@ def critical_shields(section: dict, output, law_path=None) -> None:
     failed = int(np.count_nonzero(table["status"]))
     if failed:
         log.warning("critical Shields number not found for %d of %d St values", failed, St.size)
-    io.write_netcdf(io.critical_shields_dataset(table, section), output)
+    io.write_netcdf(io.critical_shields_dataset(table, section), output, kind="critical_shields")
 
 
 def pt_trajectory(section: dict, output, law_path=None) -> None:
@@ -70,7 +70,8 @@ def pt_trajectory(section: dict, output, law_path=None) -> None:
     if not np.all(np.isfinite(traj["x"])):
         raise ValueError(f"trajectory: the rebound laws admit no trajectory with "
                          f"w = {tr['rebound_vy']:g} at St = {tr['St']:g}")
-    io.write_netcdf(io.trajectory_dataset(traj, float(tr["St"]), section), output)
+    io.write_netcdf(io.trajectory_dataset(traj, float(tr["St"]), section), output,
+                    kind="pt_trajectory")
 
 
 def pt_numeric(section: dict, output, law_path=None) -> int:
@@ -126,7 +127,8 @@ def pt_numeric(section: dict, output, law_path=None) -> int:
     else:
         log.warning("%s: %s", case.name, family.message)
     io.write_netcdf(io.numeric_family_dataset(family, numeric.family_quantities(family), stability,
-                                              cap, by_member, at_hold_up, heights, section), output)
+                                              cap, by_member, at_hold_up, heights, section), output,
+                    kind="pt_numeric")
     return family.status
 
 
@@ -146,7 +148,7 @@ def law_uncertainty(section: dict, law_path, output) -> None:
 
     case = make_case(section["case"], {})
     count = int(section["studies"]["law_uncertainty"]["samples"])
-    fits = io.open_dataset(law_path)
+    fits = io.read_pipeline_file(law_path, "rebound_law")
     laws = [io.rebound_law_from_dataset(fits, sample=k) for k in range(count)]
     # (sorted, once each: a CF coordinate is strictly monotonic)
     hold_ups = sorted({float(m) for m in case.config["pt_numeric"]["profile_hold_ups"]})
@@ -186,7 +188,7 @@ def law_uncertainty(section: dict, law_path, output) -> None:
              float(ds["paper_case_critical_shields"]) * case.flow.St ** 2,
              float(ds["case_critical_shields_std"]) * case.flow.St ** 2,
              float(ds["wall_time"].mean()) if count else np.nan)
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="law_uncertainty")
 
 
 def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) -> None:
@@ -195,15 +197,16 @@ def stability(section: dict, analytic_path, numeric_path, output, dc_path=None) 
     rebound law's calibrated range (law_range, when the section holds impact_shots and
     impact_shots_sensitivity), and (given the case's DC dataset) where each DC run sits
     relative to them (results/stability/<case>.nc)."""
-    analytic_ds, numeric_ds = io.open_dataset(analytic_path), io.open_dataset(numeric_path)
+    analytic_ds = io.read_pipeline_file(analytic_path, "pt_analytic")
+    numeric_ds = io.read_pipeline_file(numeric_path, "pt_numeric")
     calibrated = law_range(section) if "impact_shots" in section else None
     ds = io.stability_dataset(analytic_ds, numeric_ds, section, calibrated)
     if dc_path is not None:
-        ds = io.dc_stability_variables(ds, io.open_dataset(dc_path))
+        ds = io.dc_stability_variables(ds, io.read_pipeline_file(dc_path, "dc_case"))
     log.info("stability boundary: analytic w = %.6g (M = %.6g), numeric w = %.6g (M = %.6g)",
              float(ds["analytic_boundary_rebound_vy"]), float(ds["analytic_boundary_hold_up"]),
              float(ds["numeric_boundary_rebound_vy"]), float(ds["numeric_boundary_hold_up"]))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="stability")
 
 
 def pt_convergence(section: dict, output, law_path=None) -> None:
@@ -226,7 +229,8 @@ def pt_convergence(section: dict, output, law_path=None) -> None:
                                       progress_log(f"{case.name}: PT convergence settings"))
     defaults = {"tolerance": options.tolerance, "initial_nodes": options.initial_nodes,
                 "shooting_rtol": options.shooting_rtol}
-    io.write_netcdf(io.pt_convergence_dataset(study, defaults, section), output)
+    io.write_netcdf(io.pt_convergence_dataset(study, defaults, section), output,
+                    kind="pt_convergence")
 
 
 def pt_extremes(section: dict, output, law_path=None) -> None:
@@ -243,4 +247,4 @@ def pt_extremes(section: dict, output, law_path=None) -> None:
     for r in rows:
         log.info("extreme: St = %g, Sh = %.4g x Sh_c: %s (%.1f s)", r["St"], r["shields_factor"],
                  r["outcome"], r["wall_time"])
-    io.write_netcdf(io.pt_extremes_dataset(rows, section), output)
+    io.write_netcdf(io.pt_extremes_dataset(rows, section), output, kind="pt_extremes")

@@ -49,7 +49,7 @@ def impact_shots(section: dict, output) -> None:
              "bed_variant": the_bed.variant, "bed_period": the_bed.period,
              "incoming_spin": spin, "intercept_level": intercept_level(the_bed, opts.clearance),
              "aiming": "uniform incoming flux"}
-    io.write_netcdf(io.shots_dataset(sets, section, attrs), output)
+    io.write_netcdf(io.shots_dataset(sets, section, attrs), output, kind="impact_shots")
 
 
 def rebound_law(section: dict, shots_path, output) -> None:
@@ -57,7 +57,7 @@ def rebound_law(section: dict, shots_path, output) -> None:
     from ..dem.shots import fit_law
 
     reb = section["rebound"]
-    shots = io.open_dataset(shots_path)
+    shots = io.read_pipeline_file(shots_path, "impact_shots")
     sets = io.shot_sets_from_dataset(shots)
     result = fit_law(sets, int(reb["bootstrap"]), int(reb["bootstrap_seed"]))
     contacts = [float(np.mean(s.contacts[s.status == 0])) if np.any(s.status == 0) else np.nan
@@ -70,7 +70,7 @@ def rebound_law(section: dict, shots_path, output) -> None:
     ds = io.law_dataset(result, reb["fit_to"], paper, [s.angle for s in sets], contacts, section,
                         {"shot_speed": shots.attrs["shot_speed"], "shots_config": shots.attrs["config"]},
                         _law_curves(chosen, paper))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="rebound_law")
 
 
 def shot_sensitivity(section: dict, output) -> None:
@@ -110,7 +110,7 @@ def shot_sensitivity(section: dict, output) -> None:
              head_on["head_on_restitution"], head_on["immobile_normal_restitution"])
     ds = io.sensitivity_dataset(by_speed, by_scenario, fits, list(scenarios), sens["speeds"],
                                 angles, section, normal, head_on)
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="shot_sensitivity")
 
 
 def spin_shots(section: dict, dc_run_path, output) -> None:
@@ -124,7 +124,7 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
                              per_angle_statistics)
 
     spin_cfg, shots = section["spin_shots"], section["impact_shots"]
-    run = io.open_dataset(dc_run_path)
+    run = io.read_pipeline_file(dc_run_path, "dc_run")
     ratio, impacts = arrival_spin_ratio(
         run["per_bounce_impact_vx"].values, run["per_bounce_impact_vy"].values,
         run["per_bounce_impact_spin"].values, run["per_bounce_diameter"].values,
@@ -170,7 +170,7 @@ def spin_shots(section: dict, dc_run_path, output) -> None:
                     ("count", "dc_bounces")):
         ds[name] = ("dc_angle_bin", dc[k])
     io.annotate(ds)
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="spin_shots")
 
 
 def shot_robustness(section: dict, output) -> None:
@@ -194,7 +194,8 @@ def shot_robustness(section: dict, output) -> None:
         log.info("robustness: %s: %s (e_vec %.4f, dt error %.1e)", label, row["outcome"],
                  row["e_vec"], row["e_vec_dt_error"])
         rows.append(row)
-    io.write_netcdf(io.robustness_dataset(rows, opts.steps_per_contact, count, section), output)
+    io.write_netcdf(io.robustness_dataset(rows, opts.steps_per_contact, count, section), output,
+                    kind="shot_robustness")
 
 
 def shot_convergence(section: dict, output) -> None:
@@ -252,7 +253,7 @@ def shot_convergence(section: dict, output) -> None:
              "expected_statistical_exponent": expected["statistical_exponent"],
              "bed_variant": the_bed.variant, "bed_period": the_bed.period}
     io.write_netcdf(io.shot_convergence_dataset(disc, stat, steps, time_steps, counts, angles,
-                                                section, attrs), output)
+                                                section, attrs), output, kind="shot_convergence")
 
 
 def lammps_verification(section: dict, output) -> bool:
@@ -271,5 +272,6 @@ def lammps_verification(section: dict, output) -> bool:
     ok = lammps.passed(result)
     if not ok:
         log.warning("LAMMPS cross-check: some rows fail (see crosscheck_pass in %s)", output)
-    io.write_netcdf(io.lammps_verification_dataset(result, section), output)
+    io.write_netcdf(io.lammps_verification_dataset(result, section), output,
+                    kind="lammps_verification")
     return ok

@@ -19,9 +19,11 @@ def sweep(section: dict, analytic_paths: dict, numeric_paths: dict, dc_paths: di
     cases = []
     for entry in section["cases"]:
         name = case_name(entry["St"], entry["Sh"])
-        cases.append({**entry, "analytic": io.open_dataset(analytic_paths[name]),
-                      "numeric": io.open_dataset(numeric_paths[name]),
-                      "dc": io.open_dataset(dc_paths[name]) if name in dc_paths else None})
+        cases.append({**entry,
+                      "analytic": io.read_pipeline_file(analytic_paths[name], "pt_analytic"),
+                      "numeric": io.read_pipeline_file(numeric_paths[name], "pt_numeric"),
+                      "dc": (io.read_pipeline_file(dc_paths[name], "dc_case") if name in dc_paths
+                             else None)})
     ds = io.sweep_dataset(cases, law_range(section), section)
     for k, name in enumerate(ds["case"].values):
         log.info("%s: Sh/Sh_c %.3g, Q/M at M -> 0: DC %.4g +- %.2g, PT %.4g, (C7) %.4g, beta %.3g",
@@ -29,7 +31,7 @@ def sweep(section: dict, analytic_paths: dict, numeric_paths: dict, dc_paths: di
                  float(ds["dc_flux_per_hold_up"].values[k]), float(ds["dc_flux_per_hold_up_err"].values[k]),
                  float(ds["flux_per_hold_up_stable_end"].values[k]),
                  float(ds["flux_per_hold_up_c7"].values[k]), float(ds["beta_c5"].values[k]))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="sweep")
 
 
 def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, output) -> None:
@@ -40,12 +42,12 @@ def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, ou
     from ..config import SWITCH_STUDIES
 
     study = SWITCH_STUDIES[section["study"]]
-    baseline = [io.open_dataset(p) for p in baseline_paths]
-    switched = [io.open_dataset(p) for p in switched_paths]
+    baseline = [io.read_pipeline_file(p, "dc_run") for p in baseline_paths]
+    switched = [io.read_pipeline_file(p, "dc_run") for p in switched_paths]
     label = study.label or (baseline[0].attrs.get(study.key, study.baseline[0]) if baseline
                             else study.baseline[0])
     ds = io.switch_study_dataset(study.name, study.key, {label: baseline, study.value: switched},
-                                 io.open_dataset(numeric_path), section)
+                                 io.read_pipeline_file(numeric_path, "pt_numeric"), section)
     # (what the switched runs changed: the key, and a study's numerics such as grid_height)
     ds.attrs["switched_settings"] = ", ".join(
         f"dc.{k} = {v}" for k, v in section.get("switched", {study.key: study.value}).items())
@@ -56,7 +58,7 @@ def switch_study(section: dict, baseline_paths, switched_paths, numeric_path, ou
                  float(row["flux_change_err"]), float(row["pt_stable_flux"]),
                  *row["jump_height"].values, float(row["pt_stable_jump_height"]),
                  *row["jump_length"].values, float(row["pt_stable_jump_length"]))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="switch_study")
 
 
 def threshold_initial(section: dict) -> dict:
@@ -71,9 +73,9 @@ def threshold_initial(section: dict) -> dict:
 
 
 def _read_state(path) -> dict:
-    import json
-
-    return json.loads(Path(path).read_text())
+    """A threshold step's state (step<k>.json), checked (io.read_pipeline_json)."""
+    return io.read_pipeline_json(path, "a threshold study's state after a step (step<k>.json "
+                                 "of rule threshold_step)", needs=("step", "bracket", "done"))
 
 
 def threshold_step(section: dict, state_path, run_paths, output) -> dict:
@@ -88,7 +90,7 @@ def threshold_step(section: dict, state_path, run_paths, output) -> dict:
 
     state = threshold_initial(section) if state_path is None else _read_state(state_path)
     asked = threshold.runs_of(state)
-    runs = [io.open_dataset(p) for p in run_paths]
+    runs = [io.read_pipeline_file(p, "dc_run") for p in run_paths]
     got = [float(r["hold_up_target"]) for r in runs]
     if got != [m for m, _ in asked]:
         raise ValueError(f"threshold step {state['step'] + 1}: runs at M = {got}, the state "
@@ -115,9 +117,9 @@ def threshold_study(section: dict, step_paths, run_paths, grid_path, numeric_pat
     from ..dc import threshold
 
     state = _read_state(step_paths[-1]) if step_paths else threshold_initial(section)
-    runs = [io.open_dataset(p) for p in run_paths]
-    grid = io.open_dataset(grid_path) if grid_path else None
-    numeric = io.open_dataset(numeric_path) if numeric_path else None
+    runs = [io.read_pipeline_file(p, "dc_run") for p in run_paths]
+    grid = io.read_pipeline_file(grid_path, "dc_case") if grid_path else None
+    numeric = io.read_pipeline_file(numeric_path, "pt_numeric") if numeric_path else None
     table = {name: [float(r[name]) for r in runs]
              for name in ("hold_up_target", "flux", "flux_err", "frozen_fraction", "deposition")}
     table["from_grid"] = [0.0] * len(runs)
@@ -142,7 +144,7 @@ def threshold_study(section: dict, step_paths, run_paths, grid_path, numeric_pat
              "M = %.4g +- %.2g (%s); PT fold M_max = %.4g", section["case"], state["outcome"],
              state["step"], len(runs), *m_c, fit["hold_up"], fit["hold_up_err"], fit["status"],
              float(ds["pt_fold_hold_up"]))
-    io.write_netcdf(ds, output)
+    io.write_netcdf(ds, output, kind="threshold_study")
 
 
 def dc_convergence(section: dict, knob: str, output) -> None:
@@ -165,7 +167,8 @@ def dc_convergence(section: dict, knob: str, output) -> None:
     default = (1.0 if knob == "seeds"   # (each run of a case's M grid is one seed)
                else float(section["defaults"].get(knob, float("nan"))))
     io.write_netcdf(io.dc_convergence_dataset(result, knob, default, St, Sh,
-                                              float(study["hold_up"]), section), output)
+                                              float(study["hold_up"]), section), output,
+                    kind="dc_convergence")
 
 
 def dc_extremes(section: dict, output) -> None:
@@ -192,4 +195,4 @@ def dc_extremes(section: dict, output) -> None:
                      **{k: m[k] for k in ("wall_time", "contact_steps", "stalls", "end_time")}})
         log.info("extreme DC: %s: %s, Q = %.4g, frozen %.3g, %.1f s", case["label"],
                  STATUS_FLAGS[m["status"]], s["flux"], s["frozen_fraction"], m["wall_time"])
-    io.write_netcdf(io.dc_extremes_dataset(rows, section), output)
+    io.write_netcdf(io.dc_extremes_dataset(rows, section), output, kind="dc_extremes")

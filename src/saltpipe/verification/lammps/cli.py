@@ -63,5 +63,6 @@ def main(argv=None) -> int:
     if args.output:
         from .. import io
 
-        io.write_netcdf(io.lammps_verification_dataset(result, section), args.output)
+        io.write_netcdf(io.lammps_verification_dataset(result, section), args.output,
+                        kind="lammps_verification")
     return 0 if passed(result) else 1
