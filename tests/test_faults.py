@@ -1,7 +1,7 @@
 """Faults that must neither lose work nor hide their cause (issue 29, class 3): a full disk
 during a write, a process killed between its checkpoint and its output, a pipeline file of
 the wrong kind, truncated or missing, and the checkpoint's format (only what a resume
-needs, compressed)."""
+needs)."""
 import errno
 import json
 import shutil
@@ -167,11 +167,11 @@ def test_dc_run_keeps_the_checkpoint_and_says_so_when_its_write_fails(tmp_path, 
         finish({})
 
 
-# --- the checkpoint: what a resume needs, compressed ------------------------------------------
+# --- the checkpoint: what a resume needs ------------------------------------------
 def test_a_checkpoint_stores_the_records_in_use_and_restores_their_capacity(bed, tmp_path):
     """A state whose record buffers are mostly empty: the checkpoint holds their rows in
-    use only (their capacity beside), compressed, and gives back every array as it was,
-    the rows past the counts zero."""
+    use only (their capacity beside), and gives back every array as it was, the rows
+    past the counts zero."""
     from saltpipe.params import Flow
 
     state = run.initial_state(M, Flow(ST, SH), _options(), bed, 1)

@@ -231,7 +231,7 @@ def test_fluid_torque_answers_are_computed_from_the_study(make_torque_study):
 
 def test_the_report_has_the_fluid_torque_section_only_when_given_the_study(tmp_path, make_torque_study):
     path = tmp_path / "study.nc"
-    io.write_netcdf(make_torque_study(), path)
+    io.write_netcdf(make_torque_study(), path, kind="switch_study")   # (as switch_study writes it)
     with_it = report.build({"fluid_torque": str(path)}, "St100_Sh0.05", tmp_path / "a")
     without = report.build({}, "St100_Sh0.05", tmp_path / "b")
     assert "Study: the fluid torque on the spin" in with_it.read_text()

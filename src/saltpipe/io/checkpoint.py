@@ -1,10 +1,14 @@
-"""Checkpoint files of the DC runs (compressed npz): what a resumed dc.run.State needs —
-everything it holds, but of the record buffers (jumps, bounces, the collision log) only
-their rows in use and their capacity — the key (the SHA-256 of the config section) of the
-settings it was made with, and a checksum of the stored arrays. A checkpoint is verified on
-load; one that does not verify (truncated, emptied, altered, not a checkpoint) is moved
-aside to `<name>.corrupt` with a warning that says why, and the run starts afresh: a broken
-file never locks a run in a crash loop.
+"""Checkpoint files of the DC runs (npz): what a resumed dc.run.State needs — everything it
+holds, but of the record buffers (jumps, bounces, the collision log) only their rows in use
+and their capacity — the key (the SHA-256 of the config section) of the settings it was made
+with, and a checksum of the stored arrays. A checkpoint is verified on load; one that does
+not verify (truncated, emptied, altered, not a checkpoint) is moved aside to
+`<name>.corrupt` with a warning that says why, and the run starts afresh: a broken file
+never locks a run in a crash loop.
+
+The file is not compressed: of the full config's run at M = 0.04 (387 particles), cutting
+the buffers takes the final checkpoint from 18.3 MB to 6.4 MB; deflate would save another
+1.4 MB at 30 times the write time (0.9 s against 0.03 s), every checkpoint_interval.
 """
 from __future__ import annotations
 
@@ -54,8 +58,7 @@ def save_checkpoint(state, path, key: str) -> None:
     tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
     arrays = _stored(state_arrays(state))
     try:
-        np.savez_compressed(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)),
-                            **arrays)
+        np.savez(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)), **arrays)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
