@@ -184,7 +184,9 @@ def test_a_checkpoint_stores_the_records_in_use_and_restores_their_capacity(bed,
         assert int(data["jumps_rows"]) == state.jumps.shape[0]
         assert data["bounces"].shape[0] == 0
     full = sum(np.asarray(v).nbytes for v in run.state_arrays(state).values())
-    assert ck.stat().st_size < full / 4
+    unused = ((state.jumps.shape[0] - 3) * state.jumps[0].nbytes + state.bounces.nbytes
+              + state.collision_log.nbytes)
+    assert unused > full / 4 and ck.stat().st_size < full - unused + 20_000   # (npz headers)
     back = io.load_checkpoint(ck, "k")
     for name, value in run.state_arrays(state).items():
         np.testing.assert_array_equal(np.asarray(value), np.asarray(run.state_arrays(back)[name]),
