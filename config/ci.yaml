@@ -179,6 +179,8 @@ figures:
 
 dc_check: {run: false}   # (a sweep's cases get one: config/ci-sweep.yaml)
 
+resources: {max_memory_gb: 8}   # a config whose DC run would hold more is refused
+
 cases:
   - {St: 100, Sh: 0.05, dc: {hold_ups: [1.6e-3, 1.2e-2, 3.1e-2, 5e-2]}}
   - {St: 60, Sh: 0.05, dc: {hold_ups: [1e-3]}}

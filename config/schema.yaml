@@ -114,9 +114,10 @@ properties:
         maximum: 1000
         default: 20
       angles:
-        description: impact angles theta of the shots [degree], in (0, 90]
+        description: impact angles theta of the shots [degree], in (0, 90], each once
         type: array
         minItems: 2
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [2, 3, 4, 5, 7.5, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90]
       shots_per_angle:
@@ -163,12 +164,14 @@ properties:
         description: shot speeds of the sweep, each at most 1000 (as impact_shots.speed) [sqrt(g'd)]
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 1000}
         default: [5, 10, 20, 50, 100, 200]
       angles:
         description: impact angles of the sweep and of the scenario comparison [degree]
         type: array
         minItems: 2
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [3, 5, 10, 20, 40, 90]
       shots_per_angle: {description: "shots at each (speed or scenario, angle) [-]", type: integer, minimum: 2, maximum: 10000000, default: 500}
@@ -183,6 +186,7 @@ properties:
         description: impact angles of the spin shots [degree]
         type: array
         minItems: 2
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [2, 3, 5, 10, 20, 40, 90]
       shots_per_angle: {description: "shots at each angle [-]", type: integer, minimum: 2, maximum: 10000000, default: 1000}
@@ -199,23 +203,27 @@ properties:
     default: {}
     properties:
       stiffness:
-        description: k_n of the stiffness cases at 30 deg, damping scaled with sqrt(k_n) to keep e_n [m g'/d]
+        description: k_n of the stiffness cases at 30 deg, damping scaled with sqrt(k_n) to keep e_n; each at most 1e12 (as contact.k_n) [m g'/d]
         type: array
-        items: {type: number, exclusiveMinimum: 0}
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+12}
         default: [1.0e+5, 1.0e+6, 1.0e+7, 1.0e+8, 1.0e+9]
       angles:
         description: impact angles of the grazing and normal cases [degree]
         type: array
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [0.5, 90]
       speeds:
-        description: shot speeds of the slow and fast cases [sqrt(g'd)]
+        description: shot speeds of the slow and fast cases, each at most 1000 (as impact_shots.speed) [sqrt(g'd)]
         type: array
-        items: {type: number, exclusiveMinimum: 0}
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000}
         default: [1, 200]
       speed_angles:
         description: impact angles at which the slow and fast cases are shot [degree]
         type: array
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 90}
         default: [5, 90]
       shots: {description: "shots per case [-]", type: integer, minimum: 2, maximum: 10000000, default: 200}
@@ -323,7 +331,7 @@ properties:
     properties:
       members: {description: "family members between the two M = 0 ends, cosine-spaced in w (the fold is added) [-]", type: integer, minimum: 5, maximum: 100000, default: 101}
       tolerance: {description: "solve_bvp tolerance; near the M = 0 ends it is relaxed 100-fold where needed (see solver_message) [1]", type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6}
-      initial_nodes: {description: "uniform nodes of the initial mesh, besides the apex cluster [-]", type: integer, minimum: 5, maximum: 100000, default: 41}
+      initial_nodes: {description: "uniform nodes of the initial mesh, besides the apex cluster; at most max_nodes [-]", type: integer, minimum: 5, maximum: 100000, default: 41}
       max_nodes: {description: "largest collocation mesh [-]", type: integer, minimum: 100, maximum: 10000000, default: 5000}
       concentration_cap: {description: "c_max of the smooth cap c_max tanh(c/c_max) of c inside 1/(1 - c) of eq. (2.4) [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
       cap_alternative: {description: "second c_max, to report the sensitivity of M and Q to the cap [1]", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.3}
@@ -333,8 +341,9 @@ properties:
       cap_check_every: {description: "solve every n-th member again with cap_alternative [-]", type: integer, minimum: 1, default: 10}
       profile_heights: {description: "points of the normalised height grid y/H of the profiles [-]", type: integer, minimum: 3, maximum: 100000, default: 101}
       profile_hold_ups:
-        description: hold-ups M of the stable-branch members whose profiles are stored (figures 7, 8) [rho_p d]
+        description: hold-ups M of the stable-branch members whose profiles are stored (figures 7, 8), each once [rho_p d]
         type: array
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
         default: [1.9e-4, 1.6e-3, 1.2e-2, 3.1e-2]
   pt_convergence:
@@ -347,18 +356,21 @@ properties:
         description: solve_bvp tolerances to try [1]
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
       initial_nodes:
-        description: initial uniform mesh sizes to try [-]
+        description: initial uniform mesh sizes to try, each at most pt_numeric.max_nodes [-]
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: integer, minimum: 5}
         default: [11, 41, 161]
       shooting_rtols:
         description: shooting rtols to try; the smallest is the reference [1]
         type: array
         minItems: 2
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
         default: [1.0e-6, 1.0e-8, 1.0e-12]
   dc_convergence:
@@ -368,9 +380,10 @@ properties:
     default: {}
     properties:
       hold_up:
-        description: hold-up M of the study [rho_p d]
+        description: hold-up M of the study; at most 1 (as a case's dc.hold_ups) [rho_p d]
         type: number
         exclusiveMinimum: 0
+        maximum: 1
         default: 1.2e-2
       domain_length:
         description: streamwise domain length of the study's runs (knob domain_length overrides it) [d]
@@ -407,42 +420,49 @@ properties:
             description: contact steps per contact duration n_c [-]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: integer, minimum: 4}
             default: [12, 25, 50, 100]
           flight_step:
             description: longest free-flight step [sqrt(d/g')]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: number, exclusiveMinimum: 0}
             default: [0.5, 0.2, 0.1, 0.05]
           fluid_interval:
             description: fluid-update intervals (must divide dc.block_time) [sqrt(d/g')]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: number, exclusiveMinimum: 0}
             default: [2, 1, 0.5, 0.25, 0.125]
           fluid_averaging_time:
             description: times of the moving average of the moments fed to the fluid; the last, normally 0 (none), is the reference [sqrt(d/g')]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: number, minimum: 0}
             default: [2, 1, 0.5, 0]
           averaging_time:
             description: averaging windows [sqrt(d/g')]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: number, exclusiveMinimum: 0}
             default: [250, 500, 1000, 2000]
           domain_length:
             description: domain lengths [d]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: number, minimum: 16}
             default: [256, 512, 1024, 2048, 5120]
           seeds:
-            description: numbers of seeds averaged (the largest, at least 2, is run; the DC runs of the cases use 1) [-]
+            description: numbers of seeds averaged, each once (the largest, at least 2, is run; the DC runs of the cases use 1) [-]
             type: array
             minItems: 2
+            uniqueItems: true
             items: {type: integer, minimum: 1}
             default: [1, 2, 4, 8]
   dc_extremes:
@@ -481,10 +501,10 @@ properties:
           required: [label, St, Sh, hold_up]
           properties:
             label: {description: "what the case tests [-]", type: string}
-            St: {description: "Stokes number [1]", type: number, exclusiveMinimum: 0}
-            Sh: {description: "Shields number [1]", type: number, exclusiveMinimum: 0}
-            hold_up: {description: "hold-up M [rho_p d]", type: number, exclusiveMinimum: 0}
-            k_n: {description: "contact stiffness, replacing contact.k_n [m g'/d]", type: number, exclusiveMinimum: 0}
+            St: {description: "Stokes number; at most 1e6 (as a case's St) [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
+            Sh: {description: "Shields number; at most 1e4 (as a case's Sh) [1]", type: number, exclusiveMinimum: 0, maximum: 1.0e+4}
+            hold_up: {description: "hold-up M; at most 1 (as a case's dc.hold_ups) [rho_p d]", type: number, exclusiveMinimum: 0, maximum: 1}
+            k_n: {description: "contact stiffness, replacing contact.k_n; at most 1e12 (as contact.k_n) [m g'/d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+12}
   studies:
     description: Physical studies beyond the paper's model, each off by default (results/studies/).
     type: object
@@ -552,7 +572,7 @@ properties:
             type: array
             minItems: 2
             maxItems: 2
-            items: {type: number, exclusiveMinimum: 0}
+            items: {type: number, exclusiveMinimum: 0, maximum: 1}
             default: [0.031, 0.05]
           tolerance: {description: "relative tolerance: the bisection stops when the bracket's half-width over its midpoint, (upper - lower)/(upper + lower), is at most this; M_c is the midpoint, its error the half-width; at least 1e-4 (the midpoints are rounded to at most six significant figures, their names) [1]", type: number, minimum: 1.0e-4, exclusiveMaximum: 1, default: 0.05}
           seeds: {description: "replicates (seeds) run at each midpoint first, at least 2 (the standard error needs two) [-]", type: integer, minimum: 2, default: 3}
@@ -585,14 +605,16 @@ properties:
     default: {}
     properties:
       St:
-        description: Stokes numbers [1]
+        description: Stokes numbers, each at most 1e6 (as a case's St) [1]
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0}
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
         default: [10, 100, 1000]
       shields_factors:
         description: Sh / Sh_c(St) of the cases [1]
         type: array
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 1}
         default: [1.2, 2, 10]
       near_threshold: {description: "Sh / Sh_c of the case just above threshold [1]", type: number, exclusiveMinimum: 1, default: 1.001}
@@ -615,9 +637,10 @@ properties:
       St_max: {description: "largest St of the Sh_c table [1]", type: number, exclusiveMinimum: 0, default: 1000}
       count: {description: "number of St values, spaced evenly in log St [-]", type: integer, minimum: 2, maximum: 100000, default: 200}
       curves_St:
-        description: St of the curves S(0)(w) of figure 13(a) [1]
+        description: St of the curves S(0)(w) of figure 13(a), each once [1]
         type: array
         minItems: 1
+        uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
         default: [20, 30, 40, 50, 60, 100]
       curves_rebound_vy_min: {description: "smallest w of the curves [sqrt(g'd)]", type: number, exclusiveMinimum: 0, default: 0.5}
@@ -633,8 +656,8 @@ properties:
       domain_length: {description: "streamwise length of the periodic domain (width 1); at most 1e6 (the particles are M L / (pi/6) of them: 2e5 at M = 0.1) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 5120}
       polydispersity: {description: "particle diameters uniform in [1 - p, 1 + p] [1]", type: number, minimum: 0, maximum: 0.5, default: 0.1}
       fluid_origin: {description: "where y = 0 (U = 0) sits: top of the bed spheres or their centres [-]", enum: [top, centres], default: top}
-      bin_height: {description: "height of the fluid grid's bins and of the output profiles [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
-      grid_height: {description: "top of the fluid grid (above the highest jumps); above it S = Sh; at most 1e5 (grid_height / bin_height bins, held in memory) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+5, default: 2000}
+      bin_height: {description: "height of the fluid grid's bins and of the output profiles; the grid holds dc.grid_height / dc.bin_height bins in memory (resources.max_memory_gb) [d]", type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5}
+      grid_height: {description: "top of the fluid grid (above the highest jumps: a DC job warns when it starts if this is below twice the case's highest analytical PT jump); above it S = Sh; at least dc.bin_height, at most 1e5 (grid_height / bin_height bins, held in memory) [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+5, default: 2000}
       fluid_interval: {description: "interval between fluid updates; the profile is frozen in between. The momentum balance's error is first order in it (at M = 5e-2: s(0) exceeds the bed's share by 2.4 % at 0.5, 0.7 % at 0.25) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, maximum: 100, default: 0.25}
       fluid_averaging_time: {description: "time of an exponential moving average of the particle moments fed to the fluid; 0 (the default, the paper's choice): none, each update takes the ensemble average (2.14) over the particles in each slice at that instant. A moving average over few particles biases the drag the fluid loses against the drag the particles feel (a covariance of order 1/N): see the DC work-precision study [sqrt(d/g')]", type: number, minimum: 0, default: 0}
       flight_step: {description: "longest closed-form flight step (multirate mode) [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 0.5}
@@ -658,7 +681,7 @@ properties:
       checkpoint_interval: {description: "simulated time between checkpoints [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
       progress_interval: {description: "simulated time between progress messages in the log [sqrt(d/g')]", type: number, exclusiveMinimum: 0, default: 1000}
       initial_height: {description: "initial gap between the particles' bottoms and the bed top [d]", type: number, minimum: 0, default: 2}
-      initial_spacing: {description: "initial distance between neighbouring particles in the row [d]", type: number, exclusiveMinimum: 0, default: 2}
+      initial_spacing: {description: "initial distance between neighbouring particles' centres in the row; at least 1, and at least the largest diameter 1 + dc.polydispersity (the particles may not overlap) [d]", type: number, minimum: 1, default: 2}
       max_contact_steps: {description: "contact steps of one particle in one call before the contact phase yields; a phase that yields goes on at the next cycle, so this bounds no work: dc.stall_step_budget does [-]", type: integer, minimum: 1000, default: 10000000}
       stall_max_cycles: {description: "flight steps and contact phases one particle may take in one fluid interval; past it the particle is taken out of the run (a stall by the guard 'cycles', the run flagged failed_stalled_particles) [-]", type: integer, minimum: 100, maximum: 1.0e+9, default: 100000}
       stall_step_budget: {description: "contact steps one particle may take in one fluid interval, in intervals' worth of contact steps: the guard allows stall_step_budget x fluid_interval / dt + 1000 (dt = t_c / n_c); past it the particle is taken out of the run (a stall by the guard 'step budget'). With dc.scaling = auto it is multiplied by max(1, |xi-|_PT / 150), |xi-|_PT the impact speed of the case's stable numerical PT nearest the run's M (150: about the paper's main case's largest, at M -> 0): a particle skimming the bed at speed v crosses v / 150 times more bed spheres in an interval [-]", type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 20}
@@ -693,8 +716,9 @@ properties:
           St: {description: "St [1]", type: number, exclusiveMinimum: 0}
           Sh: {description: "Sh [1]", type: number, exclusiveMinimum: 0}
       fig14_cases:
-        description: the cases of figure 14, each one of cases; default every case
+        description: the cases of figure 14, each one of cases, each once; default every case
         type: array
+        uniqueItems: true
         items:
           type: object
           additionalProperties: false
@@ -752,6 +776,7 @@ properties:
             grid_height: {description: "as dc.grid_height [d]", type: number, exclusiveMinimum: 0, maximum: 1.0e+5}
             scaling: {description: "as dc.scaling (the default under sweep.dc: auto) [-]", enum: [fixed, auto]}
             k_n_scaling: {description: "as dc.k_n_scaling [-]", enum: [none, overlap]}
+            collisions: {description: "as dc.collisions [-]", enum: [none, binary, count]}
         sweep_point:
           description: "set by the expansion of the sweep section, not by hand: the case was generated by the sweep (with the Sh over the analytical Sh_c of the paper's law it was generated from, if given so)"
           type: object
@@ -769,6 +794,7 @@ properties:
             profile_hold_ups:
               description: as pt_numeric.profile_hold_ups [rho_p d]
               type: array
+              uniqueItems: true
               items: {type: number, exclusiveMinimum: 0}
   sweep:
     description: "A grid of cases, St x Sh (or St x Sh_over_critical), expanded at validation into cases after the explicit ones (St-major); a generated case equal to an explicit one is that case, whose settings win. Its dc section is a case's dc (hold_ups in any of its forms) with dc.scaling = auto by default; a sweep turns dc_check on by default."
@@ -803,6 +829,17 @@ properties:
         properties:
           members: {description: "as pt_numeric.members [-]", type: integer, minimum: 5, maximum: 100000}
           tolerance: {description: "as pt_numeric.tolerance [1]", type: number, exclusiveMinimum: 0, maximum: 0.1}
+  resources:
+    description: "What one job may use, checked before any job runs."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_memory_gb:
+        description: "the memory one DC run may hold: a config whose run would hold more, by the lower bound params.dc_memory_bytes (its particles and their records, the fluid grid's dc.grid_height / dc.bin_height bins, the time series' dc.max_time / dc.fluid_interval rows), is refused naming the keys; 8 suits a laptop; raise it on a larger machine [GB]"
+        type: number
+        exclusiveMinimum: 0
+        default: 8
   dc_check:
     description: "A small convergence check of every case with a DC grid: at the grid's hold-up nearest the geometric mean of its hold-ups (the lower of two), the run again with a second seed, with twice n_c and with twice the fluid grid's height; the differences with their errors go into the case's DC file. (The main case's full work-precision study is dc_convergence.)"
     type: object

@@ -206,7 +206,8 @@ def expand_sweep(config: dict, critical_shields=None) -> list[str]:
             continue
         problems.append(f"{where}: St = {entry['St']!r}, Sh = {entry['Sh']!r} and {first_where}: "
                         f"St = {first['St']!r}, Sh = {first['Sh']!r} share the name {name}: "
-                        "two different cases cannot")
+                        "two different cases cannot (case names keep 6 significant figures, "
+                        "number_name: give values that differ within them)")
     if explicit or generated:
         config["cases"] = cases
     for entry in explicit:

@@ -275,12 +275,50 @@ class NumericOptions:
     jacobian_fd_step: float = _PT_NUMERIC["jacobian_fd_step"]
 
 
-def particle_count(hold_up: float, domain_length: float, polydispersity: float) -> int:
-    """The number of DC particles N whose expected volume per bed area (width 1) is the
-    hold-up M, diameters uniform in [1 - p, 1 + p]: E[d^3] = ((1 + p)^4 - (1 - p)^4) / (8 p)."""
+def mean_particle_volume(polydispersity: float) -> float:
+    """(pi/6) E[d^3] of DC diameters uniform in [1 - p, 1 + p]: E[d^3] = ((1 + p)^4 -
+    (1 - p)^4) / (8 p) (1 at p = 0)."""
     p = polydispersity
     mean_d3 = ((1 + p) ** 4 - (1 - p) ** 4) / (8 * p) if p > 0 else 1.0
-    return max(1, int(round(hold_up * domain_length / (math.pi / 6 * mean_d3))))
+    return math.pi / 6 * mean_d3
+
+
+def particle_count(hold_up: float, domain_length: float, polydispersity: float) -> int:
+    """The number of DC particles N whose expected volume per bed area (width 1) is the
+    hold-up M, diameters uniform in [1 - p, 1 + p] (mean_particle_volume)."""
+    return max(1, int(round(hold_up * domain_length / mean_particle_volume(polydispersity))))
+
+
+#: float64 words the DC State holds (dc.run.initial_state) per particle (pos, vel, spin,
+#: radius, volume, phase, active[8], n_active, book, flags, collision_partner), per record
+#: row (a jump, a bounce; a located collision), per fluid bin (U, S, moments[4],
+#: profile_sums[4] and the tridiagonal solve's lower, diag, upper, rhs and solution) and per
+#: time-series row (the series' columns, a block's accumulators); tests/test_config_checks.py
+#: checks them against dc.layout
+DC_WORDS = {"particle": 2 + 2 + 1 + 1 + 1 + 1 + 8 + 1 + 17 + 3 + 1, "record": 12 + 10,
+            "collision": 7, "bin": 2 + 4 + 4 + 5, "series": 5, "block": 6 + 1}
+
+
+def dc_memory_bytes(n_particles: int, opts: "DCOptions") -> float:
+    """A lower bound of the memory one DC run of n_particles holds, in bytes: 8 bytes per
+    float64 word of its State and its fluid solve (DC_WORDS),
+
+        8 [w_p N + R (w_r + w_c [collisions]) + w_b B + w_s T / dt_f + w_k T / T_b],
+
+    with R = max(1024, 64 N) the rows of the jump and bounce records (and of the collision
+    log, when dc.collisions is not none), B = ceil(grid_height / bin_height) the fluid
+    bins, T = max_time, dt_f = fluid_interval and T_b = block_time (the time series grows
+    one row per fluid update, the block averages one per block). The settings as given:
+    dc.scaling = auto may raise grid_height (to at most 1e5) and max_time at run time."""
+    w = DC_WORDS
+    n = int(n_particles)
+    rows = max(1024, 64 * n)
+    bins = math.ceil(opts.grid_height / opts.bin_height)
+    words = (w["particle"] * n + rows * (w["record"] + (w["collision"] if opts.collisions != "none"
+                                                       else 0))
+             + w["bin"] * bins + w["series"] * opts.max_time / opts.fluid_interval
+             + w["block"] * opts.max_time / opts.block_time)
+    return 8.0 * words
 
 
 class DCError(ValueError):
@@ -389,6 +427,13 @@ class DCOptions:
             if value < self.block_time:
                 raise DCError(f"dc.{key} = {value:g}: must be at least dc.block_time = "
                               f"{self.block_time:g}")
+        if self.grid_height < self.bin_height:
+            raise DCError(f"dc.grid_height = {self.grid_height:g}: must be at least dc.bin_height "
+                          f"= {self.bin_height:g} (the fluid grid holds at least one bin)")
+        if self.initial_spacing < 1 + self.polydispersity:
+            raise DCError(f"dc.initial_spacing = {self.initial_spacing:g}: must be at least the "
+                          f"largest diameter, 1 + dc.polydispersity = {1 + self.polydispersity:g} "
+                          "(the particles of the initial row may not overlap)")
         if self.max_time < self.averaging_time:
             raise DCError(f"dc.max_time = {self.max_time:g}: must be at least "
                           f"dc.averaging_time = {self.averaging_time:g}")

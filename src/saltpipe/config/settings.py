@@ -9,7 +9,7 @@ from dataclasses import dataclass, fields
 
 from ..grids import case_name, run_name
 from ..params import (AnalyticFamilyOptions, AuditBounds, BedOptions, ContactLaw, DCOptions,
-                      Flow, NumericOptions, ReboundLaw, ShotOptions, particle_count)
+                      Flow, NumericOptions, ReboundLaw, ShotOptions)
 
 
 class ConfigError(ValueError):
@@ -107,20 +107,6 @@ def main_case_entry(config: dict) -> dict | None:
     """The cases entry of figures.main_case (None if it is not one of the cases)."""
     main = case_name(config["figures"]["main_case"]["St"], config["figures"]["main_case"]["Sh"])
     return next((e for e in config["cases"] if case_name(e["St"], e["Sh"]) == main), None)
-
-
-def fit_problems(where: str, entry: dict, dc: dict, hold_ups) -> list[str]:
-    """The hold-ups of a case whose particles (params.particle_count) do not fit in the
-    initial row, dc.initial_spacing apart along dc.domain_length: one line each."""
-    problems = []
-    length, spacing = float(dc["domain_length"]), float(dc["initial_spacing"])
-    for M in hold_ups:
-        n = particle_count(float(M), length, float(dc["polydispersity"]))
-        if n * spacing > length:
-            problems.append(f"{where}.dc.hold_ups: M = {float(M):g} needs {n} particles, which do "
-                            f"not fit in one row dc.initial_spacing = {spacing:g} apart along "
-                            f"dc.domain_length = {length:g} (the DC runs start from such a row)")
-    return problems
 
 
 def dc_options(settings: dict) -> DCOptions:

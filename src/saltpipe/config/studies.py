@@ -153,8 +153,12 @@ def switch_study_problems(config: dict) -> list[str]:
         try:
             dc_options(switch_run_settings(config, name)).check()
         except DCError as err:
+            text = str(err)
+            for numeric in study.numerics:   # (a setting of the study's own section)
+                if numeric in settings:
+                    text = text.replace(f"dc.{numeric} =", f"{key}.{numeric} =")
             problems.append(f"{key}.run = true: the switched runs (dc.{study.key} = "
-                            f"{study.value}) are not valid: {err}")
+                            f"{study.value}) are not valid: {text}")
     return problems
 
 

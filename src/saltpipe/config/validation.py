@@ -14,8 +14,8 @@ import yaml
 from ..grids import (case_name, expand_sweep, hold_up_problems, known_hold_ups, number_name,
                      sweep_problems)
 from ..params import SAFE_LOADER, DCError
-from .settings import (ConfigError, dc_options, dc_settings, fit_problems, main_case_entry,
-                       paper_rebound_law)
+from .runs import run_problems
+from .settings import (ConfigError, dc_options, dc_settings, main_case_entry, paper_rebound_law)
 from .studies import (dc_study_problems, law_uncertainty_problems, switch_study_problems,
                       threshold_study_problems)
 
@@ -27,7 +27,9 @@ def load_schema() -> dict:
 
 def _coerce_numbers(value, schema: dict):
     """Read numbers that YAML left as strings (PyYAML takes 1e-4, without a dot, for a
-    string) wherever the schema expects a number."""
+    string) wherever the schema expects a number, and an integral float (12.0, 1.2e1) as
+    the int it spells wherever the schema expects an integer (one that is not integral
+    stays a float, which the schema refuses)."""
     kind = schema.get("type")
     if isinstance(value, str) and kind == "boolean" and value.lower() in ("true", "false"):
         return value.lower() == "true"   # snakemake --config 'figures={with_dc: false}'
@@ -37,6 +39,9 @@ def _coerce_numbers(value, schema: dict):
         except ValueError:
             return value
         return int(number) if kind == "integer" and number.is_integer() else number
+    if (kind == "integer" and isinstance(value, float) and math.isfinite(value)
+            and value.is_integer()):
+        return int(value)   # (jsonschema takes 12.0 for an integer; numpy does not)
     if isinstance(value, dict) and "properties" in schema:
         props = schema["properties"]
         return {k: _coerce_numbers(v, props.get(k, {})) for k, v in value.items()}
@@ -111,7 +116,7 @@ def _describe(error) -> str:
         what = f"has {len(value)} entries, more than the {limit} allowed"
         value = f"[{len(value)} entries]"
     elif kind == "uniqueItems":
-        what = "a value appears twice"
+        return _repeated(where, value, error.schema.get("description"))
     else:
         what = error.message
     description = error.schema.get("description")
@@ -119,14 +124,52 @@ def _describe(error) -> str:
     return f"{where} = {value!r}: {what}{hint}"
 
 
-def _cross_checks(config: dict) -> list[str]:
-    problems = []
-    names = {}
+def _repeated(where: str, values: list, description) -> str:
+    """One line for a list with a repeated value (the schema's uniqueItems): the index of
+    the first repetition and of the value it repeats (equal as numbers: 10 and 10.0)."""
+    for j, value in enumerate(values):
+        for i in range(j):
+            if values[i] == value:
+                hint = f" ({description})" if description else ""
+                return (f"{where}[{j}] = {value!r}: the same value as {where}[{i}] (a value "
+                        f"given twice); give each value once{hint}")
+    return f"{where} = {values!r}: a value appears twice"
+
+
+def _case_names(config: dict) -> tuple[dict, list[str]]:
+    """{case name: index of its first case} and a line for each case whose name another
+    case has: names keep 6 significant figures (grids.number_name), so values that differ
+    further down are the same case by name."""
+    names, problems = {}, []
     for i, case in enumerate(config["cases"]):
         name = case_name(case["St"], case["Sh"])
         if name in names:
-            problems.append(f"cases[{i}] = {name}: the same case as cases[{names[name]}]")
+            k = names[name]
+            first = config["cases"][k]
+            same = [(key, first[key], case[key]) for key in ("St", "Sh")
+                    if float(first[key]) != float(case[key])]
+            why = ("; ".join(f"{key} = {b!r} and {a!r}" for key, a, b in same)
+                   + " differ only past the 6 significant figures that case names keep "
+                   "(grids.number_name), so both are named so: give values that differ within "
+                   "6 significant figures, or one case") if same else "the same St and Sh"
+            problems.append(f"cases[{i}] = {name} (St = {case['St']!r}, Sh = {case['Sh']!r}): "
+                            f"the same case as cases[{k}] (St = {first['St']!r}, Sh = "
+                            f"{first['Sh']!r}): {why}")
         names.setdefault(name, i)
+    return names, problems
+
+
+def _cross_checks(config: dict) -> list[str]:
+    names, problems = _case_names(config)
+    numeric = config["pt_numeric"]
+    for key, values in (("pt_numeric.initial_nodes", [numeric["initial_nodes"]]),
+                        ("pt_convergence.initial_nodes", config["pt_convergence"]["initial_nodes"])):
+        for j, nodes in enumerate(values):
+            if nodes > numeric["max_nodes"]:
+                at = key if key.startswith("pt_numeric") else f"{key}[{j}]"
+                problems.append(f"{at} = {nodes!r}: must be at most pt_numeric.max_nodes = "
+                                f"{numeric['max_nodes']!r} (the collocation mesh starts "
+                                "from these nodes and may grow up to max_nodes)")
     cs = config["critical_shields"]
     if not cs["St_min"] < cs["St_max"]:
         problems.append(f"critical_shields.St_min = {cs['St_min']!r}: must be below "
@@ -153,8 +196,6 @@ def _cross_checks(config: dict) -> list[str]:
         grid = [number_name(m) for m in known_hold_ups(entry)]
         if len(set(grid)) != len(grid):
             problems.append(f"cases[{i}].dc.hold_ups = {entry['dc']['hold_ups']!r}: a hold-up appears twice")
-        problems += fit_problems(f"cases[{i}]", entry, dc_settings(config, entry),
-                                 known_hold_ups(entry))
     top_level = None
     try:   # the run's own checks, with the key paths of the config
         dc_options(config["dc"]).check()
@@ -169,6 +210,7 @@ def _cross_checks(config: dict) -> list[str]:
                 if str(err) != top_level:      # (the top-level problem is said once)
                     problems.append(f"cases[{i}].dc: {err}")
     problems += dc_study_problems(config)
+    problems += run_problems(config)
     problems += switch_study_problems(config)
     problems += threshold_study_problems(config)
     problems += law_uncertainty_problems(config)
@@ -176,7 +218,22 @@ def _cross_checks(config: dict) -> list[str]:
         paper_rebound_law(config)
     except ValueError as err:
         problems.append(f"rebound.paper: {err}")
-    return problems
+    return _said_once(problems)
+
+
+def _said_once(problems: list[str]) -> list[str]:
+    """The problems without those that repeat an earlier one for another run of the same
+    settings (a study's runs of the main case's, a knob of the DC study): a line is left
+    out when it ends with an earlier line's finding, that line without its key prefix
+    ("cases[0].dc: ", "cases[0].dc.hold_ups: ") or whole."""
+    findings, kept = [], []
+    for problem in problems:
+        if any(problem.endswith(f) for f in findings):
+            continue
+        kept.append(problem)
+        head, sep, body = problem.partition(": ")
+        findings.append(body if sep and " = " not in head and " = " in body else problem)
+    return kept
 
 
 def _default_fig14_cases(config: dict) -> list[dict]:
