@@ -160,3 +160,43 @@ def test_a_case_may_set_dc_collisions_as_the_users_guide_says():
     config = _validated({"cases": [{"St": 200, "Sh": 0.04,
                                     "dc": {"hold_ups": [1e-3], "collisions": "count"}}]})
     assert config["cases"][-1]["dc"]["collisions"] == "count"
+
+
+# --- a fluid grid below the jumps: a warning when the DC job starts --------------------
+def test_the_grid_warning_compares_with_twice_the_highest_analytical_jump():
+    """The highest jump is the family's M = 0 end on its high-w branch, w_hi: with the
+    linear drag C = 18 / St of the vertical motion, y' = w e^(-Ct) - (1 - e^(-Ct)) / C,
+    its apex is H = w / C - ln(1 + C w) / C^2 (146.6 d at St = 100, Sh = 0.05)."""
+    from saltpipe.config import paper_rebound_law, section_defaults
+    from saltpipe.params import Flow
+    from saltpipe.pt.analytic import critical_shields, family_ends
+    from saltpipe.stages.dc import grid_warning
+
+    law = paper_rebound_law(section_defaults())
+    w = family_ends(Flow(St=100.0, Sh=0.05), law, critical_shields(100.0, law).rebound_vy)[1]
+    C = 18 / 100.0
+    highest = w / C - math.log(1 + C * w) / C**2
+    warning = grid_warning(100.0, 0.05, 1.0)
+    assert warning and "dc.grid_height = 1 is below twice" in warning
+    assert float(re.search(r"\((\S+) d at M -> 0", warning).group(1)) == pytest.approx(
+        highest, rel=1e-3)
+    assert grid_warning(100.0, 0.05, 2.001 * highest) is None
+    assert grid_warning(100.0, 0.05, 1.999 * highest) is not None
+    assert grid_warning(20.0, 0.1, 1.0) is None        # (below the threshold: no PT)
+
+
+def test_a_dc_job_with_a_low_grid_warns_when_it_starts(monkeypatch, caplog):
+    from saltpipe.stages import dc as stage
+    from saltpipe.targets import dc_run_config
+
+    class Started(Exception):
+        pass
+
+    def started(*args, **kwargs):
+        raise Started
+
+    config = validate(config_cases.edited(config_cases.base_config(), {"dc.grid_height": 1}))
+    monkeypatch.setattr(stage, "simulate_with_checkpoints", started)
+    with caplog.at_level("WARNING", logger="saltpipe"), pytest.raises(Started):
+        stage.dc_run(dc_run_config(config, "St100_Sh0.05", "0.012"), "unused.nc")
+    assert any("dc.grid_height = 1 is below twice" in r.getMessage() for r in caplog.records)

@@ -122,6 +122,30 @@ def dc_run_settings(section: dict, numeric_path=None, main_numeric_path=None):
     return opts, contact, seed, lines
 
 
+def grid_warning(St: float, Sh: float, grid_height: float) -> str | None:
+    """A warning when the fluid grid, dc.grid_height, is below twice the case's highest
+    analytical PT jump (the family's M = 0 end on its high-w branch, with the paper's law,
+    rebound.paper's defaults: a few ms), or None (also below the threshold): above the
+    grid U is the undisturbed flow's linear extension, and a jump that reaches it runs
+    away."""
+    from ..config import paper_rebound_law, section_defaults
+    from ..params import Flow
+    from ..pt.analytic import analytic_solution, critical_shields, family_ends
+
+    flow, law = Flow(St=St, Sh=Sh), paper_rebound_law(section_defaults())
+    threshold = critical_shields(St, law)
+    ends = family_ends(flow, law, threshold.rebound_vy) if Sh > threshold.critical_shields else None
+    if ends is None:
+        return None
+    highest = float(analytic_solution(ends[1], flow, law)["jump_height"])
+    if grid_height >= 2 * highest:
+        return None
+    return (f"dc.grid_height = {grid_height:g} is below twice the highest jump of the analytical "
+            f"PT of St = {St:g}, Sh = {Sh:g} ({highest:.4g} d at M -> 0, the paper's law): jumps "
+            "may leave the fluid grid (a run whose particles do is flagged runaway); raise "
+            "dc.grid_height, or set dc.scaling = auto")
+
+
 def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
            main_numeric_path=None) -> int:
     """One DC run: section = {"case": entry, "hold_up": M, "dc": resolved settings,
@@ -143,6 +167,9 @@ def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
     opts, contact, seed, lines = dc_run_settings(section, numeric_path, main_numeric_path)
     for line in lines:
         log.info("%s M = %g: %s", name, M, line)
+    warning = grid_warning(St, Sh, opts.grid_height)
+    if warning:
+        log.warning("%s M = %g: %s", name, M, warning)
     threshold = None
     if numeric_path is not None:
         threshold = {"critical_shields": float(pt_brief(numeric_path)["critical_shields"])}
