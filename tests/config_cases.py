@@ -5,6 +5,8 @@ integer class, coerced to int) by the saltpipe on the path:
 
     PYTHONPATH=src python tests/config_cases.py            # this tree
     PYTHONPATH=/tmp/base29/src python tests/config_cases.py  # another saltpipe, the same cases
+
+(each case edits the config/ci.yaml of the saltpipe tree on the path).
 """
 from __future__ import annotations
 
@@ -13,8 +15,11 @@ import functools
 import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-BASE = ROOT / "config" / "ci.yaml"
+
+def _base_path() -> Path:
+    """config/ci.yaml of the saltpipe tree on the path (src/saltpipe -> its root)."""
+    import saltpipe
+    return Path(saltpipe.__file__).resolve().parents[2] / "config" / "ci.yaml"
 
 
 def _hold_up_fit():
@@ -178,7 +183,7 @@ def edited(base: dict, edits: dict) -> dict:
 @functools.lru_cache(maxsize=1)
 def _base() -> dict:
     from saltpipe.config import read_yaml
-    return read_yaml(BASE)
+    return read_yaml(_base_path())
 
 
 def base_config() -> dict:
@@ -197,7 +202,7 @@ def outcome(case, coerced: bool = False) -> tuple[bool, str]:
     """(handled, message): refused with a message naming the key or, with `coerced` (the
     integer class), validated into an int."""
     from saltpipe.config import ConfigError, validate
-    label, edits, key = case
+    _, edits, key = case
     try:
         config = validate(edited(base_config(), edits))
     except ConfigError as err:

@@ -12,7 +12,7 @@ A fold grid (fold_fractions) is checked by its checkpoint (stages.dc.dc_grid), o
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from ..grids import check_hold_up, known_hold_ups
 from ..params import (DC_WORDS, DCError, DCOptions, dc_memory_bytes, mean_particle_volume,
