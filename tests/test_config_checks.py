@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -200,3 +201,32 @@ def test_a_dc_job_with_a_low_grid_warns_when_it_starts(monkeypatch, caplog):
     with caplog.at_level("WARNING", logger="saltpipe"), pytest.raises(Started):
         stage.dc_run(dc_run_config(config, "St100_Sh0.05", "0.012"), "unused.nc")
     assert any("dc.grid_height = 1 is below twice" in r.getMessage() for r in caplog.records)
+
+
+# --- the particle count nearest the target ----------------------------------------------
+def test_the_paper_grids_runs_simulate_the_hold_up_nearest_their_target():
+    """config/config.yaml's main-case runs: with each run's own seed and diameter draws, the
+    count nearest the target is never further from it than the expected count's (which
+    simulated 1.354e-3 for 1.6e-3, -15.4 %, issue 29), and within one particle of it."""
+    from saltpipe.config import case_name, dc_options, dc_settings, read_yaml, run_seed
+    from saltpipe.dc import run
+    from saltpipe.grids import known_hold_ups
+
+    config = validate(read_yaml(ROOT / "config" / "config.yaml"))
+    entry = config["cases"][0]
+    opts = dc_options(dc_settings(config, entry))
+    name = case_name(entry["St"], entry["Sh"])
+    one = math.pi / 6 * 1.1**3 / opts.domain_length          # (the largest particle's)
+    for M in known_hold_ups(entry):
+        seed = run_seed(int(config["dc"]["seed"]), name, M)
+        d = run.particle_diameters(M, opts, seed)
+        realised = math.pi / 6 * float(np.sum(d**3)) / opts.domain_length
+        p = opts.polydispersity
+        drawn = np.random.default_rng(seed).uniform(1 - p, 1 + p, run.particle_count(M, opts))
+        expected = math.pi / 6 * float(np.sum(drawn**3)) / opts.domain_length
+        assert np.array_equal(d, np.random.default_rng(seed).uniform(1 - p, 1 + p, d.size))
+        assert abs(realised - M) <= abs(expected - M) + 1e-15
+        assert abs(realised - M) <= one / 2
+        if M == 1.6e-3:
+            assert (expected - M) / M == pytest.approx(-0.154, abs=1e-3)
+            assert abs(realised - M) / M < 0.03

@@ -438,10 +438,16 @@ def short_run(bed):
 
 def test_particle_count_and_hold_up_bookkeeping(short_run):
     s = short_run["scalars"]
-    n = run.particle_count(1.2e-2, _short_options())
-    assert s["n_particles"] == n
-    # hold-up from the count: particle volume pi d^3 / 6 per bed area (domain x 1 d)
-    assert s["hold_up"] == pytest.approx(1.2e-2, rel=0.15)
+    opts = _short_options()
+    # the seed's diameter draws (uniform in [1 - p, 1 + p]), as many as make the hold-up,
+    # their volume pi d^3 / 6 per bed area (domain x 1 d), nearest the target
+    p, n = opts.polydispersity, s["n_particles"]
+    d = np.random.default_rng(3).uniform(1 - p, 1 + p, n + 1)
+    hold_up = [np.pi / 6 * np.sum(d[:k] ** 3) / opts.domain_length for k in (n - 1, n, n + 1)]
+    assert s["hold_up"] == pytest.approx(hold_up[1], rel=1e-12)
+    assert abs(hold_up[1] - 1.2e-2) <= min(abs(hold_up[0] - 1.2e-2), abs(hold_up[2] - 1.2e-2))
+    assert s["hold_up_deviation"] == pytest.approx(hold_up[1] / 1.2e-2 - 1, rel=1e-9)
+    assert abs(n - run.particle_count(1.2e-2, opts)) <= 3     # (the expected count's)
     # every fluid update saw the whole hold-up (no particle lost or gained)
     assert np.allclose(short_run["series"][:, 2], s["hold_up"], rtol=1e-12)
     assert short_run["meta"]["dropped_records"] == 0

@@ -289,9 +289,11 @@ def _short_options(**changes):
 
 
 #: outputs added after the pinned build, left out of the digest: the audit's per-bounce
-#: overlap and the contact law in the metadata (the pinned run is not_steady, a status the
-#: audit leaves as it is)
-_ADDED_SINCE_PIN = {"bounces": {"max_overlap"}, "meta": {"wall_time", "k_n", "gamma_n", "gamma_t"}}
+#: overlap, the contact law in the metadata (the pinned run is not_steady, a status the
+#: audit leaves as it is) and the hold-up's deviation from its target (a ratio of two
+#: digested scalars, hold_up and hold_up_target)
+_ADDED_SINCE_PIN = {"bounces": {"max_overlap"}, "meta": {"wall_time", "k_n", "gamma_n", "gamma_t"},
+                    "scalars": {"hold_up_deviation"}}
 #: the jump records' names of the pinned build, where they have changed since (sorted by
 #: these, as that build's digest was)
 _PINNED_NAMES = {"jumps": {"end_time": "time", "height": "jump_height", "length": "jump_length"}}
@@ -388,13 +390,15 @@ def test_binary_collisions_change_the_run_and_are_counted():
 
 def test_binary_with_no_contact_is_the_collision_free_run():
     """Where no pair ever touches, every operation is the collision-free loop's: a dilute
-    run (two particles, whose extents overlap now and then but which never touch: seed 1)
-    gives the same outputs with binary as with none."""
+    run (two particles, whose extents overlap now and then but which never touch: seed 1;
+    M = 2e-3 is nearest the volume of its first two draws, 2.35e-3, rather than of one,
+    1.03e-3: dc.run.particle_diameters) gives the same outputs with binary as with none."""
     the_bed = make_bed("regular", 64)
-    a = run.simulate(100.0, 0.05, 1.6e-3, _short_options(domain_length=512.0), the_bed,
+    a = run.simulate(100.0, 0.05, 2e-3, _short_options(domain_length=512.0), the_bed,
                      CONTACT, seed=1)
-    b = run.simulate(100.0, 0.05, 1.6e-3, _short_options(domain_length=512.0, collisions="binary"),
+    b = run.simulate(100.0, 0.05, 2e-3, _short_options(domain_length=512.0, collisions="binary"),
                      the_bed, CONTACT, seed=1)
+    assert a["scalars"]["n_particles"] == 2
     assert b["collisions"]["collision_pairs_compared"] > 10
     assert b["collisions"]["collisions_located"] == 0
     assert b["collisions"]["collision_missed_pair_intervals"] == 0

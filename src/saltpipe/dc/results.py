@@ -169,6 +169,7 @@ def results(state, flow: Flow, hold_up_target, opts: DCOptions, seed, dt, area,
     blocks = rec[: rec.shape[0] // per_chunk * per_chunk].reshape(-1, per_chunk, K.N_SERIES).mean(axis=1)
     scalars = {
         "hold_up": float(state.volume.sum() / area), "hold_up_target": float(hold_up_target),
+        "hold_up_deviation": float(state.volume.sum() / area / hold_up_target - 1.0),
         "n_particles": int(state.volume.size),
         "flux": state.acc[K.A_FLUX] / T, "flux_err": _block_error(blocks[:, K.S_FLUX]),
         "particle_stress_bed": state.acc[K.A_S0] / T, "particle_stress_bed_err": _block_error(blocks[:, K.S_STRESS]),

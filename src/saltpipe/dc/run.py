@@ -44,8 +44,29 @@ from .statistics import JUMP_MEANS, arrival_spin_ratio, small_angle_statistics  
 log = logging.getLogger("saltpipe.dc")
 
 def particle_count(hold_up: float, opts: DCOptions) -> int:
-    """N whose expected volume per bed area is the target M (params.particle_count)."""
+    """N whose expected volume per bed area is the target M (params.particle_count; the
+    validation's count: a run's own is particle_diameters')."""
     return params.particle_count(hold_up, opts.domain_length, opts.polydispersity)
+
+
+def particle_diameters(hold_up: float, opts: DCOptions, seed: int) -> np.ndarray:
+    """The diameters of a run's particles: the seed's draws, uniform in [1 - p, 1 + p], in
+    the order drawn, and as many of them, N >= 1, as make the realised hold-up
+    sum(pi d^3 / 6) / domain_length nearest the target M (of two equally near, the
+    fewer). DCError if that N does not fit in the initial row (domain_length /
+    initial_spacing particles)."""
+    p = opts.polydispersity
+    room = int(opts.domain_length // opts.initial_spacing)
+    # (the first k draws of a size-m draw are the size-k draw: one draw serves every N)
+    draws = max(room + 1, particle_count(hold_up, opts) + 1)
+    diameter = np.random.default_rng(seed).uniform(1 - p, 1 + p, draws) if p > 0 else np.ones(draws)
+    realised = np.cumsum(math.pi / 6 * diameter**3) / opts.domain_length
+    n = int(np.argmin(np.abs(realised - hold_up))) + 1
+    if n > room:
+        raise DCError(f"hold-up {hold_up:g}: {n} particles do not fit in one row "
+                      f"dc.initial_spacing = {opts.initial_spacing:g} apart along "
+                      f"dc.domain_length = {opts.domain_length:g}")
+    return diameter[:n]
 
 
 @dataclass
@@ -89,15 +110,10 @@ class State:
 
 def initial_state(hold_up: float, flow: Flow, opts: DCOptions, bed: Bed, seed: int) -> State:
     """The paper's start: a row of particles at rest, their bottoms initial_height above
-    the bed top, initial_spacing apart; diameters drawn from the seed."""
-    rng = np.random.default_rng(seed)
-    n = particle_count(hold_up, opts)
-    if n * opts.initial_spacing > opts.domain_length:
-        raise DCError(f"hold-up {hold_up:g}: {n} particles do not fit in one row "
-                      f"dc.initial_spacing = {opts.initial_spacing:g} apart along "
-                      f"dc.domain_length = {opts.domain_length:g}")
-    p = opts.polydispersity
-    diameter = rng.uniform(1 - p, 1 + p, n) if p > 0 else np.ones(n)
+    the bed top, initial_spacing apart; diameters drawn from the seed, as many as make
+    the hold-up nearest the target (particle_diameters)."""
+    diameter = particle_diameters(hold_up, opts, seed)
+    n = diameter.size
     radius = 0.5 * diameter
     pos = np.empty((n, 2))
     pos[:, 0] = (np.arange(n) + 0.5) * opts.initial_spacing

@@ -28,6 +28,9 @@ _PER = {  # per-jump / per-bounce records: name -> (units, meaning)
 }
 register({
     "hold_up_target": ("rho_p d", "hold-up M asked for in the config (hold_up: the one simulated)"),
+    "hold_up_deviation": ("1", "relative deviation of the simulated hold-up from the one asked "
+                               "for, hold_up / hold_up_target - 1 (the particle count nearest "
+                               "the target for the run's diameter draws)"),
     "n_particles": ("1", "number of particles of the run"),
     "moving_hold_up": ("rho_p d", "time-averaged hold-up of the particles not frozen at rest"),
     "frozen_fraction": ("1", "time-averaged fraction of the hold-up frozen at rest on the bed"),
@@ -89,7 +92,7 @@ register({f"{name}_err": (VARIABLES[name][0], "statistical error (block averages
                        "jump_height", "jump_length", "flight_time", "concentration_bed",
                        "particle_stress_bed", "fluid_stress_bed", "drag_rate",
                        "bed_momentum_rate", "momentum_balance_residual")})
-_DC_SCALARS = ("hold_up", "hold_up_target", "n_particles", "flux", "flux_err", "particle_stress_bed",
+_DC_SCALARS = ("hold_up", "hold_up_target", "hold_up_deviation", "n_particles", "flux", "flux_err", "particle_stress_bed",
                "particle_stress_bed_err", "fluid_stress_bed", "fluid_stress_bed_err",
                "concentration_bed", "concentration_bed_err", "moving_hold_up", "frozen_fraction",
                "deposition", "drag_rate", "drag_rate_err", "bed_momentum_rate",
