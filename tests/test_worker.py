@@ -28,13 +28,19 @@ sys.exit(worker.submit("dc_run", kwargs, sys.argv[2], inline=lambda: 99))
 @pytest.fixture(scope="module")
 def run_section(tmp_path_factory):
     """A DC run's section as its job gets it (mock_snakemake, config/ci.yaml at M = 1.2e-2
-    of the main case), on a domain of 128 d with short windows: a fraction of a second."""
+    of the main case), on a domain of 128 d with short windows: a fraction of a second (the
+    grids without ci.yaml's M of 1e-3 and 1.6e-3, which hold less than half a particle in
+    128 d: the validation refuses them)."""
     from saltpipe.workflow import mock_snakemake
 
     folder = tmp_path_factory.mktemp("config")
     config = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
     config["dc"].update(domain_length=128, averaging_time=100, max_time=300, transient_min=50,
                         steady_window=50, block_time=25, checkpoint_interval=25)
+    config["cases"][0]["dc"]["hold_ups"] = [1.2e-2, 3.1e-2, 5e-2]
+    config["cases"][1]["dc"]["hold_ups"] = [1.2e-2]
+    for study in ("fluid_torque", "collisions"):
+        config["studies"][study]["hold_ups"] = [1.2e-2]
     path = folder / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     job = mock_snakemake("dc_run", configfile=str(path), case="St100_Sh0.05", value="0.012")

@@ -34,6 +34,12 @@ def schema_enum(section: str, key: str) -> tuple[str, ...]:
     return tuple(_SCHEMA_SECTIONS[section]["properties"][key]["enum"])
 
 
+def schema_maximum(section: str, key: str) -> float:
+    """The config schema's maximum for section.key (its upper bound: the one place it is
+    written)."""
+    return float(_SCHEMA_SECTIONS[section]["properties"][key]["maximum"])
+
+
 def schema_problem(section: str, key: str, value) -> str | None:
     """What is wrong with `value` for section.key by the schema's enum and its sign and upper
     bounds (exclusiveMinimum 0, minimum 0, maximum, exclusiveMaximum), or None. A minimum

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 
 from ..grids import check_hold_up, known_hold_ups
 from ..params import (DC_WORDS, DCError, DCOptions, dc_memory_bytes, mean_particle_volume,
-                      particle_count)
+                      particle_count, schema_maximum)
 from .settings import dc_options, dc_settings, main_case_entry
-from .studies import SWITCH_STUDIES, dc_study_settings, switch_study, switch_run_settings, \
-    threshold_study
+from .studies import (SWITCH_STUDIES, dc_study_settings, switch_run_settings, switch_study,
+                      threshold_study)
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,10 @@ def dc_run_groups(config: dict) -> list[RunGroup]:
         add(f"cases[{i}].dc.hold_ups", grid, dc_settings(config, entry), keys)
         if config["dc_check"].get("run") and grid:
             own = dc_settings(config, entry)
-            doubled = {**own, "grid_height": 2 * float(own["grid_height"]),
+            # (the grid_height variant doubles the grid up to the schema's maximum, 1e5, as
+            # stages.dc does with dc.scaling.MAX_GRID_HEIGHT)
+            top = schema_maximum("dc", "grid_height")
+            doubled = {**own, "grid_height": min(top, 2 * float(own["grid_height"])),
                        "steps_per_contact": 2 * int(own["steps_per_contact"])}
             add(f"dc_check (cases[{i}])", [check_hold_up(grid)], doubled,
                 {**keys, "grid_height": f"{keys.get('grid_height', 'dc.grid_height')} (x 2)"})
