@@ -211,8 +211,11 @@ def dc_run(section: dict, output, checkpoint=None, numeric_path=None,
     if numeric_path is not None:
         threshold = {"critical_shields": float(pt_brief(numeric_path)["critical_shields"])}
     the_bed = dc_bed(section)
+    # (the particle-count rule is in the key: a checkpoint made under the earlier rule, the
+    # floor of the target's count, is not resumed with another number of particles)
     key = io.section_hash({**section, "resolved": {"dc": asdict(opts), "contact": asdict(contact),
-                                                   "seed": seed}})
+                                                   "seed": seed,
+                                                   "particle_count": "nearest realised M"}})
     finish = RunOutput(output, lambda result: io.dc_run_dataset(result, section, the_bed.variant,
                                                                 threshold), checkpoint)
     result = simulate_with_checkpoints(St, Sh, M, opts, the_bed, contact, seed,
