@@ -18,6 +18,8 @@ import sys
 #: command -> (the module that implements it, its one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "plan": (".plan.command", "estimate a run's jobs, job time and wall time before running it"),
+    "check": (".launcher.check", "read and validate a config as a run would, running nothing"),
+    "run": (".launcher.run", "check the config, then run snakemake with the same arguments"),
 }
 
 

@@ -7,13 +7,13 @@ from __future__ import annotations
 import copy
 import math
 from importlib import resources
-from pathlib import Path
 
 import yaml
 
 from ..grids import (case_name, expand_sweep, hold_up_problems, known_hold_ups, number_name,
                      sweep_problems)
 from ..params import SAFE_LOADER, DCError
+from .reading import read_config_file
 from .settings import (ConfigError, dc_options, dc_settings, fit_problems, main_case_entry,
                        paper_rebound_law)
 from .studies import (dc_study_problems, law_uncertainty_problems, switch_study_problems,
@@ -285,29 +285,8 @@ def section_defaults() -> dict:
     return _fill_defaults({}, load_schema())
 
 
-def read_yaml(path):
-    """The YAML document of a file; ConfigError naming the file, the line and the column
-    of a syntax error (PyYAML's marks count from 0)."""
-    path = Path(path)
-    try:
-        with path.open() as fh:
-            return yaml.safe_load(fh)
-    except OSError as err:
-        raise ConfigError(f"{path}: cannot be read ({err.strerror})") from None
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark is not None else str(path)
-        problem = getattr(err, "problem", None) or str(err)
-        context = getattr(err, "context", None)
-        raise ConfigError(f"{where}: not valid YAML: {problem}"
-                          + (f" ({context})" if context else "")) from None
-
-
 def load_config(path, critical_shields=None) -> dict:
-    """Read a YAML config file and validate it (critical_shields: as validate's;
+    """Read a config file as Snakemake reads it (config.reading: every problem of the file
+    named with its line) and validate it (critical_shields: as validate's;
     saltpipe.load_config gives the analytical PT's)."""
-    path = Path(path)
-    raw = read_yaml(path)
-    if not isinstance(raw, dict):
-        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
-    return validate(raw, critical_shields)
+    return validate(read_config_file(path), critical_shields)
