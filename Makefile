@@ -4,6 +4,13 @@
 #                     through ARGS, e.g.  make reproduce ARGS="--configfile config/ci.yaml"
 #   make test         the tests
 #
+# make reproduce runs `saltpipe run` (saltpipe.launcher.run): it reads and validates the
+# config the arguments name (--configfile, else config/config.yaml; --config over it) and
+# stops with saltpipe's message, naming the file and line or the key, before Snakemake
+# starts; a good config goes to `snakemake --cores $(CORES) $(ARGS)` unchanged. After a run
+# killed by SIGKILL or a power loss, Snakemake refuses to start until its stale lock is
+# removed: make reproduce ARGS=--unlock (it says so when it meets one).
+#
 # Both first set up the locked environment in .venv when it is missing or older than the
 # lock file or pyproject.toml: CPython 3.11 (PYTHON), the exact packages of the lock file,
 # each file checked by its hash, then saltpipe itself (editable, built with the locked
@@ -19,7 +26,7 @@ ARGS ?=
 .PHONY: reproduce test env
 
 reproduce: $(STAMP)
-	$(VENV)/bin/snakemake --cores $(CORES) $(ARGS)
+	$(VENV)/bin/saltpipe run --cores $(CORES) $(ARGS)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -n $(CORES) $(ARGS)

@@ -23,7 +23,8 @@ UNLOCK_HINT = (
     "(above). A run stopped by SIGKILL or a power loss leaves them. If no other Snakemake "
     "runs in this directory, remove them with\n"
     "    make reproduce ARGS=--unlock      (or: snakemake --unlock)\n"
-    "then run again; the files of the killed jobs are incomplete and Snakemake reruns them.")
+    "then run again, with ARGS=--rerun-incomplete if Snakemake names the incomplete files "
+    "of the killed jobs (docs/users-guide.md, \"Resume an interrupted run\").")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
