@@ -153,14 +153,15 @@ def _json_document(path: Path, text: str):
 
 def _yaml_document(path: Path, text: str):
     """(the document, its root node) of a YAML text."""
-    loader = _Loader(text)
     try:
-        node = loader.get_single_node()
-        return (None if node is None else loader.construct_document(node)), node
+        loader = _Loader(text)      # (its reader checks every character first)
+        try:
+            node = loader.get_single_node()
+            return (None if node is None else loader.construct_document(node)), node
+        finally:
+            loader.dispose()
     except yaml.YAMLError as err:
         raise _yaml_problem(path, text, err) from None
-    finally:
-        loader.dispose()
 
 
 def _node_at(node, section: list[str]):
@@ -184,7 +185,8 @@ def _yte_document(path: Path, text: str, node):
 
     try:
         return yte.process_yaml(text, require_use_yte=True)
-    except Exception as err:   # pylint: disable=broad-except (yte evaluates Python)
+    except Exception as err:   # pylint: disable=broad-except
+        # (yte evaluates Python: any error of an expression)
         message = str(err)
         section = []
         head = "Error processing template in section /"
@@ -232,5 +234,8 @@ def read_config_file(path) -> dict:
         raise ConfigError(f"{path}: {what}: a config is a mapping of keys (sections such as "
                           "cases:, dc:, figures:)")
     kind = "a list" if isinstance(document, list) else f"the single value {document!r}"
-    raise ConfigError(f"{path}:1:1: the top level is {kind}; a config is a mapping of keys "
-                      "(sections such as cases:, dc:, figures:)")
+    lines = path.read_text(encoding="utf-8-sig").splitlines()
+    line = next((i for i, text in enumerate(lines, 1)
+                 if text.strip() and not text.lstrip().startswith(("#", "---", "%"))), 1)
+    raise ConfigError(f"{path}:{line}:1: the top level is {kind}; a config is a mapping of "
+                      "keys (sections such as cases:, dc:, figures:)")

@@ -103,6 +103,7 @@ def run(args) -> int:
     command = snakemake_command(argv)
     sys.stdout.flush()
     sys.stderr.flush()
-    if "--unlock" in argv or "--nolock" in argv or not lock_files(sources.directory):
-        os.execv(command[0], command)
-    return _watched(command, sources.directory)
+    if lock_files(sources.directory) and not {"--unlock", "--nolock"} & set(argv):
+        return _watched(command, sources.directory)
+    os.execv(command[0], command)    # (this process becomes snakemake: its exit status)
+    return 0
