@@ -68,11 +68,43 @@ def _without_kernels(jobs):
 
 def scheduled(workdir, *targets, config=None, kernels=False):
     """Rule -> job count of a forced dry run of targets (independent of existing files),
-    the compile_kernels jobs checked and left out (_without_kernels; kept with kernels)."""
-    run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
-    assert run.returncode == 0, run.stderr + run.stdout
-    jobs = job_stats(run.stdout + run.stderr)
+    the compile_kernels jobs checked and left out (_without_kernels; kept with kernels).
+
+    Planned in this process (saltpipe.workflow.scheduled_jobs: the DAG that `snakemake -n
+    --forceall` builds, a tenth of its time without a new interpreter each), or with targets
+    that hold command-line options (--config ...) by the command line;
+    test_scheduled_jobs_are_the_dry_runs_jobs checks it against the command line's."""
+    from contextlib import chdir
+
+    from saltpipe.workflow import DEFAULT_CONFIGFILE, scheduled_jobs
+
+    Path(workdir).mkdir(parents=True, exist_ok=True)
+    if any(t.startswith("-") for t in targets):     # command-line options: the command line
+        run = snakemake(workdir, "-n", "--forceall", *targets, config=config)
+        assert run.returncode == 0, run.stderr + run.stdout
+        jobs = job_stats(run.stdout + run.stderr)
+        return jobs if kernels else _without_kernels(jobs)
+    path = DEFAULT_CONFIGFILE
+    if config is not None:
+        path = Path(workdir) / "config.yaml"
+        path.write_text(yaml.safe_dump(config) if isinstance(config, dict) else config)
+    with chdir(workdir):
+        found = scheduled_jobs(targets, configfile=path)
+    jobs = {}
+    for job in found:
+        jobs[job.rule] = jobs.get(job.rule, 0) + 1
     return jobs if kernels else _without_kernels(jobs)
+
+
+def test_scheduled_jobs_are_the_dry_runs_jobs(tmp_path):
+    """scheduled() (in this process) against the job table of `snakemake -n --forceall` for
+    the default target and for one file, under the CI config."""
+    (tmp_path / "cli").mkdir()
+    for targets in ((), ("results/figures/fig09.pdf",)):
+        run = snakemake(tmp_path / "cli", "-n", "--forceall", *targets, config=CI)
+        assert run.returncode == 0, run.stderr + run.stdout
+        assert scheduled(tmp_path / "api", *targets, config=CI, kernels=True) == job_stats(
+            run.stdout + run.stderr)
 
 
 def job_stats(text):
