@@ -16,6 +16,7 @@ from pathlib import Path
 import xarray as xr
 
 from .._version import __version__
+from ..tempfiles import temporary_path
 from ..config import case_name
 from .pipeline import KIND_ATTRIBUTE, KINDS, PipelineFileError, check_kind, missing, unreadable
 from .variables import annotate, register
@@ -201,7 +202,7 @@ def write_netcdf(ds: xr.Dataset, path, kind: str | None = None) -> Path:
         if kind not in KINDS:
             raise ValueError(f"write_netcdf: kind {kind!r}: one of {', '.join(sorted(KINDS))}")
         ds = ds.assign_attrs({KIND_ATTRIBUTE: kind})
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp = temporary_path(path)
     cf, encoding = _cf_file_form(ds, path)
     need = int(cf.nbytes) + FILE_OVERHEAD
     free = _free_bytes(path.parent)
@@ -221,7 +222,7 @@ def write_text_atomic(path, text: str) -> Path:
     """Write a small text file atomically (a temporary file, then a rename)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp = temporary_path(path)
     try:
         tmp.write_text(text)
         os.replace(tmp, path)

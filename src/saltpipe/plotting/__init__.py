@@ -15,6 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import FuncFormatter  # noqa: E402
 
+from ..tempfiles import temporary_path  # noqa: E402
+
 log = logging.getLogger("saltpipe.plotting")
 
 #: width of the Journal of Fluid Mechanics' text block, in inches: 32 pc (jfm.cls, Cambridge
@@ -203,7 +205,7 @@ def _save(fig, paths, dpi: int):
     """plotting.save's writing, in the style's context."""
     for k, path in enumerate(map(Path, paths)):
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")
+        tmp = temporary_path(path, keep_suffix=True)
         try:
             # PNG at zlib level 1: a third faster to write than the default 6, files ~1.3x
             extra = {"pil_kwargs": {"compress_level": 1}} if path.suffix == ".png" else {}

@@ -9,6 +9,7 @@ from pathlib import Path
 import xarray as xr
 
 from .. import io, study_sizes
+from ..tempfiles import temporary_path
 from .cost import cost_section, read_benchmarks
 from .document import Document, read_captions
 from .sections_convergence import dc_study, pt_study, shot_study
@@ -107,7 +108,7 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
             shutil.copyfile(p, fig_dir / Path(p).name)
     for name, text in (("index.md", doc.markdown()), ("index.html", doc.html(out_dir))):
         target = out_dir / name
-        tmp = target.with_name(f".{name}.tmp{os.getpid()}")
+        tmp = temporary_path(target)
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, target)
     return out_dir / "index.html"
