@@ -6,7 +6,7 @@ workflow, which Snakemake runs (`make reproduce`, `snakemake --cores 2`).
 
 Each command lives in a module of its own and is registered in COMMANDS as (module, its
 one-line help); the module has `add_arguments(parser)` and `run(args) -> int` (the exit
-status). A module is imported only when its command runs, so that `saltpipe --help` stays
+status), and may have `parse_arguments(parser, argv)` in place of parser.parse_args. A module is imported only when its command runs, so that `saltpipe --help` stays
 quick and a command pulls in only what it uses.
 """
 from __future__ import annotations
@@ -52,7 +52,10 @@ def main(argv=None) -> int:
     sub = argparse.ArgumentParser(prog=f"saltpipe {args.command}",
                                   description=COMMANDS[args.command][1])
     module.add_arguments(sub)
-    return int(module.run(sub.parse_args(rest)) or 0)
+    # (a module that passes its arguments on unparsed, as `saltpipe run` does, parses them)
+    parse = getattr(module, "parse_arguments", None)
+    args = parse(sub, rest) if parse is not None else sub.parse_args(rest)
+    return int(module.run(args) or 0)
 
 
 if __name__ == "__main__":

@@ -305,6 +305,21 @@ DC_WORDS = {"particle": 2 + 2 + 1 + 1 + 1 + 1 + 8 + 1 + 17 + 3 + 1, "record": 12
             "collision": 7, "bin": 2 + 4 + 4 + 5, "series": 5, "block": 6 + 1}
 
 
+def dc_memory_terms(n_particles: int, opts: "DCOptions") -> dict[str, float]:
+    """The bytes of dc_memory_bytes by what they grow with: "particles" (the particles and
+    their record rows), "bins" (the fluid grid), "series" (the time series) and "blocks"
+    (the block averages), in that order."""
+    w = DC_WORDS
+    n = int(n_particles)
+    rows = max(1024, 64 * n)
+    bins = math.ceil(opts.grid_height / opts.bin_height)
+    collision = w["collision"] if opts.collisions != "none" else 0
+    return {"particles": 8.0 * (w["particle"] * n + rows * (w["record"] + collision)),
+            "bins": 8.0 * w["bin"] * bins,
+            "series": 8.0 * w["series"] * opts.max_time / opts.fluid_interval,
+            "blocks": 8.0 * w["block"] * opts.max_time / opts.block_time}
+
+
 def dc_memory_bytes(n_particles: int, opts: "DCOptions") -> float:
     """A lower bound of the memory one DC run of n_particles holds, in bytes: 8 bytes per
     float64 word of its State and its fluid solve (DC_WORDS),
@@ -314,17 +329,10 @@ def dc_memory_bytes(n_particles: int, opts: "DCOptions") -> float:
     with R = max(1024, 64 N) the rows of the jump and bounce records (and of the collision
     log, when dc.collisions is not none), B = ceil(grid_height / bin_height) the fluid
     bins, T = max_time, dt_f = fluid_interval and T_b = block_time (the time series grows
-    one row per fluid update, the block averages one per block). The settings as given:
-    dc.scaling = auto may raise grid_height (to at most 1e5) and max_time at run time."""
-    w = DC_WORDS
-    n = int(n_particles)
-    rows = max(1024, 64 * n)
-    bins = math.ceil(opts.grid_height / opts.bin_height)
-    words = (w["particle"] * n + rows * (w["record"] + (w["collision"] if opts.collisions != "none"
-                                                       else 0))
-             + w["bin"] * bins + w["series"] * opts.max_time / opts.fluid_interval
-             + w["block"] * opts.max_time / opts.block_time)
-    return 8.0 * words
+    one row per fluid update, the block averages one per block): the sum of
+    dc_memory_terms. The settings as given: dc.scaling = auto may raise grid_height (to at
+    most 1e5) and max_time at run time."""
+    return sum(dc_memory_terms(n_particles, opts).values())
 
 
 class DCError(ValueError):

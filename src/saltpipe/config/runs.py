@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..grids import check_hold_up, known_hold_ups
-from ..params import (DC_WORDS, DCError, DCOptions, dc_memory_bytes, mean_particle_volume,
+from ..params import (DCError, DCOptions, dc_memory_terms, mean_particle_volume,
                       particle_count, schema_maximum)
 from .settings import dc_options, dc_settings, main_case_entry
 from .studies import (SWITCH_STUDIES, dc_study_settings, switch_run_settings, switch_study,
@@ -153,27 +153,31 @@ def _below_problem(group: RunGroup) -> str | None:
 
 
 def _memory_problem(group: RunGroup, limit_gb: float) -> str | None:
+    """The group's largest run over resources.max_memory_gb (params.dc_memory_terms), its
+    largest term named by its keys: one line, or None."""
     opts = group.opts
     M = max(group.hold_ups)
     n = particle_count(M, opts.domain_length, opts.polydispersity)
-    need = dc_memory_bytes(n, opts) / 1e9
+    terms = dc_memory_terms(n, opts)
+    need = sum(terms.values()) / 1e9
     if need <= limit_gb:
         return None
-    bins = math.ceil(opts.grid_height / opts.bin_height)
-    rows = opts.max_time / opts.fluid_interval
-    w = DC_WORDS
-    terms = sorted([
-        (w["bin"] * bins, f"{group.where('grid_height')} / {group.where('bin_height')} = "
-                          f"{opts.grid_height:g} / {opts.bin_height:g} = {bins:.3g} fluid bins"),
-        (w["series"] * rows, f"{group.where('max_time')} / {group.where('fluid_interval')} = "
-                             f"{opts.max_time:g} / {opts.fluid_interval:g} = {rows:.3g} "
-                             "time-series rows"),
-        ((w["particle"] + 64 * w["record"]) * n,
-         f"{n} particles and their records (M = {M:g} along {group.where('domain_length')} "
-         f"= {opts.domain_length:g})"),
-    ], key=lambda t: t[0], reverse=True)
+    what = {
+        "particles": f"{n} particles and their records (M = {M:g} along "
+                     f"{group.where('domain_length')} = {opts.domain_length:g})",
+        "bins": f"{group.where('grid_height')} / {group.where('bin_height')} = "
+                f"{opts.grid_height:g} / {opts.bin_height:g} = "
+                f"{math.ceil(opts.grid_height / opts.bin_height):.3g} fluid bins",
+        "series": f"{group.where('max_time')} / {group.where('fluid_interval')} = "
+                  f"{opts.max_time:g} / {opts.fluid_interval:g} = "
+                  f"{opts.max_time / opts.fluid_interval:.3g} time-series rows",
+        "blocks": f"{group.where('max_time')} / {group.where('block_time')} = "
+                  f"{opts.max_time:g} / {opts.block_time:g} = "
+                  f"{opts.max_time / opts.block_time:.3g} block averages",
+    }
+    largest = max(terms, key=terms.get)
     return (f"{group.key}: a DC run holds at least {need:.3g} GB, more than "
-            f"resources.max_memory_gb = {limit_gb:g}; mostly {terms[0][1]} "
+            f"resources.max_memory_gb = {limit_gb:g}; mostly {what[largest]} "
             "(params.dc_memory_bytes); raise resources.max_memory_gb if the machine has it")
 
 

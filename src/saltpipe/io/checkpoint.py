@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..tempfiles import remove_stale, temporary_path
+
 log = logging.getLogger("saltpipe.dc")
 
 #: the entries every checkpoint has besides the state's arrays
@@ -55,7 +57,7 @@ def save_checkpoint(state, path, key: str) -> None:
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
+    tmp = temporary_path(path, keep_suffix=True)      # .<stem>.tmp<pid>.npz
     arrays = _stored(state_arrays(state))
     try:
         np.savez(tmp, key=np.array(key), checksum=np.array(_checksum(arrays)), **arrays)
@@ -181,14 +183,7 @@ def run_lock(checkpoint):
 
 def remove_stale_temporaries(checkpoint, *outputs) -> list[Path]:
     """Remove the temporary files a killed process of this run left (of its checkpoint
-    `.M<v>.checkpoint.tmp<pid>.npz`, of each output `.M<v>.nc.tmp<pid>`, as
-    save_checkpoint and io.write_netcdf name them): call it holding the run's lock
+    `.M<v>.checkpoint.tmp<pid>.npz`, of each output `.M<v>.nc.tmp<pid>`: tempfiles'
+    naming, which save_checkpoint and io.write_netcdf use): call it holding the run's lock
     (run_lock), under which no other process writes them. Returns those removed."""
-    checkpoint = Path(checkpoint)
-    found = list(checkpoint.parent.glob(f".{checkpoint.stem}.tmp*.npz"))
-    for output in map(Path, outputs):
-        found += output.parent.glob(f".{output.name}.tmp*")
-    for path in found:
-        path.unlink(missing_ok=True)
-        log.info("removed %s, left by a process of this run that was stopped", path)
-    return found
+    return [found for path in (checkpoint, *outputs) for found in remove_stale(path)]

@@ -219,12 +219,12 @@ def write_netcdf(ds: xr.Dataset, path, kind: str | None = None) -> Path:
 
 
 def write_text_atomic(path, text: str) -> Path:
-    """Write a small text file atomically (a temporary file, then a rename)."""
+    """Write a text file atomically, as UTF-8 (a temporary file, then a rename)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = temporary_path(path)
     try:
-        tmp.write_text(text)
+        tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)

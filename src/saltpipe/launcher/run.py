@@ -28,20 +28,20 @@ UNLOCK_HINT = (
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Every argument is snakemake's (argparse would take `-n` or `--cores` for options of
-    its own, even after a REMAINDER): the parser only answers --help, given alone."""
+    """Every argument is snakemake's: the parser only documents them, for --help."""
     parser.add_argument("snakemake_args", nargs="*", metavar="ARGS",
                         help="snakemake's arguments, e.g. --cores 2 --configfile config/ci.yaml "
                              "(`snakemake --help` lists them)")
-    parse = parser.parse_args
 
-    def parse_args(args=None, namespace=None):
-        args = sys.argv[1:] if args is None else list(args)
-        if args in (["-h"], ["--help"]):
-            return parse(args, namespace)
-        return argparse.Namespace(snakemake_args=args)
 
-    parser.parse_args = parse_args
+def parse_arguments(parser: argparse.ArgumentParser, argv) -> argparse.Namespace:
+    """The command line, every argument snakemake's (argparse would take `-n` or `--cores`
+    for options of its own, even after a REMAINDER); the parser answers --help, given
+    alone (saltpipe.cli calls this in place of parser.parse_args)."""
+    argv = list(argv)
+    if argv in (["-h"], ["--help"]):
+        return parser.parse_args(argv)
+    return argparse.Namespace(snakemake_args=argv)
 
 
 def snakemake_command(argv) -> list[str]:

@@ -1,8 +1,9 @@
 """The size of each job, in the physical units its cost grows with, from the config alone.
 
 - A DC run (dc_run, study_run, threshold_run, dc_check_run): its flight steps, N T / dt
-  (N = 6 M L / pi particles on a bed of length L, T its simulated time, dt the smaller of
-  the flight step and the fluid interval), and its contact steps, n_c N T / t_f (one bed
+  (N = M L / V particles on a bed of length L, V the mean particle volume, as the run
+  counts them: params.particle_count; T its simulated time, dt the smaller of the flight
+  step and the fluid interval), and its contact steps, n_c N T / t_f (one bed
   contact per particle and flight time t_f, of n_c steps). T is not known before the run
   (it stops once its flux is steady): T = transient_min + 2 steady_window + averaging_time,
   at most max_time. t_f is the analytical PT's (the paper's rebound law, which needs no
@@ -21,9 +22,10 @@ Every other rule has no size: its cost is a constant (start-up, reading, drawing
 """
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from functools import lru_cache
+
+from ..params import particle_count
 
 #: the rules that run one DC simulation each (the same script, dc_run.py)
 DC_RULES = ("dc_run", "study_run", "threshold_run", "dc_check_run")
@@ -96,7 +98,7 @@ class Sizer:
     # --- sizes ---------------------------------------------------------------------------
     def dc(self, case: dict, hold_up: float, dc: dict) -> tuple[float, float]:
         """(flight steps, contact steps) of one DC run (module docstring)."""
-        particles = max(1.0, round(6.0 * hold_up * dc["domain_length"] / math.pi))
+        particles = particle_count(hold_up, dc["domain_length"], dc.get("polydispersity", 0.0))
         time = min(dc["max_time"],
                    dc["transient_min"] + 2 * dc["steady_window"] + dc["averaging_time"])
         step = min(dc["flight_step"], dc["fluid_interval"])

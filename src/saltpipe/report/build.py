@@ -2,14 +2,12 @@
 it, written to index.html, index.md and figures/."""
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
 import xarray as xr
 
 from .. import io, study_sizes
-from ..tempfiles import temporary_path
 from .cost import cost_section, read_benchmarks
 from .document import Document, read_captions
 from .sections_convergence import dc_study, pt_study, shot_study
@@ -46,6 +44,14 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     dc_studies = [io.read_pipeline_file(p, "dc_convergence")
                   for p in paths.get("dc_convergence", [])]
     pt_conv = _open(paths.get("pt_convergence"), "pt_convergence")
+    # (each file opened once: the sections and the study sizes read the same Datasets)
+    shot_conv = _open(paths.get("shot_convergence"), "shot_convergence")
+    sensitivity = _open(paths.get("sensitivity"), "shot_sensitivity")
+    robustness = _open(paths.get("robustness"), "shot_robustness")
+    pt_extremes = _open(paths.get("pt_extremes"), "pt_extremes")
+    dc_extremes = _open(paths.get("dc_extremes"), "dc_extremes")
+    fluid_torque = (io.read_pipeline_file(paths["fluid_torque"], "switch_study")
+                    if paths.get("fluid_torque") else None)
     some = law or pt_conv or next(iter(numerics.values()), None)
     doc = Document("saltpipe: accuracy, cost and robustness report",
                    captions=read_captions(paths.get("captions", [])))
@@ -58,22 +64,19 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
     critical = _open(paths.get("critical_shields"), "critical_shields")
     analytic = _open(paths.get("analytic"), "pt_analytic")
     doc.heading(1, "Error against run time")
-    shot_study(doc, _open(paths.get("shot_convergence"), "shot_convergence"))
+    shot_study(doc, shot_conv)
     if pt_conv is not None:
         pt_study(doc, pt_conv)
     dc_study(doc, dc_studies)
-    extremes_section(doc, _open(paths.get("robustness"), "shot_robustness"),
-                     _open(paths.get("pt_extremes"), "pt_extremes"), numerics,
-                     _open(paths.get("dc_extremes"), "dc_extremes"), dcs, critical)
+    extremes_section(doc, robustness, pt_extremes, numerics, dc_extremes, dcs, critical)
     audit_section(doc, dcs)
     if paths.get("lammps"):
         lammps_section(doc, io.read_pipeline_file(paths["lammps"], "lammps_verification"))
-    fidelity_section(doc, law, _open(paths.get("sensitivity"), "shot_sensitivity"), numerics, dcs,
-                     _open(paths.get("pdf_run"), "dc_run"), dc_studies, main_case,
-                     _open(paths.get("spin_shots"), "spin_shots"),
-                     _open(paths.get("fluid_torque"), "switch_study"), analytic)
-    if paths.get("fluid_torque"):
-        fluid_torque_section(doc, io.read_pipeline_file(paths["fluid_torque"], "switch_study"), law)
+    fidelity_section(doc, law, sensitivity, numerics, dcs, _open(paths.get("pdf_run"), "dc_run"),
+                     dc_studies, main_case, _open(paths.get("spin_shots"), "spin_shots"),
+                     fluid_torque, analytic)
+    if fluid_torque is not None:
+        fluid_torque_section(doc, fluid_torque, law)
     if paths.get("random_bed"):
         random_bed_section(doc, io.read_pipeline_file(paths["random_bed"], "switch_study"))
     if paths.get("collisions"):
@@ -88,12 +91,9 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
         sweep_section(doc, io.read_pipeline_file(paths["sweep"], "sweep"))
     benchmarks = read_benchmarks(paths.get("benchmarks", []), paths.get("benchmark_logs"))
     cost_section(doc, benchmarks, study_sizes.study_sizes({
-        "shot_convergence": _open(paths.get("shot_convergence"), "shot_convergence"),
-        "sensitivity": _open(paths.get("sensitivity"), "shot_sensitivity"),
-        "robustness": _open(paths.get("robustness"), "shot_robustness"),
-        "pt_convergence": pt_conv, "pt_extremes": _open(paths.get("pt_extremes"), "pt_extremes"),
-        "dc_convergence": dc_studies[0] if dc_studies else None,
-        "dc_extremes": _open(paths.get("dc_extremes"), "dc_extremes")}))
+        "shot_convergence": shot_conv, "sensitivity": sensitivity, "robustness": robustness,
+        "pt_convergence": pt_conv, "pt_extremes": pt_extremes,
+        "dc_convergence": dc_studies[0] if dc_studies else None, "dc_extremes": dc_extremes}))
     doc.heading(1, "Figures of the paper")
     for p in sorted(paths.get("paper_figures", [])):
         doc.figure(f"figures/{Path(p).name}")
@@ -107,8 +107,5 @@ def build(paths: dict, main_case: str, out_dir) -> Path:
         if Path(p).exists():
             shutil.copyfile(p, fig_dir / Path(p).name)
     for name, text in (("index.md", doc.markdown()), ("index.html", doc.html(out_dir))):
-        target = out_dir / name
-        tmp = temporary_path(target)
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, target)
+        io.write_text_atomic(out_dir / name, text)
     return out_dir / "index.html"
